@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.25)
+project(mechatronic_suspension VERSION 0.1.0 LANGUAGES CXX)
+
+# Fischer & Isermann (2004) mechatronic suspension as a distributed vehicle
+# service. See ../shared/ARCHITECTURE.md for the shape and README.md for use.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SUSPENSION_WERROR "Treat warnings in project code as errors (CI)" OFF)
+option(SUSPENSION_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SUSPENSION_BUILD_TESTS "Build the test suite" ON)
+option(SUSPENSION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(ProjectWarnings)
+include(GNUInstallDirs)
+
+if(SUSPENSION_SANITIZE)
+  # Applied to everything, generated code included: a sanitizer must see the
+  # whole process to be worth running.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+
+find_program(FASTDDSGEN fastddsgen REQUIRED)
+
+# Where the source tree's deploy/ material is, for tests and tools run from
+# the build tree.
+set(SUSPENSION_DEPLOY_DIR "${CMAKE_CURRENT_SOURCE_DIR}/deploy")
+set(SUSPENSION_NETNS_RUN "${CMAKE_CURRENT_SOURCE_DIR}/tools/netns-run")
+
+if(SUSPENSION_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(SuspensionTesting)
+endif()
+
+add_subdirectory(idl)
+add_subdirectory(common)
+add_subdirectory(services)
+add_subdirectory(tools)
+if(SUSPENSION_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,30 @@
+include(GoogleTest)
+
+# A plain unit test: one gtest binary, each TEST registered with ctest.
+function(suspension_unit_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  suspension_warnings(${name})
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
+    PROPERTIES LABELS unit
+    DISCOVERY_TIMEOUT 30)
+endfunction()
+
+# A test that starts DDS participants. It always runs through tools/netns-run:
+# a private network namespace with only `lo` up and a private tmpfs on
+# /dev/shm, so it can neither leak discovery onto a real interface nor meet
+# (or be confused by) shared-memory segments of any other test or process.
+# See ../shared/FASTDDS-NOTES.md, "Namespaces and shared memory".
+function(suspension_dds_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "COMMAND;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_test(NAME ${name} COMMAND "${SUSPENSION_NETNS_RUN}" ${ARG_COMMAND})
+  set_tests_properties(${name} PROPERTIES
+    LABELS "dds;${ARG_LABELS}"
+    TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR}")
+endfunction()

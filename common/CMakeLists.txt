@@ -1,0 +1,3 @@
+add_subdirectory(log)
+add_subdirectory(config)
+add_subdirectory(dds)
