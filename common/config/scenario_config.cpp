@@ -1,0 +1,111 @@
+#include "config/scenario_config.h"
+
+#include "config/limits_check.h"
+#include "config/overrides.h"
+#include "config/text_proto.h"
+#include "config/vehicle_config.h"
+
+namespace suspension::config {
+namespace {
+
+bool needs_channel(FaultType type) {
+  return type == SENSOR_STUCK || type == SENSOR_NOISE || type == SENSOR_DROPOUT;
+}
+
+bool needs_magnitude(FaultType type) {
+  return type != SENSOR_STUCK && type != SENSOR_DROPOUT && type != ACTUATOR_STUCK;
+}
+
+void check_vehicle(Checker& checker, const Checker::Node& root, const Scenario& scenario,
+                   const VehicleConfig& vehicle) {
+  for (int i = 0; i < scenario.fault_size(); ++i) {
+    const auto& fault = scenario.fault(i);
+    if (fault.has_corner() && !corner_index(vehicle, fault.corner())) {
+      checker.fail(checker.child(root, "fault", i), "corner",
+                   "unknown corner '" + fault.corner() + "' for vehicle '" + vehicle.name() + "'");
+    }
+  }
+}
+
+void check_rules(Checker& checker, const Checker::Node& root, const Scenario& scenario) {
+  for (int i = 1; i < scenario.speed_profile_size(); ++i) {
+    if (scenario.speed_profile(i).time_s() <= scenario.speed_profile(i - 1).time_s()) {
+      checker.fail(checker.child(root, "speed_profile", i), "time_s", "times must rise strictly");
+    }
+  }
+  const auto road = checker.child(root, "road");
+  if (scenario.road().has_random()) {
+    const auto& random = scenario.road().random();
+    if (random.min_cycles_per_m() >= random.max_cycles_per_m()) {
+      checker.fail(checker.child(road, "random"), "max_cycles_per_m", "must be above min_cycles_per_m");
+    }
+  }
+  if (scenario.road().has_rig()) {
+    const auto& rig = scenario.road().rig();
+    if (rig.kind() == RigExcitation::SINE_SWEEP && rig.start_hz() >= rig.end_hz()) {
+      checker.fail(checker.child(road, "rig"), "end_hz", "must be above start_hz");
+    }
+  }
+  for (int i = 0; i < scenario.road().obstacle_size(); ++i) {
+    const auto& obstacle = scenario.road().obstacle(i);
+    if (obstacle.count() > 1 && obstacle.spacing_m() < obstacle.length_m()) {
+      checker.fail(checker.child(road, "obstacle", i), "spacing_m", "repeated obstacles must not overlap");
+    }
+  }
+  for (int i = 0; i < scenario.manoeuvre_size(); ++i) {
+    const auto node = checker.child(root, "manoeuvre", i);
+    if (!scenario.manoeuvre(i).has_kind()) checker.fail(node, "kind", "required field is missing");
+  }
+  for (int i = 0; i < scenario.fault_size(); ++i) {
+    const auto& fault = scenario.fault(i);
+    const auto node = checker.child(root, "fault", i);
+    if (!fault.has_type()) {
+      checker.fail(node, "type", "required field is missing");
+      continue;
+    }
+    if (!is_injectable(fault.type())) {
+      checker.fail(node, "type", FaultType_Name(fault.type()) + " cannot be injected (a diagnosis result)");
+    }
+    if (needs_channel(fault.type()) && (!fault.has_channel() || fault.channel() == CHANNEL_UNSPECIFIED)) {
+      checker.fail(node, "channel", FaultType_Name(fault.type()) + " needs the sensor channel");
+    }
+    if (needs_magnitude(fault.type()) && !fault.has_magnitude()) {
+      checker.fail(node, "magnitude", FaultType_Name(fault.type()) + " needs a magnitude");
+    }
+    if (fault.has_end_s() && fault.end_s() <= fault.start_s()) {
+      checker.fail(node, "end_s", "must be after start_s");
+    }
+    if (fault.start_s() >= scenario.duration_s()) {
+      checker.fail(node, "start_s", "fault starts after the scenario ends");
+    }
+  }
+}
+
+}  // namespace
+
+bool is_injectable(FaultType type) { return type != FAULT_NONE && static_cast<int>(type) < 40; }
+
+Loaded<Scenario> parse_scenario(const std::string& text, const std::string& name,
+                                const std::vector<std::string>& overrides, const VehicleConfig* vehicle) {
+  Loaded<Scenario> result;
+  SourceMap source;
+  if (!parse_text(text, name, result.value, source, result.errors)) return result;
+  std::set<std::string> overridden;
+  if (!apply_overrides(overrides, result.value, overridden, result.errors)) return result;
+  Checker checker(source, overridden, result.errors);
+  const auto root = checker.root(result.value);
+  checker.check_limits(root);
+  check_rules(checker, root, result.value);
+  if (vehicle != nullptr) check_vehicle(checker, root, result.value, *vehicle);
+  return result;
+}
+
+Loaded<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                               const VehicleConfig* vehicle) {
+  Loaded<Scenario> result;
+  std::string text;
+  if (!read_text_file(path, text, result.errors)) return result;
+  return parse_scenario(text, path, overrides, vehicle);
+}
+
+}  // namespace suspension::config

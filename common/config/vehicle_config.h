@@ -1,0 +1,33 @@
+#pragma once
+// Loading and validating a vehicle configuration (idl/proto/suspension/
+// vehicle_config.proto): parse, apply --set overrides, check every (limits)
+// range, then the rules that span fields (ARCHITECTURE.md rule 5).
+
+#include "config/config_error.h"
+
+#include "suspension/vehicle_config.pb.h"
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace suspension::config {
+
+// Most corners one vehicle may have (bounded sequences of the DDS types).
+inline constexpr int kMaxCorners = 16;
+// Longest corner id (the DDS CornerId is a string<15>).
+inline constexpr std::size_t kMaxCornerIdLength = 15;
+
+Loaded<VehicleConfig> load_vehicle_config(const std::string& path, const std::vector<std::string>& overrides = {});
+
+// The same from text in memory; `name` stands for the file in messages, and
+// relative paths inside are taken from `base_dir`.
+Loaded<VehicleConfig> parse_vehicle_config(const std::string& text, const std::string& name,
+                                           const std::vector<std::string>& overrides = {},
+                                           const std::string& base_dir = ".");
+
+// Index of the corner with this id, if there is one.
+std::optional<int> corner_index(const VehicleConfig& config, std::string_view id);
+
+}  // namespace suspension::config

@@ -1,0 +1,59 @@
+#include "dds/participant.h"
+
+#include "dds/profile.h"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+namespace suspension::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+Participant::Participant(const ParticipantOptions& options) : options_(options) {
+  if (options_.profile_file.empty()) options_.profile_file = default_profile_file();
+  if (options_.profile_file.empty()) {
+    throw DdsError("no DDS profile file: none given and no deploy/dds/local.xml found "
+                   "(set SUSPENSION_DDS_PROFILE or --dds-profile)");
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  if (factory->load_XML_profiles_file(options_.profile_file) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load DDS profiles from '" + options_.profile_file + "'");
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options_.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("no participant profile '" + options_.profile_name + "' in '" + options_.profile_file + "'");
+  }
+  if (!options_.name.empty()) qos.name(options_.name);
+  participant_ = factory->create_participant(options_.domain_id, qos);
+  if (participant_ == nullptr) {
+    throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id) +
+                   " with profile '" + options_.profile_name + "'");
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw DdsError("cannot create publisher/subscriber");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::create_topic_locked(const std::string& name, fdds::TypeSupport& type) {
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    // Already registered by another topic of the same type is fine.
+    if (participant_->find_type(type.get_type_name()).empty()) {
+      throw DdsError("cannot register type '" + type.get_type_name() + "'");
+    }
+  }
+  fdds::Topic* topic = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw DdsError("cannot create topic '" + name + "' of type '" + type.get_type_name() + "'");
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+}  // namespace suspension::dds

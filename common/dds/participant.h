@@ -1,0 +1,71 @@
+#pragma once
+// A Fast DDS participant made from an XML profile, owning every entity
+// created through it. The only place (with writer.h and reader.h) where the
+// services meet the Fast DDS API.
+
+#include "dds/qos.h"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+
+namespace suspension::dds {
+
+// Anything that stops a DDS entity from being created; the message says
+// which entity and with what.
+class DdsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ParticipantOptions {
+  std::string profile_file;     // XML profiles; empty: default_profile_file()
+  std::string profile_name = "suspension_local";
+  std::uint32_t domain_id = 0;
+  std::string name;             // participant name seen by other tools
+};
+
+class Participant {
+ public:
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // The topic of that name, created on first use; its type is registered
+  // once. All topics of one name must have one type.
+  template <typename PubSubType>
+  eprosima::fastdds::dds::Topic* topic(const std::string& name) {
+    std::lock_guard lock(mutex_);
+    if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+    eprosima::fastdds::dds::TypeSupport type(new PubSubType());
+    return create_topic_locked(name, type);
+  }
+
+  eprosima::fastdds::dds::DomainParticipant& native() { return *participant_; }
+  eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
+  eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
+  const ParticipantOptions& options() const { return options_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* create_topic_locked(const std::string& name,
+                                                     eprosima::fastdds::dds::TypeSupport& type);
+
+  ParticipantOptions options_;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+}  // namespace suspension::dds

@@ -1,0 +1,91 @@
+#include "dds/qos.h"
+
+namespace suspension::dds {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds value) {
+  const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(value);
+  const auto nanos = value - seconds;
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(seconds.count()), static_cast<uint32_t>(nanos.count()));
+}
+
+// The parts writers and readers share; QoS classes differ but the policies
+// are the same types.
+template <typename Qos>
+void apply(const TopicQos& topic, Qos& qos) {
+  switch (topic.kind) {
+    case TopicQos::Kind::kStream:
+      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      qos.history().depth = topic.depth;
+      break;
+    case TopicQos::Kind::kLatched:
+      qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+      qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      qos.history().depth = topic.depth;
+      break;
+    case TopicQos::Kind::kReliable:
+      qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+      qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      if (topic.depth <= 0) {
+        qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+      } else {
+        qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+        qos.history().depth = topic.depth;
+      }
+      break;
+  }
+  if (topic.deadline) qos.deadline().period = to_duration(*topic.deadline);
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = to_duration(topic.liveliness_lease);
+  // Keyed types cannot use data sharing in 2.9.1 and `automatic` falls back
+  // silently; say so explicitly. Shared-memory transport still carries them.
+  qos.data_sharing().off();
+}
+
+}  // namespace
+
+TopicQos TopicQos::stream(std::chrono::nanoseconds deadline_period, int history_depth) {
+  TopicQos qos;
+  qos.kind = Kind::kStream;
+  qos.depth = history_depth;
+  qos.deadline = deadline_period;
+  return qos;
+}
+
+TopicQos TopicQos::latched(int history_depth) {
+  TopicQos qos;
+  qos.kind = Kind::kLatched;
+  qos.depth = history_depth;
+  return qos;
+}
+
+TopicQos TopicQos::reliable(int history_depth) {
+  TopicQos qos;
+  qos.kind = Kind::kReliable;
+  qos.depth = history_depth;
+  return qos;
+}
+
+eprosima::fastdds::dds::DataWriterQos TopicQos::writer_qos() const {
+  auto qos = fdds::DATAWRITER_QOS_DEFAULT;
+  apply(*this, qos);
+  if (kind != Kind::kStream) {
+    // Repair fast: the default heartbeat (3 s) stalls a lossy reliable
+    // exchange for up to half a second (FASTDDS-NOTES.md).
+    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(100));
+  }
+  return qos;
+}
+
+eprosima::fastdds::dds::DataReaderQos TopicQos::reader_qos() const {
+  auto qos = fdds::DATAREADER_QOS_DEFAULT;
+  apply(*this, qos);
+  return qos;
+}
+
+}  // namespace suspension::dds

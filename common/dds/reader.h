@@ -1,0 +1,134 @@
+#pragma once
+// A typed DataReader with the system's QoS. Samples reach the caller either
+// through `on_data` (on a Fast DDS thread, as they arrive) or by `take()`
+// from the caller's own thread (lockstep loops); events (matched, deadline
+// missed per instance, liveliness changed) as plain callbacks.
+
+#include "dds/participant.h"
+#include "dds/qos.h"
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace suspension::dds {
+
+// What the middleware says about one sample.
+struct SampleMeta {
+  std::int64_t source_timestamp_ns = 0;   // writer's clock when written
+  std::int64_t reception_timestamp_ns = 0;
+  eprosima::fastrtps::rtps::GUID_t writer;  // which writer sent it
+};
+
+struct LivelinessChange {
+  int alive_count = 0;          // writers alive now
+  int not_alive_count = 0;      // writers matched but not alive now
+  int alive_count_change = 0;
+  int not_alive_count_change = 0;
+};
+
+template <typename T>
+struct ReaderEvents {
+  std::function<void(const T&, const SampleMeta&)> on_data;       // absent: use take()
+  std::function<void(int current_count)> on_matched;               // writers matched now
+  // The instance (only its key fields are meaningful) whose deadline passed.
+  std::function<void(const T& key, std::uint32_t total_count)> on_deadline_missed;
+  std::function<void(const LivelinessChange&)> on_liveliness_changed;
+};
+
+template <typename T, typename PubSubType>
+class Reader {
+ public:
+  Reader(Participant& participant, const std::string& topic_name, const TopicQos& qos, ReaderEvents<T> events = {})
+      : listener_(std::move(events)) {
+    auto* topic = participant.template topic<PubSubType>(topic_name);
+    subscriber_ = &participant.subscriber();
+    reader_ = subscriber_->create_datareader(topic, qos.reader_qos(), &listener_,
+                                             eprosima::fastdds::dds::StatusMask::all());
+    if (reader_ == nullptr) throw DdsError("cannot create a reader on topic '" + topic_name + "'");
+  }
+  ~Reader() {
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes every sample waiting, oldest first; returns how many. Only for
+  // readers made without on_data.
+  template <typename Visitor>
+  int take(Visitor&& visit) {
+    int count = 0;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      visit(static_cast<const T&>(scratch_), to_meta(info));
+      ++count;
+    }
+    return count;
+  }
+
+  int matched_writers() const { return listener_.matched.load(); }
+
+  eprosima::fastdds::dds::DataReader& native() { return *reader_; }
+
+ private:
+  static SampleMeta to_meta(const eprosima::fastdds::dds::SampleInfo& info) {
+    SampleMeta meta;
+    meta.source_timestamp_ns = info.source_timestamp.to_ns();
+    meta.reception_timestamp_ns = info.reception_timestamp.to_ns();
+    meta.writer = eprosima::fastrtps::rtps::iHandle2GUID(info.publication_handle);
+    return meta;
+  }
+
+  class Listener final : public eprosima::fastdds::dds::DataReaderListener {
+   public:
+    explicit Listener(ReaderEvents<T> events) : events_(std::move(events)) {}
+
+    void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+      if (!events_.on_data) return;  // the owner calls take()
+      eprosima::fastdds::dds::SampleInfo info;
+      while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) events_.on_data(sample_, to_meta(info));
+      }
+    }
+    void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
+                                 const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+      matched.store(status.current_count);
+      if (events_.on_matched) events_.on_matched(status.current_count);
+    }
+    void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+                                      const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override {
+      if (!events_.on_deadline_missed) return;
+      T key{};
+      reader->get_key_value(&key, status.last_instance_handle);
+      events_.on_deadline_missed(key, static_cast<std::uint32_t>(status.total_count));
+    }
+    void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
+                               const eprosima::fastdds::dds::LivelinessChangedStatus& status) override {
+      if (!events_.on_liveliness_changed) return;
+      events_.on_liveliness_changed(LivelinessChange{status.alive_count, status.not_alive_count,
+                                                     status.alive_count_change, status.not_alive_count_change});
+    }
+
+    std::atomic<int> matched{0};
+
+   private:
+    ReaderEvents<T> events_;
+    T sample_{};  // reused: no allocation per sample for bounded types
+  };
+
+  Listener listener_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  T scratch_{};
+};
+
+}  // namespace suspension::dds

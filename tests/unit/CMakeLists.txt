@@ -1,0 +1,12 @@
+suspension_unit_test(config_test
+  SOURCES config_test.cpp
+  LIBS suspension::config)
+target_compile_definitions(config_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+
+suspension_unit_test(logging_test
+  SOURCES logging_test.cpp
+  LIBS suspension::log)
+
+suspension_unit_test(qos_test
+  SOURCES qos_test.cpp
+  LIBS suspension::dds)
