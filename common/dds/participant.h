@@ -28,10 +28,10 @@ class DdsError : public std::runtime_error {
 };
 
 struct ParticipantOptions {
-  std::string profile_file;     // XML profiles; empty: default_profile_file()
+  std::string profile_file{};   // XML profiles; empty: default_profile_file()
   std::string profile_name = "suspension_local";
   std::uint32_t domain_id = 0;
-  std::string name;             // participant name seen by other tools
+  std::string name{};           // participant name seen by other tools
 };
 
 class Participant {

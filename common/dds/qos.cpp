@@ -74,6 +74,9 @@ TopicQos TopicQos::reliable(int history_depth) {
 eprosima::fastdds::dds::DataWriterQos TopicQos::writer_qos() const {
   auto qos = fdds::DATAWRITER_QOS_DEFAULT;
   apply(*this, qos);
+  // Assert liveliness three times per lease, so one late announcement does
+  // not make the writer look dead.
+  qos.liveliness().announcement_period = to_duration(liveliness_lease / 3);
   if (kind != Kind::kStream) {
     // Repair fast: the default heartbeat (3 s) stalls a lossy reliable
     // exchange for up to half a second (FASTDDS-NOTES.md).

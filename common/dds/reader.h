@@ -3,6 +3,11 @@
 // through `on_data` (on a Fast DDS thread, as they arrive) or by `take()`
 // from the caller's own thread (lockstep loops); events (matched, deadline
 // missed per instance, liveliness changed) as plain callbacks.
+//
+// Never block in on_data (in particular, never write to a reliable topic
+// and wait there): it runs on the receive thread that also delivers the
+// acknowledgements such a write waits for. Hand the sample to your own
+// thread, or use take() from it.
 
 #include "dds/participant.h"
 #include "dds/qos.h"

@@ -1,0 +1,28 @@
+#pragma once
+// Child processes for multi-process tests: started with posix_spawn, killed
+// and reaped on destruction so a failing test leaves nothing behind.
+
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace suspension::test {
+
+class ChildProcess {
+ public:
+  explicit ChildProcess(const std::vector<std::string>& argv);
+  ~ChildProcess();
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  pid_t pid() const { return pid_; }
+  bool running() const { return pid_ > 0; }
+  void kill(int signal);
+  // Waits for the child; returns its exit code, or 128 + signal.
+  int wait();
+
+ private:
+  pid_t pid_ = -1;
+};
+
+}  // namespace suspension::test
