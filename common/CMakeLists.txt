@@ -1,3 +1,4 @@
 add_subdirectory(log)
 add_subdirectory(config)
 add_subdirectory(dds)
+add_subdirectory(dynamics)
