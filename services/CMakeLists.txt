@@ -1,1 +1,2 @@
-
+add_subdirectory(corner)
+add_subdirectory(supervisor)

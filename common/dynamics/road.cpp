@@ -13,24 +13,29 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-std::vector<double> random_track(const Iso8608Params& p, std::size_t count, double spacing_m, std::mt19937_64& rng) {
-  const double length = static_cast<double>(count) * spacing_m;
-  const double dn = 1.0 / length;
+using Spectrum = std::vector<std::complex<double>>;
+
+// One-sided PSD Gd(n): a cosine of amplitude sqrt(2 Gd dn) per bin; as the
+// inverse FFT sums bins j and N-j, each gets half of it.
+Spectrum random_spectrum(const Iso8608Params& p, std::size_t count, double spacing_m, std::mt19937_64& rng) {
+  const double dn = 1.0 / (static_cast<double>(count) * spacing_m);
   std::uniform_real_distribution<double> phase(0.0, kTwoPi);
-  std::vector<std::complex<double>> spectrum(count, {0.0, 0.0});
-  // One-sided PSD Gd(n): a cosine of amplitude sqrt(2 Gd dn) per bin; as
-  // the inverse FFT sums bins j and N-j, each gets half the amplitude.
+  Spectrum spectrum(count, {0.0, 0.0});
   for (std::size_t j = 1; j < count / 2; ++j) {
     const double n = static_cast<double>(j) * dn;
     const double ph = phase(rng);  // drawn for every bin: the road does not depend on the band edges
     if (n < p.min_cycles_per_m || n > p.max_cycles_per_m) continue;
     const double amplitude = std::sqrt(2.0 * iso8608_psd(p.road_class, p.waviness, n) * dn);
-    const std::complex<double> c = std::polar(0.5 * amplitude * static_cast<double>(count), ph);
-    spectrum[j] = c;
-    spectrum[count - j] = std::conj(c);
+    spectrum[j] = std::polar(0.5 * amplitude * static_cast<double>(count), ph);
   }
+  return spectrum;
+}
+
+std::vector<double> to_track(Spectrum spectrum) {
+  const std::size_t count = spectrum.size();
+  for (std::size_t j = 1; j < count / 2; ++j) spectrum[count - j] = std::conj(spectrum[j]);
   Eigen::FFT<double> fft;
-  std::vector<std::complex<double>> profile;
+  Spectrum profile;
   fft.inv(profile, spectrum);
   std::vector<double> heights(count);
   for (std::size_t i = 0; i < count; ++i) heights[i] = profile[i].real();
@@ -140,12 +145,20 @@ RandomRoad::RandomRoad(const Iso8608Params& params, double length_m, std::uint64
   std::size_t count = 1024;
   while (static_cast<double>(count) * spacing_m < wanted && count < (std::size_t{1} << 24)) count <<= 1;
   std::mt19937_64 rng(seed);
-  left_ = random_track(params, count, spacing_m, rng);
-  const std::vector<double> independent = random_track(params, count, spacing_m, rng);
-  const double c = std::clamp(params.left_right_coherence, 0.0, 1.0);
-  const double s = std::sqrt(1.0 - c * c);
-  right_.resize(count);
-  for (std::size_t i = 0; i < count; ++i) right_[i] = c * left_[i] + s * independent[i];
+  const Spectrum left = random_spectrum(params, count, spacing_m, rng);
+  const Spectrum independent = random_spectrum(params, count, spacing_m, rng);
+  Spectrum right(count, {0.0, 0.0});
+  const double dn = 1.0 / (static_cast<double>(count) * spacing_m);
+  const double c0 = std::clamp(params.left_right_coherence, 0.0, 1.0);
+  for (std::size_t j = 1; j < count / 2; ++j) {
+    const double n = static_cast<double>(j) * dn;
+    const double gamma = params.coherence_cycles_per_m > 0
+                             ? c0 + (1.0 - c0) * std::exp(-n / params.coherence_cycles_per_m)
+                             : c0;
+    right[j] = gamma * left[j] + std::sqrt(1.0 - gamma * gamma) * independent[j];
+  }
+  left_ = to_track(left);
+  right_ = to_track(right);
 }
 
 double RandomRoad::height_m(Track track, double distance_m) const {

@@ -14,7 +14,8 @@ enum class Track { kLeft = 0, kRight = 1 };
 struct Iso8608Params {
   int road_class = 2;              // 0 = A ... 7 = H
   double waviness = 2.0;           // w
-  double left_right_coherence = 0;  // 0 independent, 1 identical
+  double left_right_coherence = 0;     // c0: coherence at short waves
+  double coherence_cycles_per_m = 0.15;  // n_c: gamma(n) = c0 + (1 - c0) exp(-n / n_c)
   double min_cycles_per_m = 0.01;
   double max_cycles_per_m = 10.0;
 };
@@ -25,8 +26,9 @@ double iso8608_psd(int road_class, double waviness, double cycles_per_m);
 
 // A random road, generated once for `length_m` of travel (longer trips wrap
 // round): each track is the inverse FFT of a spectrum with the class's
-// amplitude and uniformly random phases; the right track mixes the left
-// with an independent one by the coherence. Reproducible from the seed.
+// amplitude and uniformly random phases; the right track's spectrum mixes
+// the left's with an independent one by the coherence gamma(n), so both
+// tracks keep the class PSD. Reproducible from the seed.
 class RandomRoad {
  public:
   RandomRoad(const Iso8608Params& params, double length_m, std::uint64_t seed, double spacing_m = 0.02);

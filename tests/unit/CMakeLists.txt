@@ -10,3 +10,8 @@ suspension_unit_test(logging_test
 suspension_unit_test(qos_test
   SOURCES qos_test.cpp
   LIBS suspension::dds)
+
+suspension_unit_test(dynamics_test
+  SOURCES dynamics_test.cpp
+  LIBS suspension::dynamics suspension::sim)
+target_compile_definitions(dynamics_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")

@@ -1,0 +1,55 @@
+#include "corner/core/corner_core.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace suspension::corner {
+namespace {
+
+dynamics::CurrentMap make_current_map(const config::DamperActuator& actuator) {
+  std::vector<dynamics::CurrentMap::Point> points;
+  for (const auto& p : actuator.current_map()) points.push_back({p.current_a(), p.damping_nspm()});
+  return dynamics::CurrentMap(std::move(points), actuator.damping_min_nspm(), actuator.damping_max_nspm());
+}
+
+CornerCoreParams make_params(const config::VehicleConfig& vehicle, int corner_index) {
+  const auto& corner = vehicle.corner(corner_index);
+  CornerCoreParams p;
+  p.passive_damping_nspm = vehicle.controller().passive_damping_nspm();
+  p.fail_safe_damping_nspm = corner.damper_actuator().fail_safe_damping_nspm();
+  p.damping_min_nspm = corner.damper_actuator().damping_min_nspm();
+  p.damping_max_nspm = corner.damper_actuator().damping_max_nspm();
+  p.active_fitted = corner.active_actuator().fitted();
+  return p;
+}
+
+}  // namespace
+
+CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
+    : params_(make_params(vehicle, corner_index)),
+      current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())) {}
+
+ActuatorCommand CornerCore::damping_command(const SensorReading& reading, ActuatorMode mode,
+                                            double damping_nspm) const {
+  ActuatorCommand command;
+  command.answers_sequence = reading.sequence_number;
+  command.answers_sample_time_ns = reading.sample_time_ns;
+  command.mode = mode;
+  command.damping_demand_nspm = std::clamp(damping_nspm, params_.damping_min_nspm, params_.damping_max_nspm);
+  command.valve_current_a = current_map_.current_for_damping(command.damping_demand_nspm);
+  command.active_force_n = params_.active_fitted ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+  return command;
+}
+
+ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorDemand& demand) {
+  const bool signals_valid = (reading.validity & kBodyAccelValid) != 0 && (reading.validity & kDeflectionValid) != 0 &&
+                             std::isfinite(reading.body_accel_mps2) && std::isfinite(reading.deflection_m);
+  if (!signals_valid || (demand.valid && demand.fail_safe)) {
+    if (!signals_valid) ++invalid_samples_;
+    return damping_command(reading, ActuatorMode::kFailSafe, params_.fail_safe_damping_nspm);
+  }
+  return damping_command(reading, ActuatorMode::kPassive, params_.passive_damping_nspm);
+}
+
+}  // namespace suspension::corner

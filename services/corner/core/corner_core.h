@@ -1,0 +1,45 @@
+#pragma once
+// One corner's pipeline: signal checks -> state filter -> estimator ->
+// controller -> diagnosis -> fault states (ARCHITECTURE.md). It grows with
+// the estimation, control and diagnosis issues; what runs today is the
+// passive suspension: a fixed damping demand, or the fail-safe damping when
+// the corner's signals are not valid (ARCHITECTURE.md rule 4).
+
+#include "corner/core/corner_io.h"
+#include "dynamics/current_map.h"
+
+#include "suspension/vehicle_config.pb.h"
+
+#include <cstdint>
+
+namespace suspension::corner {
+
+struct CornerCoreParams {
+  double passive_damping_nspm = 1500;
+  double fail_safe_damping_nspm = 2000;
+  double damping_min_nspm = 100;
+  double damping_max_nspm = 5000;
+  bool active_fitted = false;
+};
+
+class CornerCore {
+ public:
+  // Parameters of corner `corner_index` of a validated configuration.
+  CornerCore(const config::VehicleConfig& vehicle, int corner_index);
+
+  ActuatorCommand step(const SensorReading& reading, const SupervisorDemand& demand);
+
+  const CornerCoreParams& params() const { return params_; }
+  // The passive setting (the conflict-diagram sweep moves it).
+  void set_passive_damping(double damping_nspm) { params_.passive_damping_nspm = damping_nspm; }
+  std::uint64_t invalid_samples() const { return invalid_samples_; }
+
+ private:
+  ActuatorCommand damping_command(const SensorReading& reading, ActuatorMode mode, double damping_nspm) const;
+
+  CornerCoreParams params_;
+  dynamics::CurrentMap current_map_;
+  std::uint64_t invalid_samples_ = 0;
+};
+
+}  // namespace suspension::corner

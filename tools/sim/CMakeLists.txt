@@ -1,0 +1,15 @@
+# The vehicle simulator: a library (tests and benchmarks use it) and the
+# suspension-sim command.
+add_library(suspension_sim
+  plant_builder.cpp fault_injector.cpp simulation.cpp conflict.cpp report_json.cpp)
+target_include_directories(suspension_sim PUBLIC "${PROJECT_SOURCE_DIR}/tools")
+target_link_libraries(suspension_sim PUBLIC
+  suspension::dynamics suspension::config suspension::corner_core suspension::supervisor_core
+  Threads::Threads)
+suspension_warnings(suspension_sim)
+add_library(suspension::sim ALIAS suspension_sim)
+
+add_executable(suspension-sim main.cpp)
+target_link_libraries(suspension-sim PRIVATE suspension::sim)
+suspension_warnings(suspension-sim)
+install(TARGETS suspension-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

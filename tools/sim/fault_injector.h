@@ -1,0 +1,43 @@
+#pragma once
+// Applies a scenario's injected faults to the plant and its sensors at
+// their start times (and removes them at their end times).
+
+#include "dynamics/full_car.h"
+#include "dynamics/sensor.h"
+
+#include "suspension/report.pb.h"
+#include "suspension/scenario.pb.h"
+#include "suspension/vehicle_config.pb.h"
+
+#include <vector>
+
+namespace suspension::sim {
+
+struct CornerSensors {
+  dynamics::Sensor body_accel, wheel_accel, deflection;
+  bool drop_samples = false;  // SENSOR_DROPOUT with magnitude 1: nothing published
+};
+
+class FaultInjector {
+ public:
+  FaultInjector(const config::Scenario& scenario, const config::VehicleConfig& vehicle);
+
+  // Starts and ends faults due by time t.
+  void update(double t_s, dynamics::FullCar& car, std::vector<CornerSensors>& sensors);
+  // What was injected, for the report.
+  std::vector<report::FaultReport> reports() const;
+
+ private:
+  struct Injection {
+    config::InjectedFault fault;
+    int corner = 0;
+    bool active = false;
+    bool done = false;
+    double started_s = -1, ended_s = -1;
+  };
+  void apply(const Injection& injection, bool on, dynamics::FullCar& car, std::vector<CornerSensors>& sensors);
+
+  std::vector<Injection> injections_;
+};
+
+}  // namespace suspension::sim

@@ -1,0 +1,153 @@
+// suspension-sim: the vehicle simulator.
+//   suspension-sim [run] --config FILE --scenario FILE [--report FILE] [--trace FILE]
+//   suspension-sim conflict --config FILE --scenario FILE [--report FILE] [--points N]
+// Common options: --set path=value (vehicle config), --scenario-set path=value,
+// --duration S, --seed N, --trace-every N, --quiet. Exit 2 on bad input, 1 on failure.
+
+#include "config/scenario_config.h"
+#include "config/vehicle_config.h"
+#include "sim/conflict.h"
+#include "sim/report_json.h"
+#include "sim/simulation.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+namespace suspension::sim {
+namespace {
+
+struct Args {
+  std::string command = "run";
+  std::string config, scenario, report, trace;
+  std::vector<std::string> sets, scenario_sets;
+  int trace_every = 1;
+  int points = 14;
+  bool quiet = false;
+};
+
+constexpr const char* kUsage =
+    "usage: suspension-sim [run|conflict] --config FILE --scenario FILE [--report FILE]\n"
+    "         [--trace FILE] [--trace-every N] [--points N] [--set path=value]...\n"
+    "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n";
+
+[[noreturn]] void usage_error(const std::string& message) {
+  std::cerr << "suspension-sim: " << message << "\n" << kUsage;
+  std::exit(2);
+}
+
+int to_int(const std::string& flag, const std::string& value) {
+  try {
+    std::size_t used = 0;
+    const int v = std::stoi(value, &used);
+    if (used == value.size() && v > 0) return v;
+  } catch (const std::exception&) {
+  }
+  usage_error(flag + " needs a positive whole number, got '" + value + "'");
+}
+
+Args parse(int argc, char** argv) {
+  Args args;
+  int i = 1;
+  if (i < argc && argv[i][0] != '-') args.command = argv[i++];
+  if (args.command != "run" && args.command != "conflict") usage_error("unknown command '" + args.command + "'");
+  for (; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (flag == "--quiet") {
+      args.quiet = true;
+      continue;
+    }
+    if (i + 1 >= argc) usage_error(flag + " needs a value");
+    const std::string value = argv[++i];
+    if (flag == "--config") args.config = value;
+    else if (flag == "--scenario") args.scenario = value;
+    else if (flag == "--report") args.report = value;
+    else if (flag == "--trace") args.trace = value;
+    else if (flag == "--trace-every") args.trace_every = to_int(flag, value);
+    else if (flag == "--points") args.points = to_int(flag, value);
+    else if (flag == "--set") args.sets.push_back(value);
+    else if (flag == "--scenario-set") args.scenario_sets.push_back(value);
+    else if (flag == "--duration") args.scenario_sets.push_back("duration_s=" + value);
+    else if (flag == "--seed") args.scenario_sets.push_back("seed=" + value);
+    else usage_error("unknown option '" + flag + "'");
+  }
+  if (args.config.empty()) usage_error("--config is required");
+  if (args.scenario.empty()) usage_error("--scenario is required");
+  return args;
+}
+
+void print_summary(const report::RunReport& r) {
+  std::fprintf(stderr, "%s on %s: comfort %.4f, safety %.4f, roll rms %.4f rad, pitch rms %.4f rad", r.scenario().c_str(),
+               r.vehicle_name().c_str(), r.vehicle().comfort(), r.vehicle().safety(), r.vehicle().roll_rms_rad(),
+               r.vehicle().pitch_rms_rad());
+  if (r.real_time_factor() > 0) std::fprintf(stderr, ", %.1fx real time", r.real_time_factor());
+  std::fprintf(stderr, "\n");
+}
+
+int run(const Args& args) {
+  const auto vehicle = config::load_vehicle_config(args.config, args.sets);
+  if (!vehicle.ok()) {
+    std::cerr << config::to_string(vehicle.errors);
+    return 2;
+  }
+  const auto scenario = config::load_scenario(args.scenario, args.scenario_sets, &vehicle.value);
+  if (!scenario.ok()) {
+    std::cerr << config::to_string(scenario.errors);
+    return 2;
+  }
+  const bool show_progress = !args.quiet && isatty(STDERR_FILENO) != 0;
+  report::RunReport result;
+  if (args.command == "conflict") {
+    ConflictOptions options;
+    options.points = args.points;
+    result = passive_conflict_curve(vehicle.value, scenario.value, options);
+    result.set_config(args.config);
+    if (!args.quiet) {
+      for (const auto& p : result.passive_curve()) {
+        std::fprintf(stderr, "  damping %7.0f Ns/m: comfort %.4f, safety %.4f\n", p.damping_nspm(), p.comfort(),
+                     p.safety());
+      }
+    }
+  } else {
+    SimOptions options;
+    options.trace_path = args.trace;
+    options.trace_every = args.trace_every;
+    options.config_name = args.config;
+    if (show_progress) {
+      options.progress = [](double t, double duration) {
+        std::fprintf(stderr, "\r  %6.1f / %.1f s", t, duration);
+        if (t >= duration) std::fprintf(stderr, "\n");
+      };
+    }
+    Simulation simulation(vehicle.value, scenario.value, options);
+    result = simulation.run();
+    if (!args.quiet) print_summary(result);
+  }
+  if (args.report.empty()) {
+    std::cout << to_json(result) << "\n";
+  } else {
+    write_json(args.report, result);
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace suspension::sim
+
+int main(int argc, char** argv) {
+  const auto args = suspension::sim::parse(argc, argv);
+  try {
+    return suspension::sim::run(args);
+  } catch (const std::exception& error) {
+    std::cerr << "suspension-sim: " << error.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,15 @@
+#pragma once
+// Reports as JSON, with the schema's own snake_case field names and every
+// field printed (a 0 is a measurement, not an absence).
+
+#include <google/protobuf/message.h>
+
+#include <string>
+
+namespace suspension::sim {
+
+std::string to_json(const google::protobuf::Message& message);
+// Writes atomically (temporary file, then rename); throws on failure.
+void write_json(const std::string& path, const google::protobuf::Message& message);
+
+}  // namespace suspension::sim

@@ -1,0 +1,227 @@
+#include "sim/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+
+namespace suspension::sim {
+
+Simulation::Simulation(const config::VehicleConfig& vehicle, const config::Scenario& scenario, SimOptions options)
+    : vehicle_(vehicle),
+      scenario_(scenario),
+      options_(std::move(options)),
+      dt_s_(1.0 / vehicle.sample_rate_hz()),
+      period_ns_(static_cast<std::int64_t>(std::llround(1e9 / vehicle.sample_rate_hz()))),
+      total_samples_(static_cast<std::uint64_t>(std::llround(scenario.duration_s() * vehicle.sample_rate_hz()))),
+      warmup_samples_(static_cast<std::uint64_t>(std::llround(scenario.warmup_s() * vehicle.sample_rate_hz()))),
+      car_(full_car_params(vehicle), 1.0 / vehicle.sample_rate_hz(), static_cast<int>(scenario.integrator_substeps())),
+      road_(scenario, vehicle),
+      drive_(drive_profile(scenario, vehicle)),
+      faults_(scenario, vehicle),
+      supervisor_(vehicle),
+      supervisor_every_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(vehicle.sample_rate_hz() / vehicle.dds().supervisor_rate_hz())))) {
+  const auto n = static_cast<std::size_t>(vehicle.corner_size());
+  for (int i = 0; i < vehicle.corner_size(); ++i) {
+    const auto& c = vehicle.corner(i);
+    tracks_.push_back(c.y_m() >= 0 ? dynamics::Track::kLeft : dynamics::Track::kRight);
+    const auto sp = sensor_params(c);
+    const auto base = static_cast<std::uint64_t>(i) * 3;
+    sensors_.push_back(CornerSensors{dynamics::Sensor(sp.body_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base)),
+                                     dynamics::Sensor(sp.wheel_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base + 1)),
+                                     dynamics::Sensor(sp.deflection, dt_s_, dynamics::mix_seed(scenario.seed(), base + 2)),
+                                     false});
+    corners_.emplace_back(vehicle, i);
+    if (options_.passive_damping_nspm) corners_.back().set_passive_damping(*options_.passive_damping_nspm);
+    if (options_.passive_damping_nspm) car_.damper(i).demand_damping(*options_.passive_damping_nspm);
+  }
+  demands_.assign(n, corner::SupervisorDemand{});
+  readings_.assign(n, corner::SensorReading{});
+  commands_.assign(n, corner::ActuatorCommand{});
+  published_.assign(n, false);
+  last_command_s_.assign(n, 0.0);
+  corner_metrics_.assign(n, dynamics::CornerMetrics{});
+  if (!options_.trace_path.empty()) {
+    trace_ = std::make_unique<std::ofstream>(options_.trace_path);
+    if (!*trace_) throw std::runtime_error("cannot write trace '" + options_.trace_path + "'");
+    write_trace_header();
+  }
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::sample_sensors(std::int64_t time_ns) {
+  for (std::size_t i = 0; i < sensors_.size(); ++i) {
+    const auto& truth = car_.corner(static_cast<int>(i));
+    auto& s = sensors_[i];
+    corner::SensorReading& r = readings_[i];
+    r.sequence_number = sample_ + 1;
+    r.sample_time_ns = time_ns;
+    r.body_accel_mps2 = s.body_accel.sample(truth.body_accel_mps2);
+    r.wheel_accel_mps2 = s.wheel_accel.sample(truth.wheel_accel_mps2);
+    r.deflection_m = s.deflection.sample(truth.deflection_m);
+    r.validity = 0;
+    if (std::isfinite(r.body_accel_mps2)) r.validity |= corner::kBodyAccelValid;
+    if (std::isfinite(r.deflection_m)) r.validity |= corner::kDeflectionValid;
+    if (s.wheel_accel.fitted()) r.validity |= corner::kWheelAccelFitted;
+    if (std::isfinite(r.wheel_accel_mps2)) r.validity |= corner::kWheelAccelValid;
+    published_[i] = !s.drop_samples;
+  }
+}
+
+void Simulation::run_cores(std::int64_t time_ns) {
+  if (sample_ % supervisor_every_ == 0) {
+    const auto& out = supervisor_.step(time_ns);
+    for (std::size_t i = 0; i < demands_.size(); ++i) {
+      demands_[i].valid = true;
+      demands_[i].force_demand_n = out[i].force_demand_n;
+      demands_[i].fail_safe = out[i].fail_safe;
+    }
+  }
+  const double t = time_s();
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    const int k = static_cast<int>(i);
+    if (published_[i]) {
+      commands_[i] = corners_[i].step(readings_[i], demands_[i]);
+      last_command_s_[i] = t;
+      car_.damper(k).demand_damping(commands_[i].damping_demand_nspm);
+      if (std::isfinite(commands_[i].active_force_n)) car_.active(k).demand_force(commands_[i].active_force_n);
+      if (std::isfinite(commands_[i].spring_stiffness_demand_npm)) {
+        car_.variable_spring(k).demand_stiffness(commands_[i].spring_stiffness_demand_npm);
+      }
+    } else if (t - last_command_s_[i] > vehicle_.corner(k).damper_actuator().command_timeout_s()) {
+      // The actuator's own fail-safe: no valid command for too long.
+      car_.damper(k).demand_damping(vehicle_.corner(k).damper_actuator().fail_safe_damping_nspm());
+      car_.active(k).demand_force(0.0);
+    }
+  }
+}
+
+void Simulation::accumulate_metrics() {
+  if (sample_ < warmup_samples_) return;
+  double power = 0;
+  for (std::size_t i = 0; i < corner_metrics_.size(); ++i) {
+    const auto& c = car_.corner(static_cast<int>(i));
+    corner_metrics_[i].add(c.body_accel_mps2, c.tyre_dynamic_n, car_.static_load_n(static_cast<int>(i)),
+                           c.deflection_m, c.lifted, dt_s_);
+    power += c.active_power_w;
+  }
+  const auto& b = car_.body();
+  vehicle_metrics_.add(b.roll_rad, b.pitch_rad, b.heave_accel_mps2, power, dt_s_);
+}
+
+bool Simulation::step() {
+  if (sample_ >= total_samples_) return false;
+  const std::int64_t time_ns = static_cast<std::int64_t>(sample_) * period_ns_;
+  const double t = time_s();
+  faults_.update(t, car_, sensors_);
+  sample_sensors(time_ns);
+  run_cores(time_ns);
+  accumulate_metrics();
+  if (trace_ && sample_ % static_cast<std::uint64_t>(std::max(1, options_.trace_every)) == 0) write_trace_row();
+
+  // Advance the plant over [t, t + dt] with speed held over the sample.
+  const auto& drive = drive_.state();
+  const double s0 = drive.distance_m;
+  const double v = drive.speed_mps;
+  dynamics::BodyLoads loads{drive.longitudinal_accel_mps2, drive.lateral_accel_mps2};
+  car_.step(
+      [&](double tt, int i) {
+        const double x = s0 + v * (tt - t) + vehicle_.corner(i).x_m();
+        return road_.at(tracks_[static_cast<std::size_t>(i)], x, v, tt);
+      },
+      loads);
+  drive_.step(dt_s_);
+  ++sample_;
+  if (options_.progress && sample_ % static_cast<std::uint64_t>(vehicle_.sample_rate_hz()) == 0) {
+    options_.progress(time_s(), scenario_.duration_s());
+  }
+  return true;
+}
+
+report::RunReport Simulation::run() {
+  const auto start = std::chrono::steady_clock::now();
+  while (step()) {
+  }
+  wall_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (trace_) trace_->flush();
+  return report();
+}
+
+report::RunReport Simulation::report() const {
+  report::RunReport r;
+  r.set_scenario(options_.scenario_name.empty() ? scenario_.name() : options_.scenario_name);
+  r.set_config(options_.config_name);
+  r.set_vehicle_name(vehicle_.name());
+  r.set_seed(scenario_.seed());
+  r.set_duration_s(time_s());
+  r.set_samples(sample_);
+  r.set_sample_rate_hz(vehicle_.sample_rate_hz());
+  r.set_integrator_substeps(scenario_.integrator_substeps());
+  r.set_controller("PASSIVE");
+  r.set_passive_damping_nspm(corners_.front().params().passive_damping_nspm);
+  double comfort_sq = 0, safety_sq = 0;
+  std::uint64_t count = 0;
+  for (std::size_t i = 0; i < corner_metrics_.size(); ++i) {
+    const auto& m = corner_metrics_[i];
+    auto* c = r.add_corners();
+    c->set_id(vehicle_.corner(static_cast<int>(i)).id());
+    c->set_comfort(m.comfort.rms());
+    c->set_safety(m.safety.rms());
+    c->set_travel_rms_m(m.travel.rms());
+    c->set_travel_max_m(m.travel.max_abs());
+    c->set_lift_off_s(m.lift_off_s);
+    c->set_lift_off_events(m.lift_off_events);
+    comfort_sq += m.comfort.sum_sq();
+    safety_sq += m.safety.sum_sq();
+    count += m.comfort.count();
+  }
+  auto* v = r.mutable_vehicle();
+  const double n = std::max<double>(1.0, static_cast<double>(count));
+  v->set_comfort(std::sqrt(comfort_sq / n));
+  v->set_safety(std::sqrt(safety_sq / n));
+  v->set_roll_rms_rad(vehicle_metrics_.roll.rms());
+  v->set_pitch_rms_rad(vehicle_metrics_.pitch.rms());
+  v->set_roll_max_rad(vehicle_metrics_.roll.max_abs());
+  v->set_pitch_max_rad(vehicle_metrics_.pitch.max_abs());
+  v->set_heave_accel_rms_mps2(vehicle_metrics_.heave_accel.rms());
+  v->set_actuator_energy_j(vehicle_metrics_.actuator_energy_j);
+  v->set_actuator_peak_power_w(vehicle_metrics_.actuator_peak_power_w);
+  for (const auto& f : faults_.reports()) *r.add_faults() = f;
+  r.set_wall_time_s(wall_time_s_);
+  if (wall_time_s_ > 0) r.set_real_time_factor(time_s() / wall_time_s_);
+  return r;
+}
+
+void Simulation::write_trace_header() {
+  auto& out = *trace_;
+  out << "t_s,speed_mps,ax_mps2,ay_mps2,heave_m,pitch_rad,roll_rad";
+  for (const auto& c : vehicle_.corner()) {
+    const std::string& id = c.id();
+    for (const char* name : {"road_m", "body_m", "wheel_m", "deflection_m", "body_accel_mps2", "wheel_accel_mps2",
+                             "tyre_dynamic_n", "damper_force_n", "damping_nspm", "lifted", "meas_body_accel_mps2",
+                             "meas_wheel_accel_mps2", "meas_deflection_m", "cmd_damping_nspm"}) {
+      out << ',' << id << '_' << name;
+    }
+  }
+  out << '\n' << std::setprecision(9);
+}
+
+void Simulation::write_trace_row() {
+  auto& out = *trace_;
+  const auto& d = drive_.state();
+  const auto& b = car_.body();
+  out << time_s() << ',' << d.speed_mps << ',' << d.longitudinal_accel_mps2 << ',' << d.lateral_accel_mps2 << ','
+      << b.heave_m << ',' << b.pitch_rad << ',' << b.roll_rad;
+  for (std::size_t i = 0; i < readings_.size(); ++i) {
+    const auto& c = car_.corner(static_cast<int>(i));
+    const auto& r = readings_[i];
+    out << ',' << c.road_m << ',' << c.body_m << ',' << c.wheel_m << ',' << c.deflection_m << ','
+        << c.body_accel_mps2 << ',' << c.wheel_accel_mps2 << ',' << c.tyre_dynamic_n << ',' << c.damper_force_n << ','
+        << c.damping_nspm << ',' << (c.lifted ? 1 : 0) << ',' << r.body_accel_mps2 << ',' << r.wheel_accel_mps2 << ','
+        << r.deflection_m << ',' << commands_[i].damping_demand_nspm;
+  }
+  out << '\n';
+}
+
+}  // namespace suspension::sim
