@@ -56,11 +56,12 @@ struct ObstacleParams {
 };
 
 // Discrete obstacles. A tyre envelops a sharp edge over its contact patch,
-// so board and step edges are (1 - cos) ramps over kEdgeLengthM rather
+// (contact patch about 0.1-0.15 m for a car tyre), so board and step edges
+// are (1 - cos) ramps over kEdgeLengthM rather
 // than a jump that a point-contact tyre would turn into infinite force.
 class Obstacles {
  public:
-  static constexpr double kEdgeLengthM = 0.05;
+  static constexpr double kEdgeLengthM = 0.10;
 
   explicit Obstacles(std::vector<ObstacleParams> obstacles) : obstacles_(std::move(obstacles)) {}
   double height_m(Track track, double distance_m) const;

@@ -15,3 +15,8 @@ suspension_unit_test(dynamics_test
   SOURCES dynamics_test.cpp
   LIBS suspension::dynamics suspension::sim)
 target_compile_definitions(dynamics_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+
+suspension_unit_test(sim_test
+  SOURCES sim_test.cpp
+  LIBS suspension::sim)
+target_compile_definitions(sim_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")

@@ -1,1 +1,7 @@
+# Google Benchmark programs: speed is measured here, never by timed tests.
+find_package(benchmark REQUIRED)
 
+add_executable(bench_dynamics bench_dynamics.cpp)
+target_link_libraries(bench_dynamics PRIVATE suspension::sim benchmark::benchmark)
+target_compile_definitions(bench_dynamics PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+suspension_warnings(bench_dynamics)

@@ -85,11 +85,21 @@ Args parse(int argc, char** argv) {
 }
 
 void print_summary(const report::RunReport& r) {
-  std::fprintf(stderr, "%s on %s: comfort %.4f, safety %.4f, roll rms %.4f rad, pitch rms %.4f rad", r.scenario().c_str(),
-               r.vehicle_name().c_str(), r.vehicle().comfort(), r.vehicle().safety(), r.vehicle().roll_rms_rad(),
-               r.vehicle().pitch_rms_rad());
-  if (r.real_time_factor() > 0) std::fprintf(stderr, ", %.1fx real time", r.real_time_factor());
-  std::fprintf(stderr, "\n");
+  std::fprintf(stderr, "%s on %s, %s, %.1f s (%.0fx real time)\n", r.scenario().c_str(), r.vehicle_name().c_str(),
+               r.controller().c_str(), r.duration_s(), r.real_time_factor());
+  std::fprintf(stderr, "  %-8s %9s %9s %12s %12s %10s\n", "corner", "comfort", "safety", "travel rms", "travel max",
+               "lift-off");
+  for (const auto& c : r.corners()) {
+    std::fprintf(stderr, "  %-8s %9.4f %9.4f %10.1f mm %10.1f mm %8.3f s\n", c.id().c_str(), c.comfort(), c.safety(),
+                 1000 * c.travel_rms_m(), 1000 * c.travel_max_m(), c.lift_off_s());
+  }
+  const auto& v = r.vehicle();
+  std::fprintf(stderr, "  %-8s %9.4f %9.4f   roll rms %.2f deg (max %.2f), pitch rms %.2f deg (max %.2f)\n",
+               "vehicle", v.comfort(), v.safety(), v.roll_rms_rad() * 57.2958, v.roll_max_rad() * 57.2958,
+               v.pitch_rms_rad() * 57.2958, v.pitch_max_rad() * 57.2958);
+  for (const auto& f : r.faults()) {
+    std::fprintf(stderr, "  fault %s at %s injected at %.3f s\n", f.type().c_str(), f.corner().c_str(), f.injected_at_s());
+  }
 }
 
 int run(const Args& args) {

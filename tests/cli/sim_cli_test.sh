@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# suspension-sim as a user runs it: a run writes a JSON report with the
+# stable field names and a CSV trace; `conflict` writes the passive curve;
+# bad input exits 2 naming file, line and field, and writes no report.
+#   sim_cli_test.sh SIM_BINARY DEPLOY_DIR
+set -euo pipefail
+sim=$1
+deploy=$2
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/fault_body_accel_offset.pb.txt" \
+  --report "$out/run.json" --trace "$out/trace.csv" --trace-every 10 --quiet
+for key in '"scenario": "fault_body_accel_offset"' '"seed": "1"' '"id": "RR"' '"comfort"' '"safety"' \
+           '"travel_rms_m"' '"travel_max_m"' '"lift_off_s"' '"roll_rms_rad"' '"pitch_rms_rad"' \
+           '"actuator_energy_j"' '"type": "BODY_ACCEL_OFFSET"' '"injected_at_s": 5'; do
+  grep -qF "$key" "$out/run.json" || fail "report lacks $key"
+done
+rows=$(($(wc -l < "$out/trace.csv") - 1))
+[ "$rows" -eq 1500 ] || fail "trace has $rows rows, expected 1500 (15 s every 10th sample)"
+head -1 "$out/trace.csv" | grep -q "FL_meas_body_accel_mps2" || fail "trace header lacks sensor columns"
+
+"$sim" conflict --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_c_20mps.pb.txt" \
+  --duration 5 --points 4 --report "$out/conflict.json" --quiet
+[ "$(grep -c '"damping_nspm"' "$out/conflict.json")" -eq 4 ] || fail "conflict report lacks 4 passive points"
+
+# --set changes the vehicle; a bad value is rejected with its source.
+if "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_c_20mps.pb.txt" \
+     --set 'corner[FL].unsprung_mass_kg=-1' --report "$out/bad.json" 2> "$out/err.txt"; then
+  fail "a negative mass was accepted"
+else
+  [ $? -eq 2 ] || fail "bad override did not exit 2"
+fi
+grep -q -- "--set: corner\[0\].unsprung_mass_kg: value -1 out of range" "$out/err.txt" || fail "override error: $(cat "$out/err.txt")"
+[ ! -e "$out/bad.json" ] || fail "a report was written for bad input"
+
+# A malformed scenario names file:line:col and field.
+printf 'name: "x"\nduration_s: 10\nspeed_mps: fast\n' > "$out/bad.pb.txt"
+set +e
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$out/bad.pb.txt" 2> "$out/err.txt"
+code=$?
+set -e
+[ $code -eq 2 ] || fail "malformed scenario exit $code"
+grep -q "bad.pb.txt:3:12: speed_mps:" "$out/err.txt" || fail "scenario error: $(cat "$out/err.txt")"
+
+# Unknown corner in a fault.
+printf 'name: "x"\nduration_s: 10\nfault { corner: "ZZ" type: BODY_ACCEL_GAIN start_s: 1 magnitude: 1.2 }\n' > "$out/bad2.pb.txt"
+set +e
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$out/bad2.pb.txt" 2> "$out/err.txt"
+code=$?
+set -e
+[ $code -eq 2 ] || fail "unknown corner exit $code"
+grep -q "fault\[0\].corner: unknown corner 'ZZ'" "$out/err.txt" || fail "corner error: $(cat "$out/err.txt")"
+echo "sim CLI: ok"
