@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
@@ -43,12 +44,17 @@ TEST(Simulator, EveryShippedScenarioRunsOnBothVehicles) {
   for (const char* name : {"sedan", "van6"}) {
     const auto v = vehicle(name);
     for (const auto& entry : std::filesystem::directory_iterator(kDeploy + "/scenarios")) {
-      const auto s = config::load_scenario(entry.path().string(), {"duration_s=12", "warmup_s=0.5"}, &v);
+      auto s = config::load_scenario(entry.path().string(), {}, &v);
       ASSERT_TRUE(s.ok()) << config::to_string(s.errors);
+      // Shortened, but long enough for every injected fault to start.
+      double duration = 12;
+      for (const auto& f : s.value.fault()) duration = std::max(duration, f.start_s() + 2);
+      s.value.set_duration_s(std::min(duration, s.value.duration_s()));
+      s.value.set_warmup_s(0.5);
       Simulation simulation(v, s.value);
       const auto r = simulation.run();
       EXPECT_EQ(r.corners_size(), v.corner_size()) << entry.path();
-      EXPECT_EQ(r.samples(), 12000u);
+      EXPECT_EQ(r.samples(), static_cast<std::uint64_t>(std::llround(s.value.duration_s() * 1000)));
       EXPECT_TRUE(std::isfinite(r.vehicle().comfort()) && r.vehicle().comfort() >= 0) << entry.path();
       EXPECT_TRUE(std::isfinite(r.vehicle().safety()) && r.vehicle().safety() >= 0) << entry.path();
       ++count;
