@@ -7,6 +7,7 @@ namespace suspension::dynamics {
 
 SemiActiveDamper::SemiActiveDamper(const SemiActiveDamperParams& params, double dt_s)
     : params_(params),
+      current_map_(params.current_map, params.damping_min_nspm, params.damping_max_nspm),
       dt_s_(dt_s),
       dead_time_(params.dead_time_s, dt_s, params.initial_damping_nspm),
       lag_(params.time_constant_s, dt_s, params.initial_damping_nspm),

@@ -10,6 +10,8 @@
 #include "dynamics/damper.h"
 #include "dynamics/lag.h"
 
+#include <vector>
+
 namespace suspension::dynamics {
 
 struct SemiActiveDamperParams {
@@ -22,6 +24,7 @@ struct SemiActiveDamperParams {
   double friction_compression_n = 0;  // Coulomb friction of the semi-active damper
   double friction_rebound_n = 0;
   double initial_damping_nspm = 1500;
+  std::vector<CurrentMap::Point> current_map;  // empty: 0.2-1.2 A over the range (Fig. 9)
 };
 
 // A semi-active damper: FD = dB(t)*Ddot + F0*sign(Ddot), where dB(t) follows
@@ -32,6 +35,9 @@ class SemiActiveDamper {
   SemiActiveDamper(const SemiActiveDamperParams& params, double dt_s);
 
   void demand_damping(double damping_nspm) { demand_nspm_ = damping_nspm; }
+  // The same through the valve's current-to-damping map (Fig. 9).
+  void demand_current(double current_a) { demand_nspm_ = current_map_.damping_for_current(current_a); }
+  const CurrentMap& current_map() const { return current_map_; }
   // Advances the valve by one step.
   void step();
   double force(double ddot_mps) const;
@@ -47,6 +53,7 @@ class SemiActiveDamper {
 
  private:
   SemiActiveDamperParams params_;
+  CurrentMap current_map_;
   double dt_s_;
   DeadTime dead_time_;
   FirstOrderLag lag_;

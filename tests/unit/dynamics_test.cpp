@@ -96,6 +96,22 @@ TEST(Actuator, SemiActiveDamperFollowsDemandThroughDeadTimeAndLagWithinRange) {
   EXPECT_DOUBLE_EQ(realised.back(), 5000.0);
 }
 
+TEST(Actuator, ValveCurrentSetsDampingThroughTheMap) {
+  SemiActiveDamperParams p;
+  p.dead_time_s = 0;
+  p.time_constant_s = 0;
+  p.current_map = {{0.2, 4000}, {0.7, 1000}, {1.2, 200}};
+  p.damping_min_nspm = 200;
+  p.damping_max_nspm = 4000;
+  SemiActiveDamper damper(p, 0.001);
+  damper.demand_current(0.45);  // half way down the first segment
+  damper.step();
+  EXPECT_DOUBLE_EQ(damper.realised_damping_nspm(), 2500.0);
+  damper.demand_current(damper.current_map().current_for_damping(600.0));
+  damper.step();
+  EXPECT_NEAR(damper.realised_damping_nspm(), 600.0, 1e-9);
+}
+
 TEST(Actuator, ActiveForceIsLimitedAndPowerSigned) {
   ActiveActuator active(1000, 1000, 0.001);
   active.demand_force(5000);

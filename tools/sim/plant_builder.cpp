@@ -34,6 +34,7 @@ dynamics::FullCarParams full_car_params(const config::VehicleConfig& vehicle) {
     cp.damper.friction_rebound_n = d.friction_rebound_n();
     cp.damper.initial_damping_nspm = std::clamp(vehicle.controller().passive_damping_nspm(), a.damping_min_nspm(),
                                                 a.damping_max_nspm());
+    for (const auto& point : a.current_map()) cp.damper.current_map.push_back({point.current_a(), point.damping_nspm()});
     cp.active_fitted = c.active_actuator().fitted();
     cp.active_force_limit_n = c.active_actuator().force_limit_n();
     cp.active_bandwidth_hz = c.active_actuator().bandwidth_hz();

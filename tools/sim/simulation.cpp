@@ -84,7 +84,13 @@ void Simulation::run_cores(std::int64_t time_ns) {
     if (published_[i]) {
       commands_[i] = corners_[i].step(readings_[i], demands_[i]);
       last_command_s_[i] = t;
-      car_.damper(k).demand_damping(commands_[i].damping_demand_nspm);
+      // The valve is driven by current where the corner sends one (Fig. 9),
+      // by the damping demand otherwise.
+      if (std::isfinite(commands_[i].valve_current_a)) {
+        car_.damper(k).demand_current(commands_[i].valve_current_a);
+      } else {
+        car_.damper(k).demand_damping(commands_[i].damping_demand_nspm);
+      }
       if (std::isfinite(commands_[i].active_force_n)) car_.active(k).demand_force(commands_[i].active_force_n);
       if (std::isfinite(commands_[i].spring_stiffness_demand_npm)) {
         car_.variable_spring(k).demand_stiffness(commands_[i].spring_stiffness_demand_npm);
