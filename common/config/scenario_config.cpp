@@ -1,8 +1,6 @@
 #include "config/scenario_config.h"
 
-#include "config/limits_check.h"
-#include "config/overrides.h"
-#include "config/text_proto.h"
+#include "config/checked_parse.h"
 #include "config/vehicle_config.h"
 
 namespace suspension::config {
@@ -87,17 +85,11 @@ bool is_injectable(FaultType type) { return type != FAULT_NONE && static_cast<in
 
 Loaded<Scenario> parse_scenario(const std::string& text, const std::string& name,
                                 const std::vector<std::string>& overrides, const VehicleConfig* vehicle) {
-  Loaded<Scenario> result;
-  SourceMap source;
-  if (!parse_text(text, name, result.value, source, result.errors)) return result;
-  std::set<std::string> overridden;
-  if (!apply_overrides(overrides, result.value, overridden, result.errors)) return result;
-  Checker checker(source, overridden, result.errors);
-  const auto root = checker.root(result.value);
-  checker.check_limits(root);
-  check_rules(checker, root, result.value);
-  if (vehicle != nullptr) check_vehicle(checker, root, result.value, *vehicle);
-  return result;
+  return parse_checked<Scenario>(text, name, overrides,
+                                 [&](Checker& checker, const Checker::Node& root, const Scenario& scenario) {
+                                   check_rules(checker, root, scenario);
+                                   if (vehicle != nullptr) check_vehicle(checker, root, scenario, *vehicle);
+                                 });
 }
 
 Loaded<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides,

@@ -1,8 +1,6 @@
 #include "config/vehicle_config.h"
 
-#include "config/limits_check.h"
-#include "config/overrides.h"
-#include "config/text_proto.h"
+#include "config/checked_parse.h"
 
 #include <cmath>
 #include <filesystem>
@@ -146,18 +144,12 @@ std::optional<int> corner_index(const VehicleConfig& config, std::string_view id
 
 Loaded<VehicleConfig> parse_vehicle_config(const std::string& text, const std::string& name,
                                            const std::vector<std::string>& overrides, const std::string& base_dir) {
-  Loaded<VehicleConfig> result;
-  SourceMap source;
-  if (!parse_text(text, name, result.value, source, result.errors)) return result;
-  std::set<std::string> overridden;
-  if (!apply_overrides(overrides, result.value, overridden, result.errors)) return result;
-  Checker checker(source, overridden, result.errors);
-  const auto root = checker.root(result.value);
-  checker.check_limits(root);
-  check_corners(checker, root, result.value);
-  check_estimator(checker, root, result.value);
-  check_dds(checker, root, result.value, base_dir);
-  return result;
+  return parse_checked<VehicleConfig>(
+      text, name, overrides, [&](Checker& checker, const Checker::Node& root, VehicleConfig& config) {
+        check_corners(checker, root, config);
+        check_estimator(checker, root, config);
+        check_dds(checker, root, config, base_dir);
+      });
 }
 
 Loaded<VehicleConfig> load_vehicle_config(const std::string& path, const std::vector<std::string>& overrides) {

@@ -325,17 +325,21 @@ BodyTruth settle(const config::VehicleConfig& vehicle, const BodyLoads& loads) {
   return car.body();
 }
 
-// Effective stiffness of a suspension spring in series with the tyre.
-double series(double a, double b) { return a * b / (a + b); }
-
-TEST(FullCar, SteadyCorneringGivesTheAnalyticRollAngleWithinTwoPercent) {
-  // Coulomb friction would hold the body off its equilibrium: remove it.
+// Coulomb friction would hold the body off its equilibrium: remove it.
+config::VehicleConfig sedan_without_friction() {
   std::vector<std::string> no_friction;
   for (const char* id : {"FL", "FR", "RL", "RR"}) {
     no_friction.push_back(std::string("corner[") + id + "].damper.friction_compression_n=0");
     no_friction.push_back(std::string("corner[") + id + "].damper.friction_rebound_n=0");
   }
-  const auto vehicle = sedan(no_friction);
+  return sedan(no_friction);
+}
+
+// Effective stiffness of a suspension spring in series with the tyre.
+double series(double a, double b) { return a * b / (a + b); }
+
+TEST(FullCar, SteadyCorneringGivesTheAnalyticRollAngleWithinTwoPercent) {
+  const auto vehicle = sedan_without_friction();
   const double ay = 4.0;
   const auto body = settle(vehicle, BodyLoads{0.0, ay});
   // Per axle: spring plus twice the bar (it acts on the deflection
@@ -359,12 +363,7 @@ TEST(FullCar, SteadyCorneringGivesTheAnalyticRollAngleWithinTwoPercent) {
 }
 
 TEST(FullCar, BrakingGivesTheAnalyticPitchWithinTwoPercent) {
-  std::vector<std::string> no_friction;
-  for (const char* id : {"FL", "FR", "RL", "RR"}) {
-    no_friction.push_back(std::string("corner[") + id + "].damper.friction_compression_n=0");
-    no_friction.push_back(std::string("corner[") + id + "].damper.friction_rebound_n=0");
-  }
-  const auto vehicle = sedan(no_friction);
+  const auto vehicle = sedan_without_friction();
   const double ax = -6.0;
   const auto body = settle(vehicle, BodyLoads{ax, 0.0});
   // Heave and pitch equilibrium with corner springs k_i in series with the
