@@ -30,7 +30,7 @@ set_target_properties(suspension_dds_types PROPERTIES POSITION_INDEPENDENT_CODE 
 add_library(suspension::dds_types ALIAS suspension_dds_types)
 
 # --- Protobuf schemas: configuration, scenarios, reports, snapshots --------
-set(SUSPENSION_PROTO_FILES limits faults vehicle_config scenario report)
+set(SUSPENSION_PROTO_FILES limits faults vehicle_config scenario report estimator_snapshot)
 set(proto_root "${CMAKE_CURRENT_SOURCE_DIR}/proto")
 set(proto_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(proto_sources)

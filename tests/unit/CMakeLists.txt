@@ -20,3 +20,7 @@ suspension_unit_test(sim_test
   SOURCES sim_test.cpp
   LIBS suspension::sim)
 target_compile_definitions(sim_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+
+suspension_unit_test(estimation_test
+  SOURCES estimation_test.cpp
+  LIBS suspension::estimation)

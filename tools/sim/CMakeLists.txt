@@ -4,7 +4,7 @@ add_library(suspension_sim
   plant_builder.cpp fault_injector.cpp simulation.cpp conflict.cpp report_json.cpp)
 target_include_directories(suspension_sim PUBLIC "${PROJECT_SOURCE_DIR}/tools")
 target_link_libraries(suspension_sim PUBLIC
-  suspension::dynamics suspension::config suspension::corner_core suspension::supervisor_core
+  suspension::dynamics suspension::vehicle_params suspension::config suspension::corner_core suspension::supervisor_core
   Threads::Threads)
 suspension_warnings(suspension_sim)
 add_library(suspension::sim ALIAS suspension_sim)

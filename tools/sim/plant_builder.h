@@ -6,6 +6,7 @@
 #include "dynamics/full_car.h"
 #include "dynamics/road.h"
 #include "dynamics/sensor.h"
+#include "dynamics/vehicle_params.h"
 
 #include "suspension/scenario.pb.h"
 #include "suspension/vehicle_config.pb.h"
@@ -15,12 +16,8 @@
 
 namespace suspension::sim {
 
-dynamics::FullCarParams full_car_params(const config::VehicleConfig& vehicle);
-
-struct CornerSensorParams {
-  dynamics::SensorParams body_accel, wheel_accel, deflection;
-};
-CornerSensorParams sensor_params(const config::Corner& corner);
+using dynamics::full_car_params;
+using dynamics::sensor_params;
 
 // Distance from the front to the rear-most axle.
 double wheelbase_m(const config::VehicleConfig& vehicle);

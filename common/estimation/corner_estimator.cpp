@@ -1,0 +1,135 @@
+#include "estimation/corner_estimator.h"
+
+#include <cmath>
+
+namespace suspension::estimation {
+
+std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::EstimatorConfig& c,
+                                                             double spring_stiffness_npm) {
+  const bool dsfi = c.algorithm() == config::EstimatorConfig::DSFI;
+  const double p0 = c.initial_covariance();
+  switch (c.damper_model()) {
+    case config::EstimatorConfig::LINEAR: {
+      LinearDamperModel m{spring_stiffness_npm};
+      if (dsfi) return std::make_unique<ModelEstimator<LinearDamperModel, true>>(m, p0);
+      return std::make_unique<ModelEstimator<LinearDamperModel, false>>(m, p0);
+    }
+    case config::EstimatorConfig::NONLINEAR: {
+      NonlinearDamperModel m{spring_stiffness_npm};
+      if (dsfi) return std::make_unique<ModelEstimator<NonlinearDamperModel, true>>(m, p0);
+      return std::make_unique<ModelEstimator<NonlinearDamperModel, false>>(m, p0);
+    }
+    case config::EstimatorConfig::PIECEWISE_SIX:
+    default: {
+      PiecewiseDamperModel m{spring_stiffness_npm, c.breakpoint_v13_mps(), c.breakpoint_v35_mps(),
+                             c.breakpoint_v24_mps(), c.breakpoint_v46_mps()};
+      if (dsfi) return std::make_unique<ModelEstimator<PiecewiseDamperModel, true>>(m, p0);
+      return std::make_unique<ModelEstimator<PiecewiseDamperModel, false>>(m, p0);
+    }
+  }
+}
+
+CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
+    : params_(params),
+      estimator_(make_parameter_estimator(params.config, params.spring_stiffness_npm)),
+      deflection_filter_(params.config.filter_cutoff_hz(), params.dt_s),
+      body_filter_(params.config.filter_cutoff_hz(), params.dt_s),
+      wheel_filter_(params.config.filter_cutoff_hz(), params.dt_s),
+      excitation_({params.config.min_speed_mps(), params.config.excitation_window_s(),
+                   params.config.min_body_accel_std_mps2(), params.config.min_deflection_std_m()},
+                  params.dt_s),
+      body_velocity_(params.config.body_velocity_time_constant_s(), params.dt_s),
+      static_mass_(params.nominal_body_mass_kg, params.spring_stiffness_npm,
+                   params.config.static_mass_time_constant_s(), params.dt_s),
+      damping_compression_(params.config.settle_band(), params.config.settle_time_s()),
+      damping_rebound_(params.config.settle_band(), params.config.settle_time_s()),
+      body_mass_(params.config.settle_band(), params.config.settle_time_s()),
+      error_alpha_(1.0 - std::exp(-params.dt_s / 2.0)) {}
+
+void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, double deflection_m, double speed_mps,
+                           double t_s, bool blocked) {
+  const auto& c = params_.config;
+  deflection_filter_.step(deflection_m);
+  body_filter_.step(body_accel_mps2);
+  if (std::isfinite(wheel_accel_mps2)) wheel_filter_.step(wheel_accel_mps2);
+  body_velocity_.update(body_accel_mps2);
+  if (c.static_mass_estimate()) static_mass_.update(deflection_m);
+
+  RegressionSignals s;
+  s.deflection_m = deflection_filter_.value();
+  s.deflection_velocity_mps = deflection_filter_.derivative();
+  s.deflection_accel_mps2 = deflection_filter_.second_derivative();
+  // (4.4): zB'' = zW'' - D'' when the wheel accelerometer is used instead.
+  s.body_accel_mps2 = c.use_wheel_accel() ? wheel_filter_.value() - s.deflection_accel_mps2 : body_filter_.value();
+
+  out_.excitation = excitation_.update(s.body_accel_mps2, s.deflection_m, speed_mps, blocked);
+  if (out_.excitation == Excitation::kOk) {
+    // Wind-up guard: forget only while every direction keeps information.
+    const double forgetting =
+        estimator_->min_information() < c.min_information() ? 1.0 : c.forgetting_factor();
+    estimator_->update(s, forgetting);
+    ++out_.updates;
+    const double e = estimator_->last_error();
+    error_variance_ += error_alpha_ * (e * e - error_variance_);
+  }
+
+  out_.parameters = estimator_->physical();
+  out_.body_mass_static_kg = c.static_mass_estimate() ? static_mass_.mass_kg() : kUnknown;
+  out_.body_mass_std_kg = estimator_->body_mass_std_kg(error_variance_);
+  out_.body_mass_fused_kg = out_.updates > 0 ? fuse(out_.parameters.body_mass_kg, out_.body_mass_std_kg,
+                                                    out_.body_mass_static_kg, static_mass_.std_kg())
+                                             : out_.body_mass_static_kg;
+  damping_compression_.update(out_.parameters.damping_compression_nspm, t_s);
+  damping_rebound_.update(out_.parameters.damping_rebound_nspm, t_s);
+  body_mass_.update(out_.body_mass_fused_kg, t_s);
+  out_.damping_settled = out_.updates > 0 && damping_compression_.settled() && damping_rebound_.settled();
+  out_.damping_compression_settled_at_s = damping_compression_.settled_at_s();
+  out_.damping_rebound_settled_at_s = damping_rebound_.settled_at_s();
+  out_.body_mass_settled = body_mass_.settled();
+  out_.body_mass_settled_at_s = body_mass_.settled_at_s();
+  out_.deflection_m = s.deflection_m;
+  out_.deflection_velocity_mps = s.deflection_velocity_mps;
+  out_.deflection_accel_mps2 = s.deflection_accel_mps2;
+  out_.body_accel_mps2 = body_filter_.value();
+  out_.body_velocity_mps = body_velocity_.velocity_mps();
+}
+
+EstimatorSnapshot CornerEstimator::snapshot(double t_s) const {
+  EstimatorSnapshot snapshot;
+  snapshot.set_format_version(1);
+  snapshot.set_corner_id(params_.corner_id);
+  snapshot.set_damper_model(config::EstimatorConfig::DamperModel_Name(params_.config.damper_model()));
+  snapshot.set_spring_stiffness_npm(params_.spring_stiffness_npm);
+  snapshot.set_static_mean_deflection_m(static_mass_.mean_deflection_m());
+  snapshot.set_updates(out_.updates);
+  snapshot.set_saved_at_s(t_s);
+  estimator_->save(snapshot);
+  return snapshot;
+}
+
+bool CornerEstimator::restore(const EstimatorSnapshot& snapshot, std::string& why) {
+  if (snapshot.format_version() != 1) {
+    why = "unknown snapshot format " + std::to_string(snapshot.format_version());
+    return false;
+  }
+  if (snapshot.corner_id() != params_.corner_id) {
+    why = "snapshot is of corner '" + snapshot.corner_id() + "', not '" + params_.corner_id + "'";
+    return false;
+  }
+  const std::string model = config::EstimatorConfig::DamperModel_Name(params_.config.damper_model());
+  if (snapshot.damper_model() != model) {
+    why = "snapshot is of model " + snapshot.damper_model() + ", configured " + model;
+    return false;
+  }
+  if (std::abs(snapshot.spring_stiffness_npm() - params_.spring_stiffness_npm) > 1e-9 * params_.spring_stiffness_npm) {
+    why = "snapshot was learned with cB " + std::to_string(snapshot.spring_stiffness_npm()) + " N/m";
+    return false;
+  }
+  if (!estimator_->restore(snapshot, why)) return false;
+  static_mass_.set_mean_deflection(snapshot.static_mean_deflection_m());
+  out_.updates = snapshot.updates();
+  out_.parameters = estimator_->physical();
+  return true;
+}
+
+}  // namespace suspension::estimation

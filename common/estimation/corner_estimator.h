@@ -1,0 +1,85 @@
+#pragma once
+// The corner's estimator, every sample: state-variable filters on D, zB''
+// (and zW''), the excitation indicator gating a DSFI or RLS update of the
+// configured damper model (4.1)/(4.4), the static-deflection mass source
+// fused with the dynamic one, body velocity for the controller, and the
+// settling of each estimate. Bounded time, no allocation per sample.
+
+#include "estimation/body_velocity.h"
+#include "estimation/excitation.h"
+#include "estimation/parameter_estimator.h"
+#include "estimation/settle_tracker.h"
+#include "estimation/state_variable_filter.h"
+#include "estimation/static_mass.h"
+
+#include "suspension/estimator_snapshot.pb.h"
+#include "suspension/vehicle_config.pb.h"
+
+#include <memory>
+#include <string>
+
+namespace suspension::estimation {
+
+struct CornerEstimatorParams {
+  config::EstimatorConfig config;      // algorithm, model, forgetting, filters, gates
+  double dt_s = 0.001;
+  double spring_stiffness_npm = 20000;  // cB, known in (4.1)
+  double nominal_body_mass_kg = 350;    // static share, for the static source
+  std::string corner_id;
+};
+
+struct CornerEstimates {
+  PhysicalEstimate parameters;     // from the dynamic estimator
+  double body_mass_fused_kg = kUnknown;
+  double body_mass_static_kg = kUnknown;
+  double body_mass_std_kg = kUnknown;
+  double condition = kUnknown;     // of the information (or covariance) matrix
+  Excitation excitation = Excitation::kLow;
+  std::uint64_t updates = 0;
+  // settling (SettleTracker) of damping per side and of the body mass
+  bool damping_settled = false;
+  double damping_compression_settled_at_s = kUnknown;
+  double damping_rebound_settled_at_s = kUnknown;
+  bool body_mass_settled = false;
+  double body_mass_settled_at_s = kUnknown;
+  // filtered states
+  double deflection_m = 0, deflection_velocity_mps = 0, deflection_accel_mps2 = 0;
+  double body_accel_mps2 = 0;      // filtered
+  double body_velocity_mps = 0;    // drift-free integral of the raw zB''
+};
+
+class CornerEstimator {
+ public:
+  explicit CornerEstimator(const CornerEstimatorParams& params);
+
+  // One sample of the corner's sensors (NaN wheel_accel when not fitted);
+  // speed NaN when unknown; `blocked` withholds updates (a suspected fault).
+  void step(double body_accel_mps2, double wheel_accel_mps2, double deflection_m, double speed_mps, double t_s,
+            bool blocked = false);
+
+  const CornerEstimates& estimates() const { return out_; }
+  double damper_force(double v) const { return estimator_->damper_force(v); }
+  const ParameterEstimator& estimator() const { return *estimator_; }
+
+  EstimatorSnapshot snapshot(double t_s) const;
+  // Restores a snapshot if it matches this estimator; otherwise says why
+  // and leaves the estimator as it was.
+  bool restore(const EstimatorSnapshot& snapshot, std::string& why);
+
+ private:
+  CornerEstimatorParams params_;
+  std::unique_ptr<ParameterEstimator> estimator_;
+  StateVariableFilter deflection_filter_, body_filter_, wheel_filter_;
+  ExcitationIndicator excitation_;
+  BodyVelocityEstimator body_velocity_;
+  StaticMassEstimator static_mass_;
+  SettleTracker damping_compression_, damping_rebound_, body_mass_;
+  double error_variance_ = 0;
+  double error_alpha_;
+  CornerEstimates out_;
+};
+
+std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::EstimatorConfig& config,
+                                                             double spring_stiffness_npm);
+
+}  // namespace suspension::estimation

@@ -1,0 +1,67 @@
+#pragma once
+// Excitation indicator (paper Fig. 5): estimation runs only while the
+// signals excite the model. Gates by vehicle speed and by the standard
+// deviations of zB'' and D over a sliding window (exponentially weighted,
+// time constant = the window), and reports why it gates.
+
+#include <cmath>
+#include <cstdint>
+
+namespace suspension::estimation {
+
+struct ExcitationParams {
+  double min_speed_mps = 2.0;        // NaN speed (unknown) is not gated
+  double window_s = 1.0;
+  double min_body_accel_std_mps2 = 0.1;
+  double min_deflection_std_m = 0.001;
+};
+
+enum class Excitation : std::uint8_t {
+  kLow,      // signals too quiet: estimator frozen
+  kOk,       // updating
+  kBlocked,  // withheld from outside (speed too low, fault suspected)
+};
+
+class ExcitationIndicator {
+ public:
+  ExcitationIndicator() = default;
+  ExcitationIndicator(const ExcitationParams& params, double dt_s)
+      : params_(params), alpha_(1.0 - std::exp(-dt_s / params.window_s)) {}
+
+  // One sample; `blocked` withholds updates whatever the signals do.
+  Excitation update(double body_accel_mps2, double deflection_m, double speed_mps, bool blocked = false) {
+    accel_.add(body_accel_mps2, alpha_);
+    deflection_.add(deflection_m, alpha_);
+    const bool slow = std::isfinite(speed_mps) && speed_mps < params_.min_speed_mps;
+    if (blocked || slow) {
+      state_ = Excitation::kBlocked;
+    } else if (accel_.std() >= params_.min_body_accel_std_mps2 && deflection_.std() >= params_.min_deflection_std_m) {
+      state_ = Excitation::kOk;
+    } else {
+      state_ = Excitation::kLow;
+    }
+    return state_;
+  }
+
+  Excitation state() const { return state_; }
+  double body_accel_std() const { return accel_.std(); }
+  double deflection_std() const { return deflection_.std(); }
+
+ private:
+  struct Moments {
+    double mean = 0, variance = 0;
+    void add(double x, double alpha) {
+      const double d = x - mean;
+      mean += alpha * d;
+      variance = (1.0 - alpha) * (variance + alpha * d * d);
+    }
+    double std() const { return std::sqrt(variance); }
+  };
+
+  ExcitationParams params_;
+  double alpha_ = 1.0;
+  Moments accel_, deflection_;
+  Excitation state_ = Excitation::kLow;
+};
+
+}  // namespace suspension::estimation

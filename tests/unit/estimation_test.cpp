@@ -1,0 +1,306 @@
+// Estimation building blocks: RLS and DSFI against batch least squares,
+// the ill-conditioned case, every regressor recovering exact parameters,
+// the state-variable filter, excitation gating, body velocity, snapshots.
+
+#include "estimation/body_velocity.h"
+#include "estimation/corner_estimator.h"
+#include "estimation/dsfi.h"
+#include "estimation/excitation.h"
+#include "estimation/regressors.h"
+#include "estimation/rls.h"
+#include "estimation/state_variable_filter.h"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+#include <vector>
+
+namespace suspension::estimation {
+namespace {
+
+// Batch least squares of the same problem RLS/DSFI solve with P0 = p0 I:
+// minimise sum (y - psi^T theta)^2 + |theta|^2 / p0 (the prior is a row
+// block sqrt(1/p0) I with zero outputs).
+template <int N>
+Eigen::Matrix<double, N, 1> batch_least_squares(const std::vector<Eigen::Matrix<double, N, 1>>& psi,
+                                                const std::vector<double>& y, double p0) {
+  const auto rows = static_cast<Eigen::Index>(psi.size()) + N;
+  Eigen::MatrixXd a(rows, N);
+  Eigen::VectorXd b(rows);
+  for (std::size_t k = 0; k < psi.size(); ++k) {
+    a.row(static_cast<Eigen::Index>(k)) = psi[k].transpose();
+    b[static_cast<Eigen::Index>(k)] = y[k];
+  }
+  a.bottomRows(N) = Eigen::MatrixXd::Identity(N, N) / std::sqrt(p0);
+  b.tail(N).setZero();
+  return a.colPivHouseholderQr().solve(b);
+}
+
+template <int N>
+void expect_agreement_with_batch(unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Eigen::Matrix<double, N, 1> truth;
+  for (int i = 0; i < N; ++i) truth[i] = normal(rng);
+  std::vector<Eigen::Matrix<double, N, 1>> psi;
+  std::vector<double> y;
+  const double p0 = 1e4;
+  Rls<N> rls(1.0, p0);
+  Dsfi<N> dsfi(1.0, p0);
+  for (int k = 0; k < 3000; ++k) {
+    Eigen::Matrix<double, N, 1> row;
+    for (int i = 0; i < N; ++i) row[i] = normal(rng) * (1.0 + i);
+    psi.push_back(row);
+    y.push_back(row.dot(truth) + 0.1 * normal(rng));
+    rls.update(row, y.back());
+    dsfi.update(row, y.back());
+  }
+  const auto batch = batch_least_squares<N>(psi, y, p0);
+  const double rls_error = (rls.estimate() - batch).norm() / batch.norm();
+  const double dsfi_error = (dsfi.estimate() - batch).norm() / batch.norm();
+  std::printf("N=%d, forgetting 1: relative difference to batch LS: RLS %.2e, DSFI %.2e\n", N, rls_error, dsfi_error);
+  EXPECT_LT(rls_error, 1e-9);
+  EXPECT_LT(dsfi_error, 1e-9);
+  // The information matrix of DSFI is the batch normal matrix.
+  Eigen::Matrix<double, N, N> normal_matrix = Eigen::Matrix<double, N, N>::Identity() / p0;
+  for (const auto& row : psi) normal_matrix += row * row.transpose();
+  EXPECT_LT((dsfi.information() - normal_matrix).norm() / normal_matrix.norm(), 1e-12);
+}
+
+TEST(Algorithms, RlsAndDsfiAgreeWithBatchLeastSquaresWithoutForgetting) {
+  expect_agreement_with_batch<7>(1);
+  expect_agreement_with_batch<9>(2);
+}
+
+TEST(Algorithms, OnIllConditionedDataWithForgettingDsfiStaysDefiniteWhereRlsDegrades) {
+  // Two regressors nearly collinear (1e-4 apart): the information matrix has
+  // condition ~4e8, and forgetting 0.95 keeps only ~20 samples of memory.
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const Eigen::Vector3d truth(1.0, 2.0, -0.5);
+  Rls<3> rls(0.95, 1e6);
+  Dsfi<3> dsfi(0.95, 1e6);
+  int rls_lost_definiteness_at = -1;
+  double dsfi_min_eigenvalue = INFINITY;
+  for (int k = 0; k < 20000; ++k) {
+    const double u1 = normal(rng), u2 = normal(rng), u3 = normal(rng);
+    const Eigen::Vector3d psi(u1, u1 + 1e-4 * u2, u3);
+    const double y = psi.dot(truth) + 1e-9 * normal(rng);
+    rls.update(psi, y);
+    dsfi.update(psi, y);
+    if (rls_lost_definiteness_at < 0 && !(rls.covariance_eigenvalues()[0] > 0)) rls_lost_definiteness_at = k;
+    dsfi_min_eigenvalue = std::min(dsfi_min_eigenvalue, dsfi.information_eigenvalues()[0]);
+  }
+  const double dsfi_error = (dsfi.estimate() - truth).norm() / truth.norm();
+  std::printf("ill-conditioned, forgetting 0.95: RLS covariance indefinite from sample %d, final estimate %s; "
+              "DSFI relative error %.2e, smallest information eigenvalue %.2e, condition %.2e\n",
+              rls_lost_definiteness_at, rls.estimate().allFinite() ? "finite" : "not finite", dsfi_error,
+              dsfi_min_eigenvalue, dsfi.condition());
+  EXPECT_GE(rls_lost_definiteness_at, 0) << "plain RLS was expected to lose definiteness here";
+  EXPECT_FALSE(rls.estimate().allFinite() && (rls.estimate() - truth).norm() < 1e-3);
+  EXPECT_GT(dsfi_min_eigenvalue, 0.0);
+  EXPECT_LT(dsfi_error, 1e-5);
+}
+
+// --- regressors: exact data gives exact parameters -----------------------------
+
+template <typename Model, typename Force>
+void expect_exact_recovery(const Model& model, Force force, double cb, double mb,
+                           const std::vector<std::pair<int, double>>& expected_params) {
+  Dsfi<Model::kParams> dsfi(1.0, 1e8);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> velocity(-1.0, 1.0), accel(-5.0, 5.0);
+  for (int k = 0; k < 2000; ++k) {
+    RegressionSignals s;
+    s.deflection_velocity_mps = velocity(rng);
+    s.body_accel_mps2 = accel(rng);
+    // (3.1) without dFu: mB zB'' = cB D + FD(Ddot)
+    s.deflection_m = (mb * s.body_accel_mps2 - force(s.deflection_velocity_mps)) / cb;
+    dsfi.update(model.regressor(s), model.output(s));
+  }
+  const auto p = model.physical(dsfi.estimate());
+  EXPECT_NEAR(p.body_mass_kg, mb, 1e-3);
+  for (const auto& [index, value] : expected_params) {
+    const double got = (index < 6) ? p.segment_damping_nspm[static_cast<std::size_t>(index)]
+                       : index == 6 ? p.friction_compression_n
+                                    : p.friction_rebound_n;
+    EXPECT_NEAR(got, value, 1e-3 * std::max(1.0, std::abs(value))) << "parameter " << index;
+  }
+}
+
+TEST(Regressors, SixSegmentModelRecoversItsSegments) {
+  const double cb = 20000, mb = 350;
+  PiecewiseDamperModel model{cb};
+  const std::array<double, 6> slopes{2000, 3000, 1200, 1800, 700, 1000};
+  auto force = [&](double v) {
+    // (3.4) with the same breakpoints and Fgl1 = +100, Fgl2 = -50.
+    if (v >= 0) {
+      return 100 + slopes[0] * std::min(v, 0.1) + slopes[2] * std::clamp(v - 0.1, 0.0, 0.2) +
+             slopes[4] * std::max(v - 0.3, 0.0);
+    }
+    return -50 + slopes[1] * std::max(v, -0.1) + slopes[3] * std::clamp(v + 0.1, -0.2, 0.0) +
+           slopes[5] * std::min(v + 0.3, 0.0);
+  };
+  expect_exact_recovery(model, force, cb, mb,
+                        {{0, 2000}, {1, 3000}, {2, 1200}, {3, 1800}, {4, 700}, {5, 1000}, {6, 100}, {7, 50}});
+}
+
+TEST(Regressors, NonlinearModelRecoversLinearAndRootTerms) {
+  const double cb = 22000, mb = 410;
+  NonlinearDamperModel model{cb};
+  Dsfi<7> dsfi(1.0, 1e8);
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> velocity(-1.0, 1.0), accel(-5.0, 5.0);
+  auto force = [](double v) {
+    return v >= 0 ? 1200 * v + 150 * std::sqrt(v) + 100 : 1500 * v - 200 * std::sqrt(-v) - 50;
+  };
+  for (int k = 0; k < 2000; ++k) {
+    RegressionSignals s;
+    s.deflection_velocity_mps = velocity(rng);
+    s.body_accel_mps2 = accel(rng);
+    s.deflection_m = (mb * s.body_accel_mps2 - force(s.deflection_velocity_mps)) / cb;
+    dsfi.update(model.regressor(s), model.output(s));
+  }
+  const auto p = model.physical(dsfi.estimate());
+  EXPECT_NEAR(p.damping_compression_nspm, 1200, 1e-3);
+  EXPECT_NEAR(p.sqrt_compression, 150, 1e-3);
+  EXPECT_NEAR(p.damping_rebound_nspm, 1500, 1e-3);
+  EXPECT_NEAR(p.sqrt_rebound, 200, 1e-3);
+  EXPECT_NEAR(p.friction_compression_n, 100, 1e-3);
+  EXPECT_NEAR(p.friction_rebound_n, 50, 1e-3);
+  EXPECT_NEAR(p.body_mass_kg, mb, 1e-4);
+  for (double v : {-0.8, -0.2, 0.05, 0.6}) EXPECT_NEAR(model.damper_force(dsfi.estimate(), v), force(v), 1e-3);
+}
+
+TEST(Regressors, LinearAndDiagnosisFormsRecoverTheirParameters) {
+  const double cb = 20000, mb = 380;
+  auto force = [](double v) { return v >= 0 ? 1400 * v + 80 : 1900 * v - 60; };
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> velocity(-1.0, 1.0), accel(-5.0, 5.0);
+  LinearDamperModel linear{cb};
+  DiagnosisModel diagnosis{mb};
+  Dsfi<5> a(1.0, 1e8), b(1.0, 1e8);
+  for (int k = 0; k < 2000; ++k) {
+    RegressionSignals s;
+    s.deflection_velocity_mps = velocity(rng);
+    s.body_accel_mps2 = accel(rng);
+    s.deflection_m = (mb * s.body_accel_mps2 - force(s.deflection_velocity_mps)) / cb;
+    a.update(linear.regressor(s), linear.output(s));
+    b.update(diagnosis.regressor(s), diagnosis.output(s));
+  }
+  for (const auto& p : {linear.physical(a.estimate()), diagnosis.physical(b.estimate())}) {
+    EXPECT_NEAR(p.damping_compression_nspm, 1400, 1e-3);
+    EXPECT_NEAR(p.damping_rebound_nspm, 1900, 1e-3);
+    EXPECT_NEAR(p.friction_compression_n, 80, 1e-3);
+    EXPECT_NEAR(p.friction_rebound_n, 60, 1e-3);
+    EXPECT_NEAR(p.body_mass_kg, mb, 1e-4);
+    EXPECT_NEAR(p.spring_stiffness_npm, cb, 1e-3);
+  }
+}
+
+// --- signal conditioning --------------------------------------------------------
+
+TEST(Filters, StateVariableFilterGivesConsistentDerivatives) {
+  const double dt = 0.001, f = 1.0, w = 2 * std::numbers::pi * f;
+  StateVariableFilter svf(25.0, dt);
+  double max_d = 0, max_dd = 0, max_y = 0;
+  for (int k = 0; k < 10000; ++k) {
+    svf.step(std::sin(w * k * dt));
+    if (k > 5000) {
+      max_y = std::max(max_y, std::abs(svf.value()));
+      max_d = std::max(max_d, std::abs(svf.derivative()));
+      max_dd = std::max(max_dd, std::abs(svf.second_derivative()));
+    }
+  }
+  // Far below the 25 Hz corner: unit gain; derivatives scale by w and w^2.
+  EXPECT_NEAR(max_y, 1.0, 0.005);
+  EXPECT_NEAR(max_d / w, 1.0, 0.005);
+  EXPECT_NEAR(max_dd / (w * w), 1.0, 0.01);
+}
+
+TEST(Filters, BodyVelocityIntegratesWithoutDrift) {
+  const double dt = 0.001, w = 2 * std::numbers::pi * 1.2;
+  BodyVelocityEstimator estimator(1.0, dt);
+  double peak = 0;
+  for (int k = 0; k < 20000; ++k) {
+    // Acceleration of a 1.2 Hz body motion with a 0.3 m/s^2 accelerometer offset.
+    const double v = estimator.update(w * std::cos(w * k * dt) + 0.3);
+    if (k > 15000) peak = std::max(peak, std::abs(v));
+  }
+  // Velocity amplitude 1 m/s; the offset adds only 0.3 * T = 0.3 m/s, not a ramp.
+  EXPECT_NEAR(peak, 1.0 + 0.3, 0.05);
+}
+
+TEST(Excitation, GatesOnQuietSignalsAndLowSpeed) {
+  ExcitationIndicator indicator({2.0, 0.5, 0.1, 0.001}, 0.001);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int k = 0; k < 2000; ++k) indicator.update(0.001 * normal(rng), 1e-5 * normal(rng), 20.0);
+  EXPECT_EQ(indicator.state(), Excitation::kLow);
+  for (int k = 0; k < 2000; ++k) indicator.update(1.0 * normal(rng), 0.01 * normal(rng), 20.0);
+  EXPECT_EQ(indicator.state(), Excitation::kOk);
+  EXPECT_NEAR(indicator.body_accel_std(), 1.0, 0.15);
+  EXPECT_EQ(indicator.update(1.0, 0.01, 1.0), Excitation::kBlocked);
+  EXPECT_EQ(indicator.update(1.0 * normal(rng), 0.01 * normal(rng), NAN), Excitation::kOk);  // speed unknown
+  EXPECT_EQ(indicator.update(1.0, 0.01, 20.0, true), Excitation::kBlocked);
+}
+
+// --- snapshots ---------------------------------------------------------------------
+
+CornerEstimatorParams params(const std::string& corner) {
+  CornerEstimatorParams p;
+  p.config.set_damper_model(config::EstimatorConfig::LINEAR);
+  p.config.set_min_speed_mps(0);
+  p.spring_stiffness_npm = 20000;
+  p.nominal_body_mass_kg = 350;
+  p.corner_id = corner;
+  return p;
+}
+
+TEST(Snapshot, RestoredEstimatorContinuesWhereItStopped) {
+  CornerEstimator trained(params("FL"));
+  std::mt19937_64 rng(9);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int k = 0; k < 5000; ++k) trained.step(2.0 * normal(rng), NAN, 0.01 * normal(rng), 10.0, k * 0.001);
+  const auto snapshot = trained.snapshot(5.0);
+  CornerEstimator restored(params("FL"));
+  std::string why;
+  ASSERT_TRUE(restored.restore(snapshot, why)) << why;
+  EXPECT_EQ(restored.estimates().updates, trained.estimates().updates);
+  EXPECT_DOUBLE_EQ(restored.estimates().parameters.body_mass_kg, trained.estimates().parameters.body_mass_kg);
+  EXPECT_DOUBLE_EQ(restored.estimates().parameters.damping_rebound_nspm,
+                   trained.estimates().parameters.damping_rebound_nspm);
+}
+
+TEST(Snapshot, MismatchedOrCorruptSnapshotsAreRefusedWithAReason) {
+  CornerEstimator trained(params("FL"));
+  auto snapshot = trained.snapshot(0.0);
+  std::string why;
+  CornerEstimator other_corner(params("RR"));
+  EXPECT_FALSE(other_corner.restore(snapshot, why));
+  EXPECT_NE(why.find("corner 'FL'"), std::string::npos) << why;
+
+  auto nonlinear = params("FL");
+  nonlinear.config.set_damper_model(config::EstimatorConfig::NONLINEAR);
+  CornerEstimator other_model(nonlinear);
+  EXPECT_FALSE(other_model.restore(snapshot, why));
+  EXPECT_NE(why.find("model LINEAR"), std::string::npos) << why;
+
+  auto corrupt = snapshot;
+  corrupt.set_matrix(3, NAN);
+  CornerEstimator target(params("FL"));
+  EXPECT_FALSE(target.restore(corrupt, why));
+  EXPECT_NE(why.find("not finite"), std::string::npos) << why;
+
+  auto truncated = snapshot;
+  truncated.mutable_theta()->RemoveLast();
+  EXPECT_FALSE(target.restore(truncated, why));
+  EXPECT_NE(why.find("parameters"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace suspension::estimation
