@@ -119,6 +119,12 @@ void check_estimator(Checker& checker, const Checker::Node& root, const VehicleC
   if (e.filter_cutoff_hz() >= 0.5 * config.sample_rate_hz()) {
     checker.fail(node, "filter_cutoff_hz", "must be below half the sample rate");
   }
+  if (e.derivative_cutoff_hz() >= 0.5 * config.sample_rate_hz()) {
+    checker.fail(node, "derivative_cutoff_hz", "must be below half the sample rate");
+  }
+  if (e.derivative_cutoff_hz() <= e.filter_cutoff_hz()) {
+    checker.fail(node, "derivative_cutoff_hz", "must be above filter_cutoff_hz");
+  }
 }
 
 void check_dds(Checker& checker, const Checker::Node& root, VehicleConfig& config, const std::string& base_dir) {

@@ -50,6 +50,8 @@ class SemiActiveDamper {
   void scale_time_constant(double factor);
 
   const SemiActiveDamperParams& params() const { return params_; }
+  double damping_scale() const { return damping_scale_; }
+  double extra_friction_n() const { return extra_friction_n_; }
 
  private:
   SemiActiveDamperParams params_;

@@ -50,7 +50,7 @@ double FullCar::spring_stiffness(std::size_t i) const {
   return base * spring_scale_[i];
 }
 
-void FullCar::solve_static_loads() {
+std::vector<double> FullCar::static_tyre_loads_n(const std::vector<double>& extra_body_force_n) const {
   // Generalised coordinates q = [zc, theta, phi, zW_i]; D_i = e_i^T q.
   const auto n = static_cast<Eigen::Index>(params_.corners.size());
   const Eigen::Index size = 3 + n;
@@ -67,17 +67,35 @@ void FullCar::solve_static_loads() {
     stiffness += c.spring_stiffness_npm * ei * ei.transpose();
     stiffness(3 + i, 3 + i) += c.tyre.stiffness_npm;
     load[3 + i] = -c.wheel_mass_kg * params_.gravity_mps2;
+    // A vertical force at the corner's body point: (F, -x F, y F).
+    const double f = extra_body_force_n[static_cast<std::size_t>(i)];
+    load[0] += f;
+    load[1] += -c.x_m * f;
+    load[2] += c.y_m * f;
   }
   for (const auto& bar : params_.anti_roll_bars) {
     const Eigen::VectorXd diff = e[static_cast<std::size_t>(bar.left)] - e[static_cast<std::size_t>(bar.right)];
     stiffness += bar.stiffness_npm * diff * diff.transpose();
   }
-  load[0] = -params_.body_mass_kg * params_.gravity_mps2;
+  load[0] -= params_.body_mass_kg * params_.gravity_mps2;
   const Eigen::VectorXd q = stiffness.ldlt().solve(load);
-  static_load_n_.resize(static_cast<std::size_t>(n));
+  std::vector<double> loads(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
-    static_load_n_[static_cast<std::size_t>(i)] = -params_.corners[static_cast<std::size_t>(i)].tyre.stiffness_npm * q[3 + i];
+    loads[static_cast<std::size_t>(i)] = -params_.corners[static_cast<std::size_t>(i)].tyre.stiffness_npm * q[3 + i];
   }
+  return loads;
+}
+
+void FullCar::solve_static_loads() {
+  static_load_n_ = static_tyre_loads_n(std::vector<double>(params_.corners.size(), 0.0));
+}
+
+std::vector<double> FullCar::static_sprung_masses_kg() const {
+  auto loads = static_tyre_loads_n(extra_force_n_);
+  for (std::size_t i = 0; i < loads.size(); ++i) {
+    loads[i] = loads[i] / params_.gravity_mps2 - params_.corners[i].wheel_mass_kg;
+  }
+  return loads;
 }
 
 void FullCar::derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx) {

@@ -90,6 +90,7 @@ class FullCar {
 
   int corner_count() const { return static_cast<int>(params_.corners.size()); }
   SemiActiveDamper& damper(int i) { return dampers_[static_cast<std::size_t>(i)]; }
+  const SemiActiveDamper& damper(int i) const { return dampers_[static_cast<std::size_t>(i)]; }
   ActiveActuator& active(int i) { return actives_[static_cast<std::size_t>(i)]; }
   VariableSpring& variable_spring(int i) { return springs_[static_cast<std::size_t>(i)]; }
 
@@ -128,6 +129,9 @@ class FullCar {
   // Static tyre load of each corner (solved once from the stiffness of
   // springs, bars and tyres under gravity: right for any number of corners).
   double static_load_n(int i) const { return static_load_n_[static_cast<std::size_t>(i)]; }
+  // Static sprung load of each corner with the loads added so far
+  // (add_mass), in kg: what a corner's quarter-car "mB" is at rest.
+  std::vector<double> static_sprung_masses_kg() const;
   double time_s() const { return t_; }
   double total_mass_kg() const { return mass_kg_; }
   const FullCarParams& params() const { return params_; }
@@ -138,6 +142,8 @@ class FullCar {
   void derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx);
   void update_outputs();
   void solve_static_loads();
+  // Tyre loads of the static solution with extra body forces per corner.
+  std::vector<double> static_tyre_loads_n(const std::vector<double>& extra_body_force_n) const;
   double spring_stiffness(std::size_t i) const;
 
   FullCarParams params_;

@@ -5,36 +5,39 @@
 namespace suspension::estimation {
 
 std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::EstimatorConfig& c,
-                                                             double spring_stiffness_npm) {
+                                                             double spring_stiffness_npm, double dt_s) {
   const bool dsfi = c.algorithm() == config::EstimatorConfig::DSFI;
   const double p0 = c.initial_covariance();
+  const double fc = c.filter_cutoff_hz();
   switch (c.damper_model()) {
     case config::EstimatorConfig::LINEAR: {
       LinearDamperModel m{spring_stiffness_npm};
-      if (dsfi) return std::make_unique<ModelEstimator<LinearDamperModel, true>>(m, p0);
-      return std::make_unique<ModelEstimator<LinearDamperModel, false>>(m, p0);
+      if (dsfi) return std::make_unique<ModelEstimator<LinearDamperModel, true>>(m, p0, fc, dt_s);
+      return std::make_unique<ModelEstimator<LinearDamperModel, false>>(m, p0, fc, dt_s);
     }
     case config::EstimatorConfig::NONLINEAR: {
       NonlinearDamperModel m{spring_stiffness_npm};
-      if (dsfi) return std::make_unique<ModelEstimator<NonlinearDamperModel, true>>(m, p0);
-      return std::make_unique<ModelEstimator<NonlinearDamperModel, false>>(m, p0);
+      if (dsfi) return std::make_unique<ModelEstimator<NonlinearDamperModel, true>>(m, p0, fc, dt_s);
+      return std::make_unique<ModelEstimator<NonlinearDamperModel, false>>(m, p0, fc, dt_s);
     }
     case config::EstimatorConfig::PIECEWISE_SIX:
     default: {
       PiecewiseDamperModel m{spring_stiffness_npm, c.breakpoint_v13_mps(), c.breakpoint_v35_mps(),
                              c.breakpoint_v24_mps(), c.breakpoint_v46_mps()};
-      if (dsfi) return std::make_unique<ModelEstimator<PiecewiseDamperModel, true>>(m, p0);
-      return std::make_unique<ModelEstimator<PiecewiseDamperModel, false>>(m, p0);
+      if (dsfi) return std::make_unique<ModelEstimator<PiecewiseDamperModel, true>>(m, p0, fc, dt_s);
+      return std::make_unique<ModelEstimator<PiecewiseDamperModel, false>>(m, p0, fc, dt_s);
     }
   }
 }
 
 CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
     : params_(params),
-      estimator_(make_parameter_estimator(params.config, params.spring_stiffness_npm)),
-      deflection_filter_(params.config.filter_cutoff_hz(), params.dt_s),
-      body_filter_(params.config.filter_cutoff_hz(), params.dt_s),
-      wheel_filter_(params.config.filter_cutoff_hz(), params.dt_s),
+      estimator_(make_parameter_estimator(params.config, params.spring_stiffness_npm, params.dt_s)),
+      deflection_filter_(params.config.derivative_cutoff_hz(), params.dt_s),
+      body_filter_(params.config.derivative_cutoff_hz(), params.dt_s),
+      wheel_filter_(params.config.derivative_cutoff_hz(), params.dt_s),
+      state_deflection_(params.config.filter_cutoff_hz(), params.dt_s),
+      state_body_(params.config.filter_cutoff_hz(), params.dt_s),
       excitation_({params.config.min_speed_mps(), params.config.excitation_window_s(),
                    params.config.min_body_accel_std_mps2(), params.config.min_deflection_std_m()},
                   params.dt_s),
@@ -62,12 +65,18 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   // (4.4): zB'' = zW'' - D'' when the wheel accelerometer is used instead.
   s.body_accel_mps2 = c.use_wheel_accel() ? wheel_filter_.value() - s.deflection_accel_mps2 : body_filter_.value();
 
-  out_.excitation = excitation_.update(s.body_accel_mps2, s.deflection_m, speed_mps, blocked);
-  if (out_.excitation == Excitation::kOk) {
+  estimator_->filter(s);
+  state_deflection_.step(deflection_m);
+  state_body_.step(body_accel_mps2);
+
+  if (std::abs(s.deflection_velocity_mps) < c.stick_velocity_mps()) last_stick_s_ = t_s;
+  const bool sticking = t_s - last_stick_s_ < c.stick_hold_s();
+  out_.excitation = excitation_.update(state_body_.value(), state_deflection_.value(), speed_mps, blocked);
+  if (out_.excitation == Excitation::kOk && !sticking) {
     // Wind-up guard: forget only while every direction keeps information.
     const double forgetting =
         estimator_->min_information() < c.min_information() ? 1.0 : c.forgetting_factor();
-    estimator_->update(s, forgetting);
+    estimator_->update(forgetting);
     ++out_.updates;
     const double e = estimator_->last_error();
     error_variance_ += error_alpha_ * (e * e - error_variance_);
@@ -87,10 +96,10 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   out_.damping_rebound_settled_at_s = damping_rebound_.settled_at_s();
   out_.body_mass_settled = body_mass_.settled();
   out_.body_mass_settled_at_s = body_mass_.settled_at_s();
-  out_.deflection_m = s.deflection_m;
-  out_.deflection_velocity_mps = s.deflection_velocity_mps;
-  out_.deflection_accel_mps2 = s.deflection_accel_mps2;
-  out_.body_accel_mps2 = body_filter_.value();
+  out_.deflection_m = state_deflection_.value();
+  out_.deflection_velocity_mps = state_deflection_.derivative();
+  out_.deflection_accel_mps2 = state_deflection_.second_derivative();
+  out_.body_accel_mps2 = state_body_.value();
   out_.body_velocity_mps = body_velocity_.velocity_mps();
 }
 

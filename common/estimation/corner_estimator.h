@@ -1,9 +1,13 @@
 #pragma once
-// The corner's estimator, every sample: state-variable filters on D, zB''
-// (and zW''), the excitation indicator gating a DSFI or RLS update of the
-// configured damper model (4.1)/(4.4), the static-deflection mass source
-// fused with the dynamic one, body velocity for the controller, and the
-// settling of each estimate. Bounded time, no allocation per sample.
+// The corner's estimator, every sample: a fast state-variable filter
+// differentiates D (and smooths zB'', zW'' alike); the damper model's
+// regressor psi and output y (4.1)/(4.4) are built from these, nonlinear
+// terms included, and every column then passes the same regression filter,
+// so that the filter cancels in y = psi^T theta exactly (filtering Ddot
+// first and taking its sign after would not). The excitation indicator
+// gates a DSFI or RLS update; the static-deflection mass source is fused
+// with the dynamic one; body velocity for the controller; settling of each
+// estimate. Bounded time, no allocation per sample.
 
 #include "estimation/body_velocity.h"
 #include "estimation/excitation.h"
@@ -69,17 +73,19 @@ class CornerEstimator {
  private:
   CornerEstimatorParams params_;
   std::unique_ptr<ParameterEstimator> estimator_;
-  StateVariableFilter deflection_filter_, body_filter_, wheel_filter_;
+  StateVariableFilter deflection_filter_, body_filter_, wheel_filter_;  // fast: regressor signals
+  StateVariableFilter state_deflection_, state_body_;                    // regression bandwidth: states, gating
   ExcitationIndicator excitation_;
   BodyVelocityEstimator body_velocity_;
   StaticMassEstimator static_mass_;
   SettleTracker damping_compression_, damping_rebound_, body_mass_;
   double error_variance_ = 0;
+  double last_stick_s_ = -1e9;  // last time |Ddot| was in the stick band
   double error_alpha_;
   CornerEstimates out_;
 };
 
 std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::EstimatorConfig& config,
-                                                             double spring_stiffness_npm);
+                                                             double spring_stiffness_npm, double dt_s);
 
 }  // namespace suspension::estimation

@@ -7,10 +7,12 @@
 #include "estimation/dsfi.h"
 #include "estimation/regressors.h"
 #include "estimation/rls.h"
+#include "estimation/state_variable_filter.h"
 
 #include "suspension/estimator_snapshot.pb.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <type_traits>
@@ -21,7 +23,12 @@ namespace suspension::estimation {
 class ParameterEstimator {
  public:
   virtual ~ParameterEstimator() = default;
-  virtual void update(const RegressionSignals& signals, double forgetting) = 0;
+  // Builds psi and y from the (fast-filtered) signals and passes each
+  // through the regression filter; every sample, excited or not, so the
+  // filters stay in step.
+  virtual void filter(const RegressionSignals& signals) = 0;
+  // One estimator update with the latest filtered psi and y.
+  virtual void update(double forgetting) = 0;
   virtual PhysicalEstimate physical() const = 0;
   // Damper force of the estimated characteristic at deflection velocity v.
   virtual double damper_force(double v) const = 0;
@@ -41,11 +48,32 @@ class ModelEstimator final : public ParameterEstimator {
   static constexpr int N = Model::kParams;
   using Algorithm = std::conditional_t<kSquareRoot, Dsfi<N>, Rls<N>>;
 
-  ModelEstimator(const Model& model, double initial_covariance) : model_(model), algorithm_(1.0, initial_covariance) {}
-
-  void update(const RegressionSignals& signals, double forgetting) override {
-    error_ = algorithm_.update(model_.regressor(signals), model_.output(signals), forgetting);
+  // filter_cutoff_hz <= 0: no regression filter (psi, y used as given).
+  ModelEstimator(const Model& model, double initial_covariance, double filter_cutoff_hz = 0.0, double dt_s = 0.001)
+      : model_(model), algorithm_(1.0, initial_covariance) {
+    if (filter_cutoff_hz > 0.0) {
+      for (auto& f : psi_filters_) f = StateVariableFilter(filter_cutoff_hz, dt_s);
+      y_filter_ = StateVariableFilter(filter_cutoff_hz, dt_s);
+      filtered_ = true;
+    }
   }
+
+  void filter(const RegressionSignals& signals) override {
+    const typename Algorithm::Vector psi = model_.regressor(signals);
+    const double y = model_.output(signals);
+    if (!filtered_) {
+      psi_ = psi;
+      y_ = y;
+      return;
+    }
+    for (int i = 0; i < N; ++i) {
+      psi_filters_[static_cast<std::size_t>(i)].step(psi[i]);
+      psi_[i] = psi_filters_[static_cast<std::size_t>(i)].value();
+    }
+    y_filter_.step(y);
+    y_ = y_filter_.value();
+  }
+  void update(double forgetting) override { error_ = algorithm_.update(psi_, y_, forgetting); }
   PhysicalEstimate physical() const override { return model_.physical(algorithm_.estimate()); }
   double damper_force(double v) const override { return model_.damper_force(algorithm_.estimate(), v); }
   double condition() const override { return algorithm_.condition(); }
@@ -119,6 +147,11 @@ class ModelEstimator final : public ParameterEstimator {
  private:
   Model model_;
   Algorithm algorithm_;
+  std::array<StateVariableFilter, N> psi_filters_{};
+  StateVariableFilter y_filter_;
+  bool filtered_ = false;
+  typename Algorithm::Vector psi_ = Algorithm::Vector::Zero();
+  double y_ = 0;
   double error_ = 0;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
-// Reports as JSON, with the schema's own snake_case field names and every
-// field printed (a 0 is a measurement, not an absence).
+// Reports as JSON, with the schema's own snake_case field names. Every field
+// that was set is printed (a 0 that was measured appears); a field never set
+// is absent (proto2 presence), so "absent" means "not estimated / never".
 
 #include <google/protobuf/message.h>
 

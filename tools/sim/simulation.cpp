@@ -50,6 +50,55 @@ Simulation::Simulation(const config::VehicleConfig& vehicle, const config::Scena
 
 Simulation::~Simulation() = default;
 
+namespace {
+
+// Estimate next to truth with the same keys (report.proto CornerParameters).
+void fill_parameters(const corner::CornerCore& core, const dynamics::FullCar& car, int i,
+                     const std::vector<double>& sprung_masses, report::CornerReport& out) {
+  const auto& e = core.estimator().estimates();
+  const auto& p = e.parameters;
+  auto set_if = [](double value, auto setter) {
+    if (std::isfinite(value)) setter(value);
+  };
+  auto* estimate = out.mutable_estimate();
+  set_if(p.damping_compression_nspm, [&](double v) { estimate->set_damping_compression_nspm(v); });
+  set_if(p.damping_rebound_nspm, [&](double v) { estimate->set_damping_rebound_nspm(v); });
+  set_if(e.body_mass_fused_kg, [&](double v) { estimate->set_body_mass_kg(v); });
+  set_if(p.friction_compression_n, [&](double v) { estimate->set_friction_compression_n(v); });
+  set_if(p.friction_rebound_n, [&](double v) { estimate->set_friction_rebound_n(v); });
+  if (std::isfinite(p.segment_damping_nspm[0])) {
+    for (double d : p.segment_damping_nspm) estimate->add_segment_damping_nspm(d);
+  }
+  auto* settled = out.mutable_settled_at();
+  if (e.damping_settled) {
+    settled->set_damping_compression_s(e.damping_compression_settled_at_s);
+    settled->set_damping_rebound_s(e.damping_rebound_settled_at_s);
+  }
+  if (e.body_mass_settled) settled->set_body_mass_s(e.body_mass_settled_at_s);
+
+  // Truth: what the plant's damper is now (a semi-active valve is linear
+  // in Ddot at its realised setting; a passive damper's linear terms).
+  auto* truth = out.mutable_truth();
+  const auto& damper = car.damper(i);
+  const auto& dp = damper.params();
+  const double scale = damper.damping_scale();
+  if (dp.semi_active) {
+    truth->set_damping_compression_nspm(scale * car.corner(i).damping_nspm);
+    truth->set_damping_rebound_nspm(scale * car.corner(i).damping_nspm);
+    truth->set_friction_compression_n(dp.friction_compression_n + damper.extra_friction_n());
+    truth->set_friction_rebound_n(dp.friction_rebound_n + damper.extra_friction_n());
+  } else {
+    truth->set_damping_compression_nspm(scale * dp.passive.linear_compression_nspm);
+    truth->set_damping_rebound_nspm(scale * dp.passive.linear_rebound_nspm);
+    truth->set_friction_compression_n(dp.passive.friction_compression_n + damper.extra_friction_n());
+    truth->set_friction_rebound_n(dp.passive.friction_rebound_n + damper.extra_friction_n());
+  }
+  truth->set_body_mass_kg(sprung_masses[static_cast<std::size_t>(i)]);
+  truth->set_spring_stiffness_npm(car.corner(i).spring_stiffness_npm);
+}
+
+}  // namespace
+
 void Simulation::sample_sensors(std::int64_t time_ns) {
   for (std::size_t i = 0; i < sensors_.size(); ++i) {
     const auto& truth = car_.corner(static_cast<int>(i));
@@ -82,7 +131,7 @@ void Simulation::run_cores(std::int64_t time_ns) {
   for (std::size_t i = 0; i < corners_.size(); ++i) {
     const int k = static_cast<int>(i);
     if (published_[i]) {
-      commands_[i] = corners_[i].step(readings_[i], demands_[i]);
+      commands_[i] = corners_[i].step(readings_[i], demands_[i], drive_.state().speed_mps);
       last_command_s_[i] = t;
       // The valve is driven by current where the corner sends one (Fig. 9),
       // by the damping demand otherwise.
@@ -168,6 +217,7 @@ report::RunReport Simulation::report() const {
   r.set_passive_damping_nspm(corners_.front().params().passive_damping_nspm);
   double comfort_sq = 0, safety_sq = 0;
   std::uint64_t count = 0;
+  const std::vector<double> sprung_masses = car_.static_sprung_masses_kg();
   for (std::size_t i = 0; i < corner_metrics_.size(); ++i) {
     const auto& m = corner_metrics_[i];
     auto* c = r.add_corners();
@@ -178,6 +228,10 @@ report::RunReport Simulation::report() const {
     c->set_travel_max_m(m.travel.max_abs());
     c->set_lift_off_s(m.lift_off_s);
     c->set_lift_off_events(m.lift_off_events);
+    fill_parameters(corners_[i], car_, static_cast<int>(i), sprung_masses, *c);
+    c->set_estimator_updates_share(sample_ > 0 ? static_cast<double>(corners_[i].estimator().estimates().updates) /
+                                                     static_cast<double>(sample_)
+                                               : 0.0);
     comfort_sq += m.comfort.sum_sq();
     safety_sq += m.safety.sum_sq();
     count += m.comfort.count();

@@ -53,6 +53,7 @@ class Simulation {
   // published at all (a dropped-out sample is not).
   const std::vector<corner::SensorReading>& readings() const { return readings_; }
   const std::vector<corner::ActuatorCommand>& commands() const { return commands_; }
+  const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
   bool published(int corner) const { return published_[static_cast<std::size_t>(corner)]; }
 
  private:

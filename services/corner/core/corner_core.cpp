@@ -1,5 +1,7 @@
 #include "corner/core/corner_core.h"
 
+#include "dynamics/vehicle_params.h"
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -24,11 +26,22 @@ CornerCoreParams make_params(const config::VehicleConfig& vehicle, int corner_in
   return p;
 }
 
+estimation::CornerEstimatorParams estimator_params(const config::VehicleConfig& vehicle, int corner_index) {
+  estimation::CornerEstimatorParams p;
+  p.config = vehicle.estimator();
+  p.dt_s = 1.0 / vehicle.sample_rate_hz();
+  p.spring_stiffness_npm = vehicle.corner(corner_index).spring_stiffness_npm();
+  p.nominal_body_mass_kg = dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)];
+  p.corner_id = vehicle.corner(corner_index).id();
+  return p;
+}
+
 }  // namespace
 
 CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
     : params_(make_params(vehicle, corner_index)),
-      current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())) {}
+      current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())),
+      estimator_(estimator_params(vehicle, corner_index)) {}
 
 ActuatorCommand CornerCore::damping_command(const SensorReading& reading, ActuatorMode mode,
                                             double damping_nspm) const {
@@ -42,9 +55,16 @@ ActuatorCommand CornerCore::damping_command(const SensorReading& reading, Actuat
   return command;
 }
 
-ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorDemand& demand) {
+ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorDemand& demand,
+                                 double vehicle_speed_mps) {
   const bool signals_valid = (reading.validity & kBodyAccelValid) != 0 && (reading.validity & kDeflectionValid) != 0 &&
                              std::isfinite(reading.body_accel_mps2) && std::isfinite(reading.deflection_m);
+  if (signals_valid) {
+    const double wheel = (reading.validity & kWheelAccelValid) != 0 ? reading.wheel_accel_mps2
+                                                                     : std::numeric_limits<double>::quiet_NaN();
+    estimator_.step(reading.body_accel_mps2, wheel, reading.deflection_m, vehicle_speed_mps,
+                    static_cast<double>(reading.sample_time_ns) * 1e-9);
+  }
   if (!signals_valid || (demand.valid && demand.fail_safe)) {
     if (!signals_valid) ++invalid_samples_;
     return damping_command(reading, ActuatorMode::kFailSafe, params_.fail_safe_damping_nspm);

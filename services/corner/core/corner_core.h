@@ -1,12 +1,14 @@
 #pragma once
 // One corner's pipeline: signal checks -> state filter -> estimator ->
 // controller -> diagnosis -> fault states (ARCHITECTURE.md). It grows with
-// the estimation, control and diagnosis issues; what runs today is the
-// passive suspension: a fixed damping demand, or the fail-safe damping when
-// the corner's signals are not valid (ARCHITECTURE.md rule 4).
+// the control and diagnosis issues; today it filters and estimates
+// (common/estimation) and commands the passive suspension: a fixed damping
+// demand, or the fail-safe damping when the corner's signals are not valid
+// (ARCHITECTURE.md rule 4).
 
 #include "corner/core/corner_io.h"
 #include "dynamics/current_map.h"
+#include "estimation/corner_estimator.h"
 
 #include "suspension/vehicle_config.pb.h"
 
@@ -27,7 +29,12 @@ class CornerCore {
   // Parameters of corner `corner_index` of a validated configuration.
   CornerCore(const config::VehicleConfig& vehicle, int corner_index);
 
-  ActuatorCommand step(const SensorReading& reading, const SupervisorDemand& demand);
+  // One sample. Vehicle speed gates the estimator (NaN: unknown).
+  ActuatorCommand step(const SensorReading& reading, const SupervisorDemand& demand,
+                       double vehicle_speed_mps = std::numeric_limits<double>::quiet_NaN());
+
+  const estimation::CornerEstimator& estimator() const { return estimator_; }
+  estimation::CornerEstimator& estimator() { return estimator_; }
 
   const CornerCoreParams& params() const { return params_; }
   // The passive setting (the conflict-diagram sweep moves it).
@@ -39,6 +46,7 @@ class CornerCore {
 
   CornerCoreParams params_;
   dynamics::CurrentMap current_map_;
+  estimation::CornerEstimator estimator_;
   std::uint64_t invalid_samples_ = 0;
 };
 
