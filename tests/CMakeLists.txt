@@ -1,3 +1,4 @@
 add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(cli)
+add_subdirectory(system)

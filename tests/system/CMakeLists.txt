@@ -1,0 +1,5 @@
+# Closed-loop quality against the targets of the issues, in the simulator.
+suspension_unit_test(estimation_quality_test
+  SOURCES estimation_quality_test.cpp
+  LIBS suspension::sim suspension::estimation)
+target_compile_definitions(estimation_quality_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")

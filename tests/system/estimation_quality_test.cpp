@@ -1,0 +1,177 @@
+// Estimation quality against the paper's experiments, in the simulator,
+// with sensor noise and no truth signals inside the estimator:
+//  - Fig. 7: quarter car on a PRBS rig, DSFI with forgetting 0.99, Coulomb
+//    friction +100 N / -50 N: the six-segment and the nonlinear model both
+//    reproduce the true characteristic over -1..1 m/s.
+//  - Figs. 14/15: the full car over 2 cm boards at 30 km/h; damping from
+//    (4.1) per corner, soft within 5 % and settled within 2.5 s, the three
+//    settings clearly apart.
+//  - No wind-up: a minute standing after convergence leaves the estimates.
+
+#include "config/scenario_config.h"
+#include "config/vehicle_config.h"
+#include "dynamics/quarter_car.h"
+#include "dynamics/road.h"
+#include "dynamics/sensor.h"
+#include "estimation/corner_estimator.h"
+#include "sim/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+namespace suspension {
+namespace {
+
+const std::string kDeploy = SUSPENSION_DEPLOY_DIR;
+
+double fig7_rms_error(config::EstimatorConfig::DamperModel model) {
+  dynamics::QuarterCarParams p;
+  p.body_mass_kg = 350;
+  p.wheel_mass_kg = 40;
+  p.spring_stiffness_npm = 20000;
+  p.damper.semi_active = false;
+  // (3.3) with Fgl1 = +100 N, Fgl2 = -50 N as the paper's Fig. 7.
+  p.damper.passive = dynamics::NonlinearDamper{1000, 1300, 300, 400, 100, 50};
+  dynamics::QuarterCar car(p, 0.001);
+  dynamics::RigParams rig_params;
+  rig_params.amplitude_m = 0.02;
+  rig_params.bandwidth_hz = 30;
+  rig_params.bit_time_s = 0.05;
+  dynamics::RigExcitation rig(rig_params, 1);
+  dynamics::Sensor accel({true, 50, 0.02, 0.005, 250}, 0.001, 11);
+  dynamics::Sensor deflection({true, 0.2, 0.0002, 0.00005, 250}, 0.001, 12);
+
+  estimation::CornerEstimatorParams ep;
+  ep.config.set_algorithm(config::EstimatorConfig::DSFI);
+  ep.config.set_damper_model(model);
+  ep.config.set_forgetting_factor(0.99);
+  ep.config.set_min_speed_mps(0);  // a rig: the vehicle stands
+  ep.config.set_breakpoint_v13_mps(0.15);
+  ep.config.set_breakpoint_v35_mps(0.5);
+  ep.config.set_breakpoint_v24_mps(-0.15);
+  ep.config.set_breakpoint_v46_mps(-0.5);
+  ep.spring_stiffness_npm = p.spring_stiffness_npm;
+  ep.nominal_body_mass_kg = p.body_mass_kg;
+  ep.corner_id = "Q";
+  estimation::CornerEstimator estimator(ep);
+  double vmin = 0, vmax = 0;
+  for (int k = 0; k < 60000; ++k) {
+    car.step([&](double t) { return dynamics::RoadInput{rig.height_m(t), rig.rate_mps(t)}; });
+    vmin = std::min(vmin, car.state().deflection_velocity_mps);
+    vmax = std::max(vmax, car.state().deflection_velocity_mps);
+    estimator.step(accel.sample(car.state().body_accel_mps2), NAN, deflection.sample(car.state().deflection_m), NAN,
+                   k * 0.001);
+  }
+  EXPECT_LT(vmin, -1.0);
+  EXPECT_GT(vmax, 1.0);  // the data covers the range compared
+  double squares = 0;
+  int count = 0;
+  for (double v = -1.0; v <= 1.0 + 1e-9; v += 0.01) {
+    if (std::abs(v) < 0.02) continue;  // the stick band is not modelled by either
+    const double error = estimator.damper_force(v) - p.damper.passive.force(v);
+    squares += error * error;
+    ++count;
+  }
+  EXPECT_NEAR(estimator.estimates().parameters.body_mass_kg, 350.0, 0.03 * 350.0);
+  return std::sqrt(squares / count);
+}
+
+TEST(EstimationQuality, Fig7BothModelsReproduceTheCharacteristic) {
+  const double piecewise = fig7_rms_error(config::EstimatorConfig::PIECEWISE_SIX);
+  const double nonlinear = fig7_rms_error(config::EstimatorConfig::NONLINEAR);
+  std::printf("Fig. 7, -1..1 m/s: RMS force error six-segment %.1f N, nonlinear %.1f N (forces to ~1700 N)\n",
+              piecewise, nonlinear);
+  // Within 2 % of the largest force over the range.
+  EXPECT_LT(piecewise, 34.0);
+  EXPECT_LT(nonlinear, 34.0);
+}
+
+struct BoardRun {
+  double worst_error = 0;        // relative, over corners and sides
+  double latest_settle_s = 0;    // after the first board
+  double mean_estimate = 0;
+};
+
+BoardRun boards(double damping_nspm) {
+  auto vehicle = config::load_vehicle_config(
+      kDeploy + "/config/sedan.pb.txt",
+      {"estimator.damper_model=LINEAR", "estimator.settle_band=0.05", "estimator.settle_time_s=2",
+       "controller.passive_damping_nspm=" + std::to_string(damping_nspm)});
+  EXPECT_TRUE(vehicle.ok()) << config::to_string(vehicle.errors);
+  auto scenario = config::load_scenario(kDeploy + "/scenarios/boards_30kmh.pb.txt", {}, &vehicle.value);
+  EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+  const double first_board_s = scenario.value.road().obstacle(0).position_m() / scenario.value.speed_mps();
+  const auto report = sim::Simulation(vehicle.value, scenario.value).run();
+  BoardRun run;
+  int n = 0;
+  for (const auto& c : report.corners()) {
+    for (const auto& [estimate, truth, settled] :
+         {std::tuple{c.estimate().damping_compression_nspm(), c.truth().damping_compression_nspm(),
+                     c.settled_at().damping_compression_s()},
+          std::tuple{c.estimate().damping_rebound_nspm(), c.truth().damping_rebound_nspm(),
+                     c.settled_at().damping_rebound_s()}}) {
+      run.worst_error = std::max(run.worst_error, std::abs(estimate / truth - 1.0));
+      run.latest_settle_s = std::max(run.latest_settle_s, settled - first_board_s);
+      run.mean_estimate += estimate;
+      ++n;
+    }
+    EXPECT_TRUE(c.settled_at().has_damping_compression_s()) << c.id();
+  }
+  run.mean_estimate /= n;
+  std::printf("boards 30 km/h, damping %.0f Ns/m: worst error %.1f %%, settled %.2f s after the first board, "
+              "mean estimate %.0f Ns/m\n",
+              damping_nspm, 100 * run.worst_error, run.latest_settle_s, run.mean_estimate);
+  return run;
+}
+
+TEST(EstimationQuality, BoardsSoftDampingWithinFivePercentSettledWithinTwoPointFiveSeconds) {
+  const auto soft = boards(600);
+  EXPECT_LT(soft.worst_error, 0.05);
+  EXPECT_LT(soft.latest_settle_s, 2.5);
+}
+
+TEST(EstimationQuality, BoardsSoftMediumStiffClearlyApart) {
+  const auto soft = boards(600), medium = boards(1500), stiff = boards(3000);
+  // Each within 10 % of its setting, so the three do not overlap.
+  EXPECT_LT(medium.worst_error, 0.10);
+  EXPECT_LT(stiff.worst_error, 0.10);
+  EXPECT_GT(medium.mean_estimate, 1.5 * soft.mean_estimate);
+  EXPECT_GT(stiff.mean_estimate, 1.5 * medium.mean_estimate);
+}
+
+TEST(EstimationQuality, NoWindUpStandingAMinuteAfterConvergence) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt",
+                                             {"estimator.damper_model=LINEAR", "controller.passive_damping_nspm=1500"});
+  ASSERT_TRUE(vehicle.ok());
+  // 20 s of boards at 30 km/h, then the car stops and stands for 60 s on a
+  // smooth road.
+  auto scenario = config::parse_scenario(
+      "name: \"windup\" duration_s: 85 speed_mps: 8.333\n"
+      "speed_profile { time_s: 0 speed_mps: 8.333 } speed_profile { time_s: 22 speed_mps: 8.333 }\n"
+      "speed_profile { time_s: 25 speed_mps: 0 } speed_profile { time_s: 85 speed_mps: 0 }\n"
+      "road { obstacle { kind: BOARD position_m: 10 height_m: 0.02 length_m: 0.3 spacing_m: 8 count: 20 } }\n",
+      "windup.pb.txt", {}, &vehicle.value);
+  ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+  sim::Simulation simulation(vehicle.value, scenario.value);
+  estimation::PhysicalEstimate converged;
+  double information_at_stop = 0;
+  while (simulation.step()) {
+    if (std::abs(simulation.time_s() - 25.0) < 0.5e-3) {
+      converged = simulation.corner_core(0).estimator().estimates().parameters;
+      information_at_stop = simulation.corner_core(0).estimator().estimator().min_information();
+    }
+  }
+  const auto& final_estimate = simulation.corner_core(0).estimator().estimates();
+  const double information_end = simulation.corner_core(0).estimator().estimator().min_information();
+  EXPECT_NEAR(final_estimate.parameters.damping_compression_nspm / converged.damping_compression_nspm, 1.0, 0.01);
+  EXPECT_NEAR(final_estimate.parameters.damping_rebound_nspm / converged.damping_rebound_nspm, 1.0, 0.01);
+  EXPECT_NEAR(final_estimate.parameters.body_mass_kg / converged.body_mass_kg, 1.0, 0.01);
+  // The information did not decay (the covariance did not blow up).
+  EXPECT_GE(information_end, 0.99 * information_at_stop);
+  EXPECT_NE(final_estimate.excitation, estimation::Excitation::kOk);
+}
+
+}  // namespace
+}  // namespace suspension
