@@ -5,3 +5,7 @@ add_executable(bench_dynamics bench_dynamics.cpp)
 target_link_libraries(bench_dynamics PRIVATE suspension::sim benchmark::benchmark)
 target_compile_definitions(bench_dynamics PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
 suspension_warnings(bench_dynamics)
+
+add_executable(bench_estimation bench_estimation.cpp)
+target_link_libraries(bench_estimation PRIVATE suspension::estimation benchmark::benchmark)
+suspension_warnings(bench_estimation)
