@@ -108,28 +108,26 @@ TEST(Algorithms, OnIllConditionedDataWithForgettingDsfiStaysDefiniteWhereRlsDegr
 
 // --- regressors: exact data gives exact parameters -----------------------------
 
-template <typename Model, typename Force>
-void expect_exact_recovery(const Model& model, Force force, double cb, double mb,
-                           const std::vector<std::pair<int, double>>& expected_params) {
-  Dsfi<Model::kParams> dsfi(1.0, 1e8);
-  std::mt19937_64 rng(5);
+// Signals that satisfy (3.1) without dFu exactly, mB zB'' = cB D + FD(Ddot),
+// for random Ddot in -1..1 m/s and zB'' in -5..5 m/s^2.
+template <typename Force>
+std::vector<RegressionSignals> exact_samples(Force force, double cb, double mb, unsigned seed) {
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> velocity(-1.0, 1.0), accel(-5.0, 5.0);
-  for (int k = 0; k < 2000; ++k) {
-    RegressionSignals s;
+  std::vector<RegressionSignals> samples(2000);
+  for (auto& s : samples) {
     s.deflection_velocity_mps = velocity(rng);
     s.body_accel_mps2 = accel(rng);
-    // (3.1) without dFu: mB zB'' = cB D + FD(Ddot)
     s.deflection_m = (mb * s.body_accel_mps2 - force(s.deflection_velocity_mps)) / cb;
-    dsfi.update(model.regressor(s), model.output(s));
   }
-  const auto p = model.physical(dsfi.estimate());
-  EXPECT_NEAR(p.body_mass_kg, mb, 1e-3);
-  for (const auto& [index, value] : expected_params) {
-    const double got = (index < 6) ? p.segment_damping_nspm[static_cast<std::size_t>(index)]
-                       : index == 6 ? p.friction_compression_n
-                                    : p.friction_rebound_n;
-    EXPECT_NEAR(got, value, 1e-3 * std::max(1.0, std::abs(value))) << "parameter " << index;
-  }
+  return samples;
+}
+
+template <typename Model>
+Eigen::Matrix<double, Model::kParams, 1> fit(const Model& model, const std::vector<RegressionSignals>& samples) {
+  Dsfi<Model::kParams> dsfi(1.0, 1e8);
+  for (const auto& s : samples) dsfi.update(model.regressor(s), model.output(s));
+  return dsfi.estimate();
 }
 
 TEST(Regressors, SixSegmentModelRecoversItsSegments) {
@@ -145,27 +143,21 @@ TEST(Regressors, SixSegmentModelRecoversItsSegments) {
     return -50 + slopes[1] * std::max(v, -0.1) + slopes[3] * std::clamp(v + 0.1, -0.2, 0.0) +
            slopes[5] * std::min(v + 0.3, 0.0);
   };
-  expect_exact_recovery(model, force, cb, mb,
-                        {{0, 2000}, {1, 3000}, {2, 1200}, {3, 1800}, {4, 700}, {5, 1000}, {6, 100}, {7, 50}});
+  const auto p = model.physical(fit(model, exact_samples(force, cb, mb, 5)));
+  EXPECT_NEAR(p.body_mass_kg, mb, 1e-3);
+  for (std::size_t i = 0; i < 6; ++i) EXPECT_NEAR(p.segment_damping_nspm[i], slopes[i], 1e-3 * slopes[i]) << i;
+  EXPECT_NEAR(p.friction_compression_n, 100, 0.1);
+  EXPECT_NEAR(p.friction_rebound_n, 50, 0.1);
 }
 
 TEST(Regressors, NonlinearModelRecoversLinearAndRootTerms) {
   const double cb = 22000, mb = 410;
   NonlinearDamperModel model{cb};
-  Dsfi<7> dsfi(1.0, 1e8);
-  std::mt19937_64 rng(6);
-  std::uniform_real_distribution<double> velocity(-1.0, 1.0), accel(-5.0, 5.0);
   auto force = [](double v) {
     return v >= 0 ? 1200 * v + 150 * std::sqrt(v) + 100 : 1500 * v - 200 * std::sqrt(-v) - 50;
   };
-  for (int k = 0; k < 2000; ++k) {
-    RegressionSignals s;
-    s.deflection_velocity_mps = velocity(rng);
-    s.body_accel_mps2 = accel(rng);
-    s.deflection_m = (mb * s.body_accel_mps2 - force(s.deflection_velocity_mps)) / cb;
-    dsfi.update(model.regressor(s), model.output(s));
-  }
-  const auto p = model.physical(dsfi.estimate());
+  const auto theta = fit(model, exact_samples(force, cb, mb, 6));
+  const auto p = model.physical(theta);
   EXPECT_NEAR(p.damping_compression_nspm, 1200, 1e-3);
   EXPECT_NEAR(p.sqrt_compression, 150, 1e-3);
   EXPECT_NEAR(p.damping_rebound_nspm, 1500, 1e-3);
@@ -173,26 +165,16 @@ TEST(Regressors, NonlinearModelRecoversLinearAndRootTerms) {
   EXPECT_NEAR(p.friction_compression_n, 100, 1e-3);
   EXPECT_NEAR(p.friction_rebound_n, 50, 1e-3);
   EXPECT_NEAR(p.body_mass_kg, mb, 1e-4);
-  for (double v : {-0.8, -0.2, 0.05, 0.6}) EXPECT_NEAR(model.damper_force(dsfi.estimate(), v), force(v), 1e-3);
+  for (double v : {-0.8, -0.2, 0.05, 0.6}) EXPECT_NEAR(model.damper_force(theta, v), force(v), 1e-3);
 }
 
 TEST(Regressors, LinearAndDiagnosisFormsRecoverTheirParameters) {
   const double cb = 20000, mb = 380;
   auto force = [](double v) { return v >= 0 ? 1400 * v + 80 : 1900 * v - 60; };
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> velocity(-1.0, 1.0), accel(-5.0, 5.0);
+  const auto samples = exact_samples(force, cb, mb, 7);
   LinearDamperModel linear{cb};
   DiagnosisModel diagnosis{mb};
-  Dsfi<5> a(1.0, 1e8), b(1.0, 1e8);
-  for (int k = 0; k < 2000; ++k) {
-    RegressionSignals s;
-    s.deflection_velocity_mps = velocity(rng);
-    s.body_accel_mps2 = accel(rng);
-    s.deflection_m = (mb * s.body_accel_mps2 - force(s.deflection_velocity_mps)) / cb;
-    a.update(linear.regressor(s), linear.output(s));
-    b.update(diagnosis.regressor(s), diagnosis.output(s));
-  }
-  for (const auto& p : {linear.physical(a.estimate()), diagnosis.physical(b.estimate())}) {
+  for (const auto& p : {linear.physical(fit(linear, samples)), diagnosis.physical(fit(diagnosis, samples))}) {
     EXPECT_NEAR(p.damping_compression_nspm, 1400, 1e-3);
     EXPECT_NEAR(p.damping_rebound_nspm, 1900, 1e-3);
     EXPECT_NEAR(p.friction_compression_n, 80, 1e-3);
