@@ -8,15 +8,19 @@
 #include "estimation/excitation.h"
 #include "estimation/regressors.h"
 #include "estimation/rls.h"
+#include "estimation/snapshot_file.h"
 #include "estimation/state_variable_filter.h"
 
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <unistd.h>
 #include <vector>
 
 namespace suspension::estimation {
@@ -282,6 +286,32 @@ TEST(Snapshot, MismatchedOrCorruptSnapshotsAreRefusedWithAReason) {
   truncated.mutable_theta()->RemoveLast();
   EXPECT_FALSE(target.restore(truncated, why));
   EXPECT_NE(why.find("parameters"), std::string::npos) << why;
+}
+
+TEST(Snapshot, FileRoundTripAndBadFilesAreReportedNotThrown) {
+  const auto dir = std::filesystem::temp_directory_path() / ("snapshot_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "FL.snapshot").string();
+  CornerEstimator trained(params("FL"));
+  for (int k = 0; k < 2000; ++k) trained.step(std::sin(0.01 * k) * 2.0, NAN, 0.01 * std::cos(0.03 * k), 10.0, k * 0.001);
+  std::string why;
+  ASSERT_TRUE(save_snapshot(trained.snapshot(2.0), path, why)) << why;
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  EstimatorSnapshot loaded;
+  ASSERT_TRUE(load_snapshot(path, loaded, why)) << why;
+  CornerEstimator restored(params("FL"));
+  ASSERT_TRUE(restored.restore(loaded, why)) << why;
+  EXPECT_DOUBLE_EQ(restored.estimates().parameters.damping_compression_nspm,
+                   trained.estimates().parameters.damping_compression_nspm);
+
+  EXPECT_FALSE(load_snapshot((dir / "missing").string(), loaded, why));
+  EXPECT_NE(why.find("no snapshot"), std::string::npos) << why;
+  { std::ofstream((dir / "garbage").string()) << "this is not a protobuf \xff\xfe"; }
+  EXPECT_FALSE(load_snapshot((dir / "garbage").string(), loaded, why));
+  EXPECT_NE(why.find("not an estimator snapshot"), std::string::npos) << why;
+  EXPECT_FALSE(save_snapshot(trained.snapshot(2.0), (dir / "no/such/dir/x").string(), why));
+  EXPECT_NE(why.find("cannot write"), std::string::npos) << why;
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -260,7 +260,9 @@ void Simulation::write_trace_header() {
     const std::string& id = c.id();
     for (const char* name : {"road_m", "body_m", "wheel_m", "deflection_m", "body_accel_mps2", "wheel_accel_mps2",
                              "tyre_dynamic_n", "damper_force_n", "damping_nspm", "lifted", "meas_body_accel_mps2",
-                             "meas_wheel_accel_mps2", "meas_deflection_m", "cmd_damping_nspm"}) {
+                             "meas_wheel_accel_mps2", "meas_deflection_m", "cmd_damping_nspm",
+                             "est_damping_compression_nspm", "est_damping_rebound_nspm", "est_body_mass_kg",
+                             "est_excitation"}) {
       out << ',' << id << '_' << name;
     }
   }
@@ -280,6 +282,9 @@ void Simulation::write_trace_row() {
         << c.body_accel_mps2 << ',' << c.wheel_accel_mps2 << ',' << c.tyre_dynamic_n << ',' << c.damper_force_n << ','
         << c.damping_nspm << ',' << (c.lifted ? 1 : 0) << ',' << r.body_accel_mps2 << ',' << r.wheel_accel_mps2 << ','
         << r.deflection_m << ',' << commands_[i].damping_demand_nspm;
+    const auto& e = corners_[i].estimator().estimates();
+    out << ',' << e.parameters.damping_compression_nspm << ',' << e.parameters.damping_rebound_nspm << ','
+        << e.body_mass_fused_kg << ',' << static_cast<int>(e.excitation);
   }
   out << '\n';
 }
