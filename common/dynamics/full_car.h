@@ -134,6 +134,8 @@ class FullCar {
   std::vector<double> static_sprung_masses_kg() const;
   double time_s() const { return t_; }
   double total_mass_kg() const { return mass_kg_; }
+  double pitch_inertia_kgm2() const { return pitch_inertia_; }
+  double roll_inertia_kgm2() const { return roll_inertia_; }
   const FullCarParams& params() const { return params_; }
   // The full state [zc theta phi zW_i..., rates...], for tests.
   const Eigen::VectorXd& state() const { return x_; }

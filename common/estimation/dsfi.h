@@ -6,7 +6,8 @@
 // restores the triangle with Givens rotations and solves S theta = b by back
 // substitution. The information matrix is never formed while updating, so it
 // stays symmetric positive definite by construction where plain RLS
-// (rls.h) degrades. Fixed size, no allocation.
+// (rls.h) degrades. Fixed size (or Eigen::Dynamic with the size given once
+// at construction); no allocation per update.
 
 #include <Eigen/Core>
 #include <Eigen/Eigenvalues>
@@ -22,15 +23,18 @@ class Dsfi {
   using Matrix = Eigen::Matrix<double, N, N>;
 
   // P0 = initial_covariance * I, i.e. S0 = I / sqrt(initial_covariance).
-  explicit Dsfi(double forgetting = 1.0, double initial_covariance = 1e6) : lambda_(forgetting) {
+  // `size` is only read for N = Eigen::Dynamic.
+  explicit Dsfi(double forgetting = 1.0, double initial_covariance = 1e6, int size = N < 0 ? 0 : N)
+      : lambda_(forgetting), n_(N < 0 ? size : N), s_(n_, n_), b_(n_), theta_(n_), row_(n_) {
     reset(initial_covariance);
   }
 
   void reset(double initial_covariance) {
-    s_ = Matrix::Identity() / std::sqrt(initial_covariance);
+    s_ = Matrix::Identity(n_, n_) / std::sqrt(initial_covariance);
     b_.setZero();
     theta_.setZero();
   }
+  int size() const { return n_; }
 
   // One sample with forgetting factor `forgetting`; returns the a priori
   // error y - psi^T theta.
@@ -39,16 +43,17 @@ class Dsfi {
     const double root = std::sqrt(forgetting);
     s_ *= root;
     b_ *= root;
-    Vector row = psi;
+    Vector& row = row_;
+    row = psi;
     double row_y = y;
-    for (int k = 0; k < N; ++k) {
+    for (int k = 0; k < n_; ++k) {
       const double below = row[k];
       if (below == 0.0) continue;
       const double diagonal = s_(k, k);
       const double rho = std::hypot(diagonal, below);
       const double c = diagonal / rho;
       const double s = below / rho;
-      for (int j = k; j < N; ++j) {
+      for (int j = k; j < n_; ++j) {
         const double upper = s_(k, j);
         s_(k, j) = c * upper + s * row[j];
         row[j] = -s * upper + c * row[j];
@@ -67,7 +72,7 @@ class Dsfi {
   const Matrix& root_information() const { return s_; }
   Matrix information() const { return s_.transpose() * s_; }
   Matrix covariance() const {
-    const Matrix s_inverse = s_.template triangularView<Eigen::Upper>().solve(Matrix::Identity());
+    const Matrix s_inverse = s_.template triangularView<Eigen::Upper>().solve(Matrix::Identity(n_, n_));
     return s_inverse * s_inverse.transpose();
   }
   // Eigenvalues of the information matrix, ascending (the estimate's
@@ -77,7 +82,7 @@ class Dsfi {
   }
   double condition() const {
     const Vector e = information_eigenvalues();
-    return e[N - 1] / e[0];
+    return e[n_ - 1] / e[0];
   }
   // Smallest diagonal of S squared: a cheap lower bound proxy of the
   // information in the least excited direction, for the wind-up guard.
@@ -95,17 +100,19 @@ class Dsfi {
  private:
   void solve() {
     // Back substitution; a direction with no information keeps its value.
-    for (int k = N - 1; k >= 0; --k) {
+    for (int k = n_ - 1; k >= 0; --k) {
       double sum = b_[k];
-      for (int j = k + 1; j < N; ++j) sum -= s_(k, j) * theta_[j];
+      for (int j = k + 1; j < n_; ++j) sum -= s_(k, j) * theta_[j];
       if (std::abs(s_(k, k)) > 1e-300) theta_[k] = sum / s_(k, k);
     }
   }
 
   double lambda_;
+  int n_;
   Matrix s_;
   Vector b_;
   Vector theta_;
+  Vector row_;  // scratch of update()
   double posterior_residual_ = 0;
 };
 

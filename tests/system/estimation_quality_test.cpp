@@ -173,5 +173,56 @@ TEST(EstimationQuality, NoWindUpStandingAMinuteAfterConvergence) {
   EXPECT_NE(final_estimate.excitation, estimation::Excitation::kOk);
 }
 
+// The supervisor's vehicle-level estimator (all corners' signals in the three
+// rigid-body equations) on the road where corner-local (4.1) is biased by
+// the body's coupling.
+TEST(EstimationQuality, VehicleLevelBodyMassWithinThreePercentOnClassCAt20mps) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  auto scenario = config::load_scenario(kDeploy + "/scenarios/iso_c_20mps.pb.txt", {}, &vehicle.value);
+  ASSERT_TRUE(scenario.ok());
+  const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+  const auto& v = r.vehicle();
+  std::printf("class C 20 m/s, vehicle level: mass %.0f kg (truth %.0f), Iyy %.0f (%.0f), Ixx %.0f (%.0f)\n",
+              v.body_mass_estimate_kg(), v.body_mass_truth_kg(), v.pitch_inertia_estimate_kgm2(),
+              v.pitch_inertia_truth_kgm2(), v.roll_inertia_estimate_kgm2(), v.roll_inertia_truth_kgm2());
+  EXPECT_NEAR(v.body_mass_estimate_kg() / v.body_mass_truth_kg(), 1.0, 0.03);
+  EXPECT_NEAR(v.pitch_inertia_estimate_kgm2() / v.pitch_inertia_truth_kgm2(), 1.0, 0.10);
+  EXPECT_NEAR(v.roll_inertia_estimate_kgm2() / v.roll_inertia_truth_kgm2(), 1.0, 0.10);
+  for (const auto& c : r.corners()) {
+    const auto& e = c.vehicle_estimate();
+    std::printf("  %s: body mass %.1f kg (truth %.1f), damping %.0f/%.0f Ns/m (truth %.0f)\n", c.id().c_str(),
+                e.body_mass_kg(), c.truth().body_mass_kg(), e.damping_compression_nspm(), e.damping_rebound_nspm(),
+                c.truth().damping_compression_nspm());
+    EXPECT_NEAR(e.body_mass_kg() / c.truth().body_mass_kg(), 1.0, 0.03) << c.id();
+    EXPECT_NEAR(e.damping_compression_nspm() / c.truth().damping_compression_nspm(), 1.0, 0.05) << c.id();
+    EXPECT_NEAR(e.damping_rebound_nspm() / c.truth().damping_rebound_nspm(), 1.0, 0.05) << c.id();
+  }
+}
+
+TEST(EstimationQuality, VehicleLevelTracksAHundredKilogramLoad) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  auto scenario = config::parse_scenario(
+      "name: \"load\" duration_s: 30 speed_mps: 20 road { random { road_class: C } }\n"
+      "fault { corner: \"RR\" type: BODY_MASS_CHANGE start_s: 15 magnitude: 100 }\n",
+      "load.pb.txt", {}, &vehicle.value);
+  ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+  sim::Simulation simulation(vehicle.value, scenario.value);
+  while (simulation.step()) {
+  }
+  const auto r = simulation.report();  // 15 s after the load
+  const auto& v = r.vehicle();
+  const auto& rr = r.corners(3);
+  std::printf("+100 kg at RR, 15 s later: mass %.0f kg (truth %.0f), RR %.1f kg (truth %.1f)\n",
+              v.body_mass_estimate_kg(), v.body_mass_truth_kg(), rr.vehicle_estimate().body_mass_kg(),
+              rr.truth().body_mass_kg());
+  EXPECT_NEAR(v.body_mass_truth_kg(), 1500.0, 1e-9);
+  EXPECT_NEAR(v.body_mass_estimate_kg() / v.body_mass_truth_kg(), 1.0, 0.03);
+  for (const auto& c : r.corners()) {
+    EXPECT_NEAR(c.vehicle_estimate().body_mass_kg() / c.truth().body_mass_kg(), 1.0, 0.03) << c.id();
+  }
+}
+
 }  // namespace
 }  // namespace suspension

@@ -40,6 +40,8 @@ Simulation::Simulation(const config::VehicleConfig& vehicle, const config::Scena
   commands_.assign(n, corner::ActuatorCommand{});
   published_.assign(n, false);
   last_command_s_.assign(n, 0.0);
+  vehicle_accel_.assign(n, 0.0);
+  vehicle_deflection_.assign(n, 0.0);
   corner_metrics_.assign(n, dynamics::CornerMetrics{});
   if (!options_.trace_path.empty()) {
     trace_ = std::make_unique<std::ofstream>(options_.trace_path);
@@ -128,6 +130,15 @@ void Simulation::run_cores(std::int64_t time_ns) {
     }
   }
   const double t = time_s();
+  for (std::size_t i = 0; i < readings_.size(); ++i) {
+    const bool valid = published_[i] && (readings_[i].validity & corner::kBodyAccelValid) != 0 &&
+                       (readings_[i].validity & corner::kDeflectionValid) != 0;
+    vehicle_accel_[i] = valid ? readings_[i].body_accel_mps2 : std::nan("");
+    vehicle_deflection_[i] = valid ? readings_[i].deflection_m : std::nan("");
+  }
+  const auto& drive = drive_.state();
+  supervisor_.observe_samples(vehicle_accel_.data(), vehicle_deflection_.data(), drive.longitudinal_accel_mps2,
+                              drive.lateral_accel_mps2, drive.speed_mps, t);
   for (std::size_t i = 0; i < corners_.size(); ++i) {
     const int k = static_cast<int>(i);
     if (published_[i]) {
@@ -229,6 +240,16 @@ report::RunReport Simulation::report() const {
     c->set_lift_off_s(m.lift_off_s);
     c->set_lift_off_events(m.lift_off_events);
     fill_parameters(corners_[i], car_, static_cast<int>(i), sprung_masses, *c);
+    const auto& ve = supervisor_.vehicle_estimates();
+    if (ve.updates > 0) {
+      auto* v = c->mutable_vehicle_estimate();
+      const auto& d = ve.corners[i];
+      v->set_damping_compression_nspm(d.damping_compression_nspm);
+      v->set_damping_rebound_nspm(d.damping_rebound_nspm);
+      v->set_friction_compression_n(d.friction_compression_n);
+      v->set_friction_rebound_n(d.friction_rebound_n);
+      v->set_body_mass_kg(supervisor_.corner_body_mass_kg(static_cast<int>(i)));
+    }
     c->set_estimator_updates_share(sample_ > 0 ? static_cast<double>(corners_[i].estimator().estimates().updates) /
                                                      static_cast<double>(sample_)
                                                : 0.0);
@@ -247,6 +268,14 @@ report::RunReport Simulation::report() const {
   v->set_heave_accel_rms_mps2(vehicle_metrics_.heave_accel.rms());
   v->set_actuator_energy_j(vehicle_metrics_.actuator_energy_j);
   v->set_actuator_peak_power_w(vehicle_metrics_.actuator_peak_power_w);
+  if (supervisor_.vehicle_estimates().updates > 0) {
+    v->set_body_mass_estimate_kg(supervisor_.vehicle_estimates().body_mass_kg);
+    v->set_pitch_inertia_estimate_kgm2(supervisor_.vehicle_estimates().pitch_inertia_kgm2);
+    v->set_roll_inertia_estimate_kgm2(supervisor_.vehicle_estimates().roll_inertia_kgm2);
+  }
+  v->set_body_mass_truth_kg(car_.total_mass_kg());
+  v->set_pitch_inertia_truth_kgm2(car_.pitch_inertia_kgm2());
+  v->set_roll_inertia_truth_kgm2(car_.roll_inertia_kgm2());
   for (const auto& f : faults_.reports()) *r.add_faults() = f;
   r.set_wall_time_s(wall_time_s_);
   if (wall_time_s_ > 0) r.set_real_time_factor(time_s() / wall_time_s_);

@@ -54,6 +54,7 @@ class Simulation {
   const std::vector<corner::SensorReading>& readings() const { return readings_; }
   const std::vector<corner::ActuatorCommand>& commands() const { return commands_; }
   const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
+  const supervisor::SupervisorCore& supervisor() const { return supervisor_; }
   bool published(int corner) const { return published_[static_cast<std::size_t>(corner)]; }
 
  private:
@@ -87,6 +88,7 @@ class Simulation {
   std::vector<corner::ActuatorCommand> commands_;
   std::vector<bool> published_;
   std::vector<double> last_command_s_;
+  std::vector<double> vehicle_accel_, vehicle_deflection_;  // every corner's sample, for the supervisor
 
   std::vector<dynamics::CornerMetrics> corner_metrics_;
   dynamics::VehicleMetrics vehicle_metrics_;
