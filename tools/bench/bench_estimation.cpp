@@ -5,6 +5,7 @@
 #include "estimation/corner_estimator.h"
 #include "estimation/dsfi.h"
 #include "estimation/rls.h"
+#include "estimation/vehicle_estimator.h"
 
 #include <benchmark/benchmark.h>
 
@@ -54,6 +55,33 @@ void BM_CornerEstimatorStep(benchmark::State& state) {
   state.SetLabel(suspension::config::EstimatorConfig::DamperModel_Name(p.config.damper_model()));
 }
 BENCHMARK(BM_CornerEstimatorStep)->Arg(0)->Arg(1)->Arg(2);
+
+// The supervisor's vehicle-level step: 4 or 6 corners (18 or 24 parameters,
+// three DSFI rows per sample).
+void BM_VehicleEstimatorStep(benchmark::State& state) {
+  VehicleEstimatorParams p;
+  const int n = static_cast<int>(state.range(0));
+  for (int i = 0; i < n; ++i) p.corners.push_back({1.5 - 3.0 * (i / 2) / std::max(1, n / 2 - 1), i % 2 ? -0.8 : 0.8, 20000});
+  p.min_speed_mps = 0;
+  p.stick_velocity_mps = 0;  // always update: the worst case
+  VehicleEstimator estimator(p);
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> accel(static_cast<std::size_t>(n)), deflection(static_cast<std::size_t>(n));
+  double t = 0;
+  for (auto _ : state) {
+    for (int i = 0; i < n; ++i) {
+      accel[static_cast<std::size_t>(i)] = normal(rng);
+      deflection[static_cast<std::size_t>(i)] = 0.01 * normal(rng);
+    }
+    estimator.step(accel.data(), deflection.data(), 0.0, 0.0, 20.0, t);
+    t += 0.001;
+    benchmark::DoNotOptimize(estimator.estimates());
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["parameters"] = estimator.parameter_count();
+}
+BENCHMARK(BM_VehicleEstimatorStep)->Arg(4)->Arg(6);
 
 }  // namespace
 
