@@ -200,26 +200,28 @@ TEST(EstimationQuality, VehicleLevelBodyMassWithinThreePercentOnClassCAt20mps) {
   }
 }
 
-TEST(EstimationQuality, VehicleLevelTracksAHundredKilogramLoad) {
+TEST(EstimationQuality, VehicleLevelTracksAHundredKilogramLoadWithinTenSeconds) {
   auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
   ASSERT_TRUE(vehicle.ok());
   auto scenario = config::parse_scenario(
-      "name: \"load\" duration_s: 30 speed_mps: 20 road { random { road_class: C } }\n"
+      "name: \"load\" duration_s: 25 speed_mps: 20 road { random { road_class: C } }\n"
       "fault { corner: \"RR\" type: BODY_MASS_CHANGE start_s: 15 magnitude: 100 }\n",
       "load.pb.txt", {}, &vehicle.value);
   ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
   sim::Simulation simulation(vehicle.value, scenario.value);
   while (simulation.step()) {
   }
-  const auto r = simulation.report();  // 15 s after the load
+  const auto r = simulation.report();  // 10 s after the load
   const auto& v = r.vehicle();
   const auto& rr = r.corners(3);
-  std::printf("+100 kg at RR, 15 s later: mass %.0f kg (truth %.0f), RR %.1f kg (truth %.1f)\n",
+  std::printf("+100 kg at RR, 10 s later: mass %.0f kg (truth %.0f), RR %.1f kg (truth %.1f)\n",
               v.body_mass_estimate_kg(), v.body_mass_truth_kg(), rr.vehicle_estimate().body_mass_kg(),
               rr.truth().body_mass_kg());
   EXPECT_NEAR(v.body_mass_truth_kg(), 1500.0, 1e-9);
   EXPECT_NEAR(v.body_mass_estimate_kg() / v.body_mass_truth_kg(), 1.0, 0.03);
   for (const auto& c : r.corners()) {
+    std::printf("  %s: %.1f kg (truth %.1f)\n", c.id().c_str(), c.vehicle_estimate().body_mass_kg(),
+                c.truth().body_mass_kg());
     EXPECT_NEAR(c.vehicle_estimate().body_mass_kg() / c.truth().body_mass_kg(), 1.0, 0.03) << c.id();
   }
 }
