@@ -77,7 +77,6 @@ class VehicleEstimator {
             double lateral_accel_mps2, double speed_mps, double t_s);
 
   const VehicleEstimates& estimates() const { return out_; }
-  const Dsfi<Eigen::Dynamic>& algorithm() const { return dsfi_; }
   int corner_count() const { return static_cast<int>(params_.corners.size()); }
   int parameter_count() const { return kBodyParams + kCornerParams * corner_count(); }
   static constexpr int kBodyParams = 6;

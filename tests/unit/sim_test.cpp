@@ -252,6 +252,13 @@ TEST(FaultInjection, DropoutGivesNaNWithValidityClearedOrNoSampleAtAll) {
                  ASSERT_TRUE(std::isfinite(fl.deflection_m));
                  ASSERT_EQ(b.published(3), !on) << t;
                  ASSERT_TRUE(b.published(0));
+                 // The corner counts what it rejects and commands fail-safe damping.
+                 if (on) {
+                   ASSERT_GT(b.corner_core(0).invalid_samples(), 0u);
+                   ASSERT_EQ(b.commands()[0].mode, corner::ActuatorMode::kFailSafe);
+                 } else {
+                   ASSERT_EQ(b.corner_core(0).invalid_samples(), 0u);
+                 }
                });
 }
 

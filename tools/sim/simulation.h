@@ -54,7 +54,6 @@ class Simulation {
   const std::vector<corner::SensorReading>& readings() const { return readings_; }
   const std::vector<corner::ActuatorCommand>& commands() const { return commands_; }
   const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
-  const supervisor::SupervisorCore& supervisor() const { return supervisor_; }
   bool published(int corner) const { return published_[static_cast<std::size_t>(corner)]; }
 
  private:

@@ -34,7 +34,6 @@ class CornerCore {
                        double vehicle_speed_mps = std::numeric_limits<double>::quiet_NaN());
 
   const estimation::CornerEstimator& estimator() const { return estimator_; }
-  estimation::CornerEstimator& estimator() { return estimator_; }
 
   const CornerCoreParams& params() const { return params_; }
   // The passive setting (the conflict-diagram sweep moves it).

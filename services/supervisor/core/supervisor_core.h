@@ -35,7 +35,6 @@ class SupervisorCore {
                        double lateral_accel_mps2, double speed_mps, double t_s);
 
   const estimation::VehicleEstimates& vehicle_estimates() const { return vehicle_estimator_.estimates(); }
-  const estimation::Dsfi<Eigen::Dynamic>& algorithm() const { return vehicle_estimator_.algorithm(); }
   // Body mass each corner carries at rest: distributed by the static load
   // change each corner shows (mean deflection through its spring and bar,
   // exact with every corner's deflection at hand) and scaled to the
