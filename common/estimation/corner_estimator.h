@@ -37,7 +37,6 @@ struct CornerEstimates {
   double body_mass_fused_kg = kUnknown;
   double body_mass_static_kg = kUnknown;
   double body_mass_std_kg = kUnknown;
-  double condition = kUnknown;     // of the information (or covariance) matrix
   Excitation excitation = Excitation::kLow;
   std::uint64_t updates = 0;
   // settling (SettleTracker) of damping per side and of the body mass
@@ -63,6 +62,8 @@ class CornerEstimator {
 
   const CornerEstimates& estimates() const { return out_; }
   double damper_force(double v) const { return estimator_->damper_force(v); }
+  // The algorithm itself, for what is not needed every sample (its
+  // condition number, at the state rate).
   const ParameterEstimator& estimator() const { return *estimator_; }
 
   EstimatorSnapshot snapshot(double t_s) const;

@@ -44,15 +44,10 @@ void VehicleEstimator::step(const double* body_accel_mps2, const double* deflect
     deflection_[i] = fd.value();
     velocity_[i] = fd.derivative();
     accel_[i] = fa.value();
-    known_force_[i] = params_.corners[static_cast<std::size_t>(i)].spring_stiffness_npm * deflection_[i];
     if (std::abs(velocity_[i]) < params_.stick_velocity_mps) sticking = true;
   }
   if (sticking) last_stick_s_ = t_s;
-  for (const auto& bar : params_.bars) {
-    const double f = bar.stiffness_npm * (deflection_[bar.left] - deflection_[bar.right]);
-    known_force_[bar.left] += f;
-    known_force_[bar.right] -= f;
-  }
+  spring_and_bar_forces(params_, deflection_, known_force_);
   modal_accel_ = accel_fit_ * accel_;
   const double h = params_.cog_height_m;
 

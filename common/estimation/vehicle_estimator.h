@@ -67,6 +67,21 @@ struct VehicleEstimates {
   std::uint64_t updates = 0;
 };
 
+// Forces of springs and anti-roll bars on the body at each corner for these
+// deflections, K_i = c_i D_i + F_bar_i (both known from configuration).
+// `force_n` must have one entry per corner.
+template <typename Deflections, typename Forces>
+void spring_and_bar_forces(const VehicleEstimatorParams& params, const Deflections& deflection_m, Forces& force_n) {
+  for (std::size_t i = 0; i < params.corners.size(); ++i) {
+    force_n[i] = params.corners[i].spring_stiffness_npm * deflection_m[i];
+  }
+  for (const auto& bar : params.bars) {
+    const double f = bar.stiffness_npm * (deflection_m[bar.left] - deflection_m[bar.right]);
+    force_n[bar.left] += f;
+    force_n[bar.right] -= f;
+  }
+}
+
 class VehicleEstimator {
  public:
   explicit VehicleEstimator(const VehicleEstimatorParams& params);
@@ -77,6 +92,7 @@ class VehicleEstimator {
             double lateral_accel_mps2, double speed_mps, double t_s);
 
   const VehicleEstimates& estimates() const { return out_; }
+  const VehicleEstimatorParams& params() const { return params_; }
   int corner_count() const { return static_cast<int>(params_.corners.size()); }
   int parameter_count() const { return kBodyParams + kCornerParams * corner_count(); }
   static constexpr int kBodyParams = 6;

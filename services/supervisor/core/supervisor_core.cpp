@@ -36,7 +36,6 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       vehicle_estimator_(vehicle_estimator_params(vehicle)),
       nominal_corner_masses_kg_(dynamics::corner_sprung_masses_kg(vehicle)),
       nominal_mass_kg_(vehicle.body().mass_kg()),
-      geometry_(vehicle_estimator_params(vehicle)),
       static_alpha_(1.0 - std::exp(-1.0 / (vehicle.sample_rate_hz() * vehicle.estimator().static_mass_time_constant_s()))),
       mean_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), 0.0) {}
 
@@ -58,15 +57,7 @@ double SupervisorCore::corner_body_mass_kg(int corner) const {
   if (vehicle_estimator_.estimates().updates == 0 || !(mass > 0)) return std::nan("");
   // Static load change per corner: spring plus bar on the mean deflections.
   std::vector<double> change_n(mean_deflection_m_.size());
-  for (std::size_t i = 0; i < change_n.size(); ++i) {
-    change_n[i] = geometry_.corners[i].spring_stiffness_npm * mean_deflection_m_[i];
-  }
-  for (const auto& bar : geometry_.bars) {
-    const double f = bar.stiffness_npm *
-                     (mean_deflection_m_[static_cast<std::size_t>(bar.left)] - mean_deflection_m_[static_cast<std::size_t>(bar.right)]);
-    change_n[static_cast<std::size_t>(bar.left)] += f;
-    change_n[static_cast<std::size_t>(bar.right)] -= f;
-  }
+  estimation::spring_and_bar_forces(vehicle_estimator_.params(), mean_deflection_m_, change_n);
   double static_total = 0;
   for (std::size_t i = 0; i < change_n.size(); ++i) static_total += nominal_corner_masses_kg_[i] + change_n[i] / 9.81;
   const auto k = static_cast<std::size_t>(corner);

@@ -49,7 +49,6 @@ class SupervisorCore {
   estimation::VehicleEstimator vehicle_estimator_;
   std::vector<double> nominal_corner_masses_kg_;
   double nominal_mass_kg_;
-  estimation::VehicleEstimatorParams geometry_;
   double static_alpha_;
   std::vector<double> mean_deflection_m_;  // static part, low-passed
 };
