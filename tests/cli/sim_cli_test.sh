@@ -52,4 +52,15 @@ code=$?
 set -e
 [ $code -eq 2 ] || fail "unknown corner exit $code"
 grep -q "fault\[0\].corner: unknown corner 'ZZ'" "$out/err.txt" || fail "corner error: $(cat "$out/err.txt")"
+# Log level from the command line; errors are one log line each, at error level.
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 1 \
+  --report "$out/quiet.json" --quiet --log-level warn 2> "$out/log.txt"
+[ ! -s "$out/log.txt" ] || fail "--log-level warn still logged: $(cat "$out/log.txt")"
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 1 \
+  --report "$out/info.json" --quiet 2> "$out/log.txt"
+grep -q "info  \[sim\] run iso_b_10mps on sedan (4 corners)" "$out/log.txt" || fail "no info line: $(cat "$out/log.txt")"
+if "$sim" --config "$deploy/config/sedan.pb.txt" --scenario x --log-level loud 2> "$out/err.txt"; then
+  fail "an unknown log level was accepted"
+fi
+grep -q "unknown log level 'loud'" "$out/err.txt" || fail "log level error: $(cat "$out/err.txt")"
 echo "sim CLI: ok"

@@ -10,6 +10,6 @@ suspension_warnings(suspension_sim)
 add_library(suspension::sim ALIAS suspension_sim)
 
 add_executable(suspension-sim main.cpp)
-target_link_libraries(suspension-sim PRIVATE suspension::sim)
+target_link_libraries(suspension-sim PRIVATE suspension::sim suspension::log)
 suspension_warnings(suspension-sim)
 install(TARGETS suspension-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

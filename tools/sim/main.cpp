@@ -6,6 +6,7 @@
 
 #include "config/scenario_config.h"
 #include "config/vehicle_config.h"
+#include "log/logging.h"
 #include "sim/conflict.h"
 #include "sim/report_json.h"
 #include "sim/simulation.h"
@@ -28,12 +29,14 @@ struct Args {
   int trace_every = 1;
   int points = 14;
   bool quiet = false;
+  std::string log_level = "info";
 };
 
 constexpr const char* kUsage =
     "usage: suspension-sim [run|conflict] --config FILE --scenario FILE [--report FILE]\n"
     "         [--trace FILE] [--trace-every N] [--points N] [--set path=value]...\n"
-    "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n";
+    "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
+    "         [--log-level trace|debug|info|warn|error|off]\n";
 
 [[noreturn]] void usage_error(const std::string& message) {
   std::cerr << "suspension-sim: " << message << "\n" << kUsage;
@@ -77,8 +80,10 @@ Args parse(int argc, char** argv) {
     else if (flag == "--scenario-set") args.scenario_sets.push_back(value);
     else if (flag == "--duration") args.scenario_sets.push_back("duration_s=" + value);
     else if (flag == "--seed") args.scenario_sets.push_back("seed=" + value);
+    else if (flag == "--log-level") args.log_level = value;
     else usage_error("unknown option '" + flag + "'");
   }
+  if (!log::parse_level(args.log_level)) usage_error("unknown log level '" + args.log_level + "'");
   if (args.config.empty()) usage_error("--config is required");
   if (args.scenario.empty()) usage_error("--scenario is required");
   return args;
@@ -103,16 +108,19 @@ void print_summary(const report::RunReport& r) {
 }
 
 int run(const Args& args) {
+  const auto logger = log::init("sim", "", *log::parse_level(args.log_level));
   const auto vehicle = config::load_vehicle_config(args.config, args.sets);
   if (!vehicle.ok()) {
-    std::cerr << config::to_string(vehicle.errors);
+    for (const auto& error : vehicle.errors) logger->error("{}", error.to_string());
     return 2;
   }
   const auto scenario = config::load_scenario(args.scenario, args.scenario_sets, &vehicle.value);
   if (!scenario.ok()) {
-    std::cerr << config::to_string(scenario.errors);
+    for (const auto& error : scenario.errors) logger->error("{}", error.to_string());
     return 2;
   }
+  logger->info("{} {} on {} ({} corners), {:.1f} s, seed {}", args.command, scenario.value.name(), vehicle.value.name(),
+               vehicle.value.corner_size(), scenario.value.duration_s(), scenario.value.seed());
   const bool show_progress = !args.quiet && isatty(STDERR_FILENO) != 0;
   report::RunReport result;
   if (args.command == "conflict") {
@@ -145,6 +153,7 @@ int run(const Args& args) {
     std::cout << to_json(result) << "\n";
   } else {
     write_json(args.report, result);
+    logger->info("report written to {}", args.report);
   }
   return 0;
 }
@@ -157,7 +166,7 @@ int main(int argc, char** argv) {
   try {
     return suspension::sim::run(args);
   } catch (const std::exception& error) {
-    std::cerr << "suspension-sim: " << error.what() << "\n";
+    spdlog::error("suspension-sim: {}", error.what());
     return 1;
   }
 }
