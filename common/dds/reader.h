@@ -19,7 +19,10 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace suspension::dds {
 
@@ -44,6 +47,37 @@ struct ReaderEvents {
   // The instance (only its key fields are meaningful) whose deadline passed.
   std::function<void(const T& key, std::uint32_t total_count)> on_deadline_missed;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
+};
+
+// The key of each instance a reader has seen, by instance handle: Fast DDS
+// 2.9's DataReader::get_key_value does not fill the key in, and a deadline
+// report must say which corner went quiet. A handful of instances (one per
+// corner): a short vector, searched linearly, grown only on a new instance.
+template <typename T>
+class InstanceKeys {
+ public:
+  void remember(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, const T& sample) {
+    std::lock_guard lock(mutex_);
+    for (const auto& entry : keys_) {
+      if (entry.first == handle) return;
+    }
+    keys_.emplace_back(handle, sample);
+  }
+  // A sample of that instance (only its key fields are meaningful).
+  bool find(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, T& key) const {
+    std::lock_guard lock(mutex_);
+    for (const auto& entry : keys_) {
+      if (entry.first == handle) {
+        key = entry.second;
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, T>> keys_;
 };
 
 template <typename T, typename PubSubType>
@@ -74,6 +108,7 @@ class Reader {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      listener_.keys.remember(info.instance_handle, scratch_);
       visit(static_cast<const T&>(scratch_), to_meta(info));
       ++count;
     }
@@ -101,7 +136,9 @@ class Reader {
       if (!events_.on_data) return;  // the owner calls take()
       eprosima::fastdds::dds::SampleInfo info;
       while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) events_.on_data(sample_, to_meta(info));
+        if (!info.valid_data) continue;
+        keys.remember(info.instance_handle, sample_);
+        events_.on_data(sample_, to_meta(info));
       }
     }
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -109,11 +146,11 @@ class Reader {
       matched.store(status.current_count);
       if (events_.on_matched) events_.on_matched(status.current_count);
     }
-    void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader* reader,
+    void on_requested_deadline_missed(eprosima::fastdds::dds::DataReader*,
                                       const eprosima::fastdds::dds::RequestedDeadlineMissedStatus& status) override {
       if (!events_.on_deadline_missed) return;
       T key{};
-      reader->get_key_value(&key, status.last_instance_handle);
+      keys.find(status.last_instance_handle, key);  // unseen instance: an empty key
       events_.on_deadline_missed(key, static_cast<std::uint32_t>(status.total_count));
     }
     void on_liveliness_changed(eprosima::fastdds::dds::DataReader*,
@@ -124,6 +161,7 @@ class Reader {
     }
 
     std::atomic<int> matched{0};
+    InstanceKeys<T> keys;
 
    private:
     ReaderEvents<T> events_;

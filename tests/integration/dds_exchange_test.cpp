@@ -16,6 +16,7 @@
 #include <cstring>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -33,6 +34,8 @@ struct VehicleSide {
   std::vector<unsigned long long> answered;  // answers_sequence in arrival order
   int alive_writers = 0;
   std::optional<Clock::time_point> lost_at;  // first not-alive increase
+  std::optional<Clock::time_point> deadline_missed_at;
+  std::string deadline_missed_corner;
 
   dds::Participant participant{dds::ParticipantOptions{.name = "exchange_test"}};
   dds::Writer<SensorSample, SensorSamplePubSubType> samples{participant, kSensorTopic, exchange_qos()};
@@ -43,6 +46,14 @@ struct VehicleSide {
     e.on_data = [this](const DamperCommand& command, const dds::SampleMeta&) {
       std::lock_guard lock(mutex);
       answered.push_back(command.answers_sequence());
+      changed.notify_all();
+    };
+    e.on_deadline_missed = [this](const DamperCommand& key, std::uint32_t) {
+      std::lock_guard lock(mutex);
+      if (!deadline_missed_at) {
+        deadline_missed_at = Clock::now();
+        deadline_missed_corner = key.corner_id();
+      }
       changed.notify_all();
     };
     e.on_liveliness_changed = [this](const dds::LivelinessChange& change) {
@@ -105,6 +116,19 @@ TEST(DdsExchange, ThousandsOfSamplesNothingLostThenLivelinessLostOnKill) {
   }
   std::printf("exchange: %llu samples answered in %.3f s (%.0f round trips/s)\n", kSamples, exchange_s,
               static_cast<double>(kSamples) / exchange_s);
+
+  // The peer is alive but has nothing more to answer: the per-instance
+  // deadline names the corner that went quiet.
+  const auto quiet_since = Clock::now();
+  ASSERT_TRUE(side.wait_for(3s, [&] { return side.deadline_missed_at.has_value(); })) << "no deadline missed";
+  {
+    std::lock_guard lock(side.mutex);
+    EXPECT_EQ(side.deadline_missed_corner, "FL");
+    EXPECT_FALSE(side.lost_at.has_value()) << "a quiet writer is not a lost one";
+    std::printf("deadline missed for corner %s %.0f ms after the last answer (deadline 200 ms)\n",
+                side.deadline_missed_corner.c_str(),
+                std::chrono::duration<double, std::milli>(*side.deadline_missed_at - quiet_since).count());
+  }
 
   const auto killed_at = Clock::now();
   peer.kill(SIGKILL);
