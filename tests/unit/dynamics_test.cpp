@@ -4,6 +4,7 @@
 
 #include "config/vehicle_config.h"
 #include "dynamics/current_map.h"
+#include "dynamics/drive_profile.h"
 #include "dynamics/damper.h"
 #include "dynamics/full_car.h"
 #include "dynamics/lag.h"
@@ -120,6 +121,87 @@ TEST(Actuator, ActiveForceIsLimitedAndPowerSigned) {
   // Pushing the body up while the suspension extends (Ddot < 0) is work done.
   EXPECT_DOUBLE_EQ(active.power_w(-0.1), 100.0);
   EXPECT_DOUBLE_EQ(active.power_w(0.1), -100.0);
+}
+
+TEST(Actuator, VariableSpringFollowsSlowlyWithinItsRange) {
+  VariableSpring spring(20000, 15000, 35000, 0.3, 0.001);  // (2.1): hundreds of ms
+  spring.demand_stiffness(30000);
+  for (int k = 0; k < 300; ++k) spring.step();
+  EXPECT_NEAR(spring.stiffness_npm(), 20000 + 10000 * (1 - std::exp(-1.0)), 1.0);  // one time constant
+  spring.demand_stiffness(90000);  // beyond the range
+  double highest = 0;
+  for (int k = 0; k < 5000; ++k) {
+    spring.step();
+    highest = std::max(highest, spring.stiffness_npm());
+  }
+  EXPECT_LE(highest, 35000.0);  // never beyond the range
+  EXPECT_NEAR(spring.stiffness_npm(), 35000.0, 0.01);
+}
+
+TEST(DriveProfile, ManoeuvresGiveTheirAccelerationsAndSpeed) {
+  const double dt = 0.001;
+  DriveProfile drive(20.0, {},
+                     {{ManoeuvreParams::Kind::kLaneChange, 1.0, 2.0, 6.0, 0.5},
+                      {ManoeuvreParams::Kind::kSteadyCornering, 4.0, 3.0, 4.0, 0.5},
+                      {ManoeuvreParams::Kind::kBraking, 8.0, 2.0, 5.0, 0.5}},
+                     2.7);
+  double ay_max = 0, ay_min = 0, ay_hold = 0, speed_before = 0;
+  while (drive.state().time_s < 11.0 - 1e-9) {
+    drive.step(dt);
+    const auto& s = drive.state();
+    ay_max = std::max(ay_max, s.lateral_accel_mps2);
+    ay_min = std::min(ay_min, s.lateral_accel_mps2);
+    if (std::abs(s.time_s - 5.5) < 0.5 * dt) ay_hold = s.lateral_accel_mps2;
+    if (std::abs(s.time_s - 8.0) < 0.5 * dt) speed_before = s.speed_mps;
+    if (std::abs(s.time_s - 5.5) < 0.5 * dt) {
+      EXPECT_NEAR(s.yaw_rate_radps, 4.0 / 20.0, 1e-9);  // ay / v
+      EXPECT_NEAR(s.steering_angle_rad, 2.7 * 4.0 / 400.0, 1e-9);
+    }
+  }
+  // Lane change: one full sine of +-6 m/s^2; cornering holds 4 m/s^2.
+  EXPECT_NEAR(ay_max, 6.0, 1e-3);
+  EXPECT_NEAR(ay_min, -6.0, 1e-3);
+  EXPECT_NEAR(ay_hold, 4.0, 1e-12);
+  // Braking: a 2 s trapezoid of 5 m/s^2 with 0.5 s ramps takes 7.5 m/s off.
+  EXPECT_NEAR(speed_before - drive.state().speed_mps, 7.5, 0.01);
+  EXPECT_NEAR(drive.state().distance_m, 20.0 * 8.0 + (20.0 + 12.5) / 2 * 2.0 + 12.5 * 1.0, 0.2);
+}
+
+TEST(DriveProfile, SpeedProfileIsPiecewiseLinear) {
+  DriveProfile drive(0.0, {{0.0, 10.0}, {2.0, 20.0}, {4.0, 20.0}}, {}, 2.7);
+  for (int k = 0; k < 1000; ++k) drive.step(0.001);
+  EXPECT_NEAR(drive.state().speed_mps, 15.0, 1e-9);
+  EXPECT_NEAR(drive.state().longitudinal_accel_mps2, 5.0, 1e-6);
+  for (int k = 0; k < 2000; ++k) drive.step(0.001);
+  EXPECT_NEAR(drive.state().speed_mps, 20.0, 1e-9);
+}
+
+TEST(Road, SineSweepRisesInFrequencyAndItsRateIsTheDerivative) {
+  RigParams p;
+  p.kind = RigParams::Kind::kSineSweep;
+  p.amplitude_m = 0.005;
+  p.start_hz = 1;
+  p.end_hz = 20;
+  p.sweep_time_s = 10;
+  RigExcitation rig(p, 1);
+  auto crossings = [&](double from, double to) {
+    int n = 0;
+    double last = rig.height_m(from);
+    for (double t = from + 1e-4; t < to; t += 1e-4) {
+      const double h = rig.height_m(t);
+      if ((h > 0) != (last > 0)) ++n;
+      last = h;
+    }
+    return n;
+  };
+  // Logarithmic sweep: frequency 1 Hz * 20^(t/10); about 2 crossings per cycle.
+  EXPECT_NEAR(crossings(0.0, 1.0) / 2.0, (std::pow(20.0, 0.1) - 1) / (std::log(20.0) / 10), 1.0);
+  EXPECT_GT(crossings(9.0, 10.0), 5 * crossings(0.0, 1.0));
+  for (double t : {0.3, 4.1, 9.7}) {
+    const double numeric = (rig.height_m(t + 1e-6) - rig.height_m(t - 1e-6)) / 2e-6;
+    EXPECT_NEAR(rig.rate_mps(t), numeric, 1e-6);
+    EXPECT_LE(std::abs(rig.height_m(t)), 0.005);
+  }
 }
 
 TEST(CurrentMap, InverseRoundTripsAndDefaultSpansRange) {
