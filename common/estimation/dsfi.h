@@ -84,6 +84,13 @@ class Dsfi {
     const Vector e = information_eigenvalues();
     return e[n_ - 1] / e[0];
   }
+  // Variance factor of the last parameter, P(N-1, N-1): the last row of the
+  // inverse of an upper-triangular S holds only 1 / S(N-1, N-1). O(1), for
+  // the per-sample path.
+  double last_parameter_covariance() const {
+    const double d = s_(n_ - 1, n_ - 1);
+    return 1.0 / (d * d);
+  }
   // Smallest diagonal of S squared: a cheap lower bound proxy of the
   // information in the least excited direction, for the wind-up guard.
   double min_information_diagonal() const { return s_.diagonal().array().square().minCoeff(); }

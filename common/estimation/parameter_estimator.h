@@ -87,7 +87,7 @@ class ModelEstimator final : public ParameterEstimator {
   double body_mass_std_kg(double error_variance) const override {
     if constexpr (requires { model_.spring_stiffness_npm; }) {
       // The body mass is the last parameter (times cB) in every (4.1) form.
-      const double p = algorithm_.covariance()(N - 1, N - 1);
+      const double p = algorithm_.last_parameter_covariance();
       return std::sqrt(std::max(0.0, p * error_variance)) * model_.spring_stiffness_npm;
     } else {
       return 0.0;  // known in the diagnosis form

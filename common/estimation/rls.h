@@ -53,6 +53,7 @@ class Rls {
     return e[N - 1] / e[0];
   }
   double forgetting() const { return lambda_; }
+  double last_parameter_covariance() const { return p_(N - 1, N - 1); }
 
   void set_state(const Vector& theta, const Matrix& p) {
     theta_ = theta;

@@ -73,6 +73,8 @@ void expect_agreement_with_batch(unsigned seed) {
   Eigen::Matrix<double, N, N> normal_matrix = Eigen::Matrix<double, N, N>::Identity() / p0;
   for (const auto& row : psi) normal_matrix += row * row.transpose();
   EXPECT_LT((dsfi.information() - normal_matrix).norm() / normal_matrix.norm(), 1e-12);
+  // The O(1) last diagonal of the covariance is the full one's.
+  EXPECT_NEAR(dsfi.last_parameter_covariance() / dsfi.covariance()(N - 1, N - 1), 1.0, 1e-9);
 }
 
 TEST(Algorithms, RlsAndDsfiAgreeWithBatchLeastSquaresWithoutForgetting) {
