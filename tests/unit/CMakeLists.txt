@@ -24,3 +24,7 @@ target_compile_definitions(sim_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_
 suspension_unit_test(estimation_test
   SOURCES estimation_test.cpp
   LIBS suspension::estimation)
+
+suspension_unit_test(control_test
+  SOURCES control_test.cpp
+  LIBS suspension::control suspension::dynamics)

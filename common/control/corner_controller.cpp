@@ -1,0 +1,240 @@
+#include "control/corner_controller.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace suspension::control {
+
+CornerControllerParams corner_controller_params(const config::VehicleConfig& vehicle, int corner_index,
+                                                double body_mass_kg) {
+  const auto& corner = vehicle.corner(corner_index);
+  const auto& c = vehicle.controller();
+  CornerControllerParams p;
+  p.config = c;
+  p.dt_s = 1.0 / vehicle.sample_rate_hz();
+  p.design.body_mass_kg = body_mass_kg;
+  p.design.wheel_mass_kg = corner.unsprung_mass_kg();
+  p.design.spring_npm = corner.spring_stiffness_npm();
+  p.design.tyre_npm = corner.tyre().stiffness_npm();
+  p.design.damping_nspm = c.passive_damping_nspm();
+  p.observer.body_mass_kg = body_mass_kg;
+  p.observer.wheel_mass_kg = corner.unsprung_mass_kg();
+  p.observer.spring_npm = corner.spring_stiffness_npm();
+  p.observer.tyre_npm = corner.tyre().stiffness_npm();
+  p.observer.dt_s = p.dt_s;
+  p.observer.force_intensity_n2ps = c.observer_force_intensity_n2ps();
+  p.observer.road_velocity_intensity_m2ps = c.observer_road_velocity_intensity_m2ps();
+  const auto& s = corner.sensors();
+  // Noise plus quantisation (uniform: step^2 / 12).
+  p.observer.deflection_noise_m = std::sqrt(std::pow(s.deflection().noise_std_m(), 2) +
+                                            std::pow(s.deflection().resolution_m(), 2) / 12 + 1e-12);
+  p.observer.body_accel_noise_mps2 = std::sqrt(std::pow(s.body_accel().noise_std_mps2(), 2) +
+                                               std::pow(s.body_accel().resolution_mps2(), 2) / 12 + 1e-8);
+  const auto& d = corner.damper_actuator();
+  p.semi_active = d.kind() == config::DamperActuator::SEMI_ACTIVE;
+  p.damper.damping_min_nspm = d.damping_min_nspm();
+  p.damper.damping_max_nspm = d.damping_max_nspm();
+  p.damper.min_deflection_velocity_mps = c.min_deflection_velocity_mps();
+  p.valve_time_constant_s = d.time_constant_s();
+  p.valve_dead_time_s = d.dead_time_s();
+  p.active_fitted = corner.active_actuator().fitted();
+  p.active_force_limit_n = corner.active_actuator().force_limit_n();
+  p.spring_fitted = corner.variable_spring().fitted();
+  p.spring.nominal_npm = corner.spring_stiffness_npm();
+  p.spring.min_npm = corner.variable_spring().stiffness_min_npm();
+  p.spring.max_npm = corner.variable_spring().stiffness_max_npm();
+  return p;
+}
+
+namespace {
+
+FadeEstimatorParams fade_params(const CornerControllerParams& p) {
+  FadeEstimatorParams f;
+  f.dt_s = p.dt_s;
+  f.valve_time_constant_s = p.valve_time_constant_s;
+  f.valve_dead_time_s = p.valve_dead_time_s;
+  f.initial_damping_nspm = p.config.passive_damping_nspm();
+  f.forgetting_factor = p.config.fade_forgetting_factor();
+  return f;
+}
+
+bool uses_lq(config::ControllerConfig::Kind kind) {
+  return kind == config::ControllerConfig::LQ || kind == config::ControllerConfig::ADAPTIVE_LQ;
+}
+
+}  // namespace
+
+CornerController::CornerController(const CornerControllerParams& params)
+    : params_(params),
+      observer_(params.observer),
+      damper_(params.damper, params.config.passive_damping_nspm()),
+      spring_(params.spring),
+      fade_(fade_params(params)),
+      deflection_mean_alpha_(1.0 - std::exp(-params.dt_s / params.config.deflection_mean_time_constant_s())),
+      adaptive_(params.config.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
+  adaptation_.design_body_mass_kg = params.design.body_mass_kg;
+  adaptation_.design_damping_nspm = params.design.damping_nspm;
+  if (uses_lq(params.config.kind())) {
+    LqWeights w{params.config.lq_weight_body_accel(), params.config.lq_weight_tyre_load(),
+                params.config.lq_weight_deflection(), params.config.lq_weight_force()};
+    design_ = design_lq(params.design, w, params.dt_s);
+    current_gain_ = previous_gain_ = design_.gain;
+  }
+}
+
+void CornerController::set_base_damping(double damping_nspm) {
+  params_.config.set_passive_damping_nspm(damping_nspm);
+  params_.design.damping_nspm = damping_nspm;
+  damper_.damping(damping_nspm);
+}
+
+Eigen::Matrix<double, 1, 4> CornerController::gain(double t_s) const {
+  const double blend = params_.config.adaptation_blend_s();
+  if (adaptation_.last_redesign_s < 0 || blend <= 0) return current_gain_;
+  const double share = std::clamp((t_s - adaptation_.last_redesign_s) / blend, 0.0, 1.0);
+  return previous_gain_ + share * (current_gain_ - previous_gain_);
+}
+
+bool CornerController::redesign(double body_mass_kg, double damping_nspm, double t_s) {
+  QuarterCarDesignParams d = params_.design;
+  d.body_mass_kg = body_mass_kg;
+  d.damping_nspm = damping_nspm;
+  LqWeights w{params_.config.lq_weight_body_accel(), params_.config.lq_weight_tyre_load(),
+              params_.config.lq_weight_deflection(), params_.config.lq_weight_force()};
+  const LqDesign next = design_lq(d, w, params_.dt_s);
+  ObserverParams o = params_.observer;
+  o.body_mass_kg = body_mass_kg;
+  if (!next.ok) {
+    ++adaptation_.failed_redesigns;
+    return false;
+  }
+  SuspensionObserver candidate = observer_;
+  if (!candidate.redesign(o)) {
+    ++adaptation_.failed_redesigns;
+    return false;
+  }
+  // Bumpless: blend from the gain in use now to the new one; the observer
+  // keeps its state, only its gain changes.
+  previous_gain_ = gain(t_s);
+  current_gain_ = next.gain;
+  design_ = next;
+  observer_ = candidate;
+  adaptation_.design_body_mass_kg = body_mass_kg;
+  adaptation_.design_damping_nspm = damping_nspm;
+  adaptation_.last_redesign_s = t_s;
+  ++adaptation_.redesigns;
+  return true;
+}
+
+void CornerController::adapt(const ControlInputs& in, double t_s) {
+  if (t_s < next_adaptation_s_) return;
+  next_adaptation_s_ = t_s + params_.config.adaptation_period_s();
+  const double threshold = params_.config.adaptation_threshold();
+  double mass = adaptation_.design_body_mass_kg;
+  if (std::isfinite(in.body_mass_estimate_kg) && in.body_mass_estimate_kg > 0) mass = in.body_mass_estimate_kg;
+  // An active corner's passive damper is part of the plant: a fading one
+  // changes the design model. A semi-active one is compensated instead.
+  double damping = params_.design.damping_nspm;
+  if (params_.active_fitted && params_.config.fade_compensation()) damping *= fade_.fade();
+  const bool mass_moved = std::abs(mass - adaptation_.design_body_mass_kg) > threshold * adaptation_.design_body_mass_kg;
+  const bool damping_moved =
+      std::abs(damping - adaptation_.design_damping_nspm) > threshold * adaptation_.design_damping_nspm;
+  if (mass_moved || damping_moved) redesign(mass, damping, t_s);
+}
+
+double CornerController::feedback_force() const {
+  using K = config::ControllerConfig;
+  const auto& c = params_.config;
+  const auto& s = states_;
+  const double sky = -c.skyhook_damping_nspm() * s.body_velocity_mps;
+  const double ground = c.groundhook_damping_nspm() * s.wheel_velocity_mps;
+  switch (c.kind()) {
+    case K::SKYHOOK:
+      return sky;
+    case K::GROUNDHOOK:
+      return ground;
+    case K::HYBRID:
+      return c.hybrid_sky_share() * sky + (1 - c.hybrid_sky_share()) * ground;
+    case K::LQ:
+    case K::ADAPTIVE_LQ: {
+      const Eigen::Vector4d x(-s.deflection_m, s.body_velocity_mps, s.tyre_deflection_m, s.wheel_velocity_mps);
+      const double u = -(gain(t_s_) * x)(0, 0);
+      return params_.design.damping_nspm * s.deflection_velocity_mps + u;
+    }
+    case K::SKYHOOK_ON_OFF:  // realised as a damping switch below
+    case K::PASSIVE:
+    default:
+      return params_.design.damping_nspm * s.deflection_velocity_mps;
+  }
+}
+
+ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
+  t_s_ = t_s;
+  ControlOutputs out;
+  // The design model lives about the static equilibrium: a load change or
+  // a manoeuvre moves the deflection's mean, and feedback on that offset
+  // would ask the damper for a constant force it cannot give. The slow
+  // mean is removed (roll and pitch are the supervisor's).
+  if (!deflection_mean_initialised_) {
+    deflection_mean_m_ = in.deflection_m;
+    deflection_mean_initialised_ = true;
+  }
+  deflection_mean_m_ += deflection_mean_alpha_ * (in.deflection_m - deflection_mean_m_);
+  const double deflection_m = in.deflection_m - deflection_mean_m_;
+  observer_.step(deflection_m, in.body_accel_mps2);
+  const ObservedStates now = observer_.states();
+  states_ = observer_.predicted_states(params_.config.prediction_horizon_s(), fade_.predicted_damping_nspm());
+  // The force through the suspension, straight from the sensors (5.1): the
+  // observer's F is smoothed, and a smoothed force would read as fading.
+  const double measured_force_n =
+      adaptation_.design_body_mass_kg * in.body_accel_mps2 - params_.design.spring_npm * deflection_m;
+  if (adaptive_) adapt(in, t_s);
+  const bool compensate = adaptive_ && params_.config.fade_compensation() && params_.semi_active;
+  out.fade = compensate ? fade_.fade() : 1.0;
+
+  const double base = params_.design.damping_nspm;
+  const double ddot = states_.deflection_velocity_mps;
+  if (in.fail_safe) {
+    out.damping_nspm = damper_.damping(in.fail_safe_damping_nspm);
+    out.desired_force_n = out.damping_nspm * ddot;
+    if (params_.active_fitted) out.active_force_n = 0;
+    if (params_.spring_fitted) out.spring_stiffness_npm = spring_.stiffness_for_gain(0);
+    fade_.update(out.damping_nspm, measured_force_n, now.deflection_velocity_mps);
+    return out;
+  }
+
+  out.desired_force_n = feedback_force() + in.supervisor_force_n;
+  const double extra = out.desired_force_n - base * ddot;  // dFu
+  if (params_.active_fitted) {
+    out.active_force_n = clip_active_force(extra, params_.active_force_limit_n);
+    out.damping_nspm = damper_.damping(base, out.fade);
+  } else if (params_.spring_fitted && params_.semi_active) {
+    // Fig. 10: deflection-dependent to the spring, the rest to the damper.
+    double spring_part = 0;
+    if (params_.config.kind() == config::ControllerConfig::LQ ||
+        params_.config.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
+      const double k_deflection = gain(t_s)(0, 0);  // dFu = -K1 (zB - zW) = K1 D
+      out.spring_stiffness_npm = spring_.stiffness_for_gain(k_deflection);
+      spring_part = (out.spring_stiffness_npm - params_.spring.nominal_npm) * states_.deflection_m;
+    } else {
+      out.spring_stiffness_npm = spring_.stiffness_for_gain(0);
+    }
+    out.damping_nspm = damper_.damping_for_force(out.desired_force_n - spring_part, ddot, out.fade);
+  } else if (params_.spring_fitted) {
+    out.spring_stiffness_npm = spring_.stiffness_for_force(extra, states_.deflection_m);
+    out.damping_nspm = base;
+  } else if (params_.config.kind() == config::ControllerConfig::SKYHOOK_ON_OFF) {
+    const bool on = states_.body_velocity_mps * ddot < 0;
+    out.damping_nspm = damper_.damping(on ? params_.damper.damping_max_nspm : params_.damper.damping_min_nspm, out.fade);
+    if (in.supervisor_force_n != 0) out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
+  } else {
+    out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
+  }
+  if (std::isfinite(in.supervisor_damping_nspm)) {
+    out.damping_nspm = damper_.damping(std::max(out.damping_nspm * out.fade, in.supervisor_damping_nspm), out.fade);
+  }
+  fade_.update(out.damping_nspm, measured_force_n, now.deflection_velocity_mps);
+  return out;
+}
+
+}  // namespace suspension::control
