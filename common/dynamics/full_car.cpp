@@ -43,6 +43,9 @@ void FullCar::add_mass(int i, double mass_kg) {
   roll_inertia_ += mass_kg * c.y_m * c.y_m;
   pitch_inertia_ += mass_kg * c.x_m * c.x_m;
   extra_force_n_[static_cast<std::size_t>(i)] -= mass_kg * params_.gravity_mps2;
+  // The wheel now sits lower, in equilibrium under a larger tyre load; the
+  // ride metric's Fz_dyn is about that load (REFERENCE.md section 1).
+  loaded_static_load_n_ = static_tyre_loads_n(extra_force_n_);
 }
 
 double FullCar::spring_stiffness(std::size_t i) const {
@@ -88,6 +91,7 @@ std::vector<double> FullCar::static_tyre_loads_n(const std::vector<double>& extr
 
 void FullCar::solve_static_loads() {
   static_load_n_ = static_tyre_loads_n(std::vector<double>(params_.corners.size(), 0.0));
+  loaded_static_load_n_ = static_load_n_;
 }
 
 std::vector<double> FullCar::static_sprung_masses_kg() const {
@@ -160,7 +164,8 @@ void FullCar::update_outputs() {
     t.deflection_velocity_mps = t.wheel_velocity_mps - t.body_velocity_mps;
     t.road_m = road_[i].height_m;
     const auto tyre = c.tyre.force(road_[i], t.wheel_m, t.wheel_velocity_mps, static_load_n_[i]);
-    t.tyre_dynamic_n = tyre.dynamic_n;
+    // About the static load now: an added load is not a dynamic one.
+    t.tyre_dynamic_n = tyre.dynamic_n + static_load_n_[i] - loaded_static_load_n_[i];
     t.lifted = tyre.lifted;
     t.damper_force_n = dampers_[i].force(t.deflection_velocity_mps);
     t.suspension_force_n = force_scratch_[i];

@@ -128,7 +128,9 @@ class FullCar {
   const BodyTruth& body() const { return body_; }
   // Static tyre load of each corner (solved once from the stiffness of
   // springs, bars and tyres under gravity: right for any number of corners).
-  double static_load_n(int i) const { return static_load_n_[static_cast<std::size_t>(i)]; }
+  // The tyre's static load now (added loads included): Fz_stat of (1.1),
+  // and the level Fz_dyn is measured from.
+  double static_load_n(int i) const { return loaded_static_load_n_[static_cast<std::size_t>(i)]; }
   // Static sprung load of each corner with the loads added so far
   // (add_mass), in kg: what a corner's quarter-car "mB" is at rest.
   std::vector<double> static_sprung_masses_kg() const;
@@ -156,7 +158,8 @@ class FullCar {
   std::vector<VariableSpring> springs_;
   std::vector<double> spring_scale_;
   std::vector<double> extra_force_n_;  // weights of added loads, per corner
-  std::vector<double> static_load_n_;
+  std::vector<double> static_load_n_;         // at the initial equilibrium (coordinates' origin)
+  std::vector<double> loaded_static_load_n_;  // with the loads added since
   std::vector<RoadInput> road_;
   std::vector<CornerTruth> truth_;
   std::vector<double> force_scratch_;       // F_i of the last derivative evaluation

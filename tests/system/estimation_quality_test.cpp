@@ -98,7 +98,7 @@ BoardRun boards(double damping_nspm) {
   auto vehicle = config::load_vehicle_config(
       kDeploy + "/config/sedan.pb.txt",
       {"estimator.damper_model=LINEAR", "estimator.settle_band=0.05", "estimator.settle_time_s=2",
-       "controller.passive_damping_nspm=" + std::to_string(damping_nspm)});
+       "controller.kind=PASSIVE", "controller.passive_damping_nspm=" + std::to_string(damping_nspm)});
   EXPECT_TRUE(vehicle.ok()) << config::to_string(vehicle.errors);
   auto scenario = config::load_scenario(kDeploy + "/scenarios/boards_30kmh.pb.txt", {}, &vehicle.value);
   EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
@@ -143,7 +143,7 @@ TEST(EstimationQuality, BoardsSoftMediumStiffClearlyApart) {
 
 TEST(EstimationQuality, NoWindUpStandingAMinuteAfterConvergence) {
   auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt",
-                                             {"estimator.damper_model=LINEAR", "controller.passive_damping_nspm=1500"});
+                                             {"estimator.damper_model=LINEAR", "controller.kind=PASSIVE", "controller.passive_damping_nspm=1500"});
   ASSERT_TRUE(vehicle.ok());
   // 20 s of boards at 30 km/h, then the car stops and stands for 60 s on a
   // smooth road.
@@ -177,7 +177,8 @@ TEST(EstimationQuality, NoWindUpStandingAMinuteAfterConvergence) {
 // rigid-body equations) on the road where corner-local (4.1) is biased by
 // the body's coupling.
 TEST(EstimationQuality, VehicleLevelBodyMassWithinThreePercentOnClassCAt20mps) {
-  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+  // (4.1) and the vehicle-level equations hold for fixed damping: passive.
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt", {"controller.kind=PASSIVE"});
   ASSERT_TRUE(vehicle.ok());
   auto scenario = config::load_scenario(kDeploy + "/scenarios/iso_c_20mps.pb.txt", {}, &vehicle.value);
   ASSERT_TRUE(scenario.ok());
@@ -201,7 +202,8 @@ TEST(EstimationQuality, VehicleLevelBodyMassWithinThreePercentOnClassCAt20mps) {
 }
 
 TEST(EstimationQuality, VehicleLevelTracksAHundredKilogramLoadWithinTenSeconds) {
-  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+  // (4.1) and the vehicle-level equations hold for fixed damping: passive.
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt", {"controller.kind=PASSIVE"});
   ASSERT_TRUE(vehicle.ok());
   auto scenario = config::parse_scenario(
       "name: \"load\" duration_s: 25 speed_mps: 20 road { random { road_class: C } }\n"

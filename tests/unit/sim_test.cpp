@@ -21,8 +21,10 @@ namespace {
 
 const std::string kDeploy = SUSPENSION_DEPLOY_DIR;
 
+// The plant's tests run the passive suspension: a controller in the loop
+// would answer a fault and blur what the fault itself does.
 config::VehicleConfig vehicle(const std::string& name = "sedan") {
-  auto loaded = config::load_vehicle_config(kDeploy + "/config/" + name + ".pb.txt");
+  auto loaded = config::load_vehicle_config(kDeploy + "/config/" + name + ".pb.txt", {"controller.kind=PASSIVE"});
   EXPECT_TRUE(loaded.ok()) << config::to_string(loaded.errors);
   return loaded.value;
 }

@@ -24,4 +24,30 @@ std::vector<double> conflict_damping_points(const config::VehicleConfig& vehicle
 report::RunReport passive_conflict_curve(const config::VehicleConfig& vehicle, const config::Scenario& scenario,
                                          const ConflictOptions& options = {});
 
+// A point judged against the passive curve (piecewise linear between the
+// sweep's points). "Passive comfort at equal safety" is the best comfort
+// any passive setting on the curve reaches with a safety no worse than the
+// point's: the conservative reading (the soft branch of the curve, where
+// comfort is worse at the same safety, never flatters the controller).
+struct PassiveComparison {
+  double passive_comfort_at_safety = 0;
+  double passive_safety_at_comfort = 0;
+  double comfort_improvement = 0;  // 1 - comfort / passive_comfort_at_safety
+  double safety_improvement = 0;   // 1 - safety / passive_safety_at_comfort
+  bool safety_beyond_curve = false;   // no passive setting is this safe
+  bool comfort_beyond_curve = false;  // no passive setting is this comfortable
+};
+PassiveComparison compare_with_passive(const std::vector<report::PassivePoint>& curve, double comfort, double safety);
+
+// The passive sweep and the configured controller on the same road: the
+// report of the controlled run with passive_curve[], controlled and the
+// improvements filled in.
+report::RunReport controlled_conflict(const config::VehicleConfig& vehicle, const config::Scenario& scenario,
+                                      const ConflictOptions& options = {});
+// The same against a passive curve measured before (another vehicle
+// variant on the same road: Table 3 compares every actuator with one
+// passive car).
+report::RunReport controlled_against(const config::VehicleConfig& vehicle, const config::Scenario& scenario,
+                                     const std::vector<report::PassivePoint>& passive_curve);
+
 }  // namespace suspension::sim

@@ -1,7 +1,10 @@
 // suspension-sim: the vehicle simulator.
 //   suspension-sim [run] --config FILE --scenario FILE [--report FILE] [--trace FILE]
 //   suspension-sim conflict --config FILE --scenario FILE [--report FILE] [--points N]
-// Common options: --set path=value (vehicle config), --scenario-set path=value,
+//     (the passive curve, and the configured controller's point on it;
+//     --passive-curve REPORT takes the curve from an earlier conflict report)
+// Common options: --controller KIND (PASSIVE, SKYHOOK, SKYHOOK_ON_OFF,
+// GROUNDHOOK, HYBRID, LQ, ADAPTIVE_LQ), --set path=value (vehicle config), --scenario-set path=value,
 // --duration S, --seed N, --trace-every N, --quiet. Exit 2 on bad input, 1 on failure.
 
 #include "config/scenario_config.h"
@@ -24,7 +27,7 @@ namespace {
 
 struct Args {
   std::string command = "run";
-  std::string config, scenario, report, trace;
+  std::string config, scenario, report, trace, passive_curve;
   std::vector<std::string> sets, scenario_sets;
   int trace_every = 1;
   int points = 14;
@@ -34,7 +37,8 @@ struct Args {
 
 constexpr const char* kUsage =
     "usage: suspension-sim [run|conflict] --config FILE --scenario FILE [--report FILE]\n"
-    "         [--trace FILE] [--trace-every N] [--points N] [--set path=value]...\n"
+    "         [--trace FILE] [--trace-every N] [--points N] [--controller KIND]\n"
+    "         [--passive-curve REPORT] [--set path=value]...\n"
     "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
     "         [--log-level trace|debug|info|warn|error|off]\n";
 
@@ -81,6 +85,8 @@ Args parse(int argc, char** argv) {
     else if (flag == "--duration") args.scenario_sets.push_back("duration_s=" + value);
     else if (flag == "--seed") args.scenario_sets.push_back("seed=" + value);
     else if (flag == "--log-level") args.log_level = value;
+    else if (flag == "--controller") args.sets.push_back("controller.kind=" + value);
+    else if (flag == "--passive-curve") args.passive_curve = value;
     else usage_error("unknown option '" + flag + "'");
   }
   if (!log::parse_level(args.log_level)) usage_error("unknown log level '" + args.log_level + "'");
@@ -126,12 +132,33 @@ int run(const Args& args) {
   if (args.command == "conflict") {
     ConflictOptions options;
     options.points = args.points;
-    result = passive_conflict_curve(vehicle.value, scenario.value, options);
+    const bool passive = vehicle.value.controller().kind() == config::ControllerConfig::PASSIVE;
+    if (!args.passive_curve.empty()) {
+      if (passive) usage_error("--passive-curve places a controller on a curve; this run's controller is PASSIVE");
+      report::RunReport before;
+      read_json(args.passive_curve, before);
+      if (before.passive_curve_size() < 2) {
+        logger->error("{}: has no passive_curve (at least 2 points needed)", args.passive_curve);
+        return 2;
+      }
+      result = controlled_against(vehicle.value, scenario.value,
+                                  {before.passive_curve().begin(), before.passive_curve().end()});
+    } else {
+      result = passive ? passive_conflict_curve(vehicle.value, scenario.value, options)
+                       : controlled_conflict(vehicle.value, scenario.value, options);
+    }
     result.set_config(args.config);
     if (!args.quiet) {
       for (const auto& p : result.passive_curve()) {
         std::fprintf(stderr, "  damping %7.0f Ns/m: comfort %.4f, safety %.4f\n", p.damping_nspm(), p.comfort(),
                      p.safety());
+      }
+      if (result.has_controlled()) {
+        std::fprintf(stderr, "  %s: comfort %.4f, safety %.4f: comfort %+.1f %% at equal safety%s, safety %+.1f %% at equal comfort\n",
+                     result.controlled().controller().c_str(), result.controlled().comfort(),
+                     result.controlled().safety(), 100 * result.comfort_improvement_at_equal_safety(),
+                     result.safety_beyond_passive_curve() ? " (safer than any passive setting)" : "",
+                     100 * result.safety_improvement_at_equal_comfort());
       }
     }
   } else {

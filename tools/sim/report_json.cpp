@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace suspension::sim {
@@ -26,6 +27,21 @@ void write_json(const std::string& path, const google::protobuf::Message& messag
     if (!(out << json)) throw std::runtime_error("cannot write '" + temporary + "'");
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+}  // namespace suspension::sim
+
+namespace suspension::sim {
+
+void read_json(const std::string& path, google::protobuf::Message& message) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = true;
+  const auto status = google::protobuf::util::JsonStringToMessage(text.str(), &message, options);
+  if (!status.ok()) throw std::runtime_error("'" + path + "' is not a report: " + std::string(status.message()));
 }
 
 }  // namespace suspension::sim

@@ -12,5 +12,8 @@ namespace suspension::sim {
 std::string to_json(const google::protobuf::Message& message);
 // Writes atomically (temporary file, then rename); throws on failure.
 void write_json(const std::string& path, const google::protobuf::Message& message);
+// Reads a report written by write_json; throws with the path and the
+// parser's reason on failure. Unknown fields are ignored (newer writers).
+void read_json(const std::string& path, google::protobuf::Message& message);
 
 }  // namespace suspension::sim

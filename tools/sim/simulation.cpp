@@ -5,25 +5,38 @@
 #include <iomanip>
 
 namespace suspension::sim {
+namespace {
 
-Simulation::Simulation(const config::VehicleConfig& vehicle, const config::Scenario& scenario, SimOptions options)
-    : vehicle_(vehicle),
+// A passive run of the conflict sweep is the same vehicle with the
+// controller replaced by the fixed setting.
+config::VehicleConfig with_options(config::VehicleConfig vehicle, const SimOptions& options) {
+  if (options.passive_damping_nspm) {
+    vehicle.mutable_controller()->set_kind(config::ControllerConfig::PASSIVE);
+    vehicle.mutable_controller()->set_passive_damping_nspm(*options.passive_damping_nspm);
+  }
+  return vehicle;
+}
+
+}  // namespace
+
+Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Scenario& scenario, SimOptions options)
+    : vehicle_(with_options(vehicle_in, options)),
       scenario_(scenario),
       options_(std::move(options)),
-      dt_s_(1.0 / vehicle.sample_rate_hz()),
-      period_ns_(static_cast<std::int64_t>(std::llround(1e9 / vehicle.sample_rate_hz()))),
-      total_samples_(static_cast<std::uint64_t>(std::llround(scenario.duration_s() * vehicle.sample_rate_hz()))),
-      warmup_samples_(static_cast<std::uint64_t>(std::llround(scenario.warmup_s() * vehicle.sample_rate_hz()))),
-      car_(full_car_params(vehicle), 1.0 / vehicle.sample_rate_hz(), static_cast<int>(scenario.integrator_substeps())),
-      road_(scenario, vehicle),
-      drive_(drive_profile(scenario, vehicle)),
-      faults_(scenario, vehicle),
-      supervisor_(vehicle),
+      dt_s_(1.0 / vehicle_in.sample_rate_hz()),
+      period_ns_(static_cast<std::int64_t>(std::llround(1e9 / vehicle_in.sample_rate_hz()))),
+      total_samples_(static_cast<std::uint64_t>(std::llround(scenario.duration_s() * vehicle_in.sample_rate_hz()))),
+      warmup_samples_(static_cast<std::uint64_t>(std::llround(scenario.warmup_s() * vehicle_in.sample_rate_hz()))),
+      car_(full_car_params(vehicle_), 1.0 / vehicle_.sample_rate_hz(), static_cast<int>(scenario.integrator_substeps())),
+      road_(scenario, vehicle_),
+      drive_(drive_profile(scenario, vehicle_)),
+      faults_(scenario, vehicle_),
+      supervisor_(vehicle_),
       supervisor_every_(std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(vehicle.sample_rate_hz() / vehicle.dds().supervisor_rate_hz())))) {
-  const auto n = static_cast<std::size_t>(vehicle.corner_size());
-  for (int i = 0; i < vehicle.corner_size(); ++i) {
-    const auto& c = vehicle.corner(i);
+          1, static_cast<std::uint64_t>(std::llround(vehicle_in.sample_rate_hz() / vehicle_in.dds().supervisor_rate_hz())))) {
+  const auto n = static_cast<std::size_t>(vehicle_in.corner_size());
+  for (int i = 0; i < vehicle_in.corner_size(); ++i) {
+    const auto& c = vehicle_in.corner(i);
     tracks_.push_back(c.y_m() >= 0 ? dynamics::Track::kLeft : dynamics::Track::kRight);
     const auto sp = sensor_params(c);
     const auto base = static_cast<std::uint64_t>(i) * 3;
@@ -31,9 +44,8 @@ Simulation::Simulation(const config::VehicleConfig& vehicle, const config::Scena
                                      dynamics::Sensor(sp.wheel_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base + 1)),
                                      dynamics::Sensor(sp.deflection, dt_s_, dynamics::mix_seed(scenario.seed(), base + 2)),
                                      false});
-    corners_.emplace_back(vehicle, i);
-    if (options_.passive_damping_nspm) corners_.back().set_passive_damping(*options_.passive_damping_nspm);
-    if (options_.passive_damping_nspm) car_.damper(i).demand_damping(*options_.passive_damping_nspm);
+    corners_.emplace_back(vehicle_, i);
+    car_.damper(i).demand_damping(vehicle_.controller().passive_damping_nspm());
   }
   demands_.assign(n, corner::SupervisorDemand{});
   readings_.assign(n, corner::SensorReading{});
@@ -43,6 +55,13 @@ Simulation::Simulation(const config::VehicleConfig& vehicle, const config::Scena
   vehicle_accel_.assign(n, 0.0);
   vehicle_deflection_.assign(n, 0.0);
   corner_metrics_.assign(n, dynamics::CornerMetrics{});
+  for (const auto& c : vehicle_.corner()) {
+    const auto& d = c.damper_actuator();
+    // The valve's bandwidth; an active actuator's where it is the one commanded.
+    const double t = c.active_actuator().fitted() ? 1.0 / (2 * M_PI * c.active_actuator().bandwidth_hz())
+                                                  : d.time_constant_s() + d.dead_time_s();
+    command_stats_.emplace_back(d.damping_min_nspm(), d.damping_max_nspm(), t, dt_s_);
+  }
   if (!options_.trace_path.empty()) {
     trace_ = std::make_unique<std::ofstream>(options_.trace_path);
     if (!*trace_) throw std::runtime_error("cannot write trace '" + options_.trace_path + "'");
@@ -97,6 +116,55 @@ void fill_parameters(const corner::CornerCore& core, const dynamics::FullCar& ca
   }
   truth->set_body_mass_kg(sprung_masses[static_cast<std::size_t>(i)]);
   truth->set_spring_stiffness_npm(car.corner(i).spring_stiffness_npm);
+}
+
+void fill_controller_settings(const config::VehicleConfig& vehicle, report::ControllerSettings& out) {
+  const auto& c = vehicle.controller();
+  out.set_kind(config::ControllerConfig::Kind_Name(c.kind()));
+  out.set_passive_damping_nspm(c.passive_damping_nspm());
+  using K = config::ControllerConfig;
+  if (c.kind() == K::SKYHOOK || c.kind() == K::HYBRID) out.set_skyhook_damping_nspm(c.skyhook_damping_nspm());
+  if (c.kind() == K::GROUNDHOOK || c.kind() == K::HYBRID) out.set_groundhook_damping_nspm(c.groundhook_damping_nspm());
+  if (c.kind() == K::HYBRID) out.set_hybrid_sky_share(c.hybrid_sky_share());
+  if (c.kind() == K::LQ || c.kind() == K::ADAPTIVE_LQ) {
+    out.set_lq_weight_body_accel(c.lq_weight_body_accel());
+    out.set_lq_weight_tyre_load(c.lq_weight_tyre_load());
+    out.set_lq_weight_deflection(c.lq_weight_deflection());
+    out.set_lq_weight_force(c.lq_weight_force());
+  }
+  const auto& first = vehicle.corner(0);
+  const auto& d = first.damper_actuator();
+  out.set_sum_time_constant_s(d.time_constant_s() + d.dead_time_s());
+  out.set_damping_min_nspm(d.damping_min_nspm());
+  out.set_damping_max_nspm(d.damping_max_nspm());
+  std::string actuators = d.kind() == config::DamperActuator::SEMI_ACTIVE ? "semi-active damper" : "passive damper";
+  if (first.variable_spring().fitted()) actuators += " + variable spring";
+  if (first.active_actuator().fitted()) actuators += " + active actuator";
+  out.set_actuators(actuators);
+}
+
+void fill_control(const control::CornerController& controller, const CommandStats& stats, report::CornerControl& out) {
+  if (controller.kind() == config::ControllerConfig::LQ || controller.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
+    for (int k = 0; k < 4; ++k) out.add_lq_gain(controller.design().gain(0, k));
+  }
+  out.set_design_body_mass_kg(controller.adaptation().design_body_mass_kg);
+  out.set_redesigns(static_cast<std::uint32_t>(controller.adaptation().redesigns));
+  out.set_fade(controller.fade_estimator().fade());
+  if (stats.samples() == 0) return;
+  out.set_damping_command_min_nspm(stats.damping_min_nspm());
+  out.set_damping_command_max_nspm(stats.damping_max_nspm());
+  if (controller.params().active_fitted) {
+    out.set_active_force_max_abs_n(stats.active_max_abs_n());
+    out.set_actuator_power_mean_w(stats.active_power_mean_w());
+  }
+  if (controller.params().spring_fitted) {
+    out.set_spring_stiffness_min_npm(stats.spring_min_npm());
+    out.set_spring_stiffness_max_npm(stats.spring_max_npm());
+  }
+  out.set_damping_reversal_rate_hz(stats.reversal_rate_hz());
+  out.set_command_power_above_bandwidth(stats.power_above_bandwidth());
+  out.set_limit_violations(static_cast<double>(stats.violations()));
+  out.set_damper_power_mean_w(stats.damper_power_mean_w());
 }
 
 }  // namespace
@@ -170,6 +238,11 @@ void Simulation::accumulate_metrics() {
     const auto& c = car_.corner(static_cast<int>(i));
     corner_metrics_[i].add(c.body_accel_mps2, c.tyre_dynamic_n, car_.static_load_n(static_cast<int>(i)),
                            c.deflection_m, c.lifted, dt_s_);
+    const auto& cc = vehicle_.corner(static_cast<int>(i));
+    command_stats_[i].add(commands_[i].damping_demand_nspm, commands_[i].active_force_n,
+                          commands_[i].spring_stiffness_demand_npm, c.damper_force_n * c.deflection_velocity_mps,
+                          c.active_power_w, cc.active_actuator().force_limit_n(),
+                          cc.variable_spring().stiffness_min_npm(), cc.variable_spring().stiffness_max_npm());
     power += c.active_power_w;
   }
   const auto& b = car_.body();
@@ -224,8 +297,10 @@ report::RunReport Simulation::report() const {
   r.set_samples(sample_);
   r.set_sample_rate_hz(vehicle_.sample_rate_hz());
   r.set_integrator_substeps(scenario_.integrator_substeps());
-  r.set_controller("PASSIVE");
-  r.set_passive_damping_nspm(corners_.front().params().passive_damping_nspm);
+  const auto& cc = vehicle_.controller();
+  r.set_controller(config::ControllerConfig::Kind_Name(cc.kind()));
+  r.set_passive_damping_nspm(cc.passive_damping_nspm());
+  fill_controller_settings(vehicle_, *r.mutable_controller_settings());
   double comfort_sq = 0, safety_sq = 0;
   std::uint64_t count = 0;
   const std::vector<double> sprung_masses = car_.static_sprung_masses_kg();
@@ -250,6 +325,7 @@ report::RunReport Simulation::report() const {
       v->set_friction_rebound_n(d.friction_rebound_n);
       v->set_body_mass_kg(supervisor_.corner_body_mass_kg(static_cast<int>(i)));
     }
+    fill_control(corners_[i].controller(), command_stats_[i], *c->mutable_control());
     c->set_estimator_updates_share(sample_ > 0 ? static_cast<double>(corners_[i].estimator().estimates().updates) /
                                                      static_cast<double>(sample_)
                                                : 0.0);
@@ -291,7 +367,9 @@ void Simulation::write_trace_header() {
                              "tyre_dynamic_n", "damper_force_n", "damping_nspm", "lifted", "meas_body_accel_mps2",
                              "meas_wheel_accel_mps2", "meas_deflection_m", "cmd_damping_nspm",
                              "est_damping_compression_nspm", "est_damping_rebound_nspm", "est_body_mass_kg",
-                             "est_excitation"}) {
+                             "est_excitation", "body_velocity_mps", "obs_body_velocity_mps",
+                             "obs_deflection_velocity_mps", "obs_tyre_deflection_m", "obs_suspension_force_n",
+                             "cmd_active_force_n", "cmd_spring_stiffness_npm", "ctl_fade"}) {
       out << ',' << id << '_' << name;
     }
   }
@@ -314,6 +392,10 @@ void Simulation::write_trace_row() {
     const auto& e = corners_[i].estimator().estimates();
     out << ',' << e.parameters.damping_compression_nspm << ',' << e.parameters.damping_rebound_nspm << ','
         << e.body_mass_fused_kg << ',' << static_cast<int>(e.excitation);
+    const auto& o = corners_[i].controller().states();
+    out << ',' << c.body_velocity_mps << ',' << o.body_velocity_mps << ',' << o.deflection_velocity_mps << ','
+        << o.tyre_deflection_m << ',' << o.suspension_force_n << ',' << commands_[i].active_force_n << ','
+        << commands_[i].spring_stiffness_demand_npm << ',' << corners_[i].controller().fade_estimator().fade();
   }
   out << '\n';
 }

@@ -7,6 +7,7 @@
 #include "dynamics/drive_profile.h"
 #include "dynamics/full_car.h"
 #include "dynamics/ride_metrics.h"
+#include "sim/command_stats.h"
 #include "sim/fault_injector.h"
 #include "sim/plant_builder.h"
 #include "supervisor/core/supervisor_core.h"
@@ -90,6 +91,7 @@ class Simulation {
   std::vector<double> vehicle_accel_, vehicle_deflection_;  // every corner's sample, for the supervisor
 
   std::vector<dynamics::CornerMetrics> corner_metrics_;
+  std::vector<CommandStats> command_stats_;
   dynamics::VehicleMetrics vehicle_metrics_;
   double wall_time_s_ = 0;
 

@@ -41,7 +41,9 @@ estimation::CornerEstimatorParams estimator_params(const config::VehicleConfig& 
 CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
     : params_(make_params(vehicle, corner_index)),
       current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())),
-      estimator_(estimator_params(vehicle, corner_index)) {}
+      estimator_(estimator_params(vehicle, corner_index)),
+      controller_(control::corner_controller_params(
+          vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])) {}
 
 ActuatorCommand CornerCore::damping_command(const SensorReading& reading, ActuatorMode mode,
                                             double damping_nspm) const {
@@ -62,14 +64,37 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
   if (signals_valid) {
     const double wheel = (reading.validity & kWheelAccelValid) != 0 ? reading.wheel_accel_mps2
                                                                      : std::numeric_limits<double>::quiet_NaN();
+    // (4.1) holds for a fixed damper: while the controller moves the valve
+    // the dynamic estimator would fit an average, so it waits, and the body
+    // mass comes from the static source alone (the controller's
+    // adaptation uses it).
+    const bool damping_varies = controller_.kind() != config::ControllerConfig::PASSIVE ||
+                                (demand.valid && std::isfinite(demand.force_demand_n) && demand.force_demand_n != 0);
     estimator_.step(reading.body_accel_mps2, wheel, reading.deflection_m, vehicle_speed_mps,
-                    static_cast<double>(reading.sample_time_ns) * 1e-9);
+                    static_cast<double>(reading.sample_time_ns) * 1e-9, damping_varies);
   }
-  if (!signals_valid || (demand.valid && demand.fail_safe)) {
-    if (!signals_valid) ++invalid_samples_;
+  if (!signals_valid) {
+    ++invalid_samples_;
     return damping_command(reading, ActuatorMode::kFailSafe, params_.fail_safe_damping_nspm);
   }
-  return damping_command(reading, ActuatorMode::kPassive, params_.passive_damping_nspm);
+  control::ControlInputs in;
+  in.deflection_m = reading.deflection_m;
+  in.body_accel_mps2 = reading.body_accel_mps2;
+  in.body_mass_estimate_kg = estimator_.estimates().body_mass_fused_kg;
+  if (demand.valid) {
+    in.supervisor_force_n = std::isfinite(demand.force_demand_n) ? demand.force_demand_n : 0.0;
+    in.supervisor_damping_nspm = demand.damping_demand_nspm;
+    in.fail_safe = demand.fail_safe;
+  }
+  in.fail_safe_damping_nspm = params_.fail_safe_damping_nspm;
+  const control::ControlOutputs out = controller_.step(in, static_cast<double>(reading.sample_time_ns) * 1e-9);
+  const bool passive = controller_.kind() == config::ControllerConfig::PASSIVE && in.supervisor_force_n == 0;
+  ActuatorCommand command =
+      damping_command(reading, in.fail_safe ? ActuatorMode::kFailSafe : passive ? ActuatorMode::kPassive : ActuatorMode::kNormal,
+                      out.damping_nspm);
+  if (params_.active_fitted) command.active_force_n = out.active_force_n;
+  command.spring_stiffness_demand_npm = out.spring_stiffness_npm;
+  return command;
 }
 
 }  // namespace suspension::corner

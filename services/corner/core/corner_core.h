@@ -1,11 +1,13 @@
 #pragma once
 // One corner's pipeline: signal checks -> state filter -> estimator ->
 // controller -> diagnosis -> fault states (ARCHITECTURE.md). It grows with
-// the control and diagnosis issues; today it filters and estimates
-// (common/estimation) and commands the passive suspension: a fixed damping
-// demand, or the fail-safe damping when the corner's signals are not valid
-// (ARCHITECTURE.md rule 4).
+// the diagnosis issue; today it filters and estimates (common/estimation),
+// controls (common/control: the configured feedback law merged with the
+// supervisor's demand, realised with the corner's actuators) and falls back
+// to the fail-safe damping when the corner's signals are not valid or the
+// supervisor says so (ARCHITECTURE.md rule 4).
 
+#include "control/corner_controller.h"
 #include "corner/core/corner_io.h"
 #include "dynamics/current_map.h"
 #include "estimation/corner_estimator.h"
@@ -35,9 +37,9 @@ class CornerCore {
 
   const estimation::CornerEstimator& estimator() const { return estimator_; }
 
+  const control::CornerController& controller() const { return controller_; }
+
   const CornerCoreParams& params() const { return params_; }
-  // The passive setting (the conflict-diagram sweep moves it).
-  void set_passive_damping(double damping_nspm) { params_.passive_damping_nspm = damping_nspm; }
   std::uint64_t invalid_samples() const { return invalid_samples_; }
 
  private:
@@ -46,6 +48,7 @@ class CornerCore {
   CornerCoreParams params_;
   dynamics::CurrentMap current_map_;
   estimation::CornerEstimator estimator_;
+  control::CornerController controller_;
   std::uint64_t invalid_samples_ = 0;
 };
 
