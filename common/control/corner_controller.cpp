@@ -69,6 +69,7 @@ CornerController::CornerController(const CornerControllerParams& params)
       observer_(params.observer),
       damper_(params.damper, params.config.passive_damping_nspm()),
       spring_(params.spring),
+      command_filter_(params.config.command_filter_time_constant_s(), params.dt_s, params.config.passive_damping_nspm()),
       fade_(fade_params(params)),
       deflection_mean_alpha_(1.0 - std::exp(-params.dt_s / params.config.deflection_mean_time_constant_s())),
       adaptive_(params.config.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
@@ -196,6 +197,7 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
   const double ddot = states_.deflection_velocity_mps;
   if (in.fail_safe) {
     out.damping_nspm = damper_.damping(in.fail_safe_damping_nspm);
+    command_filter_.reset(out.damping_nspm);  // at once, not filtered
     out.desired_force_n = out.damping_nspm * ddot;
     if (params_.active_fitted) out.active_force_n = 0;
     if (params_.spring_fitted) out.spring_stiffness_npm = spring_.stiffness_for_gain(0);
@@ -233,6 +235,11 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
   if (std::isfinite(in.supervisor_damping_nspm)) {
     out.damping_nspm = damper_.damping(std::max(out.damping_nspm * out.fade, in.supervisor_damping_nspm), out.fade);
   }
+  // Sample-to-sample jitter of (5.4) (noise in Ddot near its zero crossings)
+  // is faster than any valve follows; a short low-pass keeps the switching
+  // and drops the jitter. It averages values inside the range: no limit
+  // can be crossed.
+  out.damping_nspm = command_filter_.step(out.damping_nspm);
   fade_.update(out.damping_nspm, measured_force_n, now.deflection_velocity_mps);
   return out;
 }

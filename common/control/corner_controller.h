@@ -32,6 +32,7 @@
 #include "control/quarter_car_design.h"
 #include "control/realisation.h"
 #include "control/suspension_observer.h"
+#include "dynamics/lag.h"
 
 #include "suspension/vehicle_config.pb.h"
 
@@ -115,6 +116,7 @@ class CornerController {
   Eigen::Matrix<double, 1, 4> current_gain_ = Eigen::Matrix<double, 1, 4>::Zero();
   SemiActiveRealisation damper_;
   SpringRealisation spring_;
+  dynamics::FirstOrderLag command_filter_;
   FadeEstimator fade_;
   AdaptationState adaptation_;
   double deflection_mean_m_ = 0;

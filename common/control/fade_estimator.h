@@ -25,7 +25,9 @@ struct FadeEstimatorParams {
   double initial_damping_nspm = 1500;
   double forgetting_factor = 0.9999;
   double min_deflection_velocity_mps = 0.02;  // below this the damper may stick
-  double min_fade = 0.3, max_fade = 2.0;       // plausible range of s
+  // Plausible range of s: a damper wears, it does not grow stronger; an
+  // estimate above 1 is the regression's error and is not compensated.
+  double min_fade = 0.3, max_fade = 1.0;
   // The regression is biased by what the rest of the body passes to this
   // corner (a few per cent to 10 %, fixed for a given car): s is judged
   // against the value learned over the first reference_updates updates,

@@ -3,3 +3,8 @@ suspension_unit_test(estimation_quality_test
   SOURCES estimation_quality_test.cpp
   LIBS suspension::sim suspension::estimation)
 target_compile_definitions(estimation_quality_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+
+suspension_unit_test(control_quality_test
+  SOURCES control_quality_test.cpp
+  LIBS suspension::sim)
+target_compile_definitions(control_quality_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")

@@ -35,6 +35,7 @@ class CommandStats {
       active_max_abs_ = std::max(active_max_abs_, std::abs(active_force_n));
       if (std::abs(active_force_n) > active_limit_n * (1 + 1e-9)) ++violations_;
       active_power_sum_ += active_power_w;
+      active_power_abs_sum_ += std::abs(active_power_w);
     }
     if (std::isfinite(spring_npm)) {
       spring_min_ = std::min(spring_min_, spring_npm);
@@ -77,6 +78,9 @@ class CommandStats {
   }
   double damper_power_mean_w() const { return samples_ > 0 ? damper_power_sum_ / static_cast<double>(samples_) : 0; }
   double active_power_mean_w() const { return samples_ > 0 ? active_power_sum_ / static_cast<double>(samples_) : 0; }
+  double active_power_abs_mean_w() const {
+    return samples_ > 0 ? active_power_abs_sum_ / static_cast<double>(samples_) : 0;
+  }
 
  private:
   double min_limit_ = 0, max_limit_ = 1;
@@ -85,7 +89,7 @@ class CommandStats {
   double damping_min_ = std::numeric_limits<double>::infinity(), damping_max_ = -std::numeric_limits<double>::infinity();
   double active_max_abs_ = 0;
   double spring_min_ = std::numeric_limits<double>::infinity(), spring_max_ = -std::numeric_limits<double>::infinity();
-  double damper_power_sum_ = 0, active_power_sum_ = 0;
+  double damper_power_sum_ = 0, active_power_sum_ = 0, active_power_abs_sum_ = 0;
   double previous_ = 0, swing_ = 0, high_pass_ = 0, high_sq_ = 0, sum_ = 0, sum_sq_ = 0;
   int direction_ = 0;
 };

@@ -156,6 +156,7 @@ void fill_control(const control::CornerController& controller, const CommandStat
   if (controller.params().active_fitted) {
     out.set_active_force_max_abs_n(stats.active_max_abs_n());
     out.set_actuator_power_mean_w(stats.active_power_mean_w());
+    out.set_actuator_power_abs_mean_w(stats.active_power_abs_mean_w());
   }
   if (controller.params().spring_fitted) {
     out.set_spring_stiffness_min_npm(stats.spring_min_npm());

@@ -1,0 +1,174 @@
+// Control quality against the passive conflict curve (REFERENCE.md
+// sections 3 and 5), full car, sensor noise, the observer's states (never
+// truth), valve lag and dead time, ISO 8608 class C at 20 m/s. Each check
+// is a number the control note and tools/control-sweeps report; the
+// bounds sit under the measured values with the margin a seed change
+// moves them, never at the wish where it was not reached.
+
+#include "config/scenario_config.h"
+#include "config/vehicle_config.h"
+#include "sim/conflict.h"
+#include "sim/simulation.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace suspension {
+namespace {
+
+const std::string kDeploy = SUSPENSION_DEPLOY_DIR;
+const std::vector<std::string> kCorners = {"FL", "FR", "RL", "RR"};
+
+config::VehicleConfig sedan(std::vector<std::string> overrides = {}) {
+  auto loaded = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt", overrides);
+  EXPECT_TRUE(loaded.ok()) << config::to_string(loaded.errors);
+  return loaded.value;
+}
+
+config::Scenario class_c(const config::VehicleConfig& vehicle, const std::string& extra = "",
+                         const std::vector<std::string>& overrides = {}) {
+  auto loaded = config::parse_scenario(
+      "name: 'control_c' duration_s: 30 seed: 1 speed_mps: 20 road { random { road_class: C } } " + extra,
+      "control_quality", overrides, &vehicle);
+  EXPECT_TRUE(loaded.ok()) << config::to_string(loaded.errors);
+  return loaded.value;
+}
+
+std::vector<std::string> per_corner(const std::string& field, const std::string& value) {
+  std::vector<std::string> out;
+  for (const auto& c : kCorners) out.push_back("corner[" + c + "]." + field + "=" + value);
+  return out;
+}
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+double total_violations(const report::RunReport& r) {
+  double v = 0;
+  for (const auto& c : r.corners()) v += c.control().limit_violations();
+  return v;
+}
+
+class ControlQuality : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const auto vehicle = sedan({"controller.kind=PASSIVE"});
+    const auto curve = sim::passive_conflict_curve(vehicle, class_c(vehicle));
+    passive_ = new std::vector<report::PassivePoint>(curve.passive_curve().begin(), curve.passive_curve().end());
+  }
+  static void TearDownTestSuite() { delete passive_; }
+  static report::RunReport against_passive(const config::VehicleConfig& vehicle) {
+    return sim::controlled_against(vehicle, class_c(vehicle), *passive_);
+  }
+  static std::vector<report::PassivePoint>* passive_;
+};
+std::vector<report::PassivePoint>* ControlQuality::passive_ = nullptr;
+
+TEST_F(ControlQuality, SemiActiveLqBeatsThePassiveCurveWithinItsLimits) {
+  const auto r = against_passive(sedan({"controller.kind=LQ"}));
+  std::printf("semi-active LQ, T_S 10 ms: comfort %.4f safety %.4f, %+.1f %% comfort at equal safety\n",
+              r.vehicle().comfort(), r.vehicle().safety(), 100 * r.comfort_improvement_at_equal_safety());
+  EXPECT_EQ(r.controller(), "LQ");
+  EXPECT_EQ(r.controller_settings().kind(), "LQ");
+  EXPECT_NEAR(r.controller_settings().sum_time_constant_s(), 0.010, 1e-12);
+  // Measured 18-19 % (the paper: about 20 % at 10 ms); the 25 % is
+  // not reached, see the control note.
+  EXPECT_GT(r.comfort_improvement_at_equal_safety(), 0.15);
+  // Its comfort is beyond any passive setting's; its safety within 5 % of
+  // the most comfortable passive setting's.
+  EXPECT_GT(r.safety_improvement_at_equal_comfort(), -0.05);
+  EXPECT_EQ(total_violations(r), 0.0);
+  for (const auto& c : r.corners()) {
+    EXPECT_GE(c.control().damping_command_min_nspm(), 100.0);
+    EXPECT_LE(c.control().damping_command_max_nspm(), 5000.0);
+    EXPECT_EQ(c.control().lq_gain_size(), 4);
+  }
+}
+
+TEST_F(ControlQuality, ComfortGainFallsWithTheSumTimeConstant) {
+  // Fig. 11a: 0/10/20/30 ms, paper 32/20/14/11 %.
+  std::vector<double> gains;
+  for (double ts : {0.0, 0.010, 0.020, 0.030}) {
+    const double dead = ts > 0 ? 0.002 : 0.0;
+    auto overrides = with(per_corner("damper_actuator.time_constant_s", std::to_string(ts - dead)),
+                          per_corner("damper_actuator.dead_time_s", std::to_string(dead)));
+    overrides.push_back("controller.kind=LQ");
+    overrides.push_back("controller.prediction_horizon_s=" + std::to_string(ts / 2));
+    const auto r = against_passive(sedan(overrides));
+    gains.push_back(r.comfort_improvement_at_equal_safety());
+    std::printf("T_S %2.0f ms: %+.1f %%\n", 1000 * ts, 100 * gains.back());
+    EXPECT_EQ(total_violations(r), 0.0);
+  }
+  for (std::size_t k = 1; k < gains.size(); ++k) EXPECT_LT(gains[k], gains[k - 1] - 0.03) << k;
+  EXPECT_GT(gains[0], 0.22);
+}
+
+TEST_F(ControlQuality, ActiveSuspensionBeatsSemiActiveAndReportsItsPower) {
+  auto overrides = per_corner("active_actuator.fitted", "true");
+  overrides.insert(overrides.end(), {"controller.kind=LQ", "controller.passive_damping_nspm=300",
+                                     "controller.lq_weight_deflection=100"});
+  const auto active = against_passive(sedan(overrides));
+  const auto semi = against_passive(sedan({"controller.kind=LQ"}));
+  std::printf("active: %+.1f %%, semi-active %+.1f %%\n", 100 * active.comfort_improvement_at_equal_safety(),
+              100 * semi.comfort_improvement_at_equal_safety());
+  EXPECT_GT(active.comfort_improvement_at_equal_safety(), semi.comfort_improvement_at_equal_safety() + 0.1);
+  for (const auto& c : active.corners()) {
+    EXPECT_GT(c.control().actuator_power_abs_mean_w(), 1.0);
+    EXPECT_LE(c.control().active_force_max_abs_n(), 3000.0);
+  }
+  EXPECT_EQ(total_violations(active), 0.0);
+}
+
+TEST(ControlAdaptation, TracksTheBodyMassAndKeepsItsGain) {
+  // +30 % body mass at 10 s, metrics from 20 s; each run is judged
+  // against the passive curve of the car as it is after the change.
+  const auto nominal_vehicle = sedan();
+  const auto nominal = sim::controlled_conflict(nominal_vehicle, class_c(nominal_vehicle, "warmup_s: 20"));
+  const auto loaded_vehicle = sedan();
+  sim::Simulation probe(loaded_vehicle, class_c(loaded_vehicle, "", {"duration_s=0.01"}));
+  const auto masses = probe.car().static_sprung_masses_kg();
+  std::string faults = "warmup_s: 20 ";
+  for (std::size_t i = 0; i < kCorners.size(); ++i) {
+    faults += "fault { corner: '" + kCorners[i] + "' type: BODY_MASS_CHANGE start_s: 10 magnitude: " +
+              std::to_string(0.3 * masses[i]) + " } ";
+  }
+  const auto adaptive = sim::controlled_conflict(loaded_vehicle, class_c(loaded_vehicle, faults));
+  std::printf("adaptive LQ: nominal %+.1f %%, +30 %% mass %+.1f %%\n",
+              100 * nominal.comfort_improvement_at_equal_safety(), 100 * adaptive.comfort_improvement_at_equal_safety());
+  EXPECT_GT(adaptive.comfort_improvement_at_equal_safety(), 0.9 * nominal.comfort_improvement_at_equal_safety());
+  for (int i = 0; i < adaptive.corners_size(); ++i) {
+    const auto& c = adaptive.corners(i);
+    EXPECT_GE(c.control().redesigns(), 1u) << c.id();
+    EXPECT_NEAR(c.control().design_body_mass_kg(), 1.3 * masses[static_cast<std::size_t>(i)],
+                0.03 * 1.3 * masses[static_cast<std::size_t>(i)])
+        << c.id();
+  }
+}
+
+TEST(ControlAdaptation, FadeCompensationHoldsTheOperatingPoint) {
+  // -30 % damping on every corner at 10 s. The fixed LQ drifts to a softer
+  // car (less safe); the parameter feedback restores the designed point.
+  const std::string faded = "warmup_s: 20 fault { corner: 'FL' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
+                            "fault { corner: 'FR' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
+                            "fault { corner: 'RL' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
+                            "fault { corner: 'RR' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 }";
+  const auto adaptive_vehicle = sedan({"controller.kind=ADAPTIVE_LQ"});
+  const auto fixed_vehicle = sedan({"controller.kind=LQ"});
+  const auto nominal = sim::Simulation(adaptive_vehicle, class_c(adaptive_vehicle, "warmup_s: 20")).run();
+  const auto adaptive = sim::Simulation(adaptive_vehicle, class_c(adaptive_vehicle, faded)).run();
+  const auto fixed = sim::Simulation(fixed_vehicle, class_c(fixed_vehicle, faded)).run();
+  std::printf("safety nominal %.4f, faded: adaptive %.4f, fixed %.4f\n", nominal.vehicle().safety(),
+              adaptive.vehicle().safety(), fixed.vehicle().safety());
+  for (const auto& c : adaptive.corners()) EXPECT_NEAR(c.control().fade(), 0.7, 0.1) << c.id();
+  EXPECT_LT(adaptive.vehicle().safety(), 1.03 * nominal.vehicle().safety());
+  EXPECT_GT(fixed.vehicle().safety(), 1.08 * nominal.vehicle().safety());
+  EXPECT_NEAR(adaptive.vehicle().comfort(), nominal.vehicle().comfort(), 0.05 * nominal.vehicle().comfort());
+}
+
+}  // namespace
+}  // namespace suspension
