@@ -24,6 +24,25 @@ head -1 "$out/trace.csv" | grep -q "FL_meas_body_accel_mps2" || fail "trace head
 "$sim" conflict --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_c_20mps.pb.txt" \
   --duration 5 --points 4 --report "$out/conflict.json" --quiet
 [ "$(grep -c '"damping_nspm"' "$out/conflict.json")" -eq 4 ] || fail "conflict report lacks 4 passive points"
+# The configured controller (ADAPTIVE_LQ) is placed on the curve.
+for key in '"controlled": {' '"controller": "ADAPTIVE_LQ"' '"comfort_improvement_at_equal_safety"' \
+           '"controller_settings"' '"sum_time_constant_s": 0.01' '"lq_gain"' '"limit_violations": 0'; do
+  grep -qF "$key" "$out/conflict.json" || fail "conflict report lacks $key"
+done
+# --controller picks another law; --passive-curve reuses the curve measured above.
+"$sim" conflict --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_c_20mps.pb.txt" \
+  --duration 5 --controller SKYHOOK --passive-curve "$out/conflict.json" --report "$out/sky.json" --quiet
+grep -qF '"controller": "SKYHOOK"' "$out/sky.json" || fail "--controller SKYHOOK not used"
+[ "$(grep -c '"damping_nspm"' "$out/sky.json")" -eq 4 ] || fail "--passive-curve did not carry the 4 points"
+# An unknown controller is a bad override, exit 2, naming it.
+set +e
+"$sim" conflict --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_c_20mps.pb.txt" \
+  --controller FUZZY --report "$out/fuzzy.json" 2> "$out/err.txt"
+code=$?
+set -e
+[ $code -eq 2 ] || fail "unknown controller exit $code"
+grep -q "controller.kind" "$out/err.txt" || fail "controller error: $(cat "$out/err.txt")"
+[ ! -e "$out/fuzzy.json" ] || fail "a report was written for an unknown controller"
 
 # --set changes the vehicle; a bad value is rejected with its source.
 if "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_c_20mps.pb.txt" \

@@ -9,3 +9,8 @@ suspension_warnings(bench_dynamics)
 add_executable(bench_estimation bench_estimation.cpp)
 target_link_libraries(bench_estimation PRIVATE suspension::estimation benchmark::benchmark)
 suspension_warnings(bench_estimation)
+
+add_executable(bench_control bench_control.cpp)
+target_link_libraries(bench_control PRIVATE suspension::control suspension::corner_core benchmark::benchmark)
+target_compile_definitions(bench_control PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+suspension_warnings(bench_control)
