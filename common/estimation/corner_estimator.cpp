@@ -72,6 +72,7 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   if (std::abs(s.deflection_velocity_mps) < c.stick_velocity_mps()) last_stick_s_ = t_s;
   const bool sticking = t_s - last_stick_s_ < c.stick_hold_s();
   out_.excitation = excitation_.update(state_body_.value(), state_deflection_.value(), speed_mps, blocked);
+  out_.excited = excitation_.excited();
   if (out_.excitation == Excitation::kOk && !sticking) {
     // Wind-up guard: forget only while every direction keeps information.
     const double forgetting =

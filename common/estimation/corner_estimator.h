@@ -38,6 +38,7 @@ struct CornerEstimates {
   double body_mass_static_kg = kUnknown;
   double body_mass_std_kg = kUnknown;
   Excitation excitation = Excitation::kLow;
+  bool excited = false;  // signals excited and moving, updates withheld or not
   std::uint64_t updates = 0;
   // settling (SettleTracker) of damping per side and of the body mass
   bool damping_settled = false;

@@ -33,6 +33,8 @@ class ExcitationIndicator {
     accel_.add(body_accel_mps2, alpha_);
     deflection_.add(deflection_m, alpha_);
     const bool slow = std::isfinite(speed_mps) && speed_mps < params_.min_speed_mps;
+    excited_ = !slow && accel_.std() >= params_.min_body_accel_std_mps2 &&
+               deflection_.std() >= params_.min_deflection_std_m;
     if (blocked || slow) {
       state_ = Excitation::kBlocked;
     } else if (accel_.std() >= params_.min_body_accel_std_mps2 && deflection_.std() >= params_.min_deflection_std_m) {
@@ -44,6 +46,9 @@ class ExcitationIndicator {
   }
 
   Excitation state() const { return state_; }
+  // Moving and excited, whether or not updates are withheld (diagnosis
+  // learns and tests on this).
+  bool excited() const { return excited_; }
   double body_accel_std() const { return accel_.std(); }
   double deflection_std() const { return deflection_.std(); }
 
@@ -62,6 +67,7 @@ class ExcitationIndicator {
   double alpha_ = 1.0;
   Moments accel_, deflection_;
   Excitation state_ = Excitation::kLow;
+  bool excited_ = false;
 };
 
 }  // namespace suspension::estimation

@@ -23,6 +23,9 @@ struct RegressionSignals {
   double deflection_velocity_mps = 0; // Ddot, > 0 compression
   double deflection_accel_mps2 = 0;   // D''
   double body_accel_mps2 = 0;         // zB'' (or zW'' - D'' for (4.4))
+  // Commanded damping over the nominal one (the diagnosis form under a
+  // semi-active controller; 1 for a fixed damper).
+  double damping_ratio = 1;
 };
 
 inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
@@ -159,7 +162,10 @@ struct NonlinearDamperModel {
 };
 
 // Diagnosis form (Table 4): mB zB'' = cB D + dB_side Ddot + Fgl_side with
-// mB known; theta = [cB dB1 dB2 Fgl1 Fgl2] in physical units already.
+// mB known; theta = [cB dB1 dB2 Fgl1 Fgl2] in physical units already. Under
+// a semi-active controller the valve's damping is known up to its scale:
+// the Ddot column is weighted by damping_ratio (commanded / nominal), so
+// dB_side is the damping the damper delivers at the nominal command.
 struct DiagnosisModel {
   static constexpr int kParams = 5;
   using Vector = Eigen::Matrix<double, kParams, 1>;
@@ -168,11 +174,12 @@ struct DiagnosisModel {
   double output(const RegressionSignals& s) const { return body_mass_kg * s.body_accel_mps2; }
   Vector regressor(const RegressionSignals& s) const {
     const double v = s.deflection_velocity_mps;
+    const double weighted = v * s.damping_ratio;
     Vector psi;
     if (v >= 0) {
-      psi << s.deflection_m, v, 0, 1, 0;
+      psi << s.deflection_m, weighted, 0, 1, 0;
     } else {
-      psi << s.deflection_m, 0, v, 0, 1;
+      psi << s.deflection_m, 0, weighted, 0, 1;
     }
     return psi;
   }

@@ -2,6 +2,8 @@
 
 #include "config/vehicle_config.h"
 
+#include <algorithm>
+
 namespace suspension::sim {
 namespace {
 
@@ -32,6 +34,14 @@ void FaultInjector::update(double t_s, dynamics::FullCar& car, std::vector<Corne
       injection.started_s = t_s;
       apply(injection, true, car, sensors);
     }
+    if (injection.active && injection.fault.type() == config::BODY_MASS_CHANGE && injection.fault.ramp_s() > 0) {
+      const double share = std::min(1.0, (t_s - injection.started_s) / injection.fault.ramp_s());
+      const double target = share * injection.fault.magnitude();
+      if (target != injection.applied_mass_kg) {
+        car.add_mass(injection.corner, target - injection.applied_mass_kg);
+        injection.applied_mass_kg = target;
+      }
+    }
     if (injection.active && injection.fault.has_end_s() && t_s >= injection.fault.end_s()) {
       injection.active = false;
       injection.done = true;
@@ -41,7 +51,7 @@ void FaultInjector::update(double t_s, dynamics::FullCar& car, std::vector<Corne
   }
 }
 
-void FaultInjector::apply(const Injection& injection, bool on, dynamics::FullCar& car,
+void FaultInjector::apply(Injection& injection, bool on, dynamics::FullCar& car,
                           std::vector<CornerSensors>& sensors) {
   const auto& f = injection.fault;
   const int i = injection.corner;
@@ -66,7 +76,11 @@ void FaultInjector::apply(const Injection& injection, bool on, dynamics::FullCar
     case config::DAMPING_CHANGE: car.damper(i).scale_damping(on ? m : 1.0); break;
     case config::FRICTION_INCREASE: car.damper(i).add_friction(on ? m : 0.0); break;
     case config::SPRING_STIFFNESS_CHANGE: car.scale_spring(i, on ? m : 1.0); break;
-    case config::BODY_MASS_CHANGE: car.add_mass(i, on ? m : -m); break;
+    case config::BODY_MASS_CHANGE:
+      if (on && f.ramp_s() > 0) break;  // placed gradually by update()
+      car.add_mass(i, on ? m - injection.applied_mass_kg : -injection.applied_mass_kg);
+      injection.applied_mass_kg = on ? m : 0.0;
+      break;
     case config::ACTUATOR_STUCK: car.damper(i).set_stuck(on); break;
     case config::ACTUATOR_SLOW: car.damper(i).scale_time_constant(on ? m : 1.0); break;
     default: break;  // not injectable; rejected by config validation

@@ -34,8 +34,9 @@ class FaultInjector {
     bool active = false;
     bool done = false;
     double started_s = -1, ended_s = -1;
+    double applied_mass_kg = 0;  // BODY_MASS_CHANGE placed so far
   };
-  void apply(const Injection& injection, bool on, dynamics::FullCar& car, std::vector<CornerSensors>& sensors);
+  void apply(Injection& injection, bool on, dynamics::FullCar& car, std::vector<CornerSensors>& sensors);
 
   std::vector<Injection> injections_;
 };

@@ -55,6 +55,7 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
   vehicle_accel_.assign(n, 0.0);
   vehicle_deflection_.assign(n, 0.0);
   corner_metrics_.assign(n, dynamics::CornerMetrics{});
+  seen_confirmations_.assign(n, std::vector<std::uint32_t>(diagnosis::CornerDiagnosis::kTypes.size(), 0));
   for (const auto& c : vehicle_.corner()) {
     const auto& d = c.damper_actuator();
     // The valve's bandwidth; an active actuator's where it is the one commanded.
@@ -232,6 +233,19 @@ void Simulation::run_cores(std::int64_t time_ns) {
   }
 }
 
+void Simulation::watch_diagnosis() {
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    if (!corners_[i].faults_changed()) continue;
+    const auto& faults = corners_[i].diagnosis().faults();
+    for (std::size_t k = 0; k < faults.size(); ++k) {
+      if (faults[k].confirmations() > seen_confirmations_[i][k]) {
+        seen_confirmations_[i][k] = faults[k].confirmations();
+        confirmations_.push_back({static_cast<int>(i), faults[k].type(), faults[k].confirmed_at_s()});
+      }
+    }
+  }
+}
+
 void Simulation::accumulate_metrics() {
   if (sample_ < warmup_samples_) return;
   double power = 0;
@@ -257,6 +271,7 @@ bool Simulation::step() {
   faults_.update(t, car_, sensors_);
   sample_sensors(time_ns);
   run_cores(time_ns);
+  watch_diagnosis();
   accumulate_metrics();
   if (trace_ && sample_ % static_cast<std::uint64_t>(std::max(1, options_.trace_every)) == 0) write_trace_row();
 
@@ -353,10 +368,69 @@ report::RunReport Simulation::report() const {
   v->set_body_mass_truth_kg(car_.total_mass_kg());
   v->set_pitch_inertia_truth_kgm2(car_.pitch_inertia_kgm2());
   v->set_roll_inertia_truth_kgm2(car_.roll_inertia_kgm2());
-  for (const auto& f : faults_.reports()) *r.add_faults() = f;
+  fill_diagnosis(r);
   r.set_wall_time_s(wall_time_s_);
   if (wall_time_s_ > 0) r.set_real_time_factor(time_s() / wall_time_s_);
   return r;
+}
+
+namespace {
+
+bool is_isolation(config::FaultType type) {
+  return type != config::PARITY_RESIDUAL && type != config::SAMPLE_GAP;
+}
+
+}  // namespace
+
+void Simulation::fill_diagnosis(report::RunReport& r) const {
+  const auto injected = faults_.reports();
+  auto corner_of = [&](const std::string& id) {
+    for (int i = 0; i < vehicle_.corner_size(); ++i) {
+      if (vehicle_.corner(i).id() == id) return i;
+    }
+    return -1;
+  };
+  for (const auto& f : injected) {
+    auto* out = r.add_faults();
+    *out = f;
+    const int corner = corner_of(f.corner());
+    for (const auto& c : confirmations_) {
+      if (c.corner != corner || c.at_s < f.injected_at_s()) continue;
+      if (!out->has_detected_at_s()) {
+        out->set_detected_at_s(c.at_s);
+        out->set_detected_as(config::FaultType_Name(c.type));
+      }
+      if (!out->has_isolated_as() && is_isolation(c.type)) {
+        out->set_isolated_as(config::FaultType_Name(c.type));
+        out->set_isolated_at_s(c.at_s);
+      }
+    }
+    if (out->has_isolated_as() && corner >= 0) {
+      config::FaultType type = config::FAULT_NONE;
+      config::FaultType_Parse(out->isolated_as(), &type);
+      out->set_final_state(diagnosis::phase_name(corners_[static_cast<std::size_t>(corner)].diagnosis().fault(type).phase()));
+    } else if (out->has_detected_at_s() && corner >= 0) {
+      out->set_final_state(diagnosis::phase_name(
+          corners_[static_cast<std::size_t>(corner)].diagnosis().fault(config::PARITY_RESIDUAL).phase()));
+    }
+  }
+  for (const auto& c : confirmations_) {
+    auto* event = r.add_diagnosis_events();
+    event->set_corner(vehicle_.corner(c.corner).id());
+    event->set_type(config::FaultType_Name(c.type));
+    event->set_at_s(c.at_s);
+  }
+  for (const auto& c : confirmations_) {
+    bool explained = false;
+    for (const auto& f : injected) {
+      if (corner_of(f.corner()) == c.corner && f.injected_at_s() <= c.at_s) explained = true;
+    }
+    if (explained) continue;
+    auto* alarm = r.add_false_alarms();
+    alarm->set_corner(vehicle_.corner(c.corner).id());
+    alarm->set_type(config::FaultType_Name(c.type));
+    alarm->set_at_s(c.at_s);
+  }
 }
 
 void Simulation::write_trace_header() {
@@ -370,7 +444,8 @@ void Simulation::write_trace_header() {
                              "est_damping_compression_nspm", "est_damping_rebound_nspm", "est_body_mass_kg",
                              "est_excitation", "body_velocity_mps", "obs_body_velocity_mps",
                              "obs_deflection_velocity_mps", "obs_tyre_deflection_m", "obs_suspension_force_n",
-                             "cmd_active_force_n", "cmd_spring_stiffness_npm", "ctl_fade"}) {
+                             "cmd_active_force_n", "cmd_spring_stiffness_npm", "ctl_fade", "diag_residual_mps2",
+                             "diag_mean_score", "diag_variance_score", "diag_isolated"}) {
       out << ',' << id << '_' << name;
     }
   }
@@ -397,6 +472,9 @@ void Simulation::write_trace_row() {
     out << ',' << c.body_velocity_mps << ',' << o.body_velocity_mps << ',' << o.deflection_velocity_mps << ','
         << o.tyre_deflection_m << ',' << o.suspension_force_n << ',' << commands_[i].active_force_n << ','
         << commands_[i].spring_stiffness_demand_npm << ',' << corners_[i].controller().fade_estimator().fade();
+    const auto& dg = corners_[i].diagnosis();
+    out << ',' << dg.residual() << ',' << dg.evaluator().mean_score() << ',' << dg.evaluator().variance_score() << ','
+        << static_cast<int>(dg.isolated());
   }
   out << '\n';
 }

@@ -61,6 +61,8 @@ class Simulation {
   void sample_sensors(std::int64_t time_ns);
   void run_cores(std::int64_t time_ns);
   void accumulate_metrics();
+  void watch_diagnosis();
+  void fill_diagnosis(report::RunReport& r) const;
   void write_trace_header();
   void write_trace_row();
 
@@ -92,6 +94,14 @@ class Simulation {
 
   std::vector<dynamics::CornerMetrics> corner_metrics_;
   std::vector<CommandStats> command_stats_;
+  // Every confirmation of a fault by the corners' diagnosis: (corner, type, time).
+  struct Confirmation {
+    int corner;
+    config::FaultType type;
+    double at_s;
+  };
+  std::vector<Confirmation> confirmations_;
+  std::vector<std::vector<std::uint32_t>> seen_confirmations_;
   dynamics::VehicleMetrics vehicle_metrics_;
   double wall_time_s_ = 0;
 

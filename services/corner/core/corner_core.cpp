@@ -43,7 +43,10 @@ CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
       current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())),
       estimator_(estimator_params(vehicle, corner_index)),
       controller_(control::corner_controller_params(
-          vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])) {}
+          vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])),
+      diagnosis_(diagnosis::corner_diagnosis_params(
+          vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])),
+      diagnosis_enabled_(vehicle.diagnosis().enabled()) {}
 
 ActuatorCommand CornerCore::damping_command(const SensorReading& reading, ActuatorMode mode,
                                             double damping_nspm) const {
@@ -59,6 +62,32 @@ ActuatorCommand CornerCore::damping_command(const SensorReading& reading, Actuat
 
 ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorDemand& demand,
                                  double vehicle_speed_mps) {
+  faults_changed_ = false;
+  const diagnosis::SampleOrder order = timing_.check(reading.sequence_number);
+  if (order == diagnosis::SampleOrder::kRepeated || order == diagnosis::SampleOrder::kOld) {
+    // Refused: the command already sent stands (it answers the newest sample).
+    ++rejected_samples_;
+    return last_command_;
+  }
+  const double t_s = static_cast<double>(reading.sample_time_ns) * 1e-9;
+  if (diagnosis_enabled_) {
+    diagnosis::DiagnosisInputs d;
+    d.deflection_m = reading.deflection_m;
+    d.body_accel_mps2 = reading.body_accel_mps2;
+    d.deflection_valid = (reading.validity & kDeflectionValid) != 0;
+    d.body_accel_valid = (reading.validity & kBodyAccelValid) != 0;
+    d.sample_gap = order == diagnosis::SampleOrder::kGap;
+    d.damping_nspm = controller_.fade_estimator().predicted_damping_nspm();
+    d.excited = estimator_.estimates().excited;
+    d.static_body_mass_kg = estimator_.estimates().body_mass_static_kg;
+    faults_changed_ = diagnosis_.update(d, t_s);
+  }
+  last_command_ = decide(reading, demand, vehicle_speed_mps);
+  return last_command_;
+}
+
+ActuatorCommand CornerCore::decide(const SensorReading& reading, const SupervisorDemand& demand,
+                                   double vehicle_speed_mps) {
   const bool signals_valid = (reading.validity & kBodyAccelValid) != 0 && (reading.validity & kDeflectionValid) != 0 &&
                              std::isfinite(reading.body_accel_mps2) && std::isfinite(reading.deflection_m);
   if (signals_valid) {
@@ -70,8 +99,11 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
     // adaptation uses it).
     const bool damping_varies = controller_.kind() != config::ControllerConfig::PASSIVE ||
                                 (demand.valid && std::isfinite(demand.force_demand_n) && demand.force_demand_n != 0);
+    // A suspected fault must not teach the estimator.
+    const bool suspect = diagnosis_.fault(config::PARITY_RESIDUAL).phase() != diagnosis::FaultPhase::kNone &&
+                         diagnosis_.fault(config::PARITY_RESIDUAL).phase() != diagnosis::FaultPhase::kHealed;
     estimator_.step(reading.body_accel_mps2, wheel, reading.deflection_m, vehicle_speed_mps,
-                    static_cast<double>(reading.sample_time_ns) * 1e-9, damping_varies);
+                    static_cast<double>(reading.sample_time_ns) * 1e-9, damping_varies || suspect);
   }
   if (!signals_valid) {
     ++invalid_samples_;
@@ -86,6 +118,8 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
     in.supervisor_damping_nspm = demand.damping_demand_nspm;
     in.fail_safe = demand.fail_safe;
   }
+  // A confirmed sensor fault: the corner's own signals cannot be trusted.
+  if (diagnosis_enabled_ && diagnosis_.fail_safe()) in.fail_safe = true;
   in.fail_safe_damping_nspm = params_.fail_safe_damping_nspm;
   const control::ControlOutputs out = controller_.step(in, static_cast<double>(reading.sample_time_ns) * 1e-9);
   const bool passive = controller_.kind() == config::ControllerConfig::PASSIVE && in.supervisor_force_n == 0;

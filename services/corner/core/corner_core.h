@@ -9,6 +9,7 @@
 
 #include "control/corner_controller.h"
 #include "corner/core/corner_io.h"
+#include "diagnosis/corner_diagnosis.h"
 #include "dynamics/current_map.h"
 #include "estimation/corner_estimator.h"
 
@@ -38,17 +39,30 @@ class CornerCore {
   const estimation::CornerEstimator& estimator() const { return estimator_; }
 
   const control::CornerController& controller() const { return controller_; }
+  const diagnosis::CornerDiagnosis& diagnosis() const { return diagnosis_; }
+  // Samples refused because their sequence number was repeated or old.
+  std::uint64_t rejected_samples() const { return rejected_samples_; }
+  // True when the last step changed a fault's phase (the fault topic
+  // publishes on change).
+  bool faults_changed() const { return faults_changed_; }
 
   const CornerCoreParams& params() const { return params_; }
   std::uint64_t invalid_samples() const { return invalid_samples_; }
 
  private:
   ActuatorCommand damping_command(const SensorReading& reading, ActuatorMode mode, double damping_nspm) const;
+  ActuatorCommand decide(const SensorReading& reading, const SupervisorDemand& demand, double vehicle_speed_mps);
 
   CornerCoreParams params_;
   dynamics::CurrentMap current_map_;
   estimation::CornerEstimator estimator_;
   control::CornerController controller_;
+  diagnosis::CornerDiagnosis diagnosis_;
+  diagnosis::SampleTimingCheck timing_;
+  bool diagnosis_enabled_ = true;
+  bool faults_changed_ = false;
+  std::uint64_t rejected_samples_ = 0;
+  ActuatorCommand last_command_;
   std::uint64_t invalid_samples_ = 0;
 };
 

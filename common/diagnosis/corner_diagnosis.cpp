@@ -1,0 +1,253 @@
+#include "diagnosis/corner_diagnosis.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace suspension::diagnosis {
+namespace {
+
+// Isolation thresholds on the signature's relative changes (Table 4). The
+// signature's own fault-free scatter on a class C road is about +-3 % for
+// cB and dB and +-15 N for Fgl (forgetting 0.9995): these sit well above.
+constexpr double kDampingChange = 0.15;
+constexpr double kSpringChange = 0.06;
+constexpr double kSmall = 0.08;
+constexpr double kFrictionChangeN = 50;
+constexpr double kGainChange = 0.12;
+constexpr double kSlowConfirmS = 1.0;   // a signature must hold this long
+constexpr double kForgetting = 0.9995;
+constexpr double kStickVelocity = 0.02;
+// A load is settling while the deflection's 0.5 s mean is this far from
+// its 3 s mean; a load moving the static mass by this share re-learns.
+constexpr double kLoadShiftM = 0.003;
+constexpr double kRelearnMassChange = 0.05;
+
+// The parity residual of a corner on a full car carries the other corners'
+// forces and the anti-roll bar (about 1 m/s^2 RMS on class C against
+// 0.02 m/s^2 of sensor noise): the mean test averages over 0.2 s.
+EvaluatorParams evaluator_params(const CornerDiagnosisParams& p) {
+  return {p.dt_s, p.config.learn_period_s(), p.config.threshold_sigma(), 0.2, 0.5, 0.1};
+}
+
+}  // namespace
+
+CornerDiagnosisParams corner_diagnosis_params(const config::VehicleConfig& vehicle, int corner_index,
+                                              double body_mass_kg) {
+  const auto& corner = vehicle.corner(corner_index);
+  CornerDiagnosisParams p;
+  p.config = vehicle.diagnosis();
+  p.corner_index = corner_index;
+  p.dt_s = 1.0 / vehicle.sample_rate_hz();
+  p.body_mass_kg = body_mass_kg;
+  p.spring_npm = corner.spring_stiffness_npm();
+  p.nominal_damping_nspm = vehicle.controller().passive_damping_nspm();
+  const auto& s = corner.sensors();
+  p.body_accel.full_scale = s.body_accel().full_scale_mps2();
+  // A body's acceleration cannot jump by more than this between samples
+  // (jerk 5000 m/s^3 at 1 kHz), nor the deflection by more than 3 m/s.
+  p.body_accel.max_step = 5000 * p.dt_s;
+  p.body_accel.stuck_samples = p.config.stuck_samples();
+  p.deflection.full_scale = s.deflection().full_scale_m();
+  p.deflection.max_step = 3.0 * p.dt_s;
+  p.deflection.stuck_samples = p.config.stuck_samples();
+  return p;
+}
+
+CornerDiagnosis::CornerDiagnosis(const CornerDiagnosisParams& p)
+    : params_(p),
+      accel_check_(p.body_accel),
+      deflection_check_(p.deflection),
+      parity_({p.body_mass_kg, p.spring_npm, p.dt_s, 15.0}),
+      evaluator_(evaluator_params(p)),
+      fast_deflection_(100.0, p.dt_s),
+      fast_accel_(100.0, p.dt_s),
+      signature_estimator_(estimation::DiagnosisModel{p.body_mass_kg}, 1e9, 15.0, p.dt_s),
+      excitation_alpha_(1 - std::exp(-p.dt_s / 2.0)),
+      accel_alpha_(1 - std::exp(-p.dt_s / 2.0)),
+      fast_alpha_(1 - std::exp(-p.dt_s / 0.5)),
+      slow_alpha_(1 - std::exp(-p.dt_s / 3.0)),
+      mass_kg_(p.body_mass_kg) {
+  for (std::size_t i = 0; i < kTypes.size(); ++i) {
+    const auto type = kTypes[i];
+    const bool signal = type == config::SIGNAL_NAN || type == config::SIGNAL_RANGE || type == config::SIGNAL_RATE ||
+                        type == config::SENSOR_STUCK || type == config::SAMPLE_GAP;
+    // Signal symptoms are instantaneous: debounce them; the others are
+    // already averaged by their tests.
+    // The parity symptom is debounced too: a load settling shows in the
+    // deflection's mean within a few tens of ms.
+    const bool debounced = signal || type == config::PARITY_RESIDUAL;
+    faults_[i] = FaultState(type, debounced ? std::max(p.config.confirm_time_s(), 0.03) : 0.0, p.config.heal_time_s());
+  }
+}
+
+FaultState& CornerDiagnosis::state(config::FaultType type) {
+  for (auto& f : faults_) {
+    if (f.type() == type) return f;
+  }
+  return faults_.back();
+}
+
+const FaultState& CornerDiagnosis::fault(config::FaultType type) const {
+  for (const auto& f : faults_) {
+    if (f.type() == type) return f;
+  }
+  return faults_.back();
+}
+
+bool CornerDiagnosis::fail_safe() const {
+  for (const auto& f : faults_) {
+    if (f.active() && reaction_of(f.type()) == Reaction::kFailSafe) return true;
+  }
+  return false;
+}
+
+void CornerDiagnosis::relearn(double body_mass_kg) {
+  // The references belong to the old load: learn them again (faults keep
+  // their states). Nothing here allocates.
+  mass_kg_ = body_mass_kg;
+  parity_ = ParityResidual({body_mass_kg, params_.spring_npm, params_.dt_s, 15.0});
+  evaluator_ = ResidualEvaluator(evaluator_params(params_));
+  signature_estimator_ =
+      estimation::ModelEstimator<estimation::DiagnosisModel, true>(estimation::DiagnosisModel{body_mass_kg}, 1e9, 15.0,
+                                                                   params_.dt_s);
+  signature_updates_ = 0;
+  reference_set_ = false;
+  signature_ = Signature{};
+  accel_count_ = 0;
+  accel_mean_ref_ = accel_mean_m2_ = 0;
+  ++relearns_;
+}
+
+void CornerDiagnosis::update_signature(const DiagnosisInputs& in, double deflection_m, double t_s) {
+  fast_deflection_.step(deflection_m);
+  fast_accel_.step(in.body_accel_mps2);
+  estimation::RegressionSignals s;
+  s.deflection_m = fast_deflection_.value();
+  s.deflection_velocity_mps = fast_deflection_.derivative();
+  s.body_accel_mps2 = fast_accel_.value();
+  s.damping_ratio = in.damping_nspm / params_.nominal_damping_nspm;
+  signature_estimator_.filter(s);
+  if (in.excited && std::abs(s.deflection_velocity_mps) > kStickVelocity) {
+    signature_estimator_.update(kForgetting);
+    ++signature_updates_;
+  }
+  if (t_s < next_signature_s_) return;
+  next_signature_s_ = t_s + 0.1;
+  const auto e = signature_estimator_.physical();
+  const double fgl_c = signature_estimator_.damper_force(1e-12), fgl_r = signature_estimator_.damper_force(-1e-12);
+  // The reference: the signature once the evaluator has learned and the
+  // estimator has seen enough (ten forgetting memories).
+  if (!reference_set_) {
+    if (evaluator_.learned() && signature_updates_ > static_cast<std::uint64_t>(10.0 / (1.0 - kForgetting))) {
+      reference_ = e;
+      reference_fgl_compression_ = fgl_c;
+      reference_fgl_rebound_ = fgl_r;
+      reference_set_ = true;
+    }
+    return;
+  }
+  signature_.valid = true;
+  signature_.spring = e.spring_stiffness_npm / reference_.spring_stiffness_npm - 1;
+  signature_.damping_compression = e.damping_compression_nspm / reference_.damping_compression_nspm - 1;
+  signature_.damping_rebound = e.damping_rebound_nspm / reference_.damping_rebound_nspm - 1;
+  signature_.friction_compression_n = fgl_c - reference_fgl_compression_;
+  signature_.friction_rebound_n = fgl_r - reference_fgl_rebound_;
+}
+
+config::FaultType CornerDiagnosis::classify() const {
+  const auto& s = signature_;
+  const bool accel_moved = accel_count_ > 0 && std::abs(s.accel_mean_mps2) > std::max(0.15, 5 * accel_mean_spread_);
+  if (accel_moved) return config::BODY_ACCEL_OFFSET;
+  if (!s.valid) return config::FAULT_NONE;
+  const double dc = s.damping_compression, dr = s.damping_rebound, c = s.spring;
+  const bool offset_shift = (s.friction_compression_n > kFrictionChangeN && s.friction_rebound_n > kFrictionChangeN) ||
+                            (s.friction_compression_n < -kFrictionChangeN && s.friction_rebound_n < -kFrictionChangeN);
+  // Gains scale cB and dB alike (Table 4): up for zB'', down for D.
+  const double mean_d = 0.5 * (dc + dr);
+  const bool alike = std::abs(c - mean_d) < 0.5 * std::abs(mean_d) && std::abs(dc - dr) < 0.5 * std::abs(mean_d);
+  if (alike && mean_d > kGainChange && c > kGainChange) return config::BODY_ACCEL_GAIN;
+  if (alike && mean_d < -kGainChange && c < -kGainChange) return config::DEFLECTION_GAIN;
+  if (std::abs(c) < kSmall && dc * dr > 0 && std::abs(dc) > kDampingChange && std::abs(dr) > kDampingChange) {
+    return config::DAMPING_CHANGE;
+  }
+  if (std::abs(c) > kSpringChange && std::abs(dc) < kSmall + std::abs(c) && std::abs(dr) < kSmall + std::abs(c) &&
+      !alike) {
+    return config::SPRING_STIFFNESS_CHANGE;
+  }
+  if (s.friction_compression_n > kFrictionChangeN && s.friction_rebound_n < -kFrictionChangeN) {
+    return config::FRICTION_INCREASE;
+  }
+  if (offset_shift) return config::DEFLECTION_OFFSET;  // the accelerometer's mean did not move
+  return config::FAULT_NONE;
+}
+
+bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
+  bool changed = false;
+  const ChannelSymptoms a = accel_check_.check(in.body_accel_mps2, in.body_accel_valid);
+  const ChannelSymptoms d = deflection_check_.check(in.deflection_m, in.deflection_valid);
+  changed |= state(config::SIGNAL_NAN).update(a.non_finite || d.non_finite, t_s);
+  changed |= state(config::SIGNAL_RANGE).update(a.out_of_range || d.out_of_range, t_s);
+  changed |= state(config::SIGNAL_RATE).update(a.rate || d.rate, t_s);
+  changed |= state(config::SENSOR_STUCK).update(a.stuck || d.stuck, t_s);
+  changed |= state(config::SAMPLE_GAP).update(in.sample_gap, t_s);
+  const bool usable = !a.non_finite && !d.non_finite;
+  if (usable) {
+    // Loads and manoeuvres move the deflection's mean: the equations work
+    // on the deflection about its slow mean, and hold while it settles.
+    if (!deflection_initialised_) {
+      deflection_fast_ = deflection_slow_ = in.deflection_m;
+      deflection_initialised_ = true;
+    }
+    deflection_fast_ += fast_alpha_ * (in.deflection_m - deflection_fast_);
+    deflection_slow_ += slow_alpha_ * (in.deflection_m - deflection_slow_);
+    load_settling_ = std::abs(deflection_fast_ - deflection_slow_) > kLoadShiftM;
+    if (!load_settling_ && std::isfinite(in.static_body_mass_kg) &&
+        std::abs(in.static_body_mass_kg - mass_kg_) > kRelearnMassChange * mass_kg_) {
+      relearn(in.static_body_mass_kg);
+    }
+    const double deflection_m = in.deflection_m - deflection_slow_;
+    residual_ = parity_.step(deflection_m, in.body_accel_mps2, in.damping_nspm);
+    const double ddot = parity_.filtered_deflection_velocity_mps();
+    excitation_sq_ += excitation_alpha_ * (ddot * ddot - excitation_sq_);
+    const bool fault_free = !state(config::PARITY_RESIDUAL).active() && !a.any() && !d.any();
+    evaluator_.update(residual_, std::sqrt(excitation_sq_), in.excited && fault_free && !load_settling_);
+    accel_mean_ += accel_alpha_ * (in.body_accel_mps2 - accel_mean_);
+    if (!evaluator_.learned() && in.excited) {
+      ++accel_count_;
+      const double delta = accel_mean_ - accel_mean_ref_;
+      accel_mean_ref_ += delta / static_cast<double>(accel_count_);
+      accel_mean_m2_ += delta * (accel_mean_ - accel_mean_ref_);
+      if (accel_count_ > 1) accel_mean_spread_ = std::sqrt(accel_mean_m2_ / static_cast<double>(accel_count_ - 1));
+    }
+    signature_.accel_mean_mps2 = accel_mean_ - accel_mean_ref_;
+    update_signature(in, deflection_m, t_s);
+  }
+  const bool parity_symptom = !load_settling_ && (evaluator_.mean_alarm() || evaluator_.variance_alarm());
+  changed |= state(config::PARITY_RESIDUAL).update(parity_symptom, t_s);
+
+  // Isolation: after a parity detection, or from the signature alone for
+  // the slow process faults; a symptom must hold kSlowConfirmS.
+  isolated_ = learned() && !load_settling_ ? classify() : config::FAULT_NONE;
+  const bool process_fault = isolated_ == config::DAMPING_CHANGE || isolated_ == config::FRICTION_INCREASE ||
+                             isolated_ == config::SPRING_STIFFNESS_CHANGE;
+  const bool candidate = isolated_ != config::FAULT_NONE && (process_fault || state(config::PARITY_RESIDUAL).active() ||
+                                                             isolated_ == config::BODY_ACCEL_OFFSET);
+  if (candidate) {
+    if (slow_symptom_since_s_ < 0) slow_symptom_since_s_ = t_s;
+  } else {
+    slow_symptom_since_s_ = -1;
+  }
+  const bool held = candidate && t_s - slow_symptom_since_s_ >= kSlowConfirmS;
+  for (auto type : {config::BODY_ACCEL_OFFSET, config::BODY_ACCEL_GAIN, config::DEFLECTION_OFFSET,
+                    config::DEFLECTION_GAIN, config::DAMPING_CHANGE, config::FRICTION_INCREASE,
+                    config::SPRING_STIFFNESS_CHANGE}) {
+    changed |= state(type).update(held && isolated_ == type, t_s);
+  }
+  // Detected but matching no signature for a while: unknown.
+  const bool unknown = state(config::PARITY_RESIDUAL).active() && isolated_ == config::FAULT_NONE &&
+                       t_s - state(config::PARITY_RESIDUAL).confirmed_at_s() > 3.0;
+  changed |= state(config::UNKNOWN_FAULT).update(unknown, t_s);
+  return changed;
+}
+
+}  // namespace suspension::diagnosis
