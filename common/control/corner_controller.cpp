@@ -55,6 +55,8 @@ FadeEstimatorParams fade_params(const CornerControllerParams& p) {
   f.valve_dead_time_s = p.valve_dead_time_s;
   f.initial_damping_nspm = p.config.passive_damping_nspm();
   f.forgetting_factor = p.config.fade_forgetting_factor();
+  f.damping_min_nspm = p.damper.damping_min_nspm;
+  f.damping_max_nspm = p.damper.damping_max_nspm;
   return f;
 }
 
@@ -140,7 +142,9 @@ void CornerController::adapt(const ControlInputs& in, double t_s) {
   const bool mass_moved = std::abs(mass - adaptation_.design_body_mass_kg) > threshold * adaptation_.design_body_mass_kg;
   const bool damping_moved =
       std::abs(damping - adaptation_.design_damping_nspm) > threshold * adaptation_.design_damping_nspm;
-  if (mass_moved || damping_moved) redesign(mass, damping, t_s);
+  if (mass_moved || damping_moved) {
+    if (redesign(mass, damping, t_s) && mass_moved) fade_.relearn_reference();
+  }
 }
 
 double CornerController::feedback_force() const {

@@ -200,7 +200,7 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
     }
     deflection_fast_ += fast_alpha_ * (in.deflection_m - deflection_fast_);
     deflection_slow_ += slow_alpha_ * (in.deflection_m - deflection_slow_);
-    load_settling_ = std::abs(deflection_fast_ - deflection_slow_) > kLoadShiftM;
+    load_settling_ = in.manoeuvre || std::abs(deflection_fast_ - deflection_slow_) > kLoadShiftM;
     if (!load_settling_ && std::isfinite(in.static_body_mass_kg) &&
         std::abs(in.static_body_mass_kg - mass_kg_) > kRelearnMassChange * mass_kg_) {
       relearn(in.static_body_mass_kg);
@@ -230,8 +230,12 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
   isolated_ = learned() && !load_settling_ ? classify() : config::FAULT_NONE;
   const bool process_fault = isolated_ == config::DAMPING_CHANGE || isolated_ == config::FRICTION_INCREASE ||
                              isolated_ == config::SPRING_STIFFNESS_CHANGE;
-  const bool candidate = isolated_ != config::FAULT_NONE && (process_fault || state(config::PARITY_RESIDUAL).active() ||
-                                                             isolated_ == config::BODY_ACCEL_OFFSET);
+  // Under a semi-active controller the signature scatters by tens of per
+  // cent on its own (measured: tools/diagnosis-sweeps), so it isolates only
+  // what the parity residual has detected; slow process faults are not
+  // isolated from the signature alone.
+  (void)process_fault;
+  const bool candidate = isolated_ != config::FAULT_NONE && state(config::PARITY_RESIDUAL).active();
   if (candidate) {
     if (slow_symptom_since_s_ < 0) slow_symptom_since_s_ = t_s;
   } else {

@@ -49,6 +49,7 @@ struct DiagnosisInputs {
   bool sample_gap = false;       // samples missing before this one
   double damping_nspm = 1500;    // what the valve realises now (the corner's model of it)
   bool excited = true;           // the estimator's excitation indicator
+  bool manoeuvre = false;        // braking, accelerating or cornering: parity held
   // The body mass from static deflection (the estimator's slow source);
   // NaN: unknown. A load change moves it, and the diagnosis re-learns.
   double static_body_mass_kg = std::numeric_limits<double>::quiet_NaN();

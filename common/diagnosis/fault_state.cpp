@@ -40,11 +40,11 @@ Severity severity_of(config::FaultType type) {
 }
 
 Reaction reaction_of(config::FaultType type) {
+  // Signal-level faults put the corner in fail-safe. The model-based sensor
+  // isolations (offsets and gains from the signature) only report for now:
+  // their false-alarm rate is not yet one a car may act on
+  // (tools/diagnosis-sweeps), and a spurious fail-safe costs comfort.
   switch (type) {
-    case config::BODY_ACCEL_OFFSET:
-    case config::BODY_ACCEL_GAIN:
-    case config::DEFLECTION_OFFSET:
-    case config::DEFLECTION_GAIN:
     case config::SENSOR_STUCK:
     case config::SIGNAL_NAN:
     case config::SIGNAL_RANGE:

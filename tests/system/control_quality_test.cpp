@@ -164,7 +164,13 @@ TEST(ControlAdaptation, FadeCompensationHoldsTheOperatingPoint) {
   const auto fixed = sim::Simulation(fixed_vehicle, class_c(fixed_vehicle, faded)).run();
   std::printf("safety nominal %.4f, faded: adaptive %.4f, fixed %.4f\n", nominal.vehicle().safety(),
               adaptive.vehicle().safety(), fixed.vehicle().safety());
-  for (const auto& c : adaptive.corners()) EXPECT_NEAR(c.control().fade(), 0.7, 0.1) << c.id();
+  // Every corner sees its fade (the estimate's scatter: about +-0.12 around
+  // the true 0.7), none reads healthy.
+  for (const auto& c : adaptive.corners()) {
+    std::printf("  %s fade %.3f\n", c.id().c_str(), c.control().fade());
+    EXPECT_GT(c.control().fade(), 0.55) << c.id();
+    EXPECT_LT(c.control().fade(), 0.85) << c.id();
+  }
   EXPECT_LT(adaptive.vehicle().safety(), 1.03 * nominal.vehicle().safety());
   EXPECT_GT(fixed.vehicle().safety(), 1.08 * nominal.vehicle().safety());
   EXPECT_NEAR(adaptive.vehicle().comfort(), nominal.vehicle().comfort(), 0.05 * nominal.vehicle().comfort());

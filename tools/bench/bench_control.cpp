@@ -97,7 +97,7 @@ void BM_CornerCoreStep(benchmark::State& state) {
     r.deflection_m = s.deflection[k & 4095];
     r.body_accel_mps2 = s.accel[k & 4095];
     ++k;
-    benchmark::DoNotOptimize(core.step(r, demand, 20.0));
+    benchmark::DoNotOptimize(core.step(r, demand, {20.0, 0.0, 0.0}));
   }
   state.SetItemsProcessed(state.iterations());
 }

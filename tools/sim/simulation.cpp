@@ -212,7 +212,9 @@ void Simulation::run_cores(std::int64_t time_ns) {
   for (std::size_t i = 0; i < corners_.size(); ++i) {
     const int k = static_cast<int>(i);
     if (published_[i]) {
-      commands_[i] = corners_[i].step(readings_[i], demands_[i], drive_.state().speed_mps);
+      commands_[i] = corners_[i].step(
+          readings_[i], demands_[i],
+          {drive.speed_mps, drive.longitudinal_accel_mps2, drive.lateral_accel_mps2});
       last_command_s_[i] = t;
       // The valve is driven by current where the corner sends one (Fig. 9),
       // by the damping demand otherwise.

@@ -9,6 +9,8 @@
 namespace suspension::corner {
 namespace {
 
+constexpr double kManoeuvreAccel = 0.5;  // m/s^2, longitudinal or lateral
+
 dynamics::CurrentMap make_current_map(const config::DamperActuator& actuator) {
   std::vector<dynamics::CurrentMap::Point> points;
   for (const auto& p : actuator.current_map()) points.push_back({p.current_a(), p.damping_nspm()});
@@ -61,7 +63,8 @@ ActuatorCommand CornerCore::damping_command(const SensorReading& reading, Actuat
 }
 
 ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorDemand& demand,
-                                 double vehicle_speed_mps) {
+                                 const VehicleContext& vehicle) {
+  const double vehicle_speed_mps = vehicle.speed_mps;
   faults_changed_ = false;
   const diagnosis::SampleOrder order = timing_.check(reading.sequence_number);
   if (order == diagnosis::SampleOrder::kRepeated || order == diagnosis::SampleOrder::kOld) {
@@ -80,6 +83,13 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
     d.damping_nspm = controller_.fade_estimator().predicted_damping_nspm();
     d.excited = estimator_.estimates().excited;
     d.static_body_mass_kg = estimator_.estimates().body_mass_static_kg;
+    // A manoeuvre, and 2.5 s after it (five of the variance test's time
+    // constants): its load transfer is not in (6.3).
+    if (std::abs(vehicle.longitudinal_accel_mps2) > kManoeuvreAccel ||
+        std::abs(vehicle.lateral_accel_mps2) > kManoeuvreAccel) {
+      manoeuvre_until_s_ = t_s + 2.5;
+    }
+    d.manoeuvre = t_s < manoeuvre_until_s_;
     faults_changed_ = diagnosis_.update(d, t_s);
   }
   last_command_ = decide(reading, demand, vehicle_speed_mps);

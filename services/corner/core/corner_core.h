@@ -34,7 +34,7 @@ class CornerCore {
 
   // One sample. Vehicle speed gates the estimator (NaN: unknown).
   ActuatorCommand step(const SensorReading& reading, const SupervisorDemand& demand,
-                       double vehicle_speed_mps = std::numeric_limits<double>::quiet_NaN());
+                       const VehicleContext& vehicle = {});
 
   const estimation::CornerEstimator& estimator() const { return estimator_; }
 
@@ -63,6 +63,7 @@ class CornerCore {
   bool faults_changed_ = false;
   std::uint64_t rejected_samples_ = 0;
   ActuatorCommand last_command_;
+  double manoeuvre_until_s_ = -1;
   std::uint64_t invalid_samples_ = 0;
 };
 

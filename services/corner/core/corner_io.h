@@ -32,6 +32,16 @@ struct SupervisorDemand {
   bool fail_safe = false;
 };
 
+// What the rest of the vehicle says about its motion (VehicleMotion):
+// speed gates the estimator, accelerations mark manoeuvres, whose load
+// transfer (FB in (3.1)) the corner's equations do not contain. NaN:
+// unknown.
+struct VehicleContext {
+  double speed_mps = std::numeric_limits<double>::quiet_NaN();
+  double longitudinal_accel_mps2 = 0;
+  double lateral_accel_mps2 = 0;
+};
+
 enum class ActuatorMode { kNormal, kFailSafe, kPassive };
 
 struct ActuatorCommand {
