@@ -28,3 +28,7 @@ suspension_unit_test(estimation_test
 suspension_unit_test(control_test
   SOURCES control_test.cpp
   LIBS suspension::control suspension::dynamics)
+
+suspension_unit_test(diagnosis_test
+  SOURCES diagnosis_test.cpp
+  LIBS suspension::diagnosis)
