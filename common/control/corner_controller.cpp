@@ -26,8 +26,8 @@ CornerControllerParams corner_controller_params(const config::VehicleConfig& veh
   p.observer.road_velocity_intensity_m2ps = c.observer_road_velocity_intensity_m2ps();
   const auto& s = corner.sensors();
   // Noise plus quantisation (uniform: step^2 / 12).
-  p.observer.deflection_noise_m = std::sqrt(std::pow(s.deflection().noise_std_m(), 2) +
-                                            std::pow(s.deflection().resolution_m(), 2) / 12 + 1e-12);
+  p.observer.deflection_noise_m =
+      std::sqrt(std::pow(s.deflection().noise_std_m(), 2) + std::pow(s.deflection().resolution_m(), 2) / 12 + 1e-12);
   p.observer.body_accel_noise_mps2 = std::sqrt(std::pow(s.body_accel().noise_std_mps2(), 2) +
                                                std::pow(s.body_accel().resolution_mps2(), 2) / 12 + 1e-8);
   const auto& d = corner.damper_actuator();
@@ -71,7 +71,8 @@ CornerController::CornerController(const CornerControllerParams& params)
       observer_(params.observer),
       damper_(params.damper, params.config.passive_damping_nspm()),
       spring_(params.spring),
-      command_filter_(params.config.command_filter_time_constant_s(), params.dt_s, params.config.passive_damping_nspm()),
+      command_filter_(params.config.command_filter_time_constant_s(), params.dt_s,
+                      params.config.passive_damping_nspm()),
       fade_(fade_params(params)),
       deflection_mean_alpha_(1.0 - std::exp(-params.dt_s / params.config.deflection_mean_time_constant_s())),
       adaptive_(params.config.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
@@ -139,7 +140,8 @@ void CornerController::adapt(const ControlInputs& in, double t_s) {
   // changes the design model. A semi-active one is compensated instead.
   double damping = params_.design.damping_nspm;
   if (params_.active_fitted && params_.config.fade_compensation()) damping *= fade_.fade();
-  const bool mass_moved = std::abs(mass - adaptation_.design_body_mass_kg) > threshold * adaptation_.design_body_mass_kg;
+  const bool mass_moved =
+      std::abs(mass - adaptation_.design_body_mass_kg) > threshold * adaptation_.design_body_mass_kg;
   const bool damping_moved =
       std::abs(damping - adaptation_.design_damping_nspm) > threshold * adaptation_.design_damping_nspm;
   if (mass_moved || damping_moved) {
@@ -231,7 +233,8 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
     out.damping_nspm = base;
   } else if (params_.config.kind() == config::ControllerConfig::SKYHOOK_ON_OFF) {
     const bool on = states_.body_velocity_mps * ddot < 0;
-    out.damping_nspm = damper_.damping(on ? params_.damper.damping_max_nspm : params_.damper.damping_min_nspm, out.fade);
+    out.damping_nspm =
+        damper_.damping(on ? params_.damper.damping_max_nspm : params_.damper.damping_min_nspm, out.fade);
     if (in.supervisor_force_n != 0) out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
   } else {
     out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);

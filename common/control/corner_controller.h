@@ -43,7 +43,7 @@ namespace suspension::control {
 
 struct CornerControllerParams {
   config::ControllerConfig config;
-  QuarterCarDesignParams design;   // nominal; dB0 = passive_damping_nspm
+  QuarterCarDesignParams design;  // nominal; dB0 = passive_damping_nspm
   ObserverParams observer;
   double dt_s = 0.001;
   bool semi_active = true;
@@ -61,8 +61,8 @@ CornerControllerParams corner_controller_params(const config::VehicleConfig& veh
                                                 double body_mass_kg);
 
 struct ControlInputs {
-  double deflection_m = 0;       // measured D
-  double body_accel_mps2 = 0;    // measured zB''
+  double deflection_m = 0;                                                  // measured D
+  double body_accel_mps2 = 0;                                               // measured zB''
   double body_mass_estimate_kg = std::numeric_limits<double>::quiet_NaN();  // for adaptation
   double supervisor_force_n = 0;
   double supervisor_damping_nspm = std::numeric_limits<double>::quiet_NaN();
@@ -75,7 +75,7 @@ struct ControlOutputs {
   double damping_nspm = 0;     // valve demand
   double active_force_n = std::numeric_limits<double>::quiet_NaN();
   double spring_stiffness_npm = std::numeric_limits<double>::quiet_NaN();
-  double fade = 1;             // realised / commanded damping, as used
+  double fade = 1;  // realised / commanded damping, as used
 };
 
 struct AdaptationState {

@@ -11,9 +11,9 @@ QuarterCarModel quarter_car_model(const QuarterCarDesignParams& p) {
   const double mb = p.body_mass_kg, mw = p.wheel_mass_kg, cb = p.spring_npm, cw = p.tyre_npm, db = p.damping_nspm;
   QuarterCarModel m;
   // D = -x1, Ddot = x4 - x2.
-  m.a << 0, 1, 0, -1,                       //
-      -cb / mb, -db / mb, 0, db / mb,       // (5.1)
-      0, 0, 0, 1,                           //
+  m.a << 0, 1, 0, -1,                        //
+      -cb / mb, -db / mb, 0, db / mb,        // (5.1)
+      0, 0, 0, 1,                            //
       cb / mw, db / mw, -cw / mw, -db / mw;  // (5.2)
   m.b << 0, 1 / mb, 0, -1 / mw;
   m.g << 0, 0, -1, 0;

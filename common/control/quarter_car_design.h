@@ -19,16 +19,16 @@ namespace suspension::control {
 struct QuarterCarDesignParams {
   double body_mass_kg = 350;
   double wheel_mass_kg = 40;
-  double spring_npm = 22000;       // cB
-  double tyre_npm = 200000;        // cW
-  double damping_nspm = 1500;      // dB of the linearised damper (the base setting)
+  double spring_npm = 22000;   // cB
+  double tyre_npm = 200000;    // cW
+  double damping_nspm = 1500;  // dB of the linearised damper (the base setting)
 };
 
 struct LqWeights {
-  double body_accel = 1;     // per (m/s^2)^2
-  double tyre_load = 1e-6;   // per N^2
-  double deflection = 10;    // per m^2
-  double force = 1e-8;       // per N^2
+  double body_accel = 1;    // per (m/s^2)^2
+  double tyre_load = 1e-6;  // per N^2
+  double deflection = 10;   // per m^2
+  double force = 1e-8;      // per N^2
 };
 
 using DesignState = Eigen::Matrix<double, 4, 1>;
@@ -37,8 +37,8 @@ using DesignInput = Eigen::Matrix<double, 4, 1>;
 
 struct QuarterCarModel {
   DesignMatrix a;
-  DesignInput b;         // dFu
-  DesignInput g;         // r'
+  DesignInput b;  // dFu
+  DesignInput g;  // r'
   // outputs y = c x + d dFu: rows zB'', Fz_dyn, D
   Eigen::Matrix<double, 3, 4> c;
   Eigen::Matrix<double, 3, 1> d;
@@ -48,7 +48,7 @@ QuarterCarModel quarter_car_model(const QuarterCarDesignParams& params);
 
 struct LqDesign {
   Eigen::Matrix<double, 1, 4> gain = Eigen::Matrix<double, 1, 4>::Zero();  // dFu = -gain x
-  bool ok = false;              // converged and the closed loop is stable
+  bool ok = false;                                                         // converged and the closed loop is stable
   int iterations = 0;
   double residual = 0;
   double closed_loop_spectral_radius = 0;  // of the sampled loop

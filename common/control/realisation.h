@@ -87,6 +87,8 @@ class SpringRealisation {
   double last_npm_ = 22000;
 };
 
-inline double clip_active_force(double force_n, double limit_n) { return std::clamp(force_n, -limit_n, limit_n); }
+inline double clip_active_force(double force_n, double limit_n) {
+  return std::clamp(force_n, -limit_n, limit_n);
+}
 
 }  // namespace suspension::control

@@ -60,8 +60,7 @@ RiccatiSolution<N, M> solve_dare(const Eigen::Matrix<double, N, N>& a, const Eig
   out.p = hk;
   const MatrixM denominator = r + b.transpose() * hk * b;
   out.gain = denominator.inverse() * (b.transpose() * hk * a + s.transpose());
-  const MatrixN riccati = a.transpose() * hk * a -
-                          (a.transpose() * hk * b + s) * out.gain + q;
+  const MatrixN riccati = a.transpose() * hk * a - (a.transpose() * hk * b + s) * out.gain + q;
   out.residual = (riccati - hk).cwiseAbs().maxCoeff() / std::max(1.0, hk.cwiseAbs().maxCoeff());
   out.converged = out.converged && std::isfinite(out.residual) && out.residual < 1e-8;
   return out;

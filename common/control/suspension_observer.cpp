@@ -8,14 +8,16 @@
 
 namespace suspension::control {
 
-SuspensionObserver::SuspensionObserver(const ObserverParams& params) { redesign(params); }
+SuspensionObserver::SuspensionObserver(const ObserverParams& params) {
+  redesign(params);
+}
 
 bool SuspensionObserver::redesign(const ObserverParams& p) {
   const double mb = p.body_mass_kg, mw = p.wheel_mass_kg, cb = p.spring_npm, cw = p.tyre_npm;
   Eigen::Matrix<double, 5, 5> a;
-  a << 0, 1, 0, -1, 0,            //
-      -cb / mb, 0, 0, 0, 1 / mb,  // (5.1), F in place of dB Ddot + dFu
-      0, 0, 0, 1, 0,              //
+  a << 0, 1, 0, -1, 0,                   //
+      -cb / mb, 0, 0, 0, 1 / mb,         // (5.1), F in place of dB Ddot + dFu
+      0, 0, 0, 1, 0,                     //
       cb / mw, 0, -cw / mw, 0, -1 / mw,  // (5.2)
       0, 0, 0, 0, 0;
   Eigen::Matrix<double, 5, 2> g = Eigen::Matrix<double, 5, 2>::Zero();

@@ -14,7 +14,7 @@ constexpr double kSpringChange = 0.06;
 constexpr double kSmall = 0.08;
 constexpr double kFrictionChangeN = 50;
 constexpr double kGainChange = 0.12;
-constexpr double kSlowConfirmS = 1.0;   // a signature must hold this long
+constexpr double kSlowConfirmS = 1.0;  // a signature must hold this long
 constexpr double kForgetting = 0.9995;
 constexpr double kStickVelocity = 0.02;
 // A load is settling while the deflection's 0.5 s mean is this far from
@@ -107,9 +107,8 @@ void CornerDiagnosis::relearn(double body_mass_kg) {
   mass_kg_ = body_mass_kg;
   parity_ = ParityResidual({body_mass_kg, params_.spring_npm, params_.dt_s, 15.0});
   evaluator_ = ResidualEvaluator(evaluator_params(params_));
-  signature_estimator_ =
-      estimation::ModelEstimator<estimation::DiagnosisModel, true>(estimation::DiagnosisModel{body_mass_kg}, 1e9, 15.0,
-                                                                   params_.dt_s);
+  signature_estimator_ = estimation::ModelEstimator<estimation::DiagnosisModel, true>(
+      estimation::DiagnosisModel{body_mass_kg}, 1e9, 15.0, params_.dt_s);
   signature_updates_ = 0;
   reference_set_ = false;
   signature_ = Signature{};
@@ -242,9 +241,9 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
     slow_symptom_since_s_ = -1;
   }
   const bool held = candidate && t_s - slow_symptom_since_s_ >= kSlowConfirmS;
-  for (auto type : {config::BODY_ACCEL_OFFSET, config::BODY_ACCEL_GAIN, config::DEFLECTION_OFFSET,
-                    config::DEFLECTION_GAIN, config::DAMPING_CHANGE, config::FRICTION_INCREASE,
-                    config::SPRING_STIFFNESS_CHANGE}) {
+  for (auto type :
+       {config::BODY_ACCEL_OFFSET, config::BODY_ACCEL_GAIN, config::DEFLECTION_OFFSET, config::DEFLECTION_GAIN,
+        config::DAMPING_CHANGE, config::FRICTION_INCREASE, config::SPRING_STIFFNESS_CHANGE}) {
     changed |= state(type).update(held && isolated_ == type, t_s);
   }
   // Detected but matching no signature for a while: unknown.

@@ -23,8 +23,8 @@
 #include "suspension/vehicle_config.pb.h"
 
 #include <array>
-#include <limits>
 #include <cstdint>
+#include <limits>
 
 namespace suspension::diagnosis {
 
@@ -46,10 +46,10 @@ struct DiagnosisInputs {
   double body_accel_mps2 = 0;
   bool deflection_valid = true;
   bool body_accel_valid = true;
-  bool sample_gap = false;       // samples missing before this one
-  double damping_nspm = 1500;    // what the valve realises now (the corner's model of it)
-  bool excited = true;           // the estimator's excitation indicator
-  bool manoeuvre = false;        // braking, accelerating or cornering: parity held
+  bool sample_gap = false;     // samples missing before this one
+  double damping_nspm = 1500;  // what the valve realises now (the corner's model of it)
+  bool excited = true;         // the estimator's excitation indicator
+  bool manoeuvre = false;      // braking, accelerating or cornering: parity held
   // The body mass from static deflection (the estimator's slow source);
   // NaN: unknown. A load change moves it, and the diagnosis re-learns.
   double static_body_mass_kg = std::numeric_limits<double>::quiet_NaN();
@@ -68,12 +68,20 @@ struct Signature {
 
 class CornerDiagnosis {
  public:
-  static constexpr std::array<config::FaultType, 14> kTypes = {
-      config::SIGNAL_NAN,         config::SIGNAL_RANGE,      config::SIGNAL_RATE,
-      config::SENSOR_STUCK,       config::SAMPLE_GAP,        config::PARITY_RESIDUAL,
-      config::BODY_ACCEL_OFFSET,  config::BODY_ACCEL_GAIN,   config::DEFLECTION_OFFSET,
-      config::DEFLECTION_GAIN,    config::DAMPING_CHANGE,    config::FRICTION_INCREASE,
-      config::SPRING_STIFFNESS_CHANGE, config::UNKNOWN_FAULT};
+  static constexpr std::array<config::FaultType, 14> kTypes = {config::SIGNAL_NAN,
+                                                               config::SIGNAL_RANGE,
+                                                               config::SIGNAL_RATE,
+                                                               config::SENSOR_STUCK,
+                                                               config::SAMPLE_GAP,
+                                                               config::PARITY_RESIDUAL,
+                                                               config::BODY_ACCEL_OFFSET,
+                                                               config::BODY_ACCEL_GAIN,
+                                                               config::DEFLECTION_OFFSET,
+                                                               config::DEFLECTION_GAIN,
+                                                               config::DAMPING_CHANGE,
+                                                               config::FRICTION_INCREASE,
+                                                               config::SPRING_STIFFNESS_CHANGE,
+                                                               config::UNKNOWN_FAULT};
 
   explicit CornerDiagnosis(const CornerDiagnosisParams& params);
 

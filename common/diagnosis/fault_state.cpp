@@ -6,11 +6,16 @@ namespace suspension::diagnosis {
 
 const char* phase_name(FaultPhase phase) {
   switch (phase) {
-    case FaultPhase::kNone: return "NONE";
-    case FaultPhase::kSuspected: return "SUSPECTED";
-    case FaultPhase::kConfirmed: return "CONFIRMED";
-    case FaultPhase::kLatched: return "LATCHED";
-    case FaultPhase::kHealed: return "HEALED";
+    case FaultPhase::kNone:
+      return "NONE";
+    case FaultPhase::kSuspected:
+      return "SUSPECTED";
+    case FaultPhase::kConfirmed:
+      return "CONFIRMED";
+    case FaultPhase::kLatched:
+      return "LATCHED";
+    case FaultPhase::kHealed:
+      return "HEALED";
   }
   return "NONE";
 }

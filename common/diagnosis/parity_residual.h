@@ -20,8 +20,8 @@
 namespace suspension::diagnosis {
 
 struct ParityParams {
-  double body_mass_kg = 350;    // mB, from the fault-free identification
-  double spring_npm = 22000;    // cB
+  double body_mass_kg = 350;  // mB, from the fault-free identification
+  double spring_npm = 22000;  // cB
   double dt_s = 0.001;
   double filter_cutoff_hz = 15;
 };

@@ -22,7 +22,7 @@ namespace suspension::diagnosis {
 
 struct EvaluatorParams {
   double dt_s = 0.001;
-  double learn_period_s = 5;         // of samples the caller lets it learn from
+  double learn_period_s = 5;  // of samples the caller lets it learn from
   double threshold_sigma = 6;
   double mean_time_constant_s = 0.01;
   double variance_time_constant_s = 0.5;

@@ -20,8 +20,8 @@ struct ChannelSymptoms {
 };
 
 struct ChannelLimits {
-  double full_scale = 20;        // |x| at or beyond 99.5 % of it: saturated
-  double max_step = 1e9;         // largest plausible change between two samples
+  double full_scale = 20;  // |x| at or beyond 99.5 % of it: saturated
+  double max_step = 1e9;   // largest plausible change between two samples
   std::uint32_t stuck_samples = 50;
 };
 

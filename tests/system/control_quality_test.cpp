@@ -134,12 +134,13 @@ TEST(ControlAdaptation, TracksTheBodyMassAndKeepsItsGain) {
   const auto masses = probe.car().static_sprung_masses_kg();
   std::string faults = "warmup_s: 20 ";
   for (std::size_t i = 0; i < kCorners.size(); ++i) {
-    faults += "fault { corner: '" + kCorners[i] + "' type: BODY_MASS_CHANGE start_s: 10 magnitude: " +
-              std::to_string(0.3 * masses[i]) + " } ";
+    faults += "fault { corner: '" + kCorners[i] +
+              "' type: BODY_MASS_CHANGE start_s: 10 magnitude: " + std::to_string(0.3 * masses[i]) + " } ";
   }
   const auto adaptive = sim::controlled_conflict(loaded_vehicle, class_c(loaded_vehicle, faults));
   std::printf("adaptive LQ: nominal %+.1f %%, +30 %% mass %+.1f %%\n",
-              100 * nominal.comfort_improvement_at_equal_safety(), 100 * adaptive.comfort_improvement_at_equal_safety());
+              100 * nominal.comfort_improvement_at_equal_safety(),
+              100 * adaptive.comfort_improvement_at_equal_safety());
   EXPECT_GT(adaptive.comfort_improvement_at_equal_safety(), 0.9 * nominal.comfort_improvement_at_equal_safety());
   for (int i = 0; i < adaptive.corners_size(); ++i) {
     const auto& c = adaptive.corners(i);
@@ -153,10 +154,11 @@ TEST(ControlAdaptation, TracksTheBodyMassAndKeepsItsGain) {
 TEST(ControlAdaptation, FadeCompensationHoldsTheOperatingPoint) {
   // -30 % damping on every corner at 10 s. The fixed LQ drifts to a softer
   // car (less safe); the parameter feedback restores the designed point.
-  const std::string faded = "warmup_s: 20 fault { corner: 'FL' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
-                            "fault { corner: 'FR' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
-                            "fault { corner: 'RL' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
-                            "fault { corner: 'RR' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 }";
+  const std::string faded =
+      "warmup_s: 20 fault { corner: 'FL' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
+      "fault { corner: 'FR' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
+      "fault { corner: 'RL' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 } "
+      "fault { corner: 'RR' type: DAMPING_CHANGE start_s: 10 magnitude: 0.7 }";
   const auto adaptive_vehicle = sedan({"controller.kind=ADAPTIVE_LQ"});
   const auto fixed_vehicle = sedan({"controller.kind=LQ"});
   const auto nominal = sim::Simulation(adaptive_vehicle, class_c(adaptive_vehicle, "warmup_s: 20")).run();

@@ -98,8 +98,7 @@ TEST(Riccati, CrossTermEqualsTheTransformedProblem) {
   const Eigen::Matrix<double, 1, 1> r(0.3);
   const Eigen::Vector2d s(0.1, 0.05);
   const auto with = solve_dare<2, 1>(a, b, q, r, s);
-  const auto without =
-      solve_dare<2, 1>(a - b * r.inverse() * s.transpose(), b, q - s * r.inverse() * s.transpose(), r);
+  const auto without = solve_dare<2, 1>(a - b * r.inverse() * s.transpose(), b, q - s * r.inverse() * s.transpose(), r);
   ASSERT_TRUE(with.converged && without.converged);
   EXPECT_LT((with.p - without.p).cwiseAbs().maxCoeff(), 1e-9 * with.p.cwiseAbs().maxCoeff());
   EXPECT_LT((with.gain - (without.gain + r.inverse() * s.transpose())).cwiseAbs().maxCoeff(), 1e-9);
@@ -181,7 +180,7 @@ TEST(SemiActiveRealisation, RealisesClipsHoldsAndStaysPassive) {
   EXPECT_DOUBLE_EQ(r.damping_for_force(2000.0, 0.1), 5000.0);  // clipped to dB_max
   EXPECT_DOUBLE_EQ(r.damping_for_force(-200.0, 0.1), 100.0);   // against Ddot: a damper cannot push
   EXPECT_DOUBLE_EQ(r.damping_for_force(300.0, 0.2), 1500.0);
-  EXPECT_DOUBLE_EQ(r.damping_for_force(-50.0, 0.001), 1500.0);  // guard: last value held
+  EXPECT_DOUBLE_EQ(r.damping_for_force(-50.0, 0.001), 1500.0);     // guard: last value held
   EXPECT_DOUBLE_EQ(r.damping_for_force(100.0, 0.1, 0.5), 2000.0);  // fade 0.5: command twice
 }
 

@@ -4,10 +4,10 @@
 // adaptation level runs when the estimated parameters move; and the
 // whole corner core step (estimator + controller).
 
+#include "config/vehicle_config.h"
 #include "control/corner_controller.h"
 #include "control/quarter_car_design.h"
 #include "control/suspension_observer.h"
-#include "config/vehicle_config.h"
 #include "corner/core/corner_core.h"
 
 #include <benchmark/benchmark.h>

@@ -22,13 +22,14 @@ class CommandStats {
         high_pass_alpha_(bandwidth_time_constant_s / (bandwidth_time_constant_s + dt_s)),
         dt_s_(dt_s) {}
 
-  void add(double damping_nspm, double active_force_n, double spring_npm, double damper_power_w,
-           double active_power_w, double active_limit_n, double spring_min_npm, double spring_max_npm) {
+  void add(double damping_nspm, double active_force_n, double spring_npm, double damper_power_w, double active_power_w,
+           double active_limit_n, double spring_min_npm, double spring_max_npm) {
     ++samples_;
     damping_min_ = std::min(damping_min_, damping_nspm);
     damping_max_ = std::max(damping_max_, damping_nspm);
     const double tolerance = 1e-9 * max_limit_;
-    if (!std::isfinite(damping_nspm) || damping_nspm < min_limit_ - tolerance || damping_nspm > max_limit_ + tolerance) {
+    if (!std::isfinite(damping_nspm) || damping_nspm < min_limit_ - tolerance ||
+        damping_nspm > max_limit_ + tolerance) {
       ++violations_;
     }
     if (std::isfinite(active_force_n)) {
@@ -86,7 +87,8 @@ class CommandStats {
   double min_limit_ = 0, max_limit_ = 1;
   double high_pass_alpha_ = 0, dt_s_ = 0.001;
   std::uint64_t samples_ = 0, violations_ = 0, reversals_ = 0;
-  double damping_min_ = std::numeric_limits<double>::infinity(), damping_max_ = -std::numeric_limits<double>::infinity();
+  double damping_min_ = std::numeric_limits<double>::infinity(),
+         damping_max_ = -std::numeric_limits<double>::infinity();
   double active_max_abs_ = 0;
   double spring_min_ = std::numeric_limits<double>::infinity(), spring_max_ = -std::numeric_limits<double>::infinity();
   double damper_power_sum_ = 0, active_power_sum_ = 0, active_power_abs_sum_ = 0;
