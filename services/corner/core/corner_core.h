@@ -1,11 +1,12 @@
 #pragma once
-// One corner's pipeline: signal checks -> state filter -> estimator ->
-// controller -> diagnosis -> fault states (ARCHITECTURE.md). It grows with
-// the diagnosis issue; today it filters and estimates (common/estimation),
-// controls (common/control: the configured feedback law merged with the
-// supervisor's demand, realised with the corner's actuators) and falls back
-// to the fail-safe damping when the corner's signals are not valid or the
-// supervisor says so (ARCHITECTURE.md rule 4).
+// One corner's pipeline (ARCHITECTURE.md): sample order -> diagnosis
+// (signal checks, parity, signatures, fault states: common/diagnosis) ->
+// estimator (common/estimation; it waits while a fault is suspected or the
+// damping moves) -> controller (common/control: the configured feedback
+// law merged with the supervisor's demand, realised with the corner's
+// actuators). Fail-safe damping when the corner's signals are invalid, a
+// sensor fault is confirmed or the supervisor says so (rule 4); repeated
+// and old samples are refused and counted (rule 3).
 
 #include "control/corner_controller.h"
 #include "corner/core/corner_io.h"
