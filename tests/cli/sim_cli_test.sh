@@ -14,11 +14,11 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
   --report "$out/run.json" --trace "$out/trace.csv" --trace-every 10 --quiet
 for key in '"scenario": "fault_body_accel_offset"' '"seed": "1"' '"id": "RR"' '"comfort"' '"safety"' \
            '"travel_rms_m"' '"travel_max_m"' '"lift_off_s"' '"roll_rms_rad"' '"pitch_rms_rad"' \
-           '"actuator_energy_j"' '"type": "BODY_ACCEL_OFFSET"' '"injected_at_s": 10'; do
+           '"actuator_energy_j"' '"type": "BODY_ACCEL_OFFSET"' '"injected_at_s": 40'; do
   grep -qF "$key" "$out/run.json" || fail "report lacks $key"
 done
 rows=$(($(wc -l < "$out/trace.csv") - 1))
-[ "$rows" -eq 2000 ] || fail "trace has $rows rows, expected 2000 (20 s every 10th sample)"
+[ "$rows" -eq 5000 ] || fail "trace has $rows rows, expected 5000 (50 s every 10th sample)"
 head -1 "$out/trace.csv" | grep -q "FL_meas_body_accel_mps2" || fail "trace header lacks sensor columns"
 
 "$sim" conflict --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_c_20mps.pb.txt" \

@@ -144,7 +144,7 @@ TEST(Simulator, PassiveConflictCurveHasTheConflict) {
 
 TEST(Simulator, ReportJsonUsesTheSchemaNames) {
   const auto v = vehicle();
-  auto r = Simulation(v, scenario_file("fault_body_accel_offset", {"duration_s=11"})).run();
+  auto r = Simulation(v, scenario_file("fault_body_accel_offset", {"duration_s=41"})).run();
   r.set_config("sedan.pb.txt");
   const std::string json = to_json(r);
   for (const char* key : {"\"scenario\"", "\"config\"", "\"seed\"", "\"corners\"", "\"id\"", "\"comfort\"",
