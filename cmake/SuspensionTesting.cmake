@@ -1,14 +1,19 @@
 include(GoogleTest)
 
 # A plain unit test: one gtest binary, each TEST registered with ctest.
+# TIMEOUT (seconds, default ctest's 1500) for the closed-loop system tests,
+# which run dozens of simulations and take minutes under the sanitizers.
 function(suspension_unit_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 1500)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   suspension_warnings(${name})
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-    PROPERTIES LABELS unit
+    PROPERTIES LABELS unit TIMEOUT ${ARG_TIMEOUT}
     DISCOVERY_TIMEOUT 30)
 endfunction()
 

@@ -6,5 +6,6 @@ target_compile_definitions(estimation_quality_test PRIVATE SUSPENSION_DEPLOY_DIR
 
 suspension_unit_test(control_quality_test
   SOURCES control_quality_test.cpp
-  LIBS suspension::sim)
+  LIBS suspension::sim
+  TIMEOUT 3600)
 target_compile_definitions(control_quality_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
