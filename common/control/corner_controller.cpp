@@ -219,8 +219,7 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
   } else if (params_.spring_fitted && params_.semi_active) {
     // Fig. 10: deflection-dependent to the spring, the rest to the damper.
     double spring_part = 0;
-    if (params_.config.kind() == config::ControllerConfig::LQ ||
-        params_.config.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
+    if (uses_lq(params_.config.kind())) {
       const double k_deflection = gain(t_s)(0, 0);  // dFu = -K1 (zB - zW) = K1 D
       out.spring_stiffness_npm = spring_.stiffness_for_gain(k_deflection);
       spring_part = (out.spring_stiffness_npm - params_.spring.nominal_npm) * states_.deflection_m;

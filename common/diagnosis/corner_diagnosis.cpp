@@ -224,16 +224,12 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
   const bool parity_symptom = !load_settling_ && (evaluator_.mean_alarm() || evaluator_.variance_alarm());
   changed |= state(config::PARITY_RESIDUAL).update(parity_symptom, t_s);
 
-  // Isolation: after a parity detection, or from the signature alone for
-  // the slow process faults; a symptom must hold kSlowConfirmS.
+  // Isolation: after a parity detection; a symptom must hold kSlowConfirmS.
   isolated_ = learned() && !load_settling_ ? classify() : config::FAULT_NONE;
-  const bool process_fault = isolated_ == config::DAMPING_CHANGE || isolated_ == config::FRICTION_INCREASE ||
-                             isolated_ == config::SPRING_STIFFNESS_CHANGE;
   // Under a semi-active controller the signature scatters by tens of per
   // cent on its own (measured: tools/diagnosis-sweeps), so it isolates only
   // what the parity residual has detected; slow process faults are not
   // isolated from the signature alone.
-  (void)process_fault;
   const bool candidate = isolated_ != config::FAULT_NONE && state(config::PARITY_RESIDUAL).active();
   if (candidate) {
     if (slow_symptom_since_s_ < 0) slow_symptom_since_s_ = t_s;
