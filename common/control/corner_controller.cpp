@@ -211,7 +211,10 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
     return out;
   }
 
-  out.desired_force_n = feedback_force() + in.supervisor_force_n;
+  // A PASSIVE corner holds its setting (diagnosis, tests, the passive
+  // reference): only the supervisor's floor and fail-safe reach it.
+  const double supervisor_force_n = params_.config.kind() == config::ControllerConfig::PASSIVE ? 0.0 : in.supervisor_force_n;
+  out.desired_force_n = feedback_force() + supervisor_force_n;
   const double extra = out.desired_force_n - base * ddot;  // dFu
   if (params_.active_fitted) {
     out.active_force_n = clip_active_force(extra, params_.active_force_limit_n);
@@ -234,7 +237,7 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
     const bool on = states_.body_velocity_mps * ddot < 0;
     out.damping_nspm =
         damper_.damping(on ? params_.damper.damping_max_nspm : params_.damper.damping_min_nspm, out.fade);
-    if (in.supervisor_force_n != 0) out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
+    if (supervisor_force_n != 0) out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
   } else {
     out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
   }

@@ -18,7 +18,8 @@
 // Merge with the supervisor (roll/pitch coordination): its force demand
 // adds to F_des (its forces are body-mode, the local ones heave and wheel);
 // its damping demand, when given, is a floor on the damping (manoeuvres ask
-// for a firmer car, never a softer one); fail-safe overrides everything.
+// for a firmer car, never a softer one); fail-safe overrides everything. A
+// PASSIVE corner takes no force demand (it is the fixed reference).
 //
 // Realisation with the fitted actuators (Table 1, Fig. 10):
 //   active actuator:    dFu = F_des - dB0 Ddot, damper held at dB0;

@@ -13,13 +13,15 @@ config::VehicleConfig with_options(config::VehicleConfig vehicle, const SimOptio
   if (options.passive_damping_nspm) {
     vehicle.mutable_controller()->set_kind(config::ControllerConfig::PASSIVE);
     vehicle.mutable_controller()->set_passive_damping_nspm(*options.passive_damping_nspm);
+    vehicle.mutable_supervisor()->set_coordination(false);
   }
   return vehicle;
 }
 
 }  // namespace
 
-Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Scenario& scenario, SimOptions options)
+Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Scenario& scenario, SimOptions options,
+                       std::unique_ptr<ServiceLink> link)
     : vehicle_(with_options(vehicle_in, options)),
       scenario_(scenario),
       options_(std::move(options)),
@@ -31,9 +33,14 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
       road_(scenario, vehicle_),
       drive_(drive_profile(scenario, vehicle_)),
       faults_(scenario, vehicle_),
-      supervisor_(vehicle_),
-      supervisor_every_(std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(vehicle_in.sample_rate_hz() / vehicle_in.dds().supervisor_rate_hz())))) {
+      link_(std::move(link)),
+      motion_every_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(vehicle_in.sample_rate_hz() / vehicle_in.dds().vehicle_motion_rate_hz())))) {
+  if (!link_) {
+    auto in_process = std::make_unique<InProcessLink>(vehicle_);
+    in_process_ = in_process.get();
+    link_ = std::move(in_process);
+  }
   const auto n = static_cast<std::size_t>(vehicle_in.corner_size());
   for (int i = 0; i < vehicle_in.corner_size(); ++i) {
     const auto& c = vehicle_in.corner(i);
@@ -44,18 +51,16 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
                                      dynamics::Sensor(sp.wheel_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base + 1)),
                                      dynamics::Sensor(sp.deflection, dt_s_, dynamics::mix_seed(scenario.seed(), base + 2)),
                                      false});
-    corners_.emplace_back(vehicle_, i);
     car_.damper(i).demand_damping(vehicle_.controller().passive_damping_nspm());
   }
-  demands_.assign(n, corner::SupervisorDemand{});
   readings_.assign(n, corner::SensorReading{});
+  slots_.assign(n, CommandSlot{});
   commands_.assign(n, corner::ActuatorCommand{});
   published_.assign(n, false);
   last_command_s_.assign(n, 0.0);
-  vehicle_accel_.assign(n, 0.0);
-  vehicle_deflection_.assign(n, 0.0);
   corner_metrics_.assign(n, dynamics::CornerMetrics{});
-  seen_confirmations_.assign(n, std::vector<std::uint32_t>(diagnosis::CornerDiagnosis::kTypes.size(), 0));
+  seen_confirmations_.assign(n, {});
+  last_fault_reports_.assign(n, diagnosis::CornerFaultReport{});
   for (const auto& c : vehicle_.corner()) {
     const auto& d = c.damper_actuator();
     // The valve's bandwidth; an active actuator's where it is the one commanded.
@@ -72,31 +77,43 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
 
 Simulation::~Simulation() = default;
 
+const InProcessLink& Simulation::in_process() const {
+  if (in_process_ == nullptr) throw std::logic_error("the services of this simulation are not in-process");
+  return *in_process_;
+}
+
 namespace {
 
-// Estimate next to truth with the same keys (report.proto CornerParameters).
-void fill_parameters(const corner::CornerCore& core, const dynamics::FullCar& car, int i,
-                     const std::vector<double>& sprung_masses, report::CornerReport& out) {
-  const auto& e = core.estimator().estimates();
-  const auto& p = e.parameters;
+// The estimate as the corner states it (CornerState: the same over DDS and
+// in-process), next to truth with the same keys (report.proto
+// CornerParameters); the core's extras where it runs in-process.
+void fill_parameters(const std::optional<corner::CornerStateOut>& state, const corner::CornerCore* core,
+                     const dynamics::FullCar& car, int i, const std::vector<double>& sprung_masses,
+                     report::CornerReport& out) {
   auto set_if = [](double value, auto setter) {
     if (std::isfinite(value)) setter(value);
   };
   auto* estimate = out.mutable_estimate();
-  set_if(p.damping_compression_nspm, [&](double v) { estimate->set_damping_compression_nspm(v); });
-  set_if(p.damping_rebound_nspm, [&](double v) { estimate->set_damping_rebound_nspm(v); });
-  set_if(e.body_mass_fused_kg, [&](double v) { estimate->set_body_mass_kg(v); });
-  set_if(p.friction_compression_n, [&](double v) { estimate->set_friction_compression_n(v); });
-  set_if(p.friction_rebound_n, [&](double v) { estimate->set_friction_rebound_n(v); });
-  if (std::isfinite(p.segment_damping_nspm[0])) {
-    for (double d : p.segment_damping_nspm) estimate->add_segment_damping_nspm(d);
+  if (state) {
+    set_if(state->damping_compression_nspm, [&](double v) { estimate->set_damping_compression_nspm(v); });
+    set_if(state->damping_rebound_nspm, [&](double v) { estimate->set_damping_rebound_nspm(v); });
+    set_if(state->body_mass_kg, [&](double v) { estimate->set_body_mass_kg(v); });
+    set_if(state->friction_compression_n, [&](double v) { estimate->set_friction_compression_n(v); });
+    set_if(state->friction_rebound_n, [&](double v) { estimate->set_friction_rebound_n(v); });
   }
-  auto* settled = out.mutable_settled_at();
-  if (e.damping_settled) {
-    settled->set_damping_compression_s(e.damping_compression_settled_at_s);
-    settled->set_damping_rebound_s(e.damping_rebound_settled_at_s);
+  if (core != nullptr) {
+    const auto& e = core->estimator().estimates();
+    const auto& p = e.parameters;
+    if (std::isfinite(p.segment_damping_nspm[0])) {
+      for (double d : p.segment_damping_nspm) estimate->add_segment_damping_nspm(d);
+    }
+    auto* settled = out.mutable_settled_at();
+    if (e.damping_settled) {
+      settled->set_damping_compression_s(e.damping_compression_settled_at_s);
+      settled->set_damping_rebound_s(e.damping_rebound_settled_at_s);
+    }
+    if (e.body_mass_settled) settled->set_body_mass_s(e.body_mass_settled_at_s);
   }
-  if (e.body_mass_settled) settled->set_body_mass_s(e.body_mass_settled_at_s);
 
   // Truth: what the plant's damper is now (a semi-active valve is linear
   // in Ddot at its realised setting; a passive damper's linear terms).
@@ -190,31 +207,31 @@ void Simulation::sample_sensors(std::int64_t time_ns) {
   }
 }
 
-void Simulation::run_cores(std::int64_t time_ns) {
-  if (sample_ % supervisor_every_ == 0) {
-    const auto& out = supervisor_.step(time_ns);
-    for (std::size_t i = 0; i < demands_.size(); ++i) {
-      demands_[i].valid = true;
-      demands_[i].force_demand_n = out[i].force_demand_n;
-      demands_[i].fail_safe = out[i].fail_safe;
-    }
-  }
+void Simulation::exchange(std::int64_t time_ns) {
   const double t = time_s();
-  for (std::size_t i = 0; i < readings_.size(); ++i) {
-    const bool valid = published_[i] && (readings_[i].validity & corner::kBodyAccelValid) != 0 &&
-                       (readings_[i].validity & corner::kDeflectionValid) != 0;
-    vehicle_accel_[i] = valid ? readings_[i].body_accel_mps2 : std::nan("");
-    vehicle_deflection_[i] = valid ? readings_[i].deflection_m : std::nan("");
+  SampleExchange out;
+  out.sample = sample_;
+  out.time_ns = time_ns;
+  out.readings = &readings_;
+  out.published = &published_;
+  if (sample_ % motion_every_ == 0) {
+    // VehicleMotion from the other domains, at its own rate.
+    const auto& drive = drive_.state();
+    motion_.valid = true;
+    motion_.sample_time_ns = time_ns;
+    motion_.speed_mps = drive.speed_mps;
+    motion_.longitudinal_accel_mps2 = drive.longitudinal_accel_mps2;
+    motion_.lateral_accel_mps2 = drive.lateral_accel_mps2;
+    motion_.yaw_rate_radps = drive.yaw_rate_radps;
+    motion_.steering_angle_rad = drive.steering_angle_rad;
+    motion_.brake_active = drive.longitudinal_accel_mps2 < -0.5;
+    out.motion = &motion_;
   }
-  const auto& drive = drive_.state();
-  supervisor_.observe_samples(vehicle_accel_.data(), vehicle_deflection_.data(), drive.longitudinal_accel_mps2,
-                              drive.lateral_accel_mps2, drive.speed_mps, t);
-  for (std::size_t i = 0; i < corners_.size(); ++i) {
+  link_->exchange(out, slots_);
+  for (std::size_t i = 0; i < slots_.size(); ++i) {
     const int k = static_cast<int>(i);
-    if (published_[i]) {
-      commands_[i] = corners_[i].step(
-          readings_[i], demands_[i],
-          {drive.speed_mps, drive.longitudinal_accel_mps2, drive.lateral_accel_mps2});
+    if (slots_[i].received) {
+      commands_[i] = slots_[i].command;
       last_command_s_[i] = t;
       // The valve is driven by current where the corner sends one (Fig. 9),
       // by the damping demand otherwise.
@@ -227,24 +244,31 @@ void Simulation::run_cores(std::int64_t time_ns) {
       if (std::isfinite(commands_[i].spring_stiffness_demand_npm)) {
         car_.variable_spring(k).demand_stiffness(commands_[i].spring_stiffness_demand_npm);
       }
-    } else if (t - last_command_s_[i] > vehicle_.corner(k).damper_actuator().command_timeout_s()) {
-      // The actuator's own fail-safe: no valid command for too long.
-      car_.damper(k).demand_damping(vehicle_.corner(k).damper_actuator().fail_safe_damping_nspm());
-      car_.active(k).demand_force(0.0);
+    } else {
+      // No command for this sample: the actuator holds the last one, and
+      // after its timeout goes to its own fail-safe.
+      if (published_[i]) ++late_commands_;
+      if (t - last_command_s_[i] > vehicle_.corner(k).damper_actuator().command_timeout_s()) {
+        car_.damper(k).demand_damping(vehicle_.corner(k).damper_actuator().fail_safe_damping_nspm());
+        car_.active(k).demand_force(0.0);
+      }
     }
   }
 }
 
-void Simulation::watch_diagnosis() {
-  for (std::size_t i = 0; i < corners_.size(); ++i) {
-    if (!corners_[i].faults_changed()) continue;
-    const auto& faults = corners_[i].diagnosis().faults();
-    for (std::size_t k = 0; k < faults.size(); ++k) {
-      if (faults[k].confirmations() > seen_confirmations_[i][k]) {
-        seen_confirmations_[i][k] = faults[k].confirmations();
-        confirmations_.push_back({static_cast<int>(i), faults[k].type(), faults[k].confirmed_at_s()});
-      }
+void Simulation::watch_fault_reports() {
+  link_->take_fault_reports(report_scratch_);
+  for (auto& [corner, report] : report_scratch_) {
+    const auto c = static_cast<std::size_t>(corner);
+    for (const auto& f : report.faults) {
+      if (f.confirmed_s <= 0) continue;
+      auto& seen = seen_confirmations_[c];
+      const auto it = seen.find(static_cast<int>(f.type));
+      if (it != seen.end() && it->second == f.confirmed_s) continue;
+      seen[static_cast<int>(f.type)] = f.confirmed_s;
+      confirmations_.push_back({corner, f.type, f.confirmed_s});
     }
+    last_fault_reports_[c] = std::move(report);
   }
 }
 
@@ -272,8 +296,8 @@ bool Simulation::step() {
   const double t = time_s();
   faults_.update(t, car_, sensors_);
   sample_sensors(time_ns);
-  run_cores(time_ns);
-  watch_diagnosis();
+  exchange(time_ns);
+  watch_fault_reports();
   accumulate_metrics();
   if (trace_ && sample_ % static_cast<std::uint64_t>(std::max(1, options_.trace_every)) == 0) write_trace_row();
 
@@ -300,6 +324,8 @@ report::RunReport Simulation::run() {
   const auto start = std::chrono::steady_clock::now();
   while (step()) {
   }
+  link_->finish();
+  watch_fault_reports();
   wall_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (trace_) trace_->flush();
   return report();
@@ -332,8 +358,14 @@ report::RunReport Simulation::report() const {
     c->set_travel_max_m(m.travel.max_abs());
     c->set_lift_off_s(m.lift_off_s);
     c->set_lift_off_events(m.lift_off_events);
-    fill_parameters(corners_[i], car_, static_cast<int>(i), sprung_masses, *c);
-    const auto& ve = supervisor_.vehicle_estimates();
+    const corner::CornerCore* core = in_process_ != nullptr ? &in_process_->corner_core(static_cast<int>(i)) : nullptr;
+    fill_parameters(link_->state(static_cast<int>(i)), core, car_, static_cast<int>(i), sprung_masses, *c);
+    comfort_sq += m.comfort.sum_sq();
+    safety_sq += m.safety.sum_sq();
+    count += m.comfort.count();
+    if (core == nullptr) continue;
+    const auto& supervisor = in_process_->supervisor();
+    const auto& ve = supervisor.vehicle_estimates();
     if (ve.updates > 0) {
       auto* v = c->mutable_vehicle_estimate();
       const auto& d = ve.corners[i];
@@ -341,15 +373,12 @@ report::RunReport Simulation::report() const {
       v->set_damping_rebound_nspm(d.damping_rebound_nspm);
       v->set_friction_compression_n(d.friction_compression_n);
       v->set_friction_rebound_n(d.friction_rebound_n);
-      v->set_body_mass_kg(supervisor_.corner_body_mass_kg(static_cast<int>(i)));
+      v->set_body_mass_kg(supervisor.corner_body_mass_kg(static_cast<int>(i)));
     }
-    fill_control(corners_[i].controller(), command_stats_[i], *c->mutable_control());
-    c->set_estimator_updates_share(sample_ > 0 ? static_cast<double>(corners_[i].estimator().estimates().updates) /
+    fill_control(core->controller(), command_stats_[i], *c->mutable_control());
+    c->set_estimator_updates_share(sample_ > 0 ? static_cast<double>(core->estimator().estimates().updates) /
                                                      static_cast<double>(sample_)
                                                : 0.0);
-    comfort_sq += m.comfort.sum_sq();
-    safety_sq += m.safety.sum_sq();
-    count += m.comfort.count();
   }
   auto* v = r.mutable_vehicle();
   const double n = std::max<double>(1.0, static_cast<double>(count));
@@ -362,11 +391,13 @@ report::RunReport Simulation::report() const {
   v->set_heave_accel_rms_mps2(vehicle_metrics_.heave_accel.rms());
   v->set_actuator_energy_j(vehicle_metrics_.actuator_energy_j);
   v->set_actuator_peak_power_w(vehicle_metrics_.actuator_peak_power_w);
-  if (supervisor_.vehicle_estimates().updates > 0) {
-    v->set_body_mass_estimate_kg(supervisor_.vehicle_estimates().body_mass_kg);
-    v->set_pitch_inertia_estimate_kgm2(supervisor_.vehicle_estimates().pitch_inertia_kgm2);
-    v->set_roll_inertia_estimate_kgm2(supervisor_.vehicle_estimates().roll_inertia_kgm2);
+  if (in_process_ != nullptr && in_process_->supervisor().vehicle_estimates().updates > 0) {
+    const auto& ve = in_process_->supervisor().vehicle_estimates();
+    v->set_body_mass_estimate_kg(ve.body_mass_kg);
+    v->set_pitch_inertia_estimate_kgm2(ve.pitch_inertia_kgm2);
+    v->set_roll_inertia_estimate_kgm2(ve.roll_inertia_kgm2);
   }
+  v->set_late_commands(late_commands_);
   v->set_body_mass_truth_kg(car_.total_mass_kg());
   v->set_pitch_inertia_truth_kgm2(car_.pitch_inertia_kgm2());
   v->set_roll_inertia_truth_kgm2(car_.roll_inertia_kgm2());
@@ -383,6 +414,15 @@ bool is_isolation(config::FaultType type) {
 }
 
 }  // namespace
+
+// The phase of a fault in the corner's newest report; a fault it no longer
+// lists has healed.
+std::string Simulation::final_phase(int corner, config::FaultType type) const {
+  for (const auto& f : last_fault_reports_[static_cast<std::size_t>(corner)].faults) {
+    if (f.type == type) return diagnosis::phase_name(f.phase);
+  }
+  return diagnosis::phase_name(diagnosis::FaultPhase::kHealed);
+}
 
 void Simulation::fill_diagnosis(report::RunReport& r) const {
   const auto injected = faults_.reports();
@@ -410,10 +450,9 @@ void Simulation::fill_diagnosis(report::RunReport& r) const {
     if (out->has_isolated_as() && corner >= 0) {
       config::FaultType type = config::FAULT_NONE;
       config::FaultType_Parse(out->isolated_as(), &type);
-      out->set_final_state(diagnosis::phase_name(corners_[static_cast<std::size_t>(corner)].diagnosis().fault(type).phase()));
+      out->set_final_state(final_phase(corner, type));
     } else if (out->has_detected_at_s() && corner >= 0) {
-      out->set_final_state(diagnosis::phase_name(
-          corners_[static_cast<std::size_t>(corner)].diagnosis().fault(config::PARITY_RESIDUAL).phase()));
+      out->set_final_state(final_phase(corner, config::PARITY_RESIDUAL));
     }
   }
   for (const auto& c : confirmations_) {
@@ -467,14 +506,21 @@ void Simulation::write_trace_row() {
         << c.body_accel_mps2 << ',' << c.wheel_accel_mps2 << ',' << c.tyre_dynamic_n << ',' << c.damper_force_n << ','
         << c.damping_nspm << ',' << (c.lifted ? 1 : 0) << ',' << r.body_accel_mps2 << ',' << r.wheel_accel_mps2 << ','
         << r.deflection_m << ',' << commands_[i].damping_demand_nspm;
-    const auto& e = corners_[i].estimator().estimates();
+    if (in_process_ == nullptr) {
+      // Over DDS the simulator sees the corner's states, not its insides.
+      out << ",nan,nan,nan,nan," << c.body_velocity_mps << ",nan,nan,nan,nan," << commands_[i].active_force_n << ','
+          << commands_[i].spring_stiffness_demand_npm << ",nan,nan,nan,nan,nan";
+      continue;
+    }
+    const auto& core = in_process_->corner_core(static_cast<int>(i));
+    const auto& e = core.estimator().estimates();
     out << ',' << e.parameters.damping_compression_nspm << ',' << e.parameters.damping_rebound_nspm << ','
         << e.body_mass_fused_kg << ',' << static_cast<int>(e.excitation);
-    const auto& o = corners_[i].controller().states();
+    const auto& o = core.controller().states();
     out << ',' << c.body_velocity_mps << ',' << o.body_velocity_mps << ',' << o.deflection_velocity_mps << ','
         << o.tyre_deflection_m << ',' << o.suspension_force_n << ',' << commands_[i].active_force_n << ','
-        << commands_[i].spring_stiffness_demand_npm << ',' << corners_[i].controller().fade_estimator().fade();
-    const auto& dg = corners_[i].diagnosis();
+        << commands_[i].spring_stiffness_demand_npm << ',' << core.controller().fade_estimator().fade();
+    const auto& dg = core.diagnosis();
     out << ',' << dg.residual() << ',' << dg.evaluator().mean_score() << ',' << dg.evaluator().variance_score() << ','
         << static_cast<int>(dg.isolated());
   }

@@ -4,6 +4,8 @@
 // the sample rate; metrics from truth. The same cores run as DDS services.
 
 #include "corner/core/corner_core.h"
+#include "sim/in_process_link.h"
+#include "sim/service_link.h"
 #include "dynamics/drive_profile.h"
 #include "dynamics/full_car.h"
 #include "dynamics/ride_metrics.h"
@@ -18,6 +20,7 @@
 
 #include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -37,7 +40,9 @@ struct SimOptions {
 
 class Simulation {
  public:
-  Simulation(const config::VehicleConfig& vehicle, const config::Scenario& scenario, SimOptions options = {});
+  // With the services in-process (no link given) or over a link (DDS).
+  Simulation(const config::VehicleConfig& vehicle, const config::Scenario& scenario, SimOptions options = {},
+             std::unique_ptr<ServiceLink> link = nullptr);
   ~Simulation();
 
   // Runs to the end of the scenario and reports.
@@ -54,15 +59,20 @@ class Simulation {
   // published at all (a dropped-out sample is not).
   const std::vector<corner::SensorReading>& readings() const { return readings_; }
   const std::vector<corner::ActuatorCommand>& commands() const { return commands_; }
-  const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
+  // The in-process services (throws std::logic_error over DDS).
+  const InProcessLink& in_process() const;
+  const corner::CornerCore& corner_core(int corner) const { return in_process().corner_core(corner); }
+  // The vehicle's VehicleMotion for the services (held between its ticks).
+  const supervisor::VehicleMotionIn& vehicle_motion() const { return motion_; }
   bool published(int corner) const { return published_[static_cast<std::size_t>(corner)]; }
 
  private:
   void sample_sensors(std::int64_t time_ns);
-  void run_cores(std::int64_t time_ns);
+  void exchange(std::int64_t time_ns);
   void accumulate_metrics();
-  void watch_diagnosis();
+  void watch_fault_reports();
   void fill_diagnosis(report::RunReport& r) const;
+  std::string final_phase(int corner, config::FaultType type) const;
   void write_trace_header();
   void write_trace_row();
 
@@ -82,15 +92,16 @@ class Simulation {
   std::vector<CornerSensors> sensors_;
   FaultInjector faults_;
 
-  std::vector<corner::CornerCore> corners_;
-  supervisor::SupervisorCore supervisor_;
-  std::uint64_t supervisor_every_;
-  std::vector<corner::SupervisorDemand> demands_;
+  std::unique_ptr<ServiceLink> link_;
+  const InProcessLink* in_process_ = nullptr;
+  std::uint64_t motion_every_;
+  supervisor::VehicleMotionIn motion_;
   std::vector<corner::SensorReading> readings_;
+  std::vector<CommandSlot> slots_;
   std::vector<corner::ActuatorCommand> commands_;
   std::vector<bool> published_;
   std::vector<double> last_command_s_;
-  std::vector<double> vehicle_accel_, vehicle_deflection_;  // every corner's sample, for the supervisor
+  std::uint64_t late_commands_ = 0;
 
   std::vector<dynamics::CornerMetrics> corner_metrics_;
   std::vector<CommandStats> command_stats_;
@@ -101,7 +112,11 @@ class Simulation {
     double at_s;
   };
   std::vector<Confirmation> confirmations_;
-  std::vector<std::vector<std::uint32_t>> seen_confirmations_;
+  // Per corner: confirmation time already counted, by fault type; and the
+  // newest fault report.
+  std::vector<std::map<int, double>> seen_confirmations_;
+  std::vector<diagnosis::CornerFaultReport> last_fault_reports_;
+  std::vector<std::pair<int, diagnosis::CornerFaultReport>> report_scratch_;
   dynamics::VehicleMetrics vehicle_metrics_;
   double wall_time_s_ = 0;
 

@@ -42,6 +42,9 @@ estimation::CornerEstimatorParams estimator_params(const config::VehicleConfig& 
 
 CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
     : params_(make_params(vehicle, corner_index)),
+      corner_index_(corner_index),
+      state_every_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(vehicle.sample_rate_hz() / vehicle.dds().corner_state_rate_hz())))),
       current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())),
       estimator_(estimator_params(vehicle, corner_index)),
       controller_(control::corner_controller_params(
@@ -92,7 +95,19 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
     d.manoeuvre = t_s < manoeuvre_until_s_;
     faults_changed_ = diagnosis_.update(d, t_s);
   }
+  const bool was_fail_safe = own_fail_safe_;
+  supervisor_lost_ = !demand.valid;
+  last_reading_ = reading;
   last_command_ = decide(reading, demand, vehicle_speed_mps);
+  // The corner's own reasons for fail-safe (not the supervisor's order,
+  // which would otherwise feed back through the corner's health): invalid
+  // signals or a confirmed fault asking for it. A change is a change of
+  // the corner's health verdict.
+  const bool signals_valid = (reading.validity & kBodyAccelValid) != 0 && (reading.validity & kDeflectionValid) != 0 &&
+                             std::isfinite(reading.body_accel_mps2) && std::isfinite(reading.deflection_m);
+  own_fail_safe_ = !signals_valid || (diagnosis_enabled_ && diagnosis_.fail_safe());
+  if (own_fail_safe_ != was_fail_safe) faults_changed_ = true;
+  if (faults_changed_) ++fault_counter_;
   return last_command_;
 }
 
@@ -108,7 +123,7 @@ ActuatorCommand CornerCore::decide(const SensorReading& reading, const Superviso
     // mass comes from the static source alone (the controller's
     // adaptation uses it).
     const bool damping_varies = controller_.kind() != config::ControllerConfig::PASSIVE ||
-                                (demand.valid && std::isfinite(demand.force_demand_n) && demand.force_demand_n != 0);
+                                (demand.valid && std::isfinite(demand.damping_demand_nspm));
     // A suspected fault must not teach the estimator.
     const bool suspect = diagnosis_.fault(config::PARITY_RESIDUAL).phase() != diagnosis::FaultPhase::kNone &&
                          diagnosis_.fault(config::PARITY_RESIDUAL).phase() != diagnosis::FaultPhase::kHealed;
@@ -132,13 +147,54 @@ ActuatorCommand CornerCore::decide(const SensorReading& reading, const Superviso
   if (diagnosis_enabled_ && diagnosis_.fail_safe()) in.fail_safe = true;
   in.fail_safe_damping_nspm = params_.fail_safe_damping_nspm;
   const control::ControlOutputs out = controller_.step(in, static_cast<double>(reading.sample_time_ns) * 1e-9);
-  const bool passive = controller_.kind() == config::ControllerConfig::PASSIVE && in.supervisor_force_n == 0;
+  const bool passive = controller_.kind() == config::ControllerConfig::PASSIVE;
   ActuatorCommand command =
       damping_command(reading, in.fail_safe ? ActuatorMode::kFailSafe : passive ? ActuatorMode::kPassive : ActuatorMode::kNormal,
                       out.damping_nspm);
   if (params_.active_fitted) command.active_force_n = out.active_force_n;
   command.spring_stiffness_demand_npm = out.spring_stiffness_npm;
   return command;
+}
+
+}  // namespace suspension::corner
+
+namespace suspension::corner {
+
+CornerStateOut CornerCore::state() const {
+  const auto& e = estimator_.estimates();
+  const auto& p = e.parameters;
+  CornerStateOut s;
+  s.sequence = last_reading_.sequence_number;
+  s.sample_time_ns = last_reading_.sample_time_ns;
+  s.deflection_m = e.deflection_m;
+  s.deflection_velocity_mps = e.deflection_velocity_mps;
+  s.body_velocity_mps = e.body_velocity_mps;
+  s.body_accel_mps2 = e.body_accel_mps2;
+  s.body_mass_kg = e.body_mass_fused_kg;
+  s.body_mass_std_kg = e.body_mass_std_kg;
+  s.body_mass_settled = e.body_mass_settled;
+  s.spring_stiffness_npm = p.spring_stiffness_npm;
+  s.damping_compression_nspm = p.damping_compression_nspm;
+  s.damping_rebound_nspm = p.damping_rebound_nspm;
+  s.damping_settled = e.damping_settled;
+  s.friction_compression_n = p.friction_compression_n;
+  s.friction_rebound_n = p.friction_rebound_n;
+  s.information_condition = estimator_.estimator().condition();
+  s.excitation = static_cast<int>(e.excitation);
+  s.parity_residual_mps2 = diagnosis_.residual();
+  const auto& ev = diagnosis_.evaluator();
+  s.parity_residual_normalised = std::max(ev.mean_score(), ev.variance_score()) / ev.threshold();
+  s.mode = last_command_.mode;
+  s.supervisor_lost = supervisor_lost_;
+  s.damping_command_nspm = last_command_.damping_demand_nspm;
+  s.rejected_samples = rejected_samples_;
+  s.invalid_samples = invalid_samples_;
+  s.fault_counter = fault_counter_;
+  return s;
+}
+
+diagnosis::CornerFaultReport CornerCore::fault_report() const {
+  return diagnosis::fault_report(diagnosis_.faults(), corner_index_, own_fail_safe_);
 }
 
 }  // namespace suspension::corner

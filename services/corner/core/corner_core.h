@@ -11,6 +11,7 @@
 #include "control/corner_controller.h"
 #include "corner/core/corner_io.h"
 #include "diagnosis/corner_diagnosis.h"
+#include "diagnosis/fault_report.h"
 #include "dynamics/current_map.h"
 #include "estimation/corner_estimator.h"
 
@@ -47,6 +48,20 @@ class CornerCore {
   // publishes on change).
   bool faults_changed() const { return faults_changed_; }
 
+  // The corner's state after the last sample (the CornerState topic; the
+  // node publishes it when state_due()), and its faults (the CornerFault
+  // topic, published when faults_changed()). fault_counter() counts the
+  // changes, so a state says which fault report it goes with.
+  CornerStateOut state() const;
+  diagnosis::CornerFaultReport fault_report() const;
+  std::uint64_t fault_counter() const { return fault_counter_; }
+  // A state is due after samples whose sequence number is a multiple of
+  // the state period in samples.
+  bool state_due(std::uint64_t sequence) const { return sequence % state_every_ == 0; }
+  int corner_index() const { return corner_index_; }
+  // No valid supervisor demand in the last sample.
+  bool supervisor_lost() const { return supervisor_lost_; }
+
   const CornerCoreParams& params() const { return params_; }
   std::uint64_t invalid_samples() const { return invalid_samples_; }
 
@@ -55,6 +70,12 @@ class CornerCore {
   ActuatorCommand decide(const SensorReading& reading, const SupervisorDemand& demand, double vehicle_speed_mps);
 
   CornerCoreParams params_;
+  int corner_index_;
+  std::uint64_t state_every_;
+  std::uint64_t fault_counter_ = 0;
+  bool supervisor_lost_ = true;
+  bool own_fail_safe_ = false;
+  SensorReading last_reading_;
   dynamics::CurrentMap current_map_;
   estimation::CornerEstimator estimator_;
   control::CornerController controller_;

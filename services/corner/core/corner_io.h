@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <string>
 
 namespace suspension::corner {
 
@@ -52,6 +53,29 @@ struct ActuatorCommand {
   double valve_current_a = 0;
   double active_force_n = 0;  // NaN when no active actuator is fitted
   double spring_stiffness_demand_npm = std::numeric_limits<double>::quiet_NaN();
+};
+
+// The corner's state at its lower rate (the CornerState topic). NaN where
+// an estimate does not exist yet.
+struct CornerStateOut {
+  std::uint64_t sequence = 0;       // sample it reflects
+  std::int64_t sample_time_ns = 0;
+  double deflection_m = 0, deflection_velocity_mps = 0, body_velocity_mps = 0, body_accel_mps2 = 0;
+  double body_mass_kg = 0, body_mass_std_kg = 0;
+  bool body_mass_settled = false;
+  double spring_stiffness_npm = 0;
+  double damping_compression_nspm = 0, damping_rebound_nspm = 0;
+  bool damping_settled = false;
+  double friction_compression_n = 0, friction_rebound_n = 0;
+  double information_condition = 0;
+  int excitation = 0;               // estimation::Excitation
+  double parity_residual_mps2 = 0;  // (6.3) divided by b1
+  double parity_residual_normalised = 0;  // largest of the mean and variance scores / threshold
+  ActuatorMode mode = ActuatorMode::kPassive;  // as commanded (fail-safe also when ordered)
+  bool supervisor_lost = false;     // running on local feedback alone
+  double damping_command_nspm = 0;
+  std::uint64_t rejected_samples = 0, invalid_samples = 0;
+  std::uint64_t fault_counter = 0;  // the CornerFault report this state refers to
 };
 
 }  // namespace suspension::corner

@@ -3,11 +3,14 @@
 #include "config/vehicle_config.h"
 #include "dynamics/vehicle_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
 namespace suspension::supervisor {
 namespace {
+
+constexpr double kGravity = 9.81;
 
 estimation::VehicleEstimatorParams vehicle_estimator_params(const config::VehicleConfig& vehicle) {
   estimation::VehicleEstimatorParams p;
@@ -28,28 +31,252 @@ estimation::VehicleEstimatorParams vehicle_estimator_params(const config::Vehicl
   return p;
 }
 
+std::vector<control::CornerPosition> positions(const config::VehicleConfig& vehicle) {
+  std::vector<control::CornerPosition> out;
+  for (const auto& c : vehicle.corner()) out.push_back({c.x_m(), c.y_m()});
+  return out;
+}
+
+bool at_rest(diagnosis::FaultPhase phase) {
+  return phase == diagnosis::FaultPhase::kNone || phase == diagnosis::FaultPhase::kHealed;
+}
+
+bool same_status(const VehicleHealthOut& a, const VehicleHealthOut& b) {
+  if (a.health != b.health || a.corners.size() != b.corners.size() || a.faults.size() != b.faults.size()) return false;
+  for (std::size_t i = 0; i < a.corners.size(); ++i) {
+    const auto &x = a.corners[i], &y = b.corners[i];
+    if (x.health != y.health || x.alive != y.alive || x.active_faults != y.active_faults) return false;
+  }
+  for (std::size_t i = 0; i < a.faults.size(); ++i) {
+    const auto &x = a.faults[i], &y = b.faults[i];
+    if (x.corner != y.corner || x.fault.type != y.fault.type || x.fault.phase != y.fault.phase) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
-    : period_s_(1.0 / vehicle.dds().supervisor_rate_hz()),
+    : config_(vehicle.supervisor()),
+      period_s_(1.0 / vehicle.dds().supervisor_rate_hz()),
+      dt_s_(1.0 / vehicle.sample_rate_hz()),
+      body_mass_kg_(vehicle.body().mass_kg()),
+      cog_height_m_(vehicle.body().cog_height_m()),
+      corners_(static_cast<std::size_t>(vehicle.corner_size())),
+      sensor_modes_(positions(vehicle)),
+      actuator_modes_(positions(vehicle)),
+      velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
+      consistency_alpha_(1.0 - std::exp(-dt_s_ / vehicle.supervisor().accel_consistency_time_constant_s())),
+      consistency_fault_(config::ACCEL_CONSISTENCY, vehicle.diagnosis().confirm_time_s(),
+                         vehicle.diagnosis().heal_time_s()),
       demands_(static_cast<std::size_t>(vehicle.corner_size())),
+      scratch_accel_(static_cast<std::size_t>(vehicle.corner_size())),
+      scratch_forces_(static_cast<std::size_t>(vehicle.corner_size())),
+      usable_(static_cast<std::size_t>(vehicle.corner_size()), true),
       vehicle_estimator_(vehicle_estimator_params(vehicle)),
       nominal_corner_masses_kg_(dynamics::corner_sprung_masses_kg(vehicle)),
-      nominal_mass_kg_(vehicle.body().mass_kg()),
       static_alpha_(1.0 - std::exp(-1.0 / (vehicle.sample_rate_hz() * vehicle.estimator().static_mass_time_constant_s()))),
-      mean_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), 0.0) {}
+      mean_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), 0.0) {
+  for (int i = 0; i < vehicle.corner_size(); ++i) {
+    const auto& c = vehicle.corner(i);
+    auto& slot = corners_[static_cast<std::size_t>(i)];
+    slot.force_limit_n =
+        c.active_actuator().fitted() ? c.active_actuator().force_limit_n() : config_.semi_active_force_limit_n();
+    slot.fail_safe_damping_nspm = c.damper_actuator().fail_safe_damping_nspm();
+    slot.pending.reserve(4);
+  }
+  for (const auto& bar : vehicle.anti_roll_bar()) {
+    const int l = *config::corner_index(vehicle, bar.left_corner());
+    const int r = *config::corner_index(vehicle, bar.right_corner());
+    corners_[static_cast<std::size_t>(l)].partner = r;
+    corners_[static_cast<std::size_t>(r)].partner = l;
+  }
+  health_.corners.assign(corners_.size(), CornerStatusOut{});
+}
 
-const std::vector<CornerDemandOut>& SupervisorCore::step(std::int64_t /*time_ns*/) { return demands_; }
+void SupervisorCore::observe_motion(const VehicleMotionIn& motion) {
+  if (!motion.valid || !std::isfinite(motion.longitudinal_accel_mps2) || !std::isfinite(motion.lateral_accel_mps2)) {
+    return;  // the node counts it; the last valid motion stands
+  }
+  motion_ = motion;
+}
 
-void SupervisorCore::observe_samples(const double* body_accel_mps2, const double* deflection_m, double ax, double ay,
-                                     double speed_mps, double t_s) {
+void SupervisorCore::observe_samples(const double* body_accel_mps2, const double* deflection_m, double t_s) {
+  t_s_ = t_s;
+  update_modes(body_accel_mps2, deflection_m);
   for (int i = 0; i < vehicle_estimator_.corner_count(); ++i) {
     if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
   }
   for (std::size_t i = 0; i < mean_deflection_m_.size(); ++i) {
     mean_deflection_m_[i] += static_alpha_ * (deflection_m[i] - mean_deflection_m_[i]);
   }
-  vehicle_estimator_.step(body_accel_mps2, deflection_m, ax, ay, speed_mps, t_s);
+  vehicle_estimator_.step(body_accel_mps2, deflection_m, motion_.longitudinal_accel_mps2, motion_.lateral_accel_mps2,
+                          motion_.speed_mps, t_s);
+}
+
+void SupervisorCore::update_modes(const double* body_accel_mps2, const double* deflection_m) {
+  bool all = true;
+  for (std::size_t i = 0; i < usable_.size(); ++i) {
+    usable_[i] = std::isfinite(body_accel_mps2[i]) && std::isfinite(deflection_m[i]);
+    all = all && usable_[i];
+  }
+  if (!sensor_modes_.set_usable(usable_)) return;  // fewer than three corners: hold the last estimate
+  for (std::size_t i = 0; i < usable_.size(); ++i) scratch_accel_[i] = usable_[i] ? body_accel_mps2[i] : 0.0;
+  const Eigen::Vector3d accel = sensor_modes_.modal(scratch_accel_.data());
+  // Drift-free integration: a leaky integrator (high-pass at the time
+  // constant), as the corners' body velocity estimate.
+  modal_velocity_ = velocity_leak_ * modal_velocity_ + dt_s_ * accel;
+  for (std::size_t i = 0; i < usable_.size(); ++i) scratch_accel_[i] = usable_[i] ? deflection_m[i] : 0.0;
+  // D = zW - zB: the body relative to the wheels is -D.
+  const Eigen::Vector3d relative = -sensor_modes_.modal(scratch_accel_.data());
+  body_.heave_accel_mps2 = accel[0];
+  body_.heave_velocity_mps = modal_velocity_[0];
+  body_.heave_m = relative[0];
+  body_.pitch_rate_radps = modal_velocity_[1];
+  body_.pitch_rad = relative[1];
+  body_.roll_rate_radps = modal_velocity_[2];
+  body_.roll_rad = relative[2];
+  // Rigid-body redundancy: with every corner's accelerometer, the part of
+  // their readings no rigid motion explains (N - 3 combinations; the first
+  // is watched, which for four corners is all there is).
+  if (all && sensor_modes_.redundant_count() > 0) {
+    double redundant[16] = {};
+    for (std::size_t i = 0; i < usable_.size(); ++i) scratch_accel_[i] = body_accel_mps2[i];
+    sensor_modes_.redundant(scratch_accel_.data(), redundant);
+    body_.accel_consistency_residual_mps2 +=
+        consistency_alpha_ * (redundant[0] - body_.accel_consistency_residual_mps2);
+  }
+}
+
+void SupervisorCore::observe_corner_report(int corner, const CornerReportIn& report) {
+  if (corner < 0 || corner >= corner_count()) return;
+  corners_[static_cast<std::size_t>(corner)].pending.push_back(report);
+}
+
+void SupervisorCore::mark_corner_lost(int corner) {
+  if (corner < 0 || corner >= corner_count()) return;
+  corners_[static_cast<std::size_t>(corner)].marked_lost = true;
+}
+
+void SupervisorCore::update_health(double t_s) {
+  VehicleHealthOut next;
+  next.corners.resize(corners_.size());
+  int degraded_corners = 0;
+  bool any_fault = false;
+  int suspect_corner = -1;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    auto& slot = corners_[i];
+    // Reports that reflect samples before this tick take effect now.
+    for (auto it = slot.pending.begin(); it != slot.pending.end();) {
+      if (it->t_s < t_s) {
+        if (!slot.reported || it->sequence >= slot.applied.sequence) slot.applied = *it;
+        slot.reported = true;
+        slot.heard_s = slot.applied.t_s;
+        slot.marked_lost = false;
+        it = slot.pending.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    auto& status = next.corners[i];
+    // Not heard yet is not lost until the timeout from the first tick.
+    const double heard_s = slot.reported ? slot.heard_s : first_tick_s_;
+    status.alive = !slot.marked_lost && t_s - heard_s <= config_.corner_timeout_s();
+    if (!status.alive) {
+      status.health = Health::kLost;
+    } else {
+      status.health = !slot.reported                ? Health::kOk
+                      : slot.applied.fail_safe ? Health::kFailSafe
+                                               : slot.applied.faults.health;
+      for (const auto& f : slot.applied.faults.faults) {
+        next.faults.push_back({static_cast<int>(i), f});
+        if (f.phase == diagnosis::FaultPhase::kConfirmed || f.phase == diagnosis::FaultPhase::kLatched) {
+          ++status.active_faults;
+          any_fault = true;
+        }
+        if (f.type == config::BODY_ACCEL_OFFSET || f.type == config::BODY_ACCEL_GAIN ||
+            f.type == config::PARITY_RESIDUAL) {
+          suspect_corner = static_cast<int>(i);
+        }
+      }
+    }
+    if (status.health == Health::kLost || status.health == Health::kFailSafe) ++degraded_corners;
+    if (status.health == Health::kDegraded) any_fault = true;
+  }
+  // The vehicle-level accelerometer check, isolated with the corners' own
+  // residuals (the redundant combination alone cannot say which of four).
+  const bool inconsistent =
+      std::abs(body_.accel_consistency_residual_mps2) > config_.accel_consistency_threshold_mps2();
+  if (consistency_fault_.update(inconsistent, t_s) && consistency_fault_.phase() == diagnosis::FaultPhase::kSuspected) {
+    consistency_corner_ = -1;
+  }
+  if (!at_rest(consistency_fault_.phase())) {
+    if (consistency_corner_ < 0) consistency_corner_ = suspect_corner;
+    diagnosis::FaultEntry e;
+    e.type = config::ACCEL_CONSISTENCY;
+    e.code = diagnosis::fault_code(consistency_corner_, config::ACCEL_CONSISTENCY);
+    e.phase = consistency_fault_.phase();
+    e.severity = 1.0;
+    e.first_seen_s = consistency_fault_.suspected_at_s();
+    e.confirmed_s = consistency_fault_.active() ? consistency_fault_.confirmed_at_s() : 0.0;
+    e.last_change_s = consistency_fault_.active() ? consistency_fault_.confirmed_at_s() : e.first_seen_s;
+    next.faults.push_back({consistency_corner_, e});
+    if (consistency_fault_.active()) any_fault = true;
+  }
+  const bool fail_safe = degraded_corners > static_cast<int>(config_.max_degraded_corners());
+  next.health = fail_safe ? Health::kFailSafe : (degraded_corners > 0 || any_fault) ? Health::kDegraded : Health::kOk;
+  health_changed_ = !same_status(next, health_);
+  health_ = std::move(next);
+}
+
+void SupervisorCore::coordinate() {
+  const bool vehicle_fail_safe = health_.health == Health::kFailSafe;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    const auto h = health_.corners[i].health;
+    usable_[i] = h != Health::kLost && h != Health::kFailSafe;
+    demands_[i] = CornerDemandOut{};
+    demands_[i].fail_safe = vehicle_fail_safe;
+  }
+  // The partner of a corner without control holds the fail-safe damping too.
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    const int p = corners_[i].partner;
+    if (!usable_[i] && p >= 0 && usable_[static_cast<std::size_t>(p)]) {
+      demands_[static_cast<std::size_t>(p)].damping_demand_nspm = corners_[i].fail_safe_damping_nspm;
+    }
+  }
+  if (vehicle_fail_safe || !config_.coordination() || !actuator_modes_.set_usable(usable_)) return;
+
+  // Modal wrench [F, M_pitch, M_roll] on the body (full_car.cpp signs):
+  // skyhook against the rates, springs against the angles, and the
+  // manoeuvre moments m h ax (pitch) and m h ay (roll) cancelled by the
+  // feed-forward share.
+  const double mass = body_mass_kg_;
+  const double ax = motion_.valid ? motion_.longitudinal_accel_mps2 : 0.0;
+  const double ay = motion_.valid ? motion_.lateral_accel_mps2 : 0.0;
+  Eigen::Vector3d wrench;
+  wrench[0] = -config_.heave_skyhook_nspm() * body_.heave_velocity_mps;
+  wrench[1] = -config_.pitch_skyhook_nmsprad() * body_.pitch_rate_radps - config_.pitch_stiffness_nmprad() * body_.pitch_rad +
+              config_.pitch_feedforward_gain() * mass * cog_height_m_ * ax;
+  wrench[2] = -config_.roll_skyhook_nmsprad() * body_.roll_rate_radps - config_.roll_stiffness_nmprad() * body_.roll_rad -
+              config_.roll_feedforward_gain() * mass * cog_height_m_ * ay;
+  actuator_modes_.allocate(wrench, scratch_forces_.data());
+  // Within each corner's limit, by scaling the whole demand (the wrench's
+  // direction is kept: roll is not traded for pitch).
+  double scale = 1.0;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    const double f = std::abs(scratch_forces_[i]);
+    if (usable_[i] && f > corners_[i].force_limit_n) scale = std::min(scale, corners_[i].force_limit_n / f);
+  }
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    demands_[i].force_demand_n = usable_[i] && std::isfinite(scratch_forces_[i]) ? scale * scratch_forces_[i] : 0.0;
+  }
+}
+
+const std::vector<CornerDemandOut>& SupervisorCore::step(double t_s) {
+  if (first_tick_s_ < 0) first_tick_s_ = t_s;
+  update_health(t_s);
+  coordinate();
+  return demands_;
 }
 
 double SupervisorCore::corner_body_mass_kg(int corner) const {
@@ -59,9 +286,11 @@ double SupervisorCore::corner_body_mass_kg(int corner) const {
   std::vector<double> change_n(mean_deflection_m_.size());
   estimation::spring_and_bar_forces(vehicle_estimator_.params(), mean_deflection_m_, change_n);
   double static_total = 0;
-  for (std::size_t i = 0; i < change_n.size(); ++i) static_total += nominal_corner_masses_kg_[i] + change_n[i] / 9.81;
+  for (std::size_t i = 0; i < change_n.size(); ++i) {
+    static_total += nominal_corner_masses_kg_[i] + change_n[i] / kGravity;
+  }
   const auto k = static_cast<std::size_t>(corner);
-  const double static_share = nominal_corner_masses_kg_[k] + change_n[k] / 9.81;
+  const double static_share = nominal_corner_masses_kg_[k] + change_n[k] / kGravity;
   return static_share * mass / static_total;
 }
 

@@ -1,12 +1,34 @@
 #pragma once
-// The supervisor's logic: modal body estimate, roll/pitch coordination,
-// fault aggregation (ARCHITECTURE.md). It grows with the distributed-system
-// issue; today it asks nothing of the corners and runs the vehicle-level
-// parameter estimator (common/estimation/vehicle_estimator.h) on every
-// corner's samples, which a corner alone cannot do free of the body's
-// coupling.
+// The supervisor's logic (ARCHITECTURE.md), the same in the simulator and in
+// the DDS node:
+//  - modal body estimate (heave, pitch, roll and their rates) from every
+//    corner's body accelerometer and deflection, for any corner layout
+//    (control/body_modes.h);
+//  - roll and pitch coordination: modal skyhook on the body rates plus
+//    feed-forward of the manoeuvre moments from VehicleMotion, allocated to
+//    per-corner force demands within what each corner's actuator can do;
+//  - the rigid-body check of the body accelerometers (vehicle-level
+//    analytic redundancy), isolated with the corners' own residuals;
+//  - fault aggregation into a vehicle health and degraded strategies;
+//  - the vehicle-level parameter estimator (estimation/vehicle_estimator.h).
+//
+// Timing, so that every transport gives the same numbers (rule 2): samples
+// are observed in order; corner reports are buffered and take effect at the
+// first tick after the sample they reflect; a tick's demands are used by the
+// corners from the next sample on.
+//
+// Degraded operation (rule 4): a corner that is lost (not heard for
+// corner_timeout_s, or reported lost by the node) or in fail-safe leaves
+// the allocation, the others share its part of the modal demand (three
+// corners still determine heave, pitch and roll), and its partner on the
+// same anti-roll bar gets the fail-safe damping as a floor, so the axle
+// stays symmetric in roll. With more than max_degraded_corners such
+// corners the vehicle is in fail-safe and every corner is told so.
 
+#include "control/body_modes.h"
+#include "diagnosis/fault_state.h"
 #include "estimation/vehicle_estimator.h"
+#include "supervisor/core/supervisor_io.h"
 
 #include "suspension/vehicle_config.pb.h"
 
@@ -15,24 +37,30 @@
 
 namespace suspension::supervisor {
 
-struct CornerDemandOut {
-  double force_demand_n = 0;
-  bool fail_safe = false;
-};
-
 class SupervisorCore {
  public:
   explicit SupervisorCore(const config::VehicleConfig& vehicle);
 
-  // One supervisor tick at vehicle time `time_ns`; one demand per configured
-  // corner, in configuration order.
-  const std::vector<CornerDemandOut>& step(std::int64_t time_ns);
+  // Every sample, in order: the corners' body accelerations and deflections
+  // in configuration order, NaN where a corner's sample is missing or invalid.
+  void observe_samples(const double* body_accel_mps2, const double* deflection_m, double t_s);
+  // The latest VehicleMotion (held until the next one).
+  void observe_motion(const VehicleMotionIn& motion);
+  // A corner's report; takes effect at the first tick after report.t_s.
+  void observe_corner_report(int corner, const CornerReportIn& report);
+  // The node's own evidence that a corner is gone (deadline or liveliness);
+  // cleared by the corner's next report.
+  void mark_corner_lost(int corner);
 
-  // Every sample: the corners' body accelerations and deflections (in
-  // configuration order; NaN where a corner's sample is missing or invalid,
-  // which withholds the update) and the vehicle's motion.
-  void observe_samples(const double* body_accel_mps2, const double* deflection_m, double longitudinal_accel_mps2,
-                       double lateral_accel_mps2, double speed_mps, double t_s);
+  // One tick at vehicle time t_s: applies the reports, updates health,
+  // computes the demands (one per configured corner).
+  const std::vector<CornerDemandOut>& step(double t_s);
+
+  const BodyMotionOut& body_motion() const { return body_; }
+  const VehicleHealthOut& health() const { return health_; }
+  // The last tick changed the vehicle health, a corner status or a fault.
+  bool health_changed() const { return health_changed_; }
+  const VehicleMotionIn& motion() const { return motion_; }
 
   const estimation::VehicleEstimates& vehicle_estimates() const { return vehicle_estimator_.estimates(); }
   // Body mass each corner carries at rest: distributed by the static load
@@ -42,13 +70,47 @@ class SupervisorCore {
   double corner_body_mass_kg(int corner) const;
 
   double period_s() const { return period_s_; }
+  int corner_count() const { return static_cast<int>(corners_.size()); }
 
  private:
-  double period_s_;
+  struct CornerSlot {
+    std::vector<CornerReportIn> pending;
+    CornerReportIn applied;
+    bool reported = false;     // a report has been applied
+    double heard_s = -1;       // vehicle time of the applied report
+    bool marked_lost = false;  // by the node
+    int partner = -1;          // the other corner on its anti-roll bar
+    double force_limit_n = 0;
+    double fail_safe_damping_nspm = 0;
+  };
+
+  void update_modes(const double* body_accel_mps2, const double* deflection_m);
+  void update_health(double t_s);
+  void coordinate();
+
+  config::SupervisorConfig config_;
+  double period_s_, dt_s_;
+  double body_mass_kg_, cog_height_m_;
+  std::vector<CornerSlot> corners_;
+  control::BodyModes sensor_modes_;  // over the corners with valid signals
+  control::BodyModes actuator_modes_;  // over the corners that can act
+  BodyMotionOut body_;
+  Eigen::Vector3d modal_velocity_ = Eigen::Vector3d::Zero();
+  double velocity_leak_;
+  double consistency_alpha_;
+  diagnosis::FaultState consistency_fault_;
+  int consistency_corner_ = -1;
+  VehicleMotionIn motion_;
+  VehicleHealthOut health_;
+  bool health_changed_ = false;
   std::vector<CornerDemandOut> demands_;
+  std::vector<double> scratch_accel_, scratch_forces_;
+  std::vector<bool> usable_;
+  double t_s_ = 0;
+  double first_tick_s_ = -1;
+
   estimation::VehicleEstimator vehicle_estimator_;
   std::vector<double> nominal_corner_masses_kg_;
-  double nominal_mass_kg_;
   double static_alpha_;
   std::vector<double> mean_deflection_m_;  // static part, low-passed
 };

@@ -1,0 +1,66 @@
+#pragma once
+// What a corner tells the rest of the vehicle about its faults: the plain
+// form of the CornerFault topic (idl/dds/CornerFault.idl), filled from the
+// corner's fault states, read by the supervisor's aggregation and by the
+// simulator's report. No DDS here; the nodes convert.
+
+#include "diagnosis/fault_state.h"
+
+#include "suspension/faults.pb.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace suspension::diagnosis {
+
+// Health of a corner or the vehicle (the Health enum of Common.idl, same order).
+enum class Health : std::uint8_t { kOk, kDegraded, kFailSafe, kLost };
+const char* health_name(Health health);
+
+struct FaultEntry {
+  config::FaultType type = config::FAULT_NONE;
+  std::uint32_t code = 0;          // fault_code(corner, type)
+  FaultPhase phase = FaultPhase::kNone;
+  double severity = 0;             // 0..1: info 0.3, warning 0.6, critical 1
+  double first_seen_s = 0;         // suspected
+  double confirmed_s = 0;          // 0 if not (yet) confirmed
+  double last_change_s = 0;
+};
+
+struct CornerFaultReport {
+  Health health = Health::kOk;
+  std::vector<FaultEntry> faults;  // every fault suspected, confirmed or latched
+};
+
+double severity_value(Severity severity);
+
+// The report of a set of fault states at one corner: every fault not at
+// rest (none or healed), the corner's own health verdict (fail-safe if a
+// fault asks for it or the corner commands fail-safe, degraded with any
+// confirmed fault).
+template <typename States>
+CornerFaultReport fault_report(const States& states, int corner_index, bool commanding_fail_safe) {
+  CornerFaultReport report;
+  bool fail_safe = commanding_fail_safe, degraded = false;
+  for (const FaultState& f : states) {
+    if (f.phase() == FaultPhase::kNone || f.phase() == FaultPhase::kHealed) continue;
+    FaultEntry e;
+    e.type = f.type();
+    e.code = fault_code(corner_index, f.type());
+    e.phase = f.phase();
+    e.severity = severity_value(severity_of(f.type()));
+    e.first_seen_s = f.suspected_at_s();
+    e.confirmed_s = f.active() ? f.confirmed_at_s() : 0.0;
+    e.last_change_s = f.active() ? f.confirmed_at_s() : f.suspected_at_s();
+    report.faults.push_back(e);
+    if (f.active()) {
+      degraded = true;
+      if (reaction_of(f.type()) == Reaction::kFailSafe) fail_safe = true;
+    }
+  }
+  report.health = fail_safe ? Health::kFailSafe : degraded ? Health::kDegraded : Health::kOk;
+  return report;
+}
+
+}  // namespace suspension::diagnosis

@@ -1,0 +1,77 @@
+#include "sim/in_process_link.h"
+
+#include <cmath>
+
+namespace suspension::sim {
+
+corner::SupervisorDemand to_demand(const supervisor::CornerDemandOut& out) {
+  corner::SupervisorDemand d;
+  d.valid = true;
+  d.force_demand_n = out.force_demand_n;
+  d.damping_demand_nspm = out.damping_demand_nspm;
+  d.fail_safe = out.fail_safe;
+  return d;
+}
+
+supervisor::CornerReportIn to_report(const corner::CornerStateOut& state, const diagnosis::CornerFaultReport& faults) {
+  supervisor::CornerReportIn r;
+  r.sequence = state.sequence;
+  r.t_s = static_cast<double>(state.sample_time_ns) * 1e-9;
+  // The corner's own verdict; a fail-safe the supervisor ordered is not one.
+  r.fail_safe = faults.health == diagnosis::Health::kFailSafe;
+  r.faults = faults;
+  return r;
+}
+
+InProcessLink::InProcessLink(const config::VehicleConfig& vehicle)
+    : supervisor_(vehicle),
+      supervisor_every_(std::max<std::uint64_t>(
+          1, static_cast<std::uint64_t>(std::llround(vehicle.sample_rate_hz() / vehicle.dds().supervisor_rate_hz())))) {
+  const auto n = static_cast<std::size_t>(vehicle.corner_size());
+  for (int i = 0; i < vehicle.corner_size(); ++i) corners_.emplace_back(vehicle, i);
+  demands_.assign(n, corner::SupervisorDemand{});
+  states_.assign(n, std::nullopt);
+  accel_.assign(n, 0.0);
+  deflection_.assign(n, 0.0);
+}
+
+void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& commands) {
+  const auto& readings = *sample.readings;
+  const auto& published = *sample.published;
+  const double t_s = static_cast<double>(sample.time_ns) * 1e-9;
+  if (sample.motion != nullptr) {
+    context_ = {sample.motion->speed_mps, sample.motion->longitudinal_accel_mps2, sample.motion->lateral_accel_mps2};
+    supervisor_.observe_motion(*sample.motion);
+  }
+  // The corners answer with the supervisor's demand of its last tick.
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    commands[i].received = published[i];
+    if (!published[i]) continue;
+    auto& core = corners_[i];
+    commands[i].command = core.step(readings[i], demands_[i], context_);
+    if (core.faults_changed()) fault_reports_.emplace_back(static_cast<int>(i), core.fault_report());
+    if (core.state_due(readings[i].sequence_number)) {
+      states_[i] = core.state();
+      supervisor_.observe_corner_report(static_cast<int>(i), to_report(*states_[i], core.fault_report()));
+    }
+  }
+  // The supervisor sees every corner's sample (missing or invalid: NaN).
+  for (std::size_t i = 0; i < readings.size(); ++i) {
+    const bool valid = published[i] && (readings[i].validity & corner::kBodyAccelValid) != 0 &&
+                       (readings[i].validity & corner::kDeflectionValid) != 0;
+    accel_[i] = valid ? readings[i].body_accel_mps2 : std::nan("");
+    deflection_[i] = valid ? readings[i].deflection_m : std::nan("");
+  }
+  supervisor_.observe_samples(accel_.data(), deflection_.data(), t_s);
+  if (sample.sample % supervisor_every_ == 0) {
+    const auto& out = supervisor_.step(t_s);
+    for (std::size_t i = 0; i < demands_.size(); ++i) demands_[i] = to_demand(out[i]);
+  }
+}
+
+void InProcessLink::take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) {
+  out.swap(fault_reports_);
+  fault_reports_.clear();
+}
+
+}  // namespace suspension::sim

@@ -1,0 +1,45 @@
+#pragma once
+// The services in-process: one corner core per corner and the supervisor
+// core, called in the order the DDS nodes run them (supervisor_core.h,
+// "Timing"), so that a lockstep DDS run gives the same numbers.
+
+#include "corner/core/corner_core.h"
+#include "sim/service_link.h"
+#include "supervisor/core/supervisor_core.h"
+
+#include "suspension/vehicle_config.pb.h"
+
+#include <vector>
+
+namespace suspension::sim {
+
+class InProcessLink final : public ServiceLink {
+ public:
+  explicit InProcessLink(const config::VehicleConfig& vehicle);
+
+  void exchange(const SampleExchange& sample, std::vector<CommandSlot>& commands) override;
+  const std::optional<corner::CornerStateOut>& state(int corner) const override {
+    return states_[static_cast<std::size_t>(corner)];
+  }
+  void take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) override;
+
+  const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
+  const supervisor::SupervisorCore& supervisor() const { return supervisor_; }
+
+ private:
+  std::vector<corner::CornerCore> corners_;
+  supervisor::SupervisorCore supervisor_;
+  std::uint64_t supervisor_every_;
+  corner::VehicleContext context_;
+  std::vector<corner::SupervisorDemand> demands_;
+  std::vector<std::optional<corner::CornerStateOut>> states_;
+  std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
+  std::vector<double> accel_, deflection_;
+};
+
+// The demand a corner takes from a supervisor tick's output.
+corner::SupervisorDemand to_demand(const supervisor::CornerDemandOut& out);
+// The report the supervisor takes from a corner's state and faults.
+supervisor::CornerReportIn to_report(const corner::CornerStateOut& state, const diagnosis::CornerFaultReport& faults);
+
+}  // namespace suspension::sim
