@@ -1,2 +1,6 @@
+add_subdirectory(node_support)
+add_subdirectory(corner/core)
+add_subdirectory(supervisor/core)
+add_subdirectory(messages)
 add_subdirectory(corner)
 add_subdirectory(supervisor)

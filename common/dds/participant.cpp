@@ -3,10 +3,34 @@
 #include "dds/profile.h"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 
 namespace suspension::dds {
 
 namespace fdds = eprosima::fastdds::dds;
+
+class Participant::DiscoveryListener final : public fdds::DomainParticipantListener {
+ public:
+  explicit DiscoveryListener(std::function<void(const std::string&, bool)> callback) : callback_(std::move(callback)) {}
+  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
+    const std::string name = info.info.m_participantName.to_string();
+    switch (info.status) {
+      case Status::DISCOVERED_PARTICIPANT:
+        callback_(name, true);
+        break;
+      case Status::REMOVED_PARTICIPANT:
+      case Status::DROPPED_PARTICIPANT:
+        callback_(name, false);
+        break;
+      default:
+        break;
+    }
+  }
+
+ private:
+  std::function<void(const std::string&, bool)> callback_;
+};
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   if (options_.profile_file.empty()) options_.profile_file = default_profile_file();
@@ -23,7 +47,13 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     throw DdsError("no participant profile '" + options_.profile_name + "' in '" + options_.profile_file + "'");
   }
   if (!options_.name.empty()) qos.name(options_.name);
-  participant_ = factory->create_participant(options_.domain_id, qos);
+  if (options_.on_participant) {
+    listener_ = std::make_unique<DiscoveryListener>(options_.on_participant);
+    fdds::StatusMask mask = fdds::StatusMask::none();
+    participant_ = factory->create_participant(options_.domain_id, qos, listener_.get(), mask);
+  } else {
+    participant_ = factory->create_participant(options_.domain_id, qos);
+  }
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id) +
                    " with profile '" + options_.profile_name + "'");
@@ -39,6 +69,7 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
 
 Participant::~Participant() {
   if (participant_ == nullptr) return;
+  participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
@@ -54,6 +85,36 @@ fdds::Topic* Participant::create_topic_locked(const std::string& name, fdds::Typ
   if (topic == nullptr) throw DdsError("cannot create topic '" + name + "' of type '" + type.get_type_name() + "'");
   topics_.emplace(name, topic);
   return topic;
+}
+
+}  // namespace suspension::dds
+
+namespace suspension::dds {
+
+fdds::Publisher& Participant::publisher(const std::string& partition) {
+  if (partition.empty()) return *publisher_;
+  std::lock_guard lock(mutex_);
+  auto& entry = partition_publishers_[partition];
+  if (entry == nullptr) {
+    fdds::PublisherQos qos = fdds::PUBLISHER_QOS_DEFAULT;
+    qos.partition().push_back(partition.c_str());
+    entry = participant_->create_publisher(qos);
+    if (entry == nullptr) throw DdsError("cannot create a publisher in partition '" + partition + "'");
+  }
+  return *entry;
+}
+
+fdds::Subscriber& Participant::subscriber(const std::string& partition) {
+  if (partition.empty()) return *subscriber_;
+  std::lock_guard lock(mutex_);
+  auto& entry = partition_subscribers_[partition];
+  if (entry == nullptr) {
+    fdds::SubscriberQos qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    qos.partition().push_back(partition.c_str());
+    entry = participant_->create_subscriber(qos);
+    if (entry == nullptr) throw DdsError("cannot create a subscriber in partition '" + partition + "'");
+  }
+  return *entry;
 }
 
 }  // namespace suspension::dds

@@ -12,11 +12,13 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace suspension::dds {
 
@@ -32,6 +34,9 @@ struct ParticipantOptions {
   std::string profile_name = "suspension_local";
   std::uint32_t domain_id = 0;
   std::string name{};           // participant name seen by other tools
+  // Another participant appeared (true) or went away (false: removed, or
+  // its lease expired), by its name. Runs on a Fast DDS thread.
+  std::function<void(const std::string& name, bool alive)> on_participant{};
 };
 
 class Participant {
@@ -52,20 +57,28 @@ class Participant {
   }
 
   eprosima::fastdds::dds::DomainParticipant& native() { return *participant_; }
-  eprosima::fastdds::dds::Publisher& publisher() { return *publisher_; }
-  eprosima::fastdds::dds::Subscriber& subscriber() { return *subscriber_; }
+  // The publisher and subscriber of a partition (created on first use;
+  // "" is the default partition, "*" on a subscriber matches every named
+  // one). Per-corner topics put each corner in its own partition, so a
+  // corner's process is never woken by another corner's samples.
+  eprosima::fastdds::dds::Publisher& publisher(const std::string& partition = "");
+  eprosima::fastdds::dds::Subscriber& subscriber(const std::string& partition = "");
   const ParticipantOptions& options() const { return options_; }
 
  private:
   eprosima::fastdds::dds::Topic* create_topic_locked(const std::string& name,
                                                      eprosima::fastdds::dds::TypeSupport& type);
 
+  class DiscoveryListener;
   ParticipantOptions options_;
+  std::unique_ptr<DiscoveryListener> listener_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  std::map<std::string, eprosima::fastdds::dds::Publisher*> partition_publishers_;
+  std::map<std::string, eprosima::fastdds::dds::Subscriber*> partition_subscribers_;
 };
 
 }  // namespace suspension::dds

@@ -35,6 +35,10 @@ struct TopicQos {
     liveliness_lease = lease;
     return *this;
   }
+  TopicQos& with_depth(int history_depth) {
+    depth = history_depth;
+    return *this;
+  }
   TopicQos& with_deadline(std::chrono::nanoseconds period) {
     deadline = period;
     return *this;

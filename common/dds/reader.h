@@ -43,10 +43,23 @@ struct LivelinessChange {
 template <typename T>
 struct ReaderEvents {
   std::function<void(const T&, const SampleMeta&)> on_data;       // absent: use take()
+  // Without on_data: told that samples wait for take() (wake your thread;
+  // do not take here).
+  std::function<void()> on_available;
   std::function<void(int current_count)> on_matched;               // writers matched now
   // The instance (only its key fields are meaningful) whose deadline passed.
   std::function<void(const T& key, std::uint32_t total_count)> on_deadline_missed;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
+
+  // Events that only wake the owner's thread (it takes the samples), and
+  // optionally report missed deadlines.
+  static ReaderEvents waking(std::function<void()> wake,
+                             std::function<void(const T& key, std::uint32_t total_count)> deadline = {}) {
+    ReaderEvents e;
+    e.on_available = std::move(wake);
+    e.on_deadline_missed = std::move(deadline);
+    return e;
+  }
 };
 
 // The key of each instance a reader has seen, by instance handle: Fast DDS
@@ -83,10 +96,12 @@ class InstanceKeys {
 template <typename T, typename PubSubType>
 class Reader {
  public:
-  Reader(Participant& participant, const std::string& topic_name, const TopicQos& qos, ReaderEvents<T> events = {})
+  // `partition`: "" the default one, a corner's id, "*" every named one.
+  Reader(Participant& participant, const std::string& topic_name, const TopicQos& qos, ReaderEvents<T> events = {},
+         const std::string& partition = "")
       : listener_(std::move(events)) {
     auto* topic = participant.template topic<PubSubType>(topic_name);
-    subscriber_ = &participant.subscriber();
+    subscriber_ = &participant.subscriber(partition);
     reader_ = subscriber_->create_datareader(topic, qos.reader_qos(), &listener_,
                                              eprosima::fastdds::dds::StatusMask::all());
     if (reader_ == nullptr) throw DdsError("cannot create a reader on topic '" + topic_name + "'");
@@ -133,7 +148,10 @@ class Reader {
     explicit Listener(ReaderEvents<T> events) : events_(std::move(events)) {}
 
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
-      if (!events_.on_data) return;  // the owner calls take()
+      if (!events_.on_data) {  // the owner calls take()
+        if (events_.on_available) events_.on_available();
+        return;
+      }
       eprosima::fastdds::dds::SampleInfo info;
       while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;

@@ -23,13 +23,15 @@ struct WriterEvents {
 template <typename T, typename PubSubType>
 class Writer {
  public:
-  Writer(Participant& participant, const std::string& topic_name, const TopicQos& qos, WriterEvents events = {})
+  // `partition`: "" the default one, or a corner's id (per-corner topics).
+  Writer(Participant& participant, const std::string& topic_name, const TopicQos& qos, WriterEvents events = {},
+         const std::string& partition = "")
       : listener_(std::move(events)) {
     auto* topic = participant.template topic<PubSubType>(topic_name);
-    writer_ = participant.publisher().create_datawriter(topic, qos.writer_qos(), &listener_,
-                                                        eprosima::fastdds::dds::StatusMask::all());
+    publisher_ = &participant.publisher(partition);
+    writer_ = publisher_->create_datawriter(topic, qos.writer_qos(), &listener_,
+                                            eprosima::fastdds::dds::StatusMask::all());
     if (writer_ == nullptr) throw DdsError("cannot create a writer on topic '" + topic_name + "'");
-    publisher_ = &participant.publisher();
   }
   ~Writer() {
     if (writer_ != nullptr) publisher_->delete_datawriter(writer_);

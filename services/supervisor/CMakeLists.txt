@@ -1,1 +1,11 @@
-add_subdirectory(core)
+# The DDS node: converts messages, runs the core (ARCHITECTURE.md rule 1).
+add_library(suspension_supervisor_node node/supervisor_node.cpp)
+target_include_directories(suspension_supervisor_node PUBLIC "${PROJECT_SOURCE_DIR}/services")
+target_link_libraries(suspension_supervisor_node PUBLIC suspension::supervisor_core suspension::dds suspension::messages
+  suspension::node_support)
+suspension_warnings(suspension_supervisor_node)
+
+add_executable(suspension-supervisor main.cpp)
+target_link_libraries(suspension-supervisor PRIVATE suspension_supervisor_node suspension::log)
+suspension_warnings(suspension-supervisor)
+install(TARGETS suspension-supervisor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

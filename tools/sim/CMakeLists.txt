@@ -10,6 +10,11 @@ suspension_warnings(suspension_sim)
 add_library(suspension::sim ALIAS suspension_sim)
 
 add_executable(suspension-sim main.cpp)
-target_link_libraries(suspension-sim PRIVATE suspension::sim suspension::log)
+target_link_libraries(suspension-sim PRIVATE suspension::sim suspension_sim_dds suspension::log)
 suspension_warnings(suspension-sim)
 install(TARGETS suspension-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The DDS mode: the simulator as the vehicle only, the services as processes.
+add_library(suspension_sim_dds dds_link.cpp)
+target_link_libraries(suspension_sim_dds PUBLIC suspension::sim suspension::dds suspension::messages suspension::node_support)
+suspension_warnings(suspension_sim_dds)

@@ -4,24 +4,8 @@
 
 namespace suspension::sim {
 
-corner::SupervisorDemand to_demand(const supervisor::CornerDemandOut& out) {
-  corner::SupervisorDemand d;
-  d.valid = true;
-  d.force_demand_n = out.force_demand_n;
-  d.damping_demand_nspm = out.damping_demand_nspm;
-  d.fail_safe = out.fail_safe;
-  return d;
-}
-
-supervisor::CornerReportIn to_report(const corner::CornerStateOut& state, const diagnosis::CornerFaultReport& faults) {
-  supervisor::CornerReportIn r;
-  r.sequence = state.sequence;
-  r.t_s = static_cast<double>(state.sample_time_ns) * 1e-9;
-  // The corner's own verdict; a fail-safe the supervisor ordered is not one.
-  r.fail_safe = faults.health == diagnosis::Health::kFailSafe;
-  r.faults = faults;
-  return r;
-}
+using supervisor::to_demand;
+using supervisor::to_report;
 
 InProcessLink::InProcessLink(const config::VehicleConfig& vehicle)
     : supervisor_(vehicle),

@@ -5,6 +5,7 @@
 
 #include "corner/core/corner_core.h"
 #include "sim/service_link.h"
+#include "supervisor/core/corner_exchange.h"
 #include "supervisor/core/supervisor_core.h"
 
 #include "suspension/vehicle_config.pb.h"
@@ -36,10 +37,5 @@ class InProcessLink final : public ServiceLink {
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<double> accel_, deflection_;
 };
-
-// The demand a corner takes from a supervisor tick's output.
-corner::SupervisorDemand to_demand(const supervisor::CornerDemandOut& out);
-// The report the supervisor takes from a corner's state and faults.
-supervisor::CornerReportIn to_report(const corner::CornerStateOut& state, const diagnosis::CornerFaultReport& faults);
 
 }  // namespace suspension::sim

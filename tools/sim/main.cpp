@@ -11,6 +11,7 @@
 #include "config/vehicle_config.h"
 #include "log/logging.h"
 #include "sim/conflict.h"
+#include "sim/dds_link.h"
 #include "sim/report_json.h"
 #include "sim/simulation.h"
 
@@ -33,6 +34,13 @@ struct Args {
   int points = 14;
   bool quiet = false;
   std::string log_level = "info";
+  // --dds: the services are processes (suspension-corner, -supervisor).
+  bool dds = false;
+  bool with_supervisor = true;
+  suspension::node::Clock clock = suspension::node::Clock::kLockstep;
+  std::string dds_profile;
+  std::optional<std::uint32_t> domain;
+  int discovery_timeout_s = 30;
 };
 
 constexpr const char* kUsage =
@@ -40,7 +48,9 @@ constexpr const char* kUsage =
     "         [--trace FILE] [--trace-every N] [--points N] [--controller KIND]\n"
     "         [--passive-curve REPORT] [--set path=value]...\n"
     "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
-    "         [--log-level trace|debug|info|warn|error|off]\n";
+    "         [--log-level trace|debug|info|warn|error|off]\n"
+    "         [--dds [--clock lockstep|realtime] [--dds-profile FILE] [--domain N]\n"
+    "          [--no-supervisor] [--discovery-timeout S]]\n";
 
 [[noreturn]] void usage_error(const std::string& message) {
   std::cerr << "suspension-sim: " << message << "\n" << kUsage;
@@ -72,6 +82,14 @@ Args parse(int argc, char** argv) {
       args.quiet = true;
       continue;
     }
+    if (flag == "--dds") {
+      args.dds = true;
+      continue;
+    }
+    if (flag == "--no-supervisor") {
+      args.with_supervisor = false;
+      continue;
+    }
     if (i + 1 >= argc) usage_error(flag + " needs a value");
     const std::string value = argv[++i];
     if (flag == "--config") args.config = value;
@@ -87,11 +105,25 @@ Args parse(int argc, char** argv) {
     else if (flag == "--log-level") args.log_level = value;
     else if (flag == "--controller") args.sets.push_back("controller.kind=" + value);
     else if (flag == "--passive-curve") args.passive_curve = value;
+    else if (flag == "--clock") {
+      if (value == "lockstep") args.clock = node::Clock::kLockstep;
+      else if (value == "realtime") args.clock = node::Clock::kRealtime;
+      else usage_error("--clock is lockstep or realtime, got '" + value + "'");
+    } else if (flag == "--dds-profile") args.dds_profile = value;
+    else if (flag == "--domain") {
+      if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos || value.size() > 3 ||
+          std::stoi(value) > 232) {
+        usage_error("--domain needs a DDS domain id 0..232, got '" + value + "'");
+      }
+      args.domain = static_cast<std::uint32_t>(std::stoi(value));
+    }
+    else if (flag == "--discovery-timeout") args.discovery_timeout_s = to_int(flag, value);
     else usage_error("unknown option '" + flag + "'");
   }
   if (!log::parse_level(args.log_level)) usage_error("unknown log level '" + args.log_level + "'");
   if (args.config.empty()) usage_error("--config is required");
   if (args.scenario.empty()) usage_error("--scenario is required");
+  if (args.dds && args.command != "run") usage_error("--dds runs one scenario ('run'), not '" + args.command + "'");
   return args;
 }
 
@@ -172,8 +204,27 @@ int run(const Args& args) {
         if (t >= duration) std::fprintf(stderr, "\n");
       };
     }
-    Simulation simulation(vehicle.value, scenario.value, options);
+    std::unique_ptr<DdsLink> link;
+    DdsLink* dds_link = nullptr;
+    if (args.dds) {
+      DdsLinkOptions dds_options;
+      dds_options.clock = args.clock;
+      dds_options.expect_supervisor = args.with_supervisor;
+      dds_options.discovery_timeout = std::chrono::seconds(args.discovery_timeout_s);
+      node::CommonOptions common;
+      common.config = args.config;
+      common.dds_profile = args.dds_profile;
+      dds_options.participant.profile_file = node::profile_file(common, vehicle.value);
+      dds_options.participant.profile_name = vehicle.value.dds().participant_profile();
+      dds_options.participant.domain_id = args.domain.value_or(vehicle.value.dds().domain_id());
+      link = std::make_unique<DdsLink>(vehicle.value, dds_options);
+      link->wait_for_services();
+      dds_link = link.get();
+    }
+    Simulation simulation(vehicle.value, scenario.value, options, std::move(link));
     result = simulation.run();
+    if (dds_link != nullptr) *result.mutable_loop() = dds_link->loop_report();
+    else result.mutable_loop()->set_transport("in-process");
     if (!args.quiet) print_summary(result);
   }
   if (args.report.empty()) {

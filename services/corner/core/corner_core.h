@@ -18,6 +18,7 @@
 #include "suspension/vehicle_config.pb.h"
 
 #include <cstdint>
+#include <string>
 
 namespace suspension::corner {
 
@@ -39,6 +40,12 @@ class CornerCore {
                        const VehicleContext& vehicle = {});
 
   const estimation::CornerEstimator& estimator() const { return estimator_; }
+  // What the estimator has learned, to survive a restart (the node saves
+  // it; a snapshot that does not fit is refused with the reason).
+  estimation::EstimatorSnapshot estimator_snapshot(double t_s) const { return estimator_.snapshot(t_s); }
+  bool restore_estimator(const estimation::EstimatorSnapshot& snapshot, std::string& why) {
+    return estimator_.restore(snapshot, why);
+  }
 
   const control::CornerController& controller() const { return controller_; }
   const diagnosis::CornerDiagnosis& diagnosis() const { return diagnosis_; }

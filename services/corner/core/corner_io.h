@@ -75,6 +75,7 @@ struct CornerStateOut {
   bool supervisor_lost = false;     // running on local feedback alone
   double damping_command_nspm = 0;
   std::uint64_t rejected_samples = 0, invalid_samples = 0;
+  std::uint64_t rejected_commands = 0;  // counted by the node (supervisor commands refused)
   std::uint64_t fault_counter = 0;  // the CornerFault report this state refers to
 };
 

@@ -56,6 +56,7 @@ class SupervisorCore {
   // computes the demands (one per configured corner).
   const std::vector<CornerDemandOut>& step(double t_s);
 
+  const std::vector<CornerDemandOut>& step_demands() const { return demands_; }
   const BodyMotionOut& body_motion() const { return body_; }
   const VehicleHealthOut& health() const { return health_; }
   // The last tick changed the vehicle health, a corner status or a fault.

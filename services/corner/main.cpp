@@ -1,0 +1,86 @@
+// suspension-corner: the corner service of one corner, over DDS.
+//   suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]
+//       [--log-level LEVEL] [--clock realtime|lockstep] [--snapshot FILE]
+//       [--snapshot-period S] [--set path=value]...
+// Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
+
+#include "corner/node/corner_node.h"
+#include "log/logging.h"
+#include "node_support/node_options.h"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <thread>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]\n"
+    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep]\n"
+    "         [--snapshot FILE] [--snapshot-period S] [--set path=value]...\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace suspension;
+  std::string corner_id;
+  corner::CornerNodeOptions options;
+  const auto common = node::parse_common(argc, argv, "suspension-corner", kUsage, [&](const std::string& flag, const std::string& value) {
+    if (flag == "--corner") corner_id = value;
+    else if (flag == "--snapshot") options.snapshot_path = value;
+    else if (flag == "--snapshot-period") {
+      try {
+        options.snapshot_period_s = std::stod(value);
+      } catch (const std::exception&) {
+        options.snapshot_period_s = -1;
+      }
+      if (!(options.snapshot_period_s > 0)) {
+        std::fprintf(stderr, "suspension-corner: --snapshot-period needs a positive number of seconds, got '%s'\n", value.c_str());
+        std::exit(2);
+      }
+    } else {
+      return false;
+    }
+    return true;
+  });
+  if (corner_id.empty()) {
+    std::fprintf(stderr, "suspension-corner: --corner is required\n%s", kUsage);
+    return 2;
+  }
+  log::init("corner", corner_id, *log::parse_level(common.log_level));
+  const auto vehicle = node::load_config(common);
+  if (!vehicle) return 2;
+  int index = -1;
+  for (int i = 0; i < vehicle->corner_size(); ++i) {
+    if (vehicle->corner(i).id() == corner_id) index = i;
+  }
+  if (index < 0) {
+    std::string known;
+    for (const auto& c : vehicle->corner()) known += (known.empty() ? "" : ", ") + c.id();
+    spdlog::error("{}: no corner '{}' (it has {})", common.config, corner_id, known);
+    return 2;
+  }
+  options.clock = common.clock;
+  node::install_stop_handlers();
+  try {
+    suspension::dds::ParticipantOptions po;
+    po.profile_file = node::profile_file(common, *vehicle);
+    po.profile_name = vehicle->dds().participant_profile();
+    po.domain_id = common.domain.value_or(vehicle->dds().domain_id());
+    po.name = "suspension-corner-" + corner_id;
+    suspension::dds::Participant participant(po);
+    corner::CornerNode corner_node(*vehicle, index, participant, options);
+    std::atomic<bool> stop{false};
+    std::thread watcher([&] {
+      while (!node::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      stop.store(true);
+    });
+    corner_node.run(stop);
+    watcher.join();
+  } catch (const std::exception& error) {
+    spdlog::error("corner {}: {}", corner_id, error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,276 @@
+#include "corner/node/corner_node.h"
+
+#include "estimation/snapshot_file.h"
+#include "messages/messages.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+namespace suspension::corner {
+namespace {
+
+std::uint64_t every(double rate_hz, double sub_rate_hz) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / sub_rate_hz)));
+}
+
+// Logs the first occurrence and then every 1000th, so a flood of bad
+// input cannot flood the log.
+bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
+
+}  // namespace
+
+CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, dds::Participant& participant,
+                       CornerNodeOptions options)
+    : vehicle_(vehicle),
+      corner_id_(vehicle.corner(corner_index).id()),
+      options_(std::move(options)),
+      core_(vehicle, corner_index),
+      period_ns_(std::llround(1e9 / vehicle.sample_rate_hz())),
+      supervisor_period_ns_(std::llround(1e9 / vehicle.dds().supervisor_rate_hz())),
+      supervisor_every_(every(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
+      motion_every_(every(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
+      samples_(participant, dds::Topic<SensorSample>::name,
+               dds::Topic<SensorSample>::qos(node::topic_timing(vehicle)).with_depth(16),
+               dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), corner_id_),
+      supervisor_(participant, dds::Topic<SupervisorCommand>::name,
+                  dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle)),
+                  dds::ReaderEvents<SupervisorCommand>::waking([this] { wake(supervisor_ready_); },
+                       [this](const SupervisorCommand& key, std::uint32_t) {
+                         if (key.corner_id() == corner_id_) supervisor_deadline_missed_.store(true);
+                       }),
+                  corner_id_),
+      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle)),
+              dds::ReaderEvents<VehicleMotion>::waking([this] { wake(motion_ready_); })),
+      commands_(participant, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(node::topic_timing(vehicle))),
+      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle))),
+      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle))) {
+  restore_snapshot();
+  last_snapshot_ = std::chrono::steady_clock::now();
+  // The state a late subscriber finds before the first sample.
+  const auto report = core_.fault_report();
+  faults_.write(messages::to_wire(corner_id_, core_.fault_counter(), 0, report));
+}
+
+CornerNode::~CornerNode() {
+  // Readers may still deliver while the members go: from now on they
+  // return at once (pump() checks under the lock).
+  std::lock_guard lock(mutex_);
+  closing_ = true;
+}
+
+void CornerNode::restore_snapshot() {
+  if (options_.snapshot_path.empty()) return;
+  estimation::EstimatorSnapshot snapshot;
+  std::string why;
+  if (!estimation::load_snapshot(options_.snapshot_path, snapshot, why)) {
+    spdlog::warn("corner {}: no estimator snapshot restored from '{}': {}; starting from the configuration",
+                 corner_id_, options_.snapshot_path, why);
+    return;
+  }
+  if (!core_.restore_estimator(snapshot, why)) {
+    spdlog::warn("corner {}: estimator snapshot '{}' ignored: {}", corner_id_, options_.snapshot_path, why);
+    return;
+  }
+  spdlog::info("corner {}: estimator restored from '{}'", corner_id_, options_.snapshot_path);
+}
+
+void CornerNode::save_snapshot(double t_s) {
+  if (options_.snapshot_path.empty()) return;
+  std::string why;
+  if (!estimation::save_snapshot(core_.estimator_snapshot(t_s), options_.snapshot_path, why)) {
+    spdlog::warn("corner {}: estimator snapshot not saved to '{}': {}", corner_id_, options_.snapshot_path, why);
+  }
+}
+
+void CornerNode::wake(std::atomic<bool>& ready) {
+  // The sample is processed on the thread that delivered it: a hand-over
+  // to another thread costs two context switches per sample, which on a
+  // 2-core virtual machine is most of the budget.
+  pump(&ready);
+}
+
+void CornerNode::pump(const std::atomic<bool>* source) {
+  std::lock_guard lock(mutex_);
+  if (closing_) return;
+  drain_inputs(source);
+  using clock = std::chrono::steady_clock;
+  while (pending_count_ > 0) {
+    const SensorReading& next = pending_[pending_head_];
+    if (!inputs_ready(next)) {
+      if (waiting_since_ == clock::time_point{}) waiting_since_ = clock::now();
+      if (clock::now() - waiting_since_ < options_.lockstep_timeout) return;  // the input that is due wakes us
+      if (worth_logging(++counters_.lockstep_timeouts)) {
+        spdlog::warn("corner {}: lockstep inputs for sample {} did not come within {} ms: going on without them",
+                     corner_id_, next.sequence_number, options_.lockstep_timeout.count());
+      }
+    }
+    waiting_since_ = {};
+    const SensorReading reading = next;
+    pending_head_ = (pending_head_ + 1) % pending_.size();
+    --pending_count_;
+    process(reading);
+  }
+}
+
+void CornerNode::drain_inputs(const std::atomic<bool>* source) {
+  // Only the reader whose thread this is: taking from another reader here
+  // could wait for that reader's lock while its own thread, holding it,
+  // waits for ours.
+  if (source == &motion_ready_) drain_motion();
+  if (source == &supervisor_ready_) drain_supervisor();
+  if (source == &samples_ready_) drain_samples();
+}
+
+void CornerNode::drain_motion() {
+  motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
+    supervisor::VehicleMotionIn in;
+    std::string why;
+    if (!messages::from_wire(m, in, why)) {
+      if (worth_logging(++counters_.rejected_motion)) spdlog::warn("corner {}: VehicleMotion refused: {}", corner_id_, why);
+      return;
+    }
+    // Newest first, by vehicle time.
+    std::rotate(motions_.rbegin(), motions_.rbegin() + 1, motions_.rend());
+    motions_[0].time_ns = in.sample_time_ns;
+    motions_[0].context = {in.speed_mps, in.longitudinal_accel_mps2, in.lateral_accel_mps2};
+  });
+}
+
+void CornerNode::drain_supervisor() {
+  supervisor_.take([&](const SupervisorCommand& c, const dds::SampleMeta&) {
+    if (c.corner_id() != corner_id_) return;
+    std::string why;
+    SupervisorDemand demand;
+    if (c.counter() <= last_supervisor_counter_) {
+      why = "counter " + std::to_string(c.counter()) + " is not newer than " + std::to_string(last_supervisor_counter_);
+    } else if (c.sample_time_ns() <= demands_[0].time_ns) {
+      why = "computed for " + std::to_string(c.sample_time_ns()) + " ns, not after the one held";
+    } else if (!messages::from_wire(c, demand, why)) {
+    }
+    if (!why.empty()) {
+      if (worth_logging(++counters_.rejected_commands)) {
+        spdlog::warn("corner {}: SupervisorCommand refused: {}", corner_id_, why);
+      }
+      return;
+    }
+    last_supervisor_counter_ = c.counter();
+    std::rotate(demands_.rbegin(), demands_.rbegin() + 1, demands_.rend());
+    demands_[0].time_ns = c.sample_time_ns();
+    demands_[0].demand = demand;
+  });
+}
+
+void CornerNode::drain_samples() {
+  samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
+    if (s.corner_id() != corner_id_) return;  // another corner's (the supervisor counts unknown ones)
+    if (pending_count_ == pending_.size()) {
+      // Nobody waits this long in real time; drop the oldest.
+      pending_head_ = (pending_head_ + 1) % pending_.size();
+      --pending_count_;
+    }
+    pending_[(pending_head_ + pending_count_) % pending_.size()] = messages::from_wire(s);
+    ++pending_count_;
+  });
+}
+
+bool CornerNode::inputs_ready(const SensorReading& reading) const {
+  if (options_.clock != node::Clock::kLockstep) return true;
+  const std::int64_t k = static_cast<std::int64_t>(reading.sequence_number) - 1;
+  if (k < 0) return true;
+  const auto motion_every = static_cast<std::int64_t>(motion_every_);
+  const std::int64_t motion_due_ns = (k / motion_every) * motion_every * period_ns_;
+  if (motions_[0].time_ns < motion_due_ns) return false;
+  if (k >= 1) {
+    const auto sup_every = static_cast<std::int64_t>(supervisor_every_);
+    const std::int64_t tick_due_ns = ((k - 1) / sup_every) * sup_every * period_ns_;
+    if (demands_[0].time_ns < tick_due_ns) return false;
+  }
+  return true;
+}
+
+SupervisorDemand CornerNode::demand_for(std::int64_t time_ns) const {
+  for (const auto& held : demands_) {
+    if (held.time_ns < 0 || held.time_ns >= time_ns) continue;
+    // Older than three supervisor periods: the supervisor is gone.
+    if (time_ns - held.time_ns > 3 * supervisor_period_ns_) return {};
+    return held.demand;
+  }
+  return {};
+}
+
+VehicleContext CornerNode::context_for(std::int64_t time_ns) const {
+  for (const auto& held : motions_) {
+    if (held.time_ns >= 0 && held.time_ns <= time_ns) return held.context;
+  }
+  return {};
+}
+
+void CornerNode::process(const SensorReading& reading) {
+  ++counters_.samples;
+  // Samples closer than half a period to the last one are a burst no
+  // sensor produces: refused (the core refuses repeated and old ones).
+  if (counters_.commands > 0 && reading.sample_time_ns > last_sample_time_ns_ &&
+      reading.sample_time_ns - last_sample_time_ns_ < period_ns_ / 2) {
+    if (worth_logging(++counters_.too_early)) {
+      spdlog::warn("corner {}: sample {} only {} ns after the last: refused ({} so far)", corner_id_,
+                   reading.sequence_number, reading.sample_time_ns - last_sample_time_ns_, counters_.too_early);
+    }
+    return;
+  }
+  const SupervisorDemand demand = demand_for(reading.sample_time_ns);
+  const ActuatorCommand command = core_.step(reading, demand, context_for(reading.sample_time_ns));
+  if (command.answers_sequence != reading.sequence_number) return;  // refused by the core (repeated, old)
+  last_sample_time_ns_ = reading.sample_time_ns;
+  last_t_s_ = static_cast<double>(reading.sample_time_ns) * 1e-9;
+  if (!commands_.write(messages::to_wire(corner_id_, ++command_counter_, command))) ++counters_.write_failures;
+  ++counters_.commands;
+  if (core_.faults_changed()) {
+    faults_.write(messages::to_wire(corner_id_, core_.fault_counter(), reading.sample_time_ns, core_.fault_report()));
+    ++counters_.fault_reports;
+  }
+  if (core_.state_due(reading.sequence_number)) {
+    auto state = core_.state();
+    state.rejected_commands = counters_.rejected_commands;
+    state.rejected_samples += counters_.too_early;
+    states_.write(messages::to_wire(corner_id_, ++state_counter_, state, core_.fault_report().health));
+    ++counters_.states;
+  }
+  const bool lost = core_.supervisor_lost();
+  if (lost != supervisor_was_lost_ && reading.sequence_number > 1) {
+    if (lost) {
+      spdlog::warn("corner {}: no supervisor demand at {:.3f} s: local control only", corner_id_, last_t_s_);
+    } else {
+      spdlog::info("corner {}: supervisor demands again at {:.3f} s", corner_id_, last_t_s_);
+    }
+  }
+  supervisor_was_lost_ = lost;
+}
+
+void CornerNode::run(const std::atomic<bool>& stop) {
+  using clock = std::chrono::steady_clock;
+  spdlog::info("corner {}: running ({} clock)", corner_id_,
+               options_.clock == node::Clock::kLockstep ? "lockstep" : "real-time");
+  // The samples are processed by the readers' threads (wake()); this one
+  // only looks after time: lockstep timeouts, deadlines, snapshots.
+  while (!stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    pump(nullptr);  // timeouts only: this thread takes from no reader
+    if (supervisor_deadline_missed_.exchange(false)) {
+      spdlog::debug("corner {}: SupervisorCommand deadline missed", corner_id_);
+    }
+    if (clock::now() - last_snapshot_ > std::chrono::duration<double>(options_.snapshot_period_s)) {
+      std::lock_guard lock(mutex_);
+      save_snapshot(last_t_s_);
+      last_snapshot_ = clock::now();
+    }
+  }
+  std::lock_guard lock(mutex_);
+  save_snapshot(last_t_s_);
+  spdlog::info("corner {}: stopped after {} samples ({} commands, {} too early, {} commands refused)", corner_id_,
+               counters_.samples, counters_.commands, counters_.too_early, counters_.rejected_commands);
+}
+
+}  // namespace suspension::corner

@@ -1,0 +1,60 @@
+#pragma once
+// Between the topic types (idl/dds) and the cores' plain values
+// (corner_io.h, supervisor_io.h, fault_report.h): the only place that knows
+// both. Every conversion from the wire checks what it takes (rule 3) and
+// says why it refuses.
+
+#include "corner/core/corner_io.h"
+#include "diagnosis/fault_report.h"
+#include "supervisor/core/supervisor_io.h"
+
+#include "suspension_dds/CornerFault.h"
+#include "suspension_dds/CornerState.h"
+#include "suspension_dds/DamperCommand.h"
+#include "suspension_dds/SensorSample.h"
+#include "suspension_dds/SupervisorCommand.h"
+#include "suspension_dds/VehicleFaultState.h"
+#include "suspension_dds/VehicleMotion.h"
+#include "suspension_dds/BodyMotion.h"
+
+#include <string>
+#include <vector>
+
+namespace suspension::messages {
+
+// Sensor samples. Values pass as they are (NaN included: the corner's
+// signal checks judge them); only the validity bits are masked.
+corner::SensorReading from_wire(const SensorSample& sample);
+SensorSample to_wire(const std::string& corner_id, const corner::SensorReading& reading);
+
+DamperCommand to_wire(const std::string& corner_id, std::uint64_t counter, const corner::ActuatorCommand& command);
+// False (with the reason) for a command no actuator should take: a
+// non-finite damping demand or current.
+bool from_wire(const DamperCommand& command, corner::ActuatorCommand& out, std::string& why);
+
+SupervisorCommand to_wire(const std::string& corner_id, std::uint64_t counter, std::int64_t time_ns,
+                          const supervisor::CornerDemandOut& demand, diagnosis::Health vehicle_health);
+// False for non-finite forces or a negative damping floor.
+bool from_wire(const SupervisorCommand& command, corner::SupervisorDemand& out, std::string& why);
+
+VehicleMotion to_wire(std::uint64_t counter, const supervisor::VehicleMotionIn& motion);
+bool from_wire(const VehicleMotion& motion, supervisor::VehicleMotionIn& out, std::string& why);
+
+CornerState to_wire(const std::string& corner_id, std::uint64_t counter, const corner::CornerStateOut& state,
+                    diagnosis::Health own_health);
+corner::CornerStateOut from_wire(const CornerState& state);
+
+CornerFault to_wire(const std::string& corner_id, std::uint64_t counter, std::int64_t time_ns,
+                    const diagnosis::CornerFaultReport& report);
+diagnosis::CornerFaultReport from_wire(const CornerFault& fault);
+
+BodyMotion to_wire(std::uint64_t counter, std::int64_t time_ns, const supervisor::BodyMotionOut& body);
+
+VehicleFaultState to_wire(std::uint64_t counter, std::int64_t time_ns, const supervisor::VehicleHealthOut& health,
+                          const std::vector<std::string>& corner_ids);
+
+::suspension::Health to_wire(diagnosis::Health health);
+diagnosis::Health from_wire(::suspension::Health health);
+std::int64_t to_ns(double t_s);
+
+}  // namespace suspension::messages

@@ -1,0 +1,110 @@
+#include "node_support/node_options.h"
+
+#include "config/vehicle_config.h"
+#include "log/logging.h"
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+namespace suspension::node {
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+[[noreturn]] void usage_error(const std::string& program, const std::string& usage, const std::string& message) {
+  std::cerr << program << ": " << message << "\n" << usage;
+  std::exit(2);
+}
+
+}  // namespace
+
+CommonOptions parse_common(int argc, char** argv, const std::string& program, const std::string& usage,
+                           const std::function<bool(const std::string&, const std::string&)>& own,
+                           const std::vector<std::string>& switches) {
+  CommonOptions o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--help" || flag == "-h") {
+      std::cout << usage;
+      std::exit(0);
+    }
+    bool is_switch = false;
+    for (const auto& s : switches) is_switch = is_switch || s == flag;
+    if (is_switch) {
+      if (!own(flag, "")) usage_error(program, usage, "unknown option '" + flag + "'");
+      continue;
+    }
+    if (i + 1 >= argc) usage_error(program, usage, flag + " needs a value");
+    const std::string value = argv[++i];
+    if (flag == "--config") {
+      o.config = value;
+    } else if (flag == "--set") {
+      o.sets.push_back(value);
+    } else if (flag == "--dds-profile") {
+      o.dds_profile = value;
+    } else if (flag == "--domain") {
+      try {
+        std::size_t used = 0;
+        const unsigned long d = std::stoul(value, &used);
+        if (used != value.size() || d > 232) throw std::out_of_range("domain");
+        o.domain = static_cast<std::uint32_t>(d);
+      } catch (const std::exception&) {
+        usage_error(program, usage, "--domain needs a DDS domain id 0..232, got '" + value + "'");
+      }
+    } else if (flag == "--log-level") {
+      if (!log::parse_level(value)) usage_error(program, usage, "unknown log level '" + value + "'");
+      o.log_level = value;
+    } else if (flag == "--clock") {
+      if (value == "realtime") o.clock = Clock::kRealtime;
+      else if (value == "lockstep") o.clock = Clock::kLockstep;
+      else usage_error(program, usage, "--clock is realtime or lockstep, got '" + value + "'");
+    } else if (!own(flag, value)) {
+      usage_error(program, usage, "unknown option '" + flag + "'");
+    }
+  }
+  if (o.config.empty()) usage_error(program, usage, "--config is required");
+  return o;
+}
+
+std::optional<config::VehicleConfig> load_config(const CommonOptions& options) {
+  const auto loaded = config::load_vehicle_config(options.config, options.sets);
+  if (!loaded.ok()) {
+    for (const auto& error : loaded.errors) spdlog::error("{}", error.to_string());
+    return std::nullopt;
+  }
+  return loaded.value;
+}
+
+std::string profile_file(const CommonOptions& options, const config::VehicleConfig& vehicle) {
+  if (!options.dds_profile.empty()) return options.dds_profile;
+  if (vehicle.dds().profile_file().empty()) return {};
+  const std::filesystem::path file(vehicle.dds().profile_file());
+  if (file.is_absolute()) return file.string();
+  return (std::filesystem::path(options.config).parent_path() / file).string();
+}
+
+dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle) {
+  using std::chrono::nanoseconds;
+  dds::TopicTiming t;
+  t.sample_period = nanoseconds(std::llround(1e9 / vehicle.sample_rate_hz()));
+  t.sample_deadline_periods = vehicle.dds().sample_deadline_periods();
+  t.corner_state_period = nanoseconds(std::llround(1e9 / vehicle.dds().corner_state_rate_hz()));
+  t.supervisor_period = nanoseconds(std::llround(1e9 / vehicle.dds().supervisor_rate_hz()));
+  return t;
+}
+
+void install_stop_handlers() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+}
+
+bool stop_requested() { return g_stop.load(); }
+void request_stop() { g_stop.store(true); }
+
+}  // namespace suspension::node

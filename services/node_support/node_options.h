@@ -1,0 +1,54 @@
+#pragma once
+// What every suspension process takes on its command line and how it stops:
+//   --config FILE  --dds-profile FILE  --domain N  --log-level LEVEL
+//   --clock realtime|lockstep  (and the process's own options)
+// SIGINT and SIGTERM ask for a clean shutdown (stop_requested()).
+
+#include "dds/topics.h"
+
+#include "suspension/vehicle_config.pb.h"
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace suspension::node {
+
+enum class Clock { kRealtime, kLockstep };
+
+struct CommonOptions {
+  std::string config;
+  std::vector<std::string> sets;         // --set path=value on the vehicle config
+  std::string dds_profile;               // empty: the config's, else deploy/dds/local.xml
+  std::optional<std::uint32_t> domain;   // empty: the config's
+  std::string log_level = "info";
+  Clock clock = Clock::kRealtime;
+};
+
+// Parses the common options; an option it does not know is handed to
+// `own(flag, value)`, which returns false if it does not know it either.
+// Flags without a value are listed in `switches`. Exits 2 with the usage
+// on bad input, 0 on --help.
+CommonOptions parse_common(int argc, char** argv, const std::string& program, const std::string& usage,
+                           const std::function<bool(const std::string& flag, const std::string& value)>& own,
+                           const std::vector<std::string>& switches = {});
+
+// Loads and validates the vehicle configuration; logs every error (file,
+// field, reason) and returns nothing on failure.
+std::optional<config::VehicleConfig> load_config(const CommonOptions& options);
+
+// The DDS profile file: --dds-profile, else the config's (relative to the
+// config file's folder), else empty (the installation's default).
+std::string profile_file(const CommonOptions& options, const config::VehicleConfig& vehicle);
+
+// The topics' timing (deadlines, lease) from the configuration.
+dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle);
+
+void install_stop_handlers();
+bool stop_requested();
+// For tests and tools that stop a node from inside.
+void request_stop();
+
+}  // namespace suspension::node

@@ -1,0 +1,64 @@
+// suspension-supervisor: roll/pitch coordination and fault aggregation for
+// the whole vehicle, over DDS.
+//   suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]
+//       [--log-level LEVEL] [--clock realtime|lockstep] [--set path=value]...
+// Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
+
+#include "log/logging.h"
+#include "node_support/node_options.h"
+#include "supervisor/node/supervisor_node.h"
+
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <memory>
+#include <thread>
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]\n"
+    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep]\n"
+    "         [--set path=value]...\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace suspension;
+  const auto common = node::parse_common(argc, argv, "suspension-supervisor", kUsage,
+                                         [](const std::string&, const std::string&) { return false; });
+  log::init("supervisor", "", *log::parse_level(common.log_level));
+  const auto vehicle = node::load_config(common);
+  if (!vehicle) return 2;
+  node::install_stop_handlers();
+  try {
+    supervisor::SupervisorNodeOptions options;
+    options.clock = common.clock;
+    // The node exists after the participant; discovery events before it
+    // are of no interest (nothing was known to be alive yet).
+    std::atomic<supervisor::SupervisorNode*> node_ptr{nullptr};
+    suspension::dds::ParticipantOptions po;
+    po.profile_file = node::profile_file(common, *vehicle);
+    po.profile_name = vehicle->dds().participant_profile();
+    po.domain_id = common.domain.value_or(vehicle->dds().domain_id());
+    po.name = "suspension-supervisor";
+    po.on_participant = [&node_ptr](const std::string& name, bool alive) {
+      if (auto* n = node_ptr.load()) n->on_participant(name, alive);
+    };
+    suspension::dds::Participant participant(po);
+    supervisor::SupervisorNode supervisor_node(*vehicle, participant, options);
+    node_ptr.store(&supervisor_node);
+    std::atomic<bool> stop{false};
+    std::thread watcher([&] {
+      while (!node::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      stop.store(true);
+    });
+    supervisor_node.run(stop);
+    watcher.join();
+    node_ptr.store(nullptr);
+  } catch (const std::exception& error) {
+    spdlog::error("supervisor: {}", error.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,306 @@
+#include "supervisor/node/supervisor_node.h"
+
+#include "messages/messages.h"
+#include "supervisor/core/corner_exchange.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <thread>
+
+namespace suspension::supervisor {
+namespace {
+
+constexpr std::size_t kRing = 64;
+
+std::uint64_t every(double rate_hz, double sub_rate_hz) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / sub_rate_hz)));
+}
+
+bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
+
+}  // namespace
+
+SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Participant& participant,
+                               SupervisorNodeOptions options)
+    : vehicle_(vehicle),
+      options_(options),
+      core_(vehicle),
+      period_ns_(std::llround(1e9 / vehicle.sample_rate_hz())),
+      supervisor_every_(every(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
+      motion_every_(every(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
+      state_every_(every(vehicle.sample_rate_hz(), vehicle.dds().corner_state_rate_hz())),
+      samples_(participant, dds::Topic<SensorSample>::name,
+               dds::Topic<SensorSample>::qos(node::topic_timing(vehicle)).with_depth(32),
+               dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), "*"),
+      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle)),
+              dds::ReaderEvents<VehicleMotion>::waking([this] { wake(motion_ready_); })),
+      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle)),
+              dds::ReaderEvents<CornerState>::waking([this] { wake(states_ready_); },
+                   [this](const CornerState& key, std::uint32_t) {
+                     const int i = corner_of(key.corner_id().to_string());
+                     if (i >= 0) lost_flags_[static_cast<std::size_t>(i)].store(true);
+                   })),
+      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle)),
+              dds::ReaderEvents<CornerFault>::waking([this] { wake(faults_ready_); })),
+      body_(participant, dds::Topic<BodyMotion>::name, dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle))),
+      health_(participant, dds::Topic<VehicleFaultState>::name,
+              dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle))),
+      lost_flags_(static_cast<std::size_t>(vehicle.corner_size())) {
+  const auto n = static_cast<std::size_t>(vehicle.corner_size());
+  for (const auto& c : vehicle.corner()) corner_ids_.push_back(c.id());
+  rows_.resize(kRing);
+  for (auto& row : rows_) {
+    row.accel.assign(n, std::nan(""));
+    row.deflection.assign(n, std::nan(""));
+    row.have.assign(n, false);
+  }
+  waiting_states_.resize(n);
+  fault_reports_.resize(n);
+  fed_.resize(n);
+  for (auto& flag : lost_flags_) flag.store(false);
+  // One writer per corner, in the corner's partition (its process takes
+  // only its own).
+  for (const auto& id : corner_ids_) {
+    commands_.push_back(std::make_unique<dds::TopicWriter<SupervisorCommand>>(
+        participant, dds::Topic<SupervisorCommand>::name,
+        dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle)), dds::WriterEvents{}, id));
+  }
+}
+
+SupervisorNode::~SupervisorNode() {
+  std::lock_guard lock(mutex_);
+  closing_ = true;
+}
+
+int SupervisorNode::corner_of(const std::string& id) const {
+  for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+    if (corner_ids_[i] == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void SupervisorNode::on_participant(const std::string& name, bool alive) {
+  const std::string prefix = "suspension-corner-";
+  if (alive || name.rfind(prefix, 0) != 0) return;
+  const int i = corner_of(name.substr(prefix.size()));
+  if (i < 0) return;
+  lost_flags_[static_cast<std::size_t>(i)].store(true);
+}
+
+void SupervisorNode::wake(std::atomic<bool>& ready) {
+  // Processed on the delivering thread (see corner_node.cpp).
+  pump(&ready);
+}
+
+void SupervisorNode::pump(const std::atomic<bool>* source) {
+  std::lock_guard lock(mutex_);
+  if (closing_) return;
+  drain_inputs(source);
+  if (options_.clock == node::Clock::kRealtime) {
+    for (std::size_t i = 0; i < lost_flags_.size(); ++i) {
+      if (lost_flags_[i].exchange(false)) core_.mark_corner_lost(static_cast<int>(i));
+    }
+  }
+  feed_reports();
+  // Skip ahead over a row nobody will complete (a restart of the vehicle).
+  const Row& next = rows_[next_sequence_ % kRing];
+  if (next.sequence != next_sequence_) {
+    for (std::uint64_t s = next_sequence_ + 1; s < next_sequence_ + kRing; ++s) {
+      if (rows_[s % kRing].sequence == s &&
+          std::chrono::steady_clock::now() - rows_[s % kRing].first_seen > std::chrono::nanoseconds(4 * period_ns_)) {
+        next_sequence_ = s;
+        break;
+      }
+    }
+  }
+  while (row_ready(rows_[next_sequence_ % kRing])) {
+    process(rows_[next_sequence_ % kRing]);
+    feed_reports();
+  }
+}
+
+void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
+  // Only the reader whose thread this is (corner_node.cpp says why).
+  if (source == &motion_ready_) motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
+    VehicleMotionIn in;
+    std::string why;
+    if (!messages::from_wire(m, in, why)) {
+      if (worth_logging(++counters_.rejected_motion)) spdlog::warn("supervisor: VehicleMotion refused: {}", why);
+      return;
+    }
+    motions_.insert(motions_.begin(), in);
+    if (motions_.size() > 4) motions_.pop_back();
+  });
+  if (source == &samples_ready_) samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
+    const int i = corner_of(s.corner_id().to_string());
+    if (i < 0) {
+      if (worth_logging(++counters_.unknown_corner)) {
+        spdlog::warn("supervisor: SensorSample for unknown corner '{}' refused", s.corner_id().to_string());
+      }
+      return;
+    }
+    const std::uint64_t seq = s.sequence_number();
+    if (seq < next_sequence_) {
+      ++counters_.stale_samples;  // processed already (late, repeated or old)
+      return;
+    }
+    if (seq >= next_sequence_ + kRing) {
+      // Far ahead: joined a running vehicle, or the vehicle restarted its
+      // numbering; start over at this sample.
+      spdlog::info("supervisor: joining the sample stream at sequence {}", seq);
+      for (auto& r : rows_) r.sequence = 0;
+      next_sequence_ = seq;
+    }
+    Row& row = rows_[seq % kRing];
+    if (row.sequence != seq) {
+      row.sequence = seq;
+      row.time_ns = s.sample_time_ns();
+      std::fill(row.accel.begin(), row.accel.end(), std::nan(""));
+      std::fill(row.deflection.begin(), row.deflection.end(), std::nan(""));
+      std::fill(row.have.begin(), row.have.end(), false);
+      row.count = 0;
+      row.first_seen = std::chrono::steady_clock::now();
+    }
+    const auto k = static_cast<std::size_t>(i);
+    if (row.have[k]) return;  // repeated
+    row.have[k] = true;
+    ++row.count;
+    const bool valid = (s.validity() & 1) != 0 && (s.validity() & 4) != 0;
+    row.accel[k] = valid ? s.body_accel_mps2() : std::nan("");
+    row.deflection[k] = valid ? s.deflection_m() : std::nan("");
+  });
+  if (source == &states_ready_) states_.take([&](const CornerState& s, const dds::SampleMeta&) {
+    const int i = corner_of(s.corner_id().to_string());
+    if (i < 0) return;
+    auto& waiting = waiting_states_[static_cast<std::size_t>(i)];
+    waiting.push_back(messages::from_wire(s));
+    if (waiting.size() > 8) waiting.erase(waiting.begin());
+  });
+  if (source == &faults_ready_) faults_.take([&](const CornerFault& f, const dds::SampleMeta&) {
+    const int i = corner_of(f.corner_id().to_string());
+    if (i < 0) return;
+    auto& reports = fault_reports_[static_cast<std::size_t>(i)];
+    reports[f.counter()] = messages::from_wire(f);
+    while (reports.size() > 8) reports.erase(reports.begin());
+  });
+}
+
+void SupervisorNode::feed_reports() {
+  for (std::size_t i = 0; i < waiting_states_.size(); ++i) {
+    auto& waiting = waiting_states_[i];
+    auto& reports = fault_reports_[i];
+    while (!waiting.empty()) {
+      const auto& state = waiting.front();
+      auto it = reports.find(state.fault_counter);
+      if (it == reports.end() && options_.clock == node::Clock::kRealtime && !reports.empty()) {
+        // Real time: the newest report not newer than the state (keep-last
+        // 1 may have replaced the exact one), else the oldest we have.
+        it = reports.upper_bound(state.fault_counter);
+        if (it != reports.begin()) --it;
+      }
+      if (it == reports.end()) break;  // lockstep: wait for it
+      core_.observe_corner_report(static_cast<int>(i), to_report(state, it->second));
+      fed_[i] = {true, state.sequence, state.sample_time_ns, state.fault_counter};
+      waiting.erase(waiting.begin());
+    }
+  }
+}
+
+bool SupervisorNode::reports_ready(std::uint64_t k) const {
+  const std::uint64_t due = (k / state_every_) * state_every_;
+  if (due < state_every_) return true;
+  for (const auto& fed : fed_) {
+    if (!fed.have || fed.sequence < due) return false;
+  }
+  return true;
+}
+
+bool SupervisorNode::row_ready(const Row& row) const {
+  if (row.sequence != next_sequence_) return false;
+  const auto n = static_cast<int>(corner_ids_.size());
+  const auto age = std::chrono::steady_clock::now() - row.first_seen;
+  if (options_.clock == node::Clock::kLockstep) {
+    if (row.count < n && age < options_.lockstep_timeout) return false;
+  } else if (row.count < n) {
+    const Row& newer = rows_[(row.sequence + 1) % kRing];
+    const bool newer_started = newer.sequence == row.sequence + 1;
+    const auto half = std::chrono::nanoseconds(period_ns_ / 2);
+    if (!(newer_started && age > half) && age < std::chrono::nanoseconds(2 * period_ns_)) return false;
+  }
+  const std::uint64_t k = row.sequence - 1;
+  if (options_.clock == node::Clock::kLockstep && age < options_.lockstep_timeout) {
+    const std::int64_t motion_due = static_cast<std::int64_t>((k / motion_every_) * motion_every_) * period_ns_;
+    if (motions_.empty() || motions_.front().sample_time_ns < motion_due) return false;
+    if (k % supervisor_every_ == 0 && !reports_ready(k)) return false;
+  }
+  return true;
+}
+
+void SupervisorNode::process(Row& row) {
+  const std::uint64_t k = row.sequence - 1;
+  ++counters_.rows;
+  const auto n = static_cast<int>(corner_ids_.size());
+  if (row.count < n) {
+    ++counters_.incomplete_rows;
+    if (options_.clock == node::Clock::kLockstep && worth_logging(++counters_.lockstep_timeouts)) {
+      spdlog::warn("supervisor: lockstep row {} incomplete after {} ms: going on without the missing corners",
+                   row.sequence, options_.lockstep_timeout.count());
+    }
+  }
+  // The motion at or before this sample (the newest held otherwise).
+  for (const auto& m : motions_) {
+    if (m.sample_time_ns <= row.time_ns) {
+      if (m.sample_time_ns != core_.motion().sample_time_ns || !core_.motion().valid) core_.observe_motion(m);
+      break;
+    }
+  }
+  const double t_s = static_cast<double>(row.time_ns) * 1e-9;
+  core_.observe_samples(row.accel.data(), row.deflection.data(), t_s);
+  if (k % supervisor_every_ == 0) {
+    core_.step(t_s);
+    publish_tick(row.time_ns);
+  }
+  row.sequence = 0;
+  ++next_sequence_;
+}
+
+void SupervisorNode::publish_tick(std::int64_t time_ns) {
+  ++counters_.ticks;
+  const auto& demands = core_.step_demands();
+  const auto& health = core_.health();
+  for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+    commands_[i]->write(messages::to_wire(corner_ids_[i], ++command_counter_, time_ns, demands[i], health.health));
+  }
+  body_.write(messages::to_wire(++body_counter_, time_ns, core_.body_motion()));
+  const auto now = std::chrono::steady_clock::now();
+  if (core_.health_changed() || health_counter_ == 0 || now - last_health_publish_ > std::chrono::seconds(1)) {
+    health_.write(messages::to_wire(++health_counter_, time_ns, health, corner_ids_));
+    last_health_publish_ = now;
+    if (core_.health_changed()) {
+      spdlog::info("supervisor: vehicle {} at {:.3f} s", diagnosis::health_name(health.health),
+                   static_cast<double>(time_ns) * 1e-9);
+      for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+        if (!health.corners[i].alive) spdlog::warn("supervisor: corner {} lost", corner_ids_[i]);
+      }
+    }
+  }
+}
+
+void SupervisorNode::run(const std::atomic<bool>& stop) {
+  spdlog::info("supervisor: running ({} clock, {} corners)",
+               options_.clock == node::Clock::kLockstep ? "lockstep" : "real-time", corner_ids_.size());
+  // Rows are processed by the readers' threads; this one closes rows a
+  // silent corner leaves open, and applies losses.
+  while (!stop.load()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    pump(nullptr);
+  }
+  std::lock_guard lock(mutex_);
+  spdlog::info("supervisor: stopped after {} rows ({} incomplete), {} ticks, {} unknown-corner samples", counters_.rows,
+               counters_.incomplete_rows, counters_.ticks, counters_.unknown_corner);
+}
+
+}  // namespace suspension::supervisor

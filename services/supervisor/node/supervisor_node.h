@@ -1,0 +1,120 @@
+#pragma once
+// The supervisor over DDS: takes every corner's SensorSample (the modal
+// estimate and the vehicle estimator need each sample), CornerState with
+// the CornerFault it refers to, and VehicleMotion; runs the supervisor core
+// on its own thread; publishes SupervisorCommand per corner and BodyMotion
+// every tick, VehicleFaultState on change and at 1 Hz.
+//
+// Samples are assembled into rows (one sample of every corner, by sequence
+// number) and processed in order. Lockstep: a row is processed when it is
+// complete and the VehicleMotion and corner reports due before it have
+// arrived (supervisor_core.h "Timing"). Real time: a row is processed when
+// complete, or once a newer row has started and the row is more than half
+// a sample period old (a corner that stays silent is then missing, NaN).
+//
+// A corner is lost on the core's vehicle-time timeout (no CornerState for
+// corner_timeout_s), on its CornerState deadline (per instance), or when its
+// participant leaves or its lease expires (named "suspension-corner-ID"):
+// writer liveliness is not used, Fast DDS 2.9 does not report one lost
+// writer among several (FASTDDS-NOTES.md).
+
+#include "dds/participant.h"
+#include "dds/topics.h"
+#include "node_support/node_options.h"
+#include "corner/core/corner_io.h"
+#include "supervisor/core/supervisor_core.h"
+
+#include "suspension/vehicle_config.pb.h"
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace suspension::supervisor {
+
+struct SupervisorNodeOptions {
+  node::Clock clock = node::Clock::kRealtime;
+  std::chrono::milliseconds lockstep_timeout{2000};
+};
+
+struct SupervisorNodeCounters {
+  std::uint64_t rows = 0, incomplete_rows = 0, ticks = 0, unknown_corner = 0, rejected_motion = 0;
+  std::uint64_t stale_samples = 0, lockstep_timeouts = 0, corners_lost = 0;
+};
+
+class SupervisorNode {
+ public:
+  SupervisorNode(const config::VehicleConfig& vehicle, dds::Participant& participant, SupervisorNodeOptions options);
+  ~SupervisorNode();
+
+  void run(const std::atomic<bool>& stop);
+  // The participant listener's evidence (Participant options hook).
+  void on_participant(const std::string& name, bool alive);
+
+  const SupervisorNodeCounters& counters() const { return counters_; }
+
+ private:
+  struct Row {
+    std::uint64_t sequence = 0;
+    std::int64_t time_ns = 0;
+    std::vector<double> accel, deflection;
+    std::vector<bool> have;
+    int count = 0;
+    std::chrono::steady_clock::time_point first_seen;
+  };
+  struct HeldState {
+    bool have = false;
+    std::uint64_t sequence = 0;
+    std::int64_t time_ns = 0;
+    std::uint64_t fault_counter = 0;
+  };
+
+  int corner_of(const std::string& id) const;
+  void wake(std::atomic<bool>& ready);
+  void pump(const std::atomic<bool>* source);
+  void drain_inputs(const std::atomic<bool>* source);
+  bool row_ready(const Row& row) const;
+  bool reports_ready(std::uint64_t k) const;
+  void feed_reports();
+  void process(Row& row);
+  void publish_tick(std::int64_t time_ns);
+
+  config::VehicleConfig vehicle_;
+  SupervisorNodeOptions options_;
+  SupervisorCore core_;
+  std::vector<std::string> corner_ids_;
+  std::int64_t period_ns_;
+  std::uint64_t supervisor_every_, motion_every_, state_every_;
+
+  std::mutex mutex_;  // everything below; taken by whichever thread delivers
+  bool closing_ = false;
+  std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true};
+  dds::TopicReader<SensorSample> samples_;
+  dds::TopicReader<VehicleMotion> motion_;
+  dds::TopicReader<CornerState> states_;
+  dds::TopicReader<CornerFault> faults_;
+  std::vector<std::unique_ptr<dds::TopicWriter<SupervisorCommand>>> commands_;  // per corner
+  dds::TopicWriter<BodyMotion> body_;
+  dds::TopicWriter<VehicleFaultState> health_;
+
+  std::vector<Row> rows_;              // a ring, by sequence number
+  std::uint64_t next_sequence_ = 1;    // the row to process next
+  std::vector<supervisor::VehicleMotionIn> motions_;  // newest first, a few
+  // Per corner: states waiting for their fault report, the fault reports
+  // by counter (a few), and the newest state fed to the core.
+  std::vector<std::vector<corner::CornerStateOut>> waiting_states_;
+  std::vector<std::map<std::uint64_t, diagnosis::CornerFaultReport>> fault_reports_;
+  std::vector<HeldState> fed_;
+  std::vector<std::atomic<bool>> lost_flags_;
+  std::chrono::steady_clock::time_point waiting_since_{};
+  std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
+  std::chrono::steady_clock::time_point last_health_publish_{};
+  SupervisorNodeCounters counters_;
+};
+
+}  // namespace suspension::supervisor

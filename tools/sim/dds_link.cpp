@@ -1,0 +1,291 @@
+#include "sim/dds_link.h"
+
+#include "messages/messages.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <thread>
+
+namespace suspension::sim {
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+std::uint64_t every(double rate_hz, double sub_rate_hz) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / sub_rate_hz)));
+}
+
+bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
+
+// Names of the participants seen, for "who is missing" at start-up.
+struct SeenParticipants {
+  std::mutex mutex;
+  std::set<std::string> names;
+};
+SeenParticipants& seen() {
+  static SeenParticipants s;  // one simulator per process; set by the participant's listener
+  return s;
+}
+
+double percentile(std::vector<double> values, double p) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const auto i = static_cast<std::size_t>(std::llround(p * static_cast<double>(values.size() - 1)));
+  return values[std::min(i, values.size() - 1)];
+}
+
+}  // namespace
+
+DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
+    : vehicle_(vehicle),
+      options_(std::move(options)),
+      supervisor_every_(every(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
+      period_(std::llround(1e9 / vehicle.sample_rate_hz())) {
+  for (const auto& c : vehicle.corner()) corner_ids_.push_back(c.id());
+  const auto n = corner_ids_.size();
+  states_.assign(n, std::nullopt);
+  last_fault_counter_.assign(n, 0);
+  last_command_counter_.assign(n, 0);
+  latencies_us_.reserve(1u << 18);
+  auto participant_options = options_.participant;
+  if (participant_options.name.empty()) participant_options.name = "suspension-sim";
+  participant_options.on_participant = [](const std::string& name, bool alive) {
+    std::lock_guard lock(seen().mutex);
+    if (alive) seen().names.insert(name);
+    else seen().names.erase(name);
+  };
+  participant_ = std::make_unique<dds::Participant>(participant_options);
+  const auto timing = node::topic_timing(vehicle);
+  auto wake = [this](std::atomic<bool>& ready) {
+    return [this, &ready] {
+      ready.store(true);
+      wakeup_.notify();
+    };
+  };
+  // One sample writer per corner, in the corner's partition.
+  for (const auto& id : corner_ids_) {
+    samples_.push_back(std::make_unique<dds::TopicWriter<SensorSample>>(
+        *participant_, dds::Topic<SensorSample>::name, dds::Topic<SensorSample>::qos(timing).with_depth(16),
+        dds::WriterEvents{}, id));
+  }
+  motion_ = std::make_unique<dds::TopicWriter<VehicleMotion>>(*participant_, dds::Topic<VehicleMotion>::name,
+                                                              dds::Topic<VehicleMotion>::qos(timing));
+  commands_ = std::make_unique<dds::TopicReader<DamperCommand>>(
+      *participant_, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(timing).with_depth(16),
+      dds::ReaderEvents<DamperCommand>::waking(wake(commands_ready_)));
+  states_reader_ = std::make_unique<dds::TopicReader<CornerState>>(*participant_, dds::Topic<CornerState>::name,
+                                                                   dds::Topic<CornerState>::qos(timing),
+                                                                   dds::ReaderEvents<CornerState>::waking(wake(states_ready_)));
+  faults_reader_ = std::make_unique<dds::TopicReader<CornerFault>>(*participant_, dds::Topic<CornerFault>::name,
+                                                                   dds::Topic<CornerFault>::qos(timing),
+                                                                   dds::ReaderEvents<CornerFault>::waking(wake(faults_ready_)));
+  supervisor_ = std::make_unique<dds::TopicReader<SupervisorCommand>>(
+      *participant_, dds::Topic<SupervisorCommand>::name, dds::Topic<SupervisorCommand>::qos(timing).with_depth(8),
+      dds::ReaderEvents<SupervisorCommand>::waking(wake(supervisor_ready_)), "*");
+}
+
+DdsLink::~DdsLink() = default;
+
+int DdsLink::corner_of(const std::string& id) const {
+  for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+    if (corner_ids_[i] == id) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void DdsLink::wait_for_services() {
+  const auto n = static_cast<int>(corner_ids_.size());
+  const int supervisors = options_.expect_supervisor ? 1 : 0;
+  const auto deadline = clock::now() + options_.discovery_timeout;
+  auto samples_matched = [&] {
+    int least = 1 << 30;
+    for (const auto& w : samples_) least = std::min(least, w->matched_readers());
+    return least;
+  };
+  auto matched = [&] {
+    return commands_->matched_writers() >= n && states_reader_->matched_writers() >= n &&
+           faults_reader_->matched_writers() >= n && samples_matched() >= 1 + supervisors &&
+           motion_->matched_readers() >= n + supervisors && supervisor_->matched_writers() >= supervisors;
+  };
+  while (!matched()) {
+    if (clock::now() > deadline) {
+      std::string missing;
+      {
+        std::lock_guard lock(seen().mutex);
+        for (const auto& id : corner_ids_) {
+          if (!seen().names.count("suspension-corner-" + id)) missing += " suspension-corner-" + id;
+        }
+        if (supervisors > 0 && !seen().names.count("suspension-supervisor")) missing += " suspension-supervisor";
+      }
+      throw dds::DdsError("services not found on domain " + std::to_string(options_.participant.domain_id) +
+                          " within " + std::to_string(options_.discovery_timeout.count()) + " ms:" +
+                          (missing.empty() ? std::string(" (participants seen, topics not matched)") : missing));
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // Matching is seen from this side first; give the other side the same.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  spdlog::info("sim: {} corner services{} found", n, supervisors > 0 ? " and the supervisor" : "");
+}
+
+void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<CommandSlot>& commands,
+                    clock::time_point published_at) {
+  const auto now = clock::now();
+  if (commands_ready_.exchange(false)) commands_->take([&](const DamperCommand& c, const dds::SampleMeta&) {
+    const int i = corner_of(c.corner_id().to_string());
+    corner::ActuatorCommand command;
+    std::string why;
+    if (i < 0) {
+      why = "unknown corner '" + c.corner_id().to_string() + "'";
+    } else if (c.counter() <= last_command_counter_[static_cast<std::size_t>(i)]) {
+      why = "counter " + std::to_string(c.counter()) + " repeated or old";
+    } else if (!messages::from_wire(c, command, why)) {
+    } else if (c.answers_sequence() > sequence) {
+      why = "answers sample " + std::to_string(c.answers_sequence()) + ", never sent";
+    }
+    if (!why.empty()) {
+      if (worth_logging(++rejected_)) spdlog::warn("sim: DamperCommand refused: {}", why);
+      return;
+    }
+    const auto k = static_cast<std::size_t>(i);
+    last_command_counter_[k] = c.counter();
+    if (c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns) {
+      ++late_;  // its sample's period is over: the actuator already moved on
+      return;
+    }
+    if (commands[k].received) {
+      ++stale_;
+      return;
+    }
+    commands[k].received = true;
+    commands[k].command = command;
+    ++answered_;
+    const double latency_us = std::chrono::duration<double, std::micro>(now - published_at).count();
+    latencies_us_.push_back(latency_us);
+    if (latency_us * 1e3 <= static_cast<double>(period_.count())) ++within_period_;
+  });
+  if (states_ready_.exchange(false)) states_reader_->take([&](const CornerState& s, const dds::SampleMeta&) {
+    const int i = corner_of(s.corner_id().to_string());
+    if (i >= 0) states_[static_cast<std::size_t>(i)] = messages::from_wire(s);
+  });
+  if (faults_ready_.exchange(false)) faults_reader_->take([&](const CornerFault& f, const dds::SampleMeta&) {
+    const int i = corner_of(f.corner_id().to_string());
+    if (i < 0) return;
+    auto& last = last_fault_counter_[static_cast<std::size_t>(i)];
+    if (f.counter() < last) return;
+    last = f.counter();
+    fault_reports_.emplace_back(i, messages::from_wire(f));
+  });
+  if (supervisor_ready_.exchange(false)) supervisor_->take([&](const SupervisorCommand& c, const dds::SampleMeta&) {
+    if (c.sample_time_ns() == supervisor_tick_ns_) ++supervisor_answers_;
+  });
+}
+
+bool DdsLink::all_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands,
+                           bool need_supervisor) const {
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    if ((*sample.published)[i] && !commands[i].received) return false;
+  }
+  return !need_supervisor || supervisor_answers_ >= static_cast<int>(corner_ids_.size());
+}
+
+void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& commands) {
+  for (auto& c : commands) c.received = false;
+  const bool lockstep = options_.clock == node::Clock::kLockstep;
+  const bool tick = sample.sample % supervisor_every_ == 0;
+  const bool need_supervisor = lockstep && options_.expect_supervisor && tick;
+  if (tick) {
+    supervisor_tick_ns_ = sample.time_ns;
+    supervisor_answers_ = 0;
+  }
+  if (start_ == clock::time_point{}) start_ = clock::now();
+  const auto period_start = start_ + period_ * static_cast<std::int64_t>(sample.sample);
+  const auto deadline = period_start + period_;
+  if (!lockstep) {
+    // Real time: this period's sample goes out at its start.
+    // (A command for the last sample arriving meanwhile is late: the next
+    // drain counts it so.)
+    std::this_thread::sleep_until(period_start);
+    if (clock::now() > deadline) ++overruns_;
+  }
+  if (sample.motion != nullptr) motion_->write(messages::to_wire(++motion_counter_, *sample.motion));
+  const auto published_at = clock::now();
+  const auto sequence = sample.sample + 1;
+  for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+    if (!(*sample.published)[i]) continue;
+    samples_[i]->write(messages::to_wire(corner_ids_[i], (*sample.readings)[i]));
+    ++published_;
+  }
+  last_sequence_ = sequence;
+  last_time_ns_ = sample.time_ns;
+  if (lockstep) {
+    const auto give_up = published_at + options_.lockstep_timeout;
+    while (true) {
+      drain(sequence, sample.time_ns, commands, published_at);
+      if (all_answered(sample, commands, need_supervisor)) break;
+      if (clock::now() > give_up) {
+        if (worth_logging(++lockstep_timeouts_)) {
+          spdlog::warn("sim: lockstep sample {} not answered by every service within {} ms", sequence,
+                       options_.lockstep_timeout.count());
+        }
+        break;
+      }
+      wakeup_.wait_for(std::chrono::milliseconds(5));
+    }
+    return;
+  }
+  // Real time: whatever answers within the period counts.
+  while (clock::now() < deadline) {
+    drain(sequence, sample.time_ns, commands, published_at);
+    if (all_answered(sample, commands, false)) break;
+    wakeup_.wait_until(deadline);
+  }
+  drain(sequence, sample.time_ns, commands, published_at);
+}
+
+void DdsLink::take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) {
+  out.swap(fault_reports_);
+  fault_reports_.clear();
+}
+
+void DdsLink::finish() {
+  // The last state and every fault report it refers to.
+  const std::uint64_t state_every = every(vehicle_.sample_rate_hz(), vehicle_.dds().corner_state_rate_hz());
+  const std::uint64_t due = (last_sequence_ / state_every) * state_every;
+  const auto give_up = clock::now() + std::chrono::seconds(2);
+  std::vector<CommandSlot> ignored(corner_ids_.size());
+  while (clock::now() < give_up) {
+    drain(last_sequence_, last_time_ns_, ignored, clock::now());
+    bool complete = true;
+    for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+      if (!states_[i] || states_[i]->sequence < due || states_[i]->fault_counter > last_fault_counter_[i]) complete = false;
+    }
+    if (complete) return;
+    wakeup_.wait_for(std::chrono::milliseconds(10));
+  }
+  spdlog::warn("sim: the corners' last states did not all arrive");
+}
+
+report::LoopReport DdsLink::loop_report() const {
+  report::LoopReport r;
+  r.set_transport("dds");
+  r.set_clock(options_.clock == node::Clock::kLockstep ? "lockstep" : "realtime");
+  r.set_samples(published_);
+  r.set_commands(answered_);
+  if (published_ > 0) r.set_within_period_share(static_cast<double>(within_period_) / static_cast<double>(published_));
+  r.set_latency_p50_us(percentile(latencies_us_, 0.5));
+  r.set_latency_p99_us(percentile(latencies_us_, 0.99));
+  r.set_latency_max_us(latencies_us_.empty() ? 0 : *std::max_element(latencies_us_.begin(), latencies_us_.end()));
+  r.set_late_commands(late_);
+  r.set_stale_commands(stale_);
+  r.set_rejected_commands(rejected_);
+  r.set_overruns(overruns_);
+  r.set_lockstep_waits_timed_out(static_cast<double>(lockstep_timeouts_));
+  return r;
+}
+
+}  // namespace suspension::sim

@@ -1,0 +1,107 @@
+#pragma once
+// The services over DDS (suspension-sim --dds): the simulator is only the
+// vehicle. It publishes every corner's SensorSample and VehicleMotion and
+// applies the DamperCommand that answers each sample.
+//
+//  - lockstep: after publishing a sample the vehicle waits until every
+//    corner has answered it and, on supervisor ticks, the supervisor has
+//    sent its demands for it (its SupervisorCommand is the barrier): the
+//    run is deterministic and reproduces the in-process one.
+//  - real time: one sample per period of the wall clock (1 kHz by
+//    default); a command that has not arrived by the end of its period is
+//    late: counted, the actuator holds the last valid one and goes to its
+//    own fail-safe after its timeout. The sensor-to-command latency of every
+//    sample is recorded.
+//
+// Commands are checked: a command for an unknown corner, with non-finite
+// values, or answering anything but the sample in flight is refused and
+// counted (stale or repeated).
+
+#include "dds/participant.h"
+#include "dds/topics.h"
+#include "dds/wakeup.h"
+#include "node_support/node_options.h"
+#include "sim/service_link.h"
+
+#include "suspension/report.pb.h"
+#include "suspension/vehicle_config.pb.h"
+
+#include <atomic>
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace suspension::sim {
+
+struct DdsLinkOptions {
+  node::Clock clock = node::Clock::kLockstep;
+  dds::ParticipantOptions participant;
+  // How long to wait for the services to appear before giving up.
+  std::chrono::milliseconds discovery_timeout{30000};
+  std::chrono::milliseconds lockstep_timeout{5000};
+  // Also wait for the supervisor (lockstep barrier, discovery); false runs
+  // the corners alone.
+  bool expect_supervisor = true;
+};
+
+class DdsLink final : public ServiceLink {
+ public:
+  DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options);
+  ~DdsLink() override;
+
+  // Blocks until every corner (and the supervisor) is matched; throws
+  // dds::DdsError naming the ones missing.
+  void wait_for_services();
+
+  void exchange(const SampleExchange& sample, std::vector<CommandSlot>& commands) override;
+  const std::optional<corner::CornerStateOut>& state(int corner) const override {
+    return states_[static_cast<std::size_t>(corner)];
+  }
+  void take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) override;
+  void finish() override;
+
+  // Loop timing and bad input, for the report.
+  report::LoopReport loop_report() const;
+
+ private:
+  int corner_of(const std::string& id) const;
+  void drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<CommandSlot>& commands,
+             std::chrono::steady_clock::time_point published_at);
+  bool all_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands, bool need_supervisor) const;
+
+  config::VehicleConfig vehicle_;
+  DdsLinkOptions options_;
+  std::vector<std::string> corner_ids_;
+  std::uint64_t supervisor_every_;
+  std::chrono::nanoseconds period_;
+
+  std::unique_ptr<dds::Participant> participant_;
+  dds::Wakeup wakeup_;
+  std::atomic<bool> commands_ready_{true}, states_ready_{true}, faults_ready_{true}, supervisor_ready_{true};
+  std::vector<std::unique_ptr<dds::TopicWriter<SensorSample>>> samples_;  // per corner (its partition)
+  std::unique_ptr<dds::TopicWriter<VehicleMotion>> motion_;
+  std::unique_ptr<dds::TopicReader<DamperCommand>> commands_;
+  std::unique_ptr<dds::TopicReader<CornerState>> states_reader_;
+  std::unique_ptr<dds::TopicReader<CornerFault>> faults_reader_;
+  std::unique_ptr<dds::TopicReader<SupervisorCommand>> supervisor_;
+
+  std::vector<std::optional<corner::CornerStateOut>> states_;
+  std::vector<std::uint64_t> last_fault_counter_;
+  std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
+  std::vector<std::uint64_t> last_command_counter_;
+  int supervisor_answers_ = 0;              // commands of the current tick
+  std::int64_t supervisor_tick_ns_ = -1;
+  std::uint64_t motion_counter_ = 0;
+  std::uint64_t last_sequence_ = 0;
+  std::int64_t last_time_ns_ = 0;
+
+  // Real time.
+  std::chrono::steady_clock::time_point start_{};
+  std::vector<double> latencies_us_;
+  std::uint64_t published_ = 0, answered_ = 0, within_period_ = 0, late_ = 0, stale_ = 0, rejected_ = 0;
+  std::uint64_t overruns_ = 0, lockstep_timeouts_ = 0;
+};
+
+}  // namespace suspension::sim
