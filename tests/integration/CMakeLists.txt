@@ -13,3 +13,20 @@ suspension_warnings(dds_exchange_test)
 suspension_dds_test(dds_exchange
   COMMAND $<TARGET_FILE:dds_exchange_test> --peer $<TARGET_FILE:dds_exchange_peer>
   TIMEOUT 120)
+
+# The distributed system: every service a process, this test a monitor.
+# One ctest entry per case, so each gets its own namespace and /dev/shm
+# (a SIGKILLed process leaves segments behind: FASTDDS-NOTES.md).
+add_executable(distributed_test distributed_test.cpp process.cpp)
+target_link_libraries(distributed_test PRIVATE suspension::dds suspension::sim GTest::gtest)
+suspension_warnings(distributed_test)
+add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim)
+foreach(case IN ITEMS LockstepRunReproducesTheInProcessRun
+                      KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
+                      KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
+                      BadInputOnTheWireIsRefusedCountedAndBecomesAFault)
+  suspension_dds_test(Distributed.${case}
+    COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
+            --out ${CMAKE_CURRENT_BINARY_DIR}/distributed --gtest_filter=Distributed.${case}
+    TIMEOUT 300)
+endforeach()

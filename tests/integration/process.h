@@ -10,7 +10,9 @@ namespace suspension::test {
 
 class ChildProcess {
  public:
-  explicit ChildProcess(const std::vector<std::string>& argv);
+  // `log_path`: the child's stdout and stderr go there (appended); empty:
+  // inherited.
+  explicit ChildProcess(const std::vector<std::string>& argv, const std::string& log_path = "");
   ~ChildProcess();
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
@@ -18,6 +20,8 @@ class ChildProcess {
   pid_t pid() const { return pid_; }
   bool running() const { return pid_ > 0; }
   void kill(int signal);
+  // Still running (not exited, not killed)?
+  bool alive();
   // Waits for the child; returns its exit code, or 128 + signal.
   int wait();
 

@@ -50,6 +50,7 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   states_.assign(n, std::nullopt);
   last_fault_counter_.assign(n, 0);
   last_command_counter_.assign(n, 0);
+  command_writers_.assign(n, eprosima::fastrtps::rtps::GUID_t::unknown());
   latencies_us_.reserve(1u << 18);
   auto participant_options = options_.participant;
   if (participant_options.name.empty()) participant_options.name = "suspension-sim";
@@ -135,10 +136,15 @@ void DdsLink::wait_for_services() {
 void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<CommandSlot>& commands,
                     clock::time_point published_at) {
   const auto now = clock::now();
-  if (commands_ready_.exchange(false)) commands_->take([&](const DamperCommand& c, const dds::SampleMeta&) {
+  if (commands_ready_.exchange(false)) commands_->take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
     const int i = corner_of(c.corner_id().to_string());
     corner::ActuatorCommand command;
     std::string why;
+    if (i >= 0 && meta.writer != command_writers_[static_cast<std::size_t>(i)]) {
+      // A (re)started corner service: its own counter.
+      command_writers_[static_cast<std::size_t>(i)] = meta.writer;
+      last_command_counter_[static_cast<std::size_t>(i)] = 0;
+    }
     if (i < 0) {
       why = "unknown corner '" + c.corner_id().to_string() + "'";
     } else if (c.counter() <= last_command_counter_[static_cast<std::size_t>(i)]) {

@@ -91,6 +91,7 @@ class DdsLink final : public ServiceLink {
   std::vector<std::uint64_t> last_fault_counter_;
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<std::uint64_t> last_command_counter_;
+  std::vector<eprosima::fastrtps::rtps::GUID_t> command_writers_;
   int supervisor_answers_ = 0;              // commands of the current tick
   std::int64_t supervisor_tick_ns_ = -1;
   std::uint64_t motion_counter_ = 0;

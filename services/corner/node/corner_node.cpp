@@ -52,6 +52,8 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
   // The state a late subscriber finds before the first sample.
   const auto report = core_.fault_report();
   faults_.write(messages::to_wire(corner_id_, core_.fault_counter(), 0, report));
+  std::lock_guard lock(mutex_);
+  started_ = true;
 }
 
 CornerNode::~CornerNode() {
@@ -94,7 +96,7 @@ void CornerNode::wake(std::atomic<bool>& ready) {
 
 void CornerNode::pump(const std::atomic<bool>* source) {
   std::lock_guard lock(mutex_);
-  if (closing_) return;
+  if (closing_ || !started_) return;  // data that came early waits in its reader
   drain_inputs(source);
   using clock = std::chrono::steady_clock;
   while (pending_count_ > 0) {
@@ -140,10 +142,19 @@ void CornerNode::drain_motion() {
 }
 
 void CornerNode::drain_supervisor() {
-  supervisor_.take([&](const SupervisorCommand& c, const dds::SampleMeta&) {
+  supervisor_.take([&](const SupervisorCommand& c, const dds::SampleMeta& meta) {
     if (c.corner_id() != corner_id_) return;
     std::string why;
     SupervisorDemand demand;
+    // Counters are per writer: a restarted (or standby) supervisor starts
+    // its own. Vehicle time must still move forward.
+    if (meta.writer != supervisor_writer_) {
+      if (supervisor_writer_ != eprosima::fastrtps::rtps::GUID_t::unknown()) {
+        spdlog::info("corner {}: supervisor commands from a new writer", corner_id_);
+      }
+      supervisor_writer_ = meta.writer;
+      last_supervisor_counter_ = 0;
+    }
     if (c.counter() <= last_supervisor_counter_) {
       why = "counter " + std::to_string(c.counter()) + " is not newer than " + std::to_string(last_supervisor_counter_);
     } else if (c.sample_time_ns() <= demands_[0].time_ns) {

@@ -92,6 +92,7 @@ class CornerNode {
 
   std::mutex mutex_;  // the core and everything below; taken by whichever thread delivers
   bool closing_ = false;
+  bool started_ = false;  // set at the end of the constructor: readers deliver before that
   std::atomic<bool> samples_ready_{true}, supervisor_ready_{true}, motion_ready_{true};
   dds::TopicReader<SensorSample> samples_;
   dds::TopicReader<SupervisorCommand> supervisor_;
@@ -104,6 +105,7 @@ class CornerNode {
   std::array<HeldDemand, 4> demands_{};
   std::array<HeldMotion, 4> motions_{};
   std::uint64_t last_supervisor_counter_ = 0;
+  eprosima::fastrtps::rtps::GUID_t supervisor_writer_ = eprosima::fastrtps::rtps::GUID_t::unknown();
   // Samples waiting (lockstep) in arrival order.
   std::array<SensorReading, 64> pending_{};
   std::size_t pending_head_ = 0, pending_count_ = 0;

@@ -60,6 +60,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   waiting_states_.resize(n);
   fault_reports_.resize(n);
   fed_.resize(n);
+  logged_alive_.assign(n, true);
   for (auto& flag : lost_flags_) flag.store(false);
   // One writer per corner, in the corner's partition (its process takes
   // only its own).
@@ -68,6 +69,8 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
         participant, dds::Topic<SupervisorCommand>::name,
         dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle)), dds::WriterEvents{}, id));
   }
+  std::lock_guard lock(mutex_);
+  started_ = true;
 }
 
 SupervisorNode::~SupervisorNode() {
@@ -97,7 +100,7 @@ void SupervisorNode::wake(std::atomic<bool>& ready) {
 
 void SupervisorNode::pump(const std::atomic<bool>* source) {
   std::lock_guard lock(mutex_);
-  if (closing_) return;
+  if (closing_ || !started_) return;  // data that came early waits in its reader
   drain_inputs(source);
   if (options_.clock == node::Clock::kRealtime) {
     for (std::size_t i = 0; i < lost_flags_.size(); ++i) {
@@ -280,10 +283,17 @@ void SupervisorNode::publish_tick(std::int64_t time_ns) {
     health_.write(messages::to_wire(++health_counter_, time_ns, health, corner_ids_));
     last_health_publish_ = now;
     if (core_.health_changed()) {
-      spdlog::info("supervisor: vehicle {} at {:.3f} s", diagnosis::health_name(health.health),
-                   static_cast<double>(time_ns) * 1e-9);
+      if (health.health != logged_health_) {
+        spdlog::info("supervisor: vehicle {} at {:.3f} s", diagnosis::health_name(health.health),
+                     static_cast<double>(time_ns) * 1e-9);
+        logged_health_ = health.health;
+      }
       for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
-        if (!health.corners[i].alive) spdlog::warn("supervisor: corner {} lost", corner_ids_[i]);
+        if (health.corners[i].alive != logged_alive_[i]) {
+          if (!health.corners[i].alive) spdlog::warn("supervisor: corner {} lost", corner_ids_[i]);
+          else spdlog::info("supervisor: corner {} alive", corner_ids_[i]);
+          logged_alive_[i] = health.corners[i].alive;
+        }
       }
     }
   }

@@ -93,6 +93,7 @@ class SupervisorNode {
 
   std::mutex mutex_;  // everything below; taken by whichever thread delivers
   bool closing_ = false;
+  bool started_ = false;  // set at the end of the constructor: readers deliver before that
   std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true};
   dds::TopicReader<SensorSample> samples_;
   dds::TopicReader<VehicleMotion> motion_;
@@ -115,6 +116,8 @@ class SupervisorNode {
   std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
   std::chrono::steady_clock::time_point last_health_publish_{};
   SupervisorNodeCounters counters_;
+  Health logged_health_ = Health::kOk;
+  std::vector<bool> logged_alive_;
 };
 
 }  // namespace suspension::supervisor

@@ -1,0 +1,527 @@
+// The distributed system as separate processes over real Fast DDS, inside
+// the private namespace (tools/netns-run): suspension-supervisor, one
+// suspension-corner per corner and suspension-sim --dds as the vehicle.
+// This process joins as a monitor (and, for bad input, as a rogue
+// publisher).
+//   distributed_test --bin DIR --deploy DIR --out DIR [gtest flags]
+// (DIR of the build tree holding services/ and tools/.)
+
+#include "dds/participant.h"
+#include "dds/topics.h"
+#include "process.h"
+#include "sim/report_json.h"
+#include "sim/simulation.h"
+
+#include "config/scenario_config.h"
+#include "config/vehicle_config.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace suspension::test {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+std::string g_bin, g_deploy, g_out;
+const std::vector<std::string> kCorners = {"FL", "FR", "RL", "RR"};
+
+std::string config_path() { return g_deploy + "/config/sedan.pb.txt"; }
+std::string corner_bin() { return g_bin + "/services/corner/suspension-corner"; }
+std::string supervisor_bin() { return g_bin + "/services/supervisor/suspension-supervisor"; }
+std::string sim_bin() { return g_bin + "/tools/sim/suspension-sim"; }
+
+std::string out_dir(const std::string& test) {
+  const std::string dir = g_out + "/" + test;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+bool wait_until(const std::function<bool()>& condition, std::chrono::milliseconds timeout) {
+  const auto give_up = Clock::now() + timeout;
+  while (Clock::now() < give_up) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(2ms);
+  }
+  return condition();
+}
+
+// Every service of the sedan as a process, logs in `dir`.
+class Services {
+ public:
+  Services(std::string dir, std::string clock, std::string snapshot_dir = "")
+      : dir_(std::move(dir)), clock_(std::move(clock)), snapshot_dir_(std::move(snapshot_dir)) {}
+
+  void start_all() {
+    start_supervisor();
+    for (const auto& c : kCorners) start_corner(c);
+  }
+  void start_supervisor() {
+    supervisor_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{supervisor_bin(), "--config", config_path(), "--clock", clock_}, dir_ + "/supervisor.log");
+  }
+  void start_corner(const std::string& id) {
+    std::vector<std::string> argv{corner_bin(), "--corner", id, "--config", config_path(), "--clock", clock_};
+    if (!snapshot_dir_.empty()) {
+      argv.insert(argv.end(), {"--snapshot", snapshot_dir_ + "/" + id + ".snapshot", "--snapshot-period", "0.5"});
+    }
+    corners_[index(id)] = std::make_unique<ChildProcess>(argv, dir_ + "/corner_" + id + ".log");
+  }
+  ChildProcess& corner(const std::string& id) { return *corners_[index(id)]; }
+  ChildProcess& supervisor() { return *supervisor_; }
+  // SIGTERM to everything still running; true if every one exited 0.
+  bool stop() {
+    bool clean = true;
+    auto stop_one = [&](std::unique_ptr<ChildProcess>& p) {
+      if (p && p->alive()) {
+        p->kill(SIGTERM);
+        clean = p->wait() == 0 && clean;
+      }
+    };
+    for (auto& c : corners_) stop_one(c);
+    stop_one(supervisor_);
+    return clean;
+  }
+  std::string log(const std::string& name) const { return read_file(dir_ + "/" + name + ".log"); }
+
+ private:
+  static std::size_t index(const std::string& id) {
+    for (std::size_t i = 0; i < kCorners.size(); ++i) {
+      if (kCorners[i] == id) return i;
+    }
+    throw std::invalid_argument(id);
+  }
+  std::string dir_, clock_, snapshot_dir_;
+  std::unique_ptr<ChildProcess> supervisor_;
+  std::array<std::unique_ptr<ChildProcess>, 4> corners_;
+};
+
+// This process on the bus: what an engineer's monitor sees.
+struct Monitor {
+  std::mutex mutex;
+  std::optional<VehicleFaultState> health;
+  std::map<std::string, CornerState> states;
+  std::map<std::string, Clock::time_point> state_at;
+  std::map<std::string, CornerFault> faults;
+  std::map<std::string, std::set<std::string>> faults_ever;  // every fault type a corner has reported
+
+  dds::TopicTiming timing{};
+  dds::Participant participant{dds::ParticipantOptions{.name = "distributed_test"}};
+  dds::TopicReader<VehicleFaultState> health_reader{participant, dds::Topic<VehicleFaultState>::name,
+                                                    dds::Topic<VehicleFaultState>::qos(timing), health_events()};
+  dds::TopicReader<CornerState> state_reader{participant, dds::Topic<CornerState>::name,
+                                             dds::Topic<CornerState>::qos(timing), state_events()};
+  dds::TopicReader<CornerFault> fault_reader{participant, dds::Topic<CornerFault>::name,
+                                             dds::Topic<CornerFault>::qos(timing), fault_events()};
+
+  dds::ReaderEvents<VehicleFaultState> health_events() {
+    dds::ReaderEvents<VehicleFaultState> e;
+    e.on_data = [this](const VehicleFaultState& s, const dds::SampleMeta&) {
+      std::lock_guard lock(mutex);
+      health = s;
+    };
+    return e;
+  }
+  dds::ReaderEvents<CornerState> state_events() {
+    dds::ReaderEvents<CornerState> e;
+    e.on_data = [this](const CornerState& s, const dds::SampleMeta&) {
+      std::lock_guard lock(mutex);
+      states[s.corner_id().to_string()] = s;
+      state_at[s.corner_id().to_string()] = Clock::now();
+    };
+    return e;
+  }
+  dds::ReaderEvents<CornerFault> fault_events() {
+    dds::ReaderEvents<CornerFault> e;
+    e.on_data = [this](const CornerFault& f, const dds::SampleMeta&) {
+      std::lock_guard lock(mutex);
+      faults[f.corner_id().to_string()] = f;
+      for (const auto& a : f.faults()) faults_ever[f.corner_id().to_string()].insert(a.fault_name().to_string());
+    };
+    return e;
+  }
+
+  // The status of a corner in the latest VehicleFaultState.
+  std::optional<CornerStatus> status(const std::string& id) {
+    std::lock_guard lock(mutex);
+    if (!health) return std::nullopt;
+    for (const auto& c : health->corners()) {
+      if (c.corner_id() == id) return c;
+    }
+    return std::nullopt;
+  }
+  std::optional<Health> vehicle_health() {
+    std::lock_guard lock(mutex);
+    if (!health) return std::nullopt;
+    return health->health();
+  }
+  std::optional<CornerState> state(const std::string& id) {
+    std::lock_guard lock(mutex);
+    const auto it = states.find(id);
+    if (it == states.end()) return std::nullopt;
+    return it->second;
+  }
+  bool all_alive() {
+    for (const auto& c : kCorners) {
+      const auto s = status(c);
+      if (!s || !s->alive()) return false;
+    }
+    return true;
+  }
+};
+
+config::VehicleConfig load_vehicle() {
+  auto loaded = config::load_vehicle_config(config_path());
+  EXPECT_TRUE(loaded.ok());
+  return loaded.value;
+}
+
+// ---------------------------------------------------------------------------
+
+void expect_close(double a, double b, const std::string& what) {
+  const double scale = std::max({std::abs(a), std::abs(b), 1e-300});
+  EXPECT_LE(std::abs(a - b) / scale, 1e-9) << what << ": " << a << " vs " << b;
+}
+
+TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
+  const std::string dir = out_dir("lockstep");
+  const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
+  Services services(dir, "lockstep");
+  services.start_all();
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", scenario_path, "--dds", "--clock", "lockstep",
+                    "--report", dir + "/dds.json", "--quiet"},
+                   dir + "/sim.log");
+  ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+
+  report::RunReport dds_report;
+  sim::read_json(dir + "/dds.json", dds_report);
+  const auto vehicle = load_vehicle();
+  const auto scenario = config::load_scenario(scenario_path, {}, &vehicle);
+  ASSERT_TRUE(scenario.ok());
+  sim::Simulation in_process(vehicle, scenario.value);
+  const report::RunReport local = in_process.run();
+
+  // Nothing waited for in vain: the run was in lockstep all along.
+  EXPECT_EQ(dds_report.loop().lockstep_waits_timed_out(), 0);
+  EXPECT_EQ(dds_report.loop().commands(), dds_report.loop().samples());
+  ASSERT_EQ(dds_report.samples(), local.samples());
+  // Metrics, from truth: equal only if every command was.
+  const auto &a = dds_report.vehicle(), &b = local.vehicle();
+  for (auto [x, y, name] : {std::tuple{a.comfort(), b.comfort(), "comfort"}, {a.safety(), b.safety(), "safety"},
+                            {a.roll_rms_rad(), b.roll_rms_rad(), "roll rms"},
+                            {a.pitch_rms_rad(), b.pitch_rms_rad(), "pitch rms"},
+                            {a.roll_max_rad(), b.roll_max_rad(), "roll max"},
+                            {a.pitch_max_rad(), b.pitch_max_rad(), "pitch max"}}) {
+    expect_close(x, y, name);
+  }
+  ASSERT_EQ(dds_report.corners_size(), local.corners_size());
+  for (int i = 0; i < local.corners_size(); ++i) {
+    const auto &x = dds_report.corners(i), &y = local.corners(i);
+    const std::string id = y.id();
+    expect_close(x.comfort(), y.comfort(), id + " comfort");
+    expect_close(x.safety(), y.safety(), id + " safety");
+    expect_close(x.travel_max_m(), y.travel_max_m(), id + " travel max");
+    ASSERT_TRUE(y.estimate().has_body_mass_kg()) << id;
+    expect_close(x.estimate().body_mass_kg(), y.estimate().body_mass_kg(), id + " body mass estimate");
+    expect_close(x.estimate().damping_compression_nspm(), y.estimate().damping_compression_nspm(), id + " damping");
+    expect_close(x.estimate().friction_rebound_n(), y.estimate().friction_rebound_n(), id + " friction");
+  }
+  // The injected fault, detected at the same time both ways.
+  ASSERT_EQ(local.faults_size(), 1);
+  ASSERT_TRUE(local.faults(0).has_detected_at_s());
+  ASSERT_EQ(dds_report.faults_size(), 1);
+  ASSERT_TRUE(dds_report.faults(0).has_detected_at_s());
+  expect_close(dds_report.faults(0).detected_at_s(), local.faults(0).detected_at_s(), "fault detection time");
+  EXPECT_EQ(dds_report.faults(0).isolated_as(), local.faults(0).isolated_as());
+  ASSERT_EQ(dds_report.diagnosis_events_size(), local.diagnosis_events_size());
+  std::printf("lockstep over DDS: %llu samples in %.2f s wall (%.2fx real time), comfort %.6f = %.6f, "
+              "fault detected at %.3f s both ways\n",
+              static_cast<unsigned long long>(dds_report.samples()), dds_report.wall_time_s(),
+              dds_report.real_time_factor(), a.comfort(), b.comfort(), dds_report.faults(0).detected_at_s());
+}
+
+// ---------------------------------------------------------------------------
+
+TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates) {
+  const std::string dir = out_dir("corner_killed");
+  Monitor monitor;
+  Services services(dir, "realtime", dir);
+  services.start_all();
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt",
+                    "--duration", "14", "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--trace",
+                    dir + "/trace.csv", "--quiet"},
+                   dir + "/sim.log");
+  ASSERT_TRUE(wait_until([&] { return monitor.all_alive() && monitor.state("FL").has_value(); }, 20s))
+      << "the vehicle never came up: " << read_file(dir + "/sim.log");
+  std::this_thread::sleep_for(3s);  // long enough for a snapshot (every 0.5 s)
+  const auto before = monitor.state("FL");
+  ASSERT_TRUE(before.has_value());
+
+  const auto killed_at = Clock::now();
+  services.corner("FL").kill(SIGKILL);
+  services.corner("FL").wait();
+  ASSERT_TRUE(wait_until([&] { return monitor.status("FL") && !monitor.status("FL")->alive(); }, 3s))
+      << "the supervisor never reported FL lost";
+  const double lost_after_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
+  // Liveliness lease of the profile (1 s) plus 50 ms.
+  EXPECT_LE(lost_after_ms, 1050.0);
+  EXPECT_EQ(monitor.vehicle_health(), HEALTH_DEGRADED);
+  EXPECT_EQ(monitor.status("FL")->health(), HEALTH_LOST);
+  // The others keep controlling: their states keep coming, in normal mode.
+  const auto fr_before = monitor.state("FR")->counter();
+  std::this_thread::sleep_for(500ms);
+  EXPECT_GT(monitor.state("FR")->counter(), fr_before + 10);
+  EXPECT_EQ(monitor.state("FR")->controller_mode(), CONTROLLER_NORMAL);
+  EXPECT_TRUE(services.corner("FR").alive());
+  EXPECT_TRUE(services.supervisor().alive());
+
+  // Back with what it had learned.
+  const auto restarted_at = Clock::now();
+  services.start_corner("FL");
+  ASSERT_TRUE(wait_until([&] { return monitor.status("FL") && monitor.status("FL")->alive(); }, 5s))
+      << "FL never came back";
+  const double back_after_ms = std::chrono::duration<double, std::milli>(Clock::now() - restarted_at).count();
+  const auto after = monitor.state("FL");
+  ASSERT_TRUE(after.has_value());
+  EXPECT_NE(services.log("corner_FL").find("estimator restored"), std::string::npos) << services.log("corner_FL");
+  const double mass_before = before->body_mass_kg().value(), mass_after = after->body_mass_kg().value();
+  EXPECT_NEAR(mass_after, mass_before, 0.02 * mass_before);
+
+  ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  EXPECT_TRUE(services.stop());
+  // The vehicle side: FL's actuator went to its own fail-safe damping (no
+  // command for longer than its timeout) while the others kept changing.
+  std::ifstream trace(dir + "/trace.csv");
+  std::string header, line;
+  std::getline(trace, header);
+  int fl_column = -1, fr_column = -1, column = 0;
+  std::stringstream hs(header);
+  for (std::string name; std::getline(hs, name, ','); ++column) {
+    if (name == "FL_damping_nspm") fl_column = column;
+    if (name == "FR_damping_nspm") fr_column = column;
+  }
+  ASSERT_GE(fl_column, 0);
+  int run = 0, longest = 0;
+  double fr_min = 1e9, fr_max = 0;
+  while (std::getline(trace, line)) {
+    std::stringstream ls(line);
+    std::string cell;
+    double fl = 0, fr = 0;
+    for (int c = 0; std::getline(ls, cell, ','); ++c) {
+      if (c == fl_column) fl = std::stod(cell);
+      if (c == fr_column) fr = std::stod(cell);
+    }
+    run = std::abs(fl - 2000.0) < 1e-6 ? run + 1 : 0;
+    if (run > 0) {
+      fr_min = std::min(fr_min, fr);
+      fr_max = std::max(fr_max, fr);
+    }
+    longest = std::max(longest, run);
+  }
+  EXPECT_GE(longest, 200) << "FL's actuator never held its fail-safe damping for 0.2 s";
+  EXPECT_GT(fr_max - fr_min, 100.0) << "FR stopped controlling while FL was gone";
+  std::printf("FL killed: reported lost after %.0f ms, actuator fail-safe for %d ms, back %.0f ms after restart; "
+              "body mass %.1f kg before, %.1f kg restored\n",
+              lost_after_ms, longest, back_after_ms, mass_before, mass_after);
+}
+
+// ---------------------------------------------------------------------------
+
+TEST(Distributed, KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack) {
+  const std::string dir = out_dir("supervisor_killed");
+  Monitor monitor;
+  Services services(dir, "realtime");
+  services.start_all();
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt",
+                    "--duration", "10", "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--quiet"},
+                   dir + "/sim.log");
+  ASSERT_TRUE(wait_until([&] { return monitor.all_alive() && monitor.state("RR").has_value(); }, 20s));
+  std::this_thread::sleep_for(1s);
+  ASSERT_EQ(monitor.state("RR")->controller_mode(), CONTROLLER_NORMAL);
+
+  const auto killed_at = Clock::now();
+  services.supervisor().kill(SIGKILL);
+  services.supervisor().wait();
+  const auto all_local = [&] {
+    for (const auto& c : kCorners) {
+      const auto s = monitor.state(c);
+      if (!s || s->controller_mode() != CONTROLLER_LOCAL) return false;
+    }
+    return true;
+  };
+  ASSERT_TRUE(wait_until(all_local, 2s)) << "the corners did not notice the supervisor was gone";
+  const double noticed_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
+  // Three supervisor periods (30 ms) of vehicle time, plus a corner state
+  // period (20 ms) for the monitor to see it, plus delivery.
+  EXPECT_LE(noticed_ms, 150.0);
+  for (const auto& c : kCorners) EXPECT_TRUE(services.corner(c).alive()) << c;
+  const auto counter = monitor.state("FL")->counter();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_GT(monitor.state("FL")->counter(), counter + 5) << "FL stalled without its supervisor";
+
+  services.start_supervisor();
+  const auto all_normal = [&] {
+    for (const auto& c : kCorners) {
+      const auto s = monitor.state(c);
+      if (!s || s->controller_mode() != CONTROLLER_NORMAL) return false;
+    }
+    return true;
+  };
+  ASSERT_TRUE(wait_until(all_normal, 5s)) << "the restarted supervisor did not take over";
+  ASSERT_EQ(sim.wait(), 0);
+  EXPECT_TRUE(services.stop());
+  report::RunReport r;
+  sim::read_json(dir + "/rt.json", r);
+  std::printf("supervisor killed: corners on local control after %.0f ms; late commands over the run %llu of %llu\n",
+              noticed_ms, static_cast<unsigned long long>(r.loop().late_commands()),
+              static_cast<unsigned long long>(r.loop().samples()));
+}
+
+// ---------------------------------------------------------------------------
+
+TEST(Distributed, BadInputOnTheWireIsRefusedCountedAndBecomesAFault) {
+  const std::string dir = out_dir("bad_input");
+  Monitor monitor;
+  Services services(dir, "realtime");
+  services.start_all();
+  // The rogue "vehicle": FL's samples in FL's partition, FR's in FR's, and
+  // a corner nobody has.
+  dds::TopicTiming timing{};
+  std::map<std::string, std::unique_ptr<dds::TopicWriter<SensorSample>>> writers;
+  for (const std::string id : {"FL", "FR", "RL", "RR", "XX"}) {
+    writers[id] = std::make_unique<dds::TopicWriter<SensorSample>>(
+        monitor.participant, dds::Topic<SensorSample>::name, dds::Topic<SensorSample>::qos(timing), dds::WriterEvents{},
+        id);
+  }
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const auto& c : kCorners) {
+          if (writers[c]->matched_readers() < 2) return false;  // the corner and the supervisor
+        }
+        return true;
+      },
+      10s));
+  std::this_thread::sleep_for(500ms);
+  std::uint64_t seq = 0;
+  std::int64_t t_ns = 0;
+  auto sample = [&](const std::string& id, std::uint64_t s, std::int64_t t, double accel, double deflection) {
+    SensorSample m;
+    m.corner_id(id);
+    m.sequence_number(s);
+    m.sample_time_ns(t);
+    m.body_accel_mps2(accel);
+    m.wheel_accel_mps2(std::nan(""));
+    m.deflection_m(deflection);
+    m.validity(1 | 4);
+    writers[id]->write(m);
+  };
+  auto good = [&](int n) {
+    for (int i = 0; i < n; ++i) {
+      ++seq;
+      t_ns += 1'000'000;
+      const double d = 0.01 * std::sin(static_cast<double>(seq) * 0.05);
+      for (const auto& c : kCorners) sample(c, seq, t_ns, 0.3 * std::sin(static_cast<double>(seq) * 0.07), d);
+      std::this_thread::sleep_for(1ms);
+    }
+  };
+  good(1000);
+  auto fl = [&] { return monitor.state("FL"); };
+  ASSERT_TRUE(wait_until([&] { return fl().has_value(); }, 3s));
+  const auto start = *fl();
+  // Repeated and old sequence numbers: refused.
+  for (int i = 0; i < 20; ++i) sample("FL", seq - static_cast<std::uint64_t>(i % 5), t_ns, 0, 0);
+  // A burst at 10x the rate: 100 samples 0.1 ms apart.
+  for (int i = 0; i < 100; ++i) {
+    ++seq;
+    t_ns += 100'000;
+    for (const auto& c : kCorners) sample(c, seq, t_ns, 0, 0);
+  }
+  // An unknown corner.
+  for (int i = 0; i < 50; ++i) sample("XX", seq + static_cast<std::uint64_t>(i), t_ns, 0, 0);
+  good(200);
+  // NaN and out-of-range values, held long enough to be a fault.
+  for (int i = 0; i < 500; ++i) {
+    ++seq;
+    t_ns += 1'000'000;
+    sample("FL", seq, t_ns, i % 2 ? std::nan("") : 1e6, i % 3 ? 0.0 : std::nan(""));
+    for (const std::string c : {"FR", "RL", "RR"}) {
+      sample(c, seq, t_ns, 0.3 * std::sin(static_cast<double>(seq) * 0.07), 0.01 * std::sin(static_cast<double>(seq) * 0.05));
+    }
+    std::this_thread::sleep_for(1ms);
+  }
+  good(300);
+  std::this_thread::sleep_for(200ms);
+  const auto end = *fl();
+  // 20 repeated or old; of the burst every fifth sample is half a period
+  // after the last one taken, so 80 are refused.
+  EXPECT_EQ(end.rejected_samples() - start.rejected_samples(), 20u + 80u)
+      << "repeated, old and burst samples must be refused and counted";
+  // Non-finite values (odd samples: NaN acceleration; every sixth: NaN
+  // deflection); the 1e6 m/s^2 ones are finite and go to the range check.
+  EXPECT_EQ(end.invalid_samples() - start.invalid_samples(), 250u + 84u);
+  bool signal_fault = false;
+  std::string fl_faults;
+  {
+    std::lock_guard lock(monitor.mutex);
+    for (const auto& name : monitor.faults_ever["FL"]) {
+      fl_faults += " " + name;
+      if (name == "SIGNAL_NAN" || name == "SIGNAL_RANGE") signal_fault = true;
+    }
+  }
+  EXPECT_TRUE(signal_fault) << "persistent NaN / out-of-range input must become a signal fault; FL has:" << fl_faults;
+  // Nobody crashed; FR, fed good samples throughout, is unaffected.
+  for (const auto& c : kCorners) EXPECT_TRUE(services.corner(c).alive()) << c;
+  EXPECT_TRUE(services.supervisor().alive());
+  const auto fr = monitor.state("FR");
+  ASSERT_TRUE(fr.has_value());
+  EXPECT_EQ(fr->invalid_samples(), 0u);
+  EXPECT_EQ(fr->controller_mode() == CONTROLLER_FAIL_SAFE, false);
+  EXPECT_TRUE(services.stop());
+  EXPECT_NE(services.log("supervisor").find("unknown corner 'XX'"), std::string::npos);
+  std::printf("bad input: FL refused %u, invalid %u; FR invalid %u\n",
+              end.rejected_samples() - start.rejected_samples(), end.invalid_samples() - start.invalid_samples(),
+              fr->invalid_samples());
+}
+
+}  // namespace
+}  // namespace suspension::test
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  for (int i = 1; i + 1 < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--bin") suspension::test::g_bin = argv[++i];
+    else if (flag == "--deploy") suspension::test::g_deploy = argv[++i];
+    else if (flag == "--out") suspension::test::g_out = argv[++i];
+  }
+  if (suspension::test::g_bin.empty() || suspension::test::g_deploy.empty() || suspension::test::g_out.empty()) {
+    std::fprintf(stderr, "usage: distributed_test --bin DIR --deploy DIR --out DIR [gtest flags]\n");
+    return 2;
+  }
+  return RUN_ALL_TESTS();
+}
