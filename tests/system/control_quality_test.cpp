@@ -178,5 +178,51 @@ TEST(ControlAdaptation, FadeCompensationHoldsTheOperatingPoint) {
   EXPECT_NEAR(adaptive.vehicle().comfort(), nominal.vehicle().comfort(), 0.05 * nominal.vehicle().comfort());
 }
 
+// Roll and pitch coordination by the supervisor (feed-forward of the
+// manoeuvre moments from VehicleMotion), against the same corners with the
+// supervisor's coordination off. Active corners can hold the moment; a
+// semi-active damper only while the body moves (it cannot push), which the
+// second half shows and prints.
+report::RunReport run_scenario(const std::string& scenario_file, std::vector<std::string> overrides) {
+  const auto vehicle = sedan(std::move(overrides));
+  auto scenario = config::load_scenario(kDeploy + "/scenarios/" + scenario_file, {}, &vehicle);
+  EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+  return sim::Simulation(vehicle, scenario.value).run();
+}
+
+TEST(Coordination, HoldsRollInALaneChangeAndPitchUnderBrakingWithoutCostingComfort) {
+  const auto active = per_corner("active_actuator.fitted", "true");
+  const auto off = with(active, {"supervisor.coordination=false"});
+  const auto lane_on = run_scenario("lane_change.pb.txt", active);
+  const auto lane_off = run_scenario("lane_change.pb.txt", off);
+  const auto brake_on = run_scenario("braking.pb.txt", active);
+  const auto brake_off = run_scenario("braking.pb.txt", off);
+  const auto road_on = run_scenario("iso_c_20mps.pb.txt", active);
+  const auto road_off = run_scenario("iso_c_20mps.pb.txt", off);
+  auto cut = [](double with, double without) { return 1.0 - with / without; };
+  const double roll_rms = cut(lane_on.vehicle().roll_rms_rad(), lane_off.vehicle().roll_rms_rad());
+  const double roll_max = cut(lane_on.vehicle().roll_max_rad(), lane_off.vehicle().roll_max_rad());
+  const double pitch_rms = cut(brake_on.vehicle().pitch_rms_rad(), brake_off.vehicle().pitch_rms_rad());
+  const double pitch_max = cut(brake_on.vehicle().pitch_max_rad(), brake_off.vehicle().pitch_max_rad());
+  std::printf("active corners: lane change roll rms %.2f -> %.2f deg (-%.0f %%), peak %.2f -> %.2f deg (-%.0f %%); "
+              "braking pitch rms -%.0f %%, peak -%.0f %%; class C comfort %.4f -> %.4f\n",
+              lane_off.vehicle().roll_rms_rad() * 57.3, lane_on.vehicle().roll_rms_rad() * 57.3, 100 * roll_rms,
+              lane_off.vehicle().roll_max_rad() * 57.3, lane_on.vehicle().roll_max_rad() * 57.3, 100 * roll_max,
+              100 * pitch_rms, 100 * pitch_max, road_off.vehicle().comfort(), road_on.vehicle().comfort());
+  EXPECT_GE(roll_rms, 0.30);
+  EXPECT_GE(roll_max, 0.30);
+  EXPECT_GE(pitch_rms, 0.30);
+  EXPECT_GE(pitch_max, 0.30);
+  EXPECT_LE(road_on.vehicle().comfort(), road_off.vehicle().comfort() * 1.001);
+
+  // Semi-active corners: reported, bounded by what dissipation can do.
+  const auto semi_on = run_scenario("lane_change.pb.txt", {});
+  const auto semi_off = run_scenario("lane_change.pb.txt", {"supervisor.coordination=false"});
+  const double semi_roll = cut(semi_on.vehicle().roll_max_rad(), semi_off.vehicle().roll_max_rad());
+  std::printf("semi-active corners: lane change roll peak -%.0f %%, rms -%.0f %%\n", 100 * semi_roll,
+              100 * cut(semi_on.vehicle().roll_rms_rad(), semi_off.vehicle().roll_rms_rad()));
+  EXPECT_GT(semi_roll, 0.10);
+}
+
 }  // namespace
 }  // namespace suspension

@@ -32,3 +32,8 @@ suspension_unit_test(control_test
 suspension_unit_test(diagnosis_test
   SOURCES diagnosis_test.cpp
   LIBS suspension::diagnosis)
+
+suspension_unit_test(supervisor_test
+  SOURCES supervisor_test.cpp
+  LIBS suspension::supervisor_core suspension::control suspension::config)
+target_compile_definitions(supervisor_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")

@@ -1,0 +1,231 @@
+// The supervisor's pieces without DDS: the rigid-body geometry
+// (control/body_modes.h) and the supervisor core's coordination,
+// degraded strategies, accelerometer consistency and health aggregation.
+
+#include "config/vehicle_config.h"
+#include "control/body_modes.h"
+#include "supervisor/core/supervisor_core.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+namespace suspension {
+namespace {
+
+const std::vector<control::CornerPosition> kSedan = {{1.2, 0.775}, {1.2, -0.775}, {-1.5, 0.775}, {-1.5, -0.775}};
+
+// Corner values of a rigid motion q = [heave, pitch, roll].
+std::vector<double> rigid(const Eigen::Vector3d& q, const std::vector<control::CornerPosition>& corners) {
+  std::vector<double> u;
+  for (const auto& c : corners) u.push_back(q[0] - c.x_m * q[1] + c.y_m * q[2]);
+  return u;
+}
+
+TEST(BodyModes, RecoversARigidMotionAndSeesNothingRedundantInIt) {
+  control::BodyModes modes(kSedan);
+  const Eigen::Vector3d q(0.3, -0.02, 0.05);
+  const auto u = rigid(q, kSedan);
+  EXPECT_LT((modes.modal(u.data()) - q).norm(), 1e-12);
+  ASSERT_EQ(modes.redundant_count(), 1);
+  double r = 1;
+  modes.redundant(u.data(), &r);
+  EXPECT_NEAR(r, 0.0, 1e-12);
+}
+
+TEST(BodyModes, AnOffsetAtOneCornerShowsInTheRedundantCombination) {
+  control::BodyModes modes(kSedan);
+  auto u = rigid({0.1, 0.01, -0.02}, kSedan);
+  u[2] += 1.5;  // RL's accelerometer reads 1.5 m/s^2 too much
+  double r = 0;
+  modes.redundant(u.data(), &r);
+  // For a rectangle the warp combination weighs each corner by 1/2.
+  EXPECT_NEAR(std::abs(r), 0.75, 1e-9);
+}
+
+TEST(BodyModes, AllocationMakesTheWrenchWithTheLeastForceAndWithoutALostCorner) {
+  control::BodyModes modes(kSedan);
+  const Eigen::Vector3d wrench(200, 1500, -3000);  // N, N m (pitch), N m (roll)
+  auto check = [&](const double* f, const std::string& what) {
+    Eigen::Vector3d made = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < kSedan.size(); ++i) {
+      made += Eigen::Vector3d(1, -kSedan[i].x_m, kSedan[i].y_m) * f[i];
+    }
+    EXPECT_LT((made - wrench).norm(), 1e-9) << what;
+  };
+  double f[4];
+  modes.allocate(wrench, f);
+  check(f, "all corners");
+  // Minimum norm: adding a null-space (warp) force pattern only adds norm.
+  const double norm = std::hypot(std::hypot(f[0], f[1]), std::hypot(f[2], f[3]));
+  // The warp pattern (+, -, -, +) makes no heave, pitch or roll on a rectangle.
+  double g[4] = {f[0] + 10, f[1] - 10, f[2] - 10, f[3] + 10};
+  check(g, "a warp added");
+  EXPECT_LT(norm, std::hypot(std::hypot(g[0], g[1]), std::hypot(g[2], g[3])));
+  // FR lost: three corners still make the wrench, FR gets nothing.
+  ASSERT_TRUE(modes.set_usable({true, false, true, true}));
+  modes.allocate(wrench, f);
+  EXPECT_NEAR(f[1], 0.0, 1e-9);
+  check(f, "FR lost");
+  EXPECT_EQ(modes.redundant_count(), 0);
+  // Two lost: the modes are no longer determined.
+  EXPECT_FALSE(modes.set_usable({true, false, false, true}));
+}
+
+// ---------------------------------------------------------------------------
+
+config::VehicleConfig sedan(std::vector<std::string> overrides = {}) {
+  auto loaded = config::load_vehicle_config(std::string(SUSPENSION_DEPLOY_DIR) + "/config/sedan.pb.txt", overrides);
+  EXPECT_TRUE(loaded.ok());
+  return loaded.value;
+}
+
+// Drives a supervisor core with a body at rest and every corner reporting.
+struct Harness {
+  config::VehicleConfig vehicle;
+  supervisor::SupervisorCore core;
+  std::vector<double> accel = std::vector<double>(4, 0.0), deflection = std::vector<double>(4, 0.0);
+  double t_s = 0;
+  std::uint64_t sequence = 0;
+  std::vector<bool> reporting = std::vector<bool>(4, true);
+  std::vector<diagnosis::CornerFaultReport> reports = std::vector<diagnosis::CornerFaultReport>(4);
+
+  explicit Harness(config::VehicleConfig v) : vehicle(std::move(v)), core(vehicle) {}
+
+  // Runs for `seconds` at 1 kHz: samples every ms, reports every 20 ms,
+  // ticks every 10 ms; returns the last demands.
+  std::vector<supervisor::CornerDemandOut> run(double seconds, const supervisor::VehicleMotionIn& motion = {}) {
+    std::vector<supervisor::CornerDemandOut> out;
+    const int n = static_cast<int>(std::lround(seconds * 1000));
+    for (int k = 0; k < n; ++k) {
+      ++sequence;
+      t_s = static_cast<double>(sequence - 1) * 1e-3;
+      if (motion.valid) {
+        auto m = motion;
+        m.sample_time_ns = static_cast<std::int64_t>(sequence - 1) * 1'000'000;
+        core.observe_motion(m);
+      }
+      core.observe_samples(accel.data(), deflection.data(), t_s);
+      if (sequence % 20 == 0) {
+        for (int i = 0; i < 4; ++i) {
+          if (!reporting[static_cast<std::size_t>(i)]) continue;
+          supervisor::CornerReportIn r;
+          r.sequence = sequence;
+          r.t_s = t_s;
+          r.faults = reports[static_cast<std::size_t>(i)];
+          r.fail_safe = r.faults.health == diagnosis::Health::kFailSafe;
+          core.observe_corner_report(i, r);
+        }
+      }
+      if ((sequence - 1) % 10 == 0) out = core.step(t_s);
+    }
+    return out;
+  }
+};
+
+TEST(SupervisorCore, HoldsTheRollMomentOfALaneChangeAndThePitchMomentOfBraking) {
+  // Active corners: the allocation is not cut by the semi-active limit.
+  Harness h(sedan({"corner[FL].active_actuator.fitted=true", "corner[FR].active_actuator.fitted=true",
+                   "corner[RL].active_actuator.fitted=true", "corner[RR].active_actuator.fitted=true"}));
+  supervisor::VehicleMotionIn motion;
+  motion.valid = true;
+  motion.speed_mps = 20;
+  motion.lateral_accel_mps2 = 4;  // to the left: the body rolls left side up
+  auto d = h.run(0.5, motion);
+  ASSERT_EQ(h.core.health().health, diagnosis::Health::kOk);
+  const double m = 1400, height = 0.55;
+  double roll = 0, pitch = 0, heave = 0;
+  for (int i = 0; i < 4; ++i) {
+    const auto& c = h.vehicle.corner(i);
+    heave += d[static_cast<std::size_t>(i)].force_demand_n;
+    pitch += -c.x_m() * d[static_cast<std::size_t>(i)].force_demand_n;
+    roll += c.y_m() * d[static_cast<std::size_t>(i)].force_demand_n;
+  }
+  EXPECT_NEAR(roll, -m * height * 4, 1e-6);  // against m h ay (full_car.cpp), feed-forward gain 1
+  EXPECT_NEAR(pitch, 0, 1e-6);
+  EXPECT_NEAR(heave, 0, 1e-6);
+  motion.lateral_accel_mps2 = 0;
+  motion.longitudinal_accel_mps2 = -5;  // braking: nose down
+  d = h.run(0.1, motion);
+  pitch = 0;
+  for (int i = 0; i < 4; ++i) pitch += -h.vehicle.corner(i).x_m() * d[static_cast<std::size_t>(i)].force_demand_n;
+  EXPECT_NEAR(pitch, m * height * -5, 1e-6);
+  // The front corners pull the nose up (push up), the rear ones down.
+  EXPECT_GT(d[0].force_demand_n, 0);
+  EXPECT_LT(d[2].force_demand_n, 0);
+}
+
+TEST(SupervisorCore, SemiActiveDemandsStayWithinTheirLimitAndKeepTheirDirection) {
+  Harness h(sedan());
+  supervisor::VehicleMotionIn motion;
+  motion.valid = true;
+  motion.lateral_accel_mps2 = 8;
+  const auto d = h.run(0.3, motion);
+  double largest = 0, roll = 0;
+  for (int i = 0; i < 4; ++i) {
+    largest = std::max(largest, std::abs(d[static_cast<std::size_t>(i)].force_demand_n));
+    roll += h.vehicle.corner(i).y_m() * d[static_cast<std::size_t>(i)].force_demand_n;
+  }
+  EXPECT_NEAR(largest, h.vehicle.supervisor().semi_active_force_limit_n(), 1e-6);
+  EXPECT_LT(roll, 0);
+}
+
+TEST(SupervisorCore, ALostCornerLeavesTheAllocationItsPartnerHoldsTheFailSafeFloorTwoMakeTheVehicleFailSafe) {
+  Harness h(sedan({"corner[FL].active_actuator.fitted=true", "corner[FR].active_actuator.fitted=true",
+                   "corner[RL].active_actuator.fitted=true", "corner[RR].active_actuator.fitted=true"}));
+  supervisor::VehicleMotionIn motion;
+  motion.valid = true;
+  motion.lateral_accel_mps2 = 4;
+  h.run(0.5, motion);
+  h.reporting[1] = false;  // FR goes quiet
+  auto d = h.run(0.2, motion);
+  const auto& health = h.core.health();
+  EXPECT_FALSE(health.corners[1].alive);
+  EXPECT_EQ(health.corners[1].health, diagnosis::Health::kLost);
+  EXPECT_EQ(health.health, diagnosis::Health::kDegraded);
+  EXPECT_EQ(d[1].force_demand_n, 0.0);
+  EXPECT_FALSE(std::isfinite(d[2].damping_demand_nspm));
+  EXPECT_EQ(d[0].damping_demand_nspm, h.vehicle.corner(1).damper_actuator().fail_safe_damping_nspm());  // FL, FR's partner
+  double roll = 0;
+  for (int i = 0; i < 4; ++i) roll += h.vehicle.corner(i).y_m() * d[static_cast<std::size_t>(i)].force_demand_n;
+  EXPECT_NEAR(roll, -1400 * 0.55 * 4, 1e-6);  // the other three still hold it
+  for (const auto& x : d) EXPECT_FALSE(x.fail_safe);
+  // RL reports fail-safe as well: two corners without control.
+  h.reports[2].health = diagnosis::Health::kFailSafe;
+  d = h.run(0.1, motion);
+  EXPECT_EQ(h.core.health().health, diagnosis::Health::kFailSafe);
+  for (const auto& x : d) EXPECT_TRUE(x.fail_safe);
+  // Both back: healthy again.
+  h.reporting[1] = true;
+  h.reports[2].health = diagnosis::Health::kOk;
+  d = h.run(0.1, motion);
+  EXPECT_EQ(h.core.health().health, diagnosis::Health::kOk);
+  for (const auto& x : d) EXPECT_FALSE(x.fail_safe);
+}
+
+TEST(SupervisorCore, AnInconsistentAccelerometerIsAVehicleFaultIsolatedWithTheCornersResidual) {
+  Harness h(sedan());
+  h.run(1.0);
+  // RL's accelerometer has an offset; RL's own parity check suspects it.
+  h.accel[2] = 1.5;
+  diagnosis::FaultEntry parity;
+  parity.type = config::PARITY_RESIDUAL;
+  parity.phase = diagnosis::FaultPhase::kSuspected;
+  h.reports[2].faults.push_back(parity);
+  h.run(1.0);  // five time constants of the mean
+  EXPECT_NEAR(std::abs(h.core.body_motion().accel_consistency_residual_mps2), 0.75, 0.01);
+  bool found = false;
+  for (const auto& f : h.core.health().faults) {
+    if (f.fault.type == config::ACCEL_CONSISTENCY) {
+      found = true;
+      EXPECT_EQ(f.corner, 2);
+      EXPECT_EQ(f.fault.phase, diagnosis::FaultPhase::kConfirmed);
+    }
+  }
+  EXPECT_TRUE(found);
+  EXPECT_EQ(h.core.health().health, diagnosis::Health::kDegraded);
+}
+
+}  // namespace
+}  // namespace suspension
