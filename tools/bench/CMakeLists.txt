@@ -14,3 +14,9 @@ add_executable(bench_control bench_control.cpp)
 target_link_libraries(bench_control PRIVATE suspension::control suspension::corner_core benchmark::benchmark)
 target_compile_definitions(bench_control PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
 suspension_warnings(bench_control)
+
+# The raw round trip next to which tools/bench/distributed-loop reports the
+# real loop's.
+add_executable(dds_pingpong dds_pingpong.cpp)
+target_link_libraries(dds_pingpong PRIVATE suspension::dds)
+suspension_warnings(dds_pingpong)

@@ -31,6 +31,15 @@ SeenParticipants& seen() {
   return s;
 }
 
+// A steady-clock instant on the system clock (the middleware's reception
+// timestamps), through the offset between the two clocks now.
+std::int64_t system_ns(clock::time_point t) {
+  const auto steady_now = clock::now();
+  const auto system_now = std::chrono::system_clock::now();
+  const auto at = system_now + std::chrono::duration_cast<std::chrono::system_clock::duration>(t - steady_now);
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(at.time_since_epoch()).count();
+}
+
 double percentile(std::vector<double> values, double p) {
   if (values.empty()) return 0;
   std::sort(values.begin(), values.end());
@@ -170,7 +179,12 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
     commands[k].received = true;
     commands[k].command = command;
     ++answered_;
-    const double latency_us = std::chrono::duration<double, std::micro>(now - published_at).count();
+    // From the middleware's reception time where it has one (the sample
+    // may wait in the reader until this thread looks), else from now.
+    const std::int64_t published_ns = system_ns(published_at);
+    const double latency_us = meta.reception_timestamp_ns > published_ns
+                                  ? static_cast<double>(meta.reception_timestamp_ns - published_ns) * 1e-3
+                                  : std::chrono::duration<double, std::micro>(now - published_at).count();
     latencies_us_.push_back(latency_us);
     if (latency_us * 1e3 <= static_cast<double>(period_.count())) ++within_period_;
   });
@@ -244,7 +258,11 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
     }
     return;
   }
-  // Real time: whatever answers within the period counts.
+  // Real time: whatever answers within the period counts. (Sleeping
+  // through the period and draining once near its end was tried: 89 %
+  // within the period instead of 96 %, the drain comes too late for the
+  // last commands and the latency, by the reception timestamps, was the
+  // same: it is the services' share of two cores, not this thread.)
   while (clock::now() < deadline) {
     drain(sequence, sample.time_ns, commands, published_at);
     if (all_answered(sample, commands, false)) break;
