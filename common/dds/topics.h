@@ -59,8 +59,10 @@ template <>
 struct Topic<suspension::CornerState> {
   using PubSub = suspension::CornerStatePubSubType;
   static constexpr const char* name = "suspension/corner_state";
+  // Deadline ten periods: the supervisor takes a miss as a lost corner,
+  // and three periods were missed by healthy corners under load.
   static TopicQos qos(const TopicTiming& t) {
-    return TopicQos::stream(detail::times(t.corner_state_period, 3)).with_lease(t.liveliness_lease);
+    return TopicQos::stream(detail::times(t.corner_state_period, 10)).with_lease(t.liveliness_lease);
   }
 };
 

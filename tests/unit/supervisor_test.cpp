@@ -178,8 +178,8 @@ TEST(SupervisorCore, ALostCornerLeavesTheAllocationItsPartnerHoldsTheFailSafeFlo
   motion.valid = true;
   motion.lateral_accel_mps2 = 4;
   h.run(0.5, motion);
-  h.reporting[1] = false;  // FR goes quiet
-  auto d = h.run(0.2, motion);
+  h.reporting[1] = false;  // FR goes quiet, for longer than corner_timeout_s
+  auto d = h.run(h.vehicle.supervisor().corner_timeout_s() + 0.05, motion);
   const auto& health = h.core.health();
   EXPECT_FALSE(health.corners[1].alive);
   EXPECT_EQ(health.corners[1].health, diagnosis::Health::kLost);
