@@ -1,4 +1,5 @@
 add_subdirectory(sim)
+add_subdirectory(monitor)
 if(SUSPENSION_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -10,8 +10,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <atomic>
-#include <thread>
 
 namespace {
 
@@ -64,20 +62,9 @@ int main(int argc, char** argv) {
   options.clock = common.clock;
   node::install_stop_handlers();
   try {
-    suspension::dds::ParticipantOptions po;
-    po.profile_file = node::profile_file(common, *vehicle);
-    po.profile_name = vehicle->dds().participant_profile();
-    po.domain_id = common.domain.value_or(vehicle->dds().domain_id());
-    po.name = "suspension-corner-" + corner_id;
-    suspension::dds::Participant participant(po);
+    suspension::dds::Participant participant(node::participant_options(common, *vehicle, "suspension-corner-" + corner_id));
     corner::CornerNode corner_node(*vehicle, index, participant, options);
-    std::atomic<bool> stop{false};
-    std::thread watcher([&] {
-      while (!node::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      stop.store(true);
-    });
-    corner_node.run(stop);
-    watcher.join();
+    corner_node.run(node::stop_flag());
   } catch (const std::exception& error) {
     spdlog::error("corner {}: {}", corner_id, error.what());
     return 1;

@@ -99,6 +99,18 @@ dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle) {
   return t;
 }
 
+dds::ParticipantOptions participant_options(const CommonOptions& options, const config::VehicleConfig& vehicle,
+                                            const std::string& name) {
+  dds::ParticipantOptions p;
+  p.profile_file = profile_file(options, vehicle);
+  p.profile_name = vehicle.dds().participant_profile();
+  p.domain_id = options.domain.value_or(vehicle.dds().domain_id());
+  p.name = name;
+  return p;
+}
+
+const std::atomic<bool>& stop_flag() { return g_stop; }
+
 void install_stop_handlers() {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);

@@ -4,10 +4,12 @@
 //   --clock realtime|lockstep  (and the process's own options)
 // SIGINT and SIGTERM ask for a clean shutdown (stop_requested()).
 
+#include "dds/participant.h"
 #include "dds/topics.h"
 
 #include "suspension/vehicle_config.pb.h"
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -46,8 +48,15 @@ std::string profile_file(const CommonOptions& options, const config::VehicleConf
 // The topics' timing (deadlines, lease) from the configuration.
 dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle);
 
+// The participant of a process: profile file and name from the options and
+// the config, domain from --domain or the config, `name` as others see it.
+dds::ParticipantOptions participant_options(const CommonOptions& options, const config::VehicleConfig& vehicle,
+                                            const std::string& name);
+
 void install_stop_handlers();
 bool stop_requested();
+// Set by SIGINT/SIGTERM: what a node's run() loop watches.
+const std::atomic<bool>& stop_flag();
 // For tests and tools that stop a node from inside.
 void request_stop();
 

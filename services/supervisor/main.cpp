@@ -12,7 +12,6 @@
 
 #include <atomic>
 #include <memory>
-#include <thread>
 
 namespace {
 
@@ -37,24 +36,14 @@ int main(int argc, char** argv) {
     // The node exists after the participant; discovery events before it
     // are of no interest (nothing was known to be alive yet).
     std::atomic<supervisor::SupervisorNode*> node_ptr{nullptr};
-    suspension::dds::ParticipantOptions po;
-    po.profile_file = node::profile_file(common, *vehicle);
-    po.profile_name = vehicle->dds().participant_profile();
-    po.domain_id = common.domain.value_or(vehicle->dds().domain_id());
-    po.name = "suspension-supervisor";
+    auto po = node::participant_options(common, *vehicle, "suspension-supervisor");
     po.on_participant = [&node_ptr](const std::string& name, bool alive) {
       if (auto* n = node_ptr.load()) n->on_participant(name, alive);
     };
     suspension::dds::Participant participant(po);
     supervisor::SupervisorNode supervisor_node(*vehicle, participant, options);
     node_ptr.store(&supervisor_node);
-    std::atomic<bool> stop{false};
-    std::thread watcher([&] {
-      while (!node::stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      stop.store(true);
-    });
-    supervisor_node.run(stop);
-    watcher.join();
+    supervisor_node.run(node::stop_flag());
     node_ptr.store(nullptr);
   } catch (const std::exception& error) {
     spdlog::error("supervisor: {}", error.what());

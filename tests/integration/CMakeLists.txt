@@ -20,13 +20,16 @@ suspension_dds_test(dds_exchange
 add_executable(distributed_test distributed_test.cpp process.cpp)
 target_link_libraries(distributed_test PRIVATE suspension::dds suspension::sim GTest::gtest)
 suspension_warnings(distributed_test)
-add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim)
+add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim suspension-monitor)
 foreach(case IN ITEMS LockstepRunReproducesTheInProcessRun
                       KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
                       KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
-                      BadInputOnTheWireIsRefusedCountedAndBecomesAFault)
+                      BadInputOnTheWireIsRefusedCountedAndBecomesAFault
+                      MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState)
   suspension_dds_test(Distributed.${case}
     COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
             --out ${CMAKE_CURRENT_BINARY_DIR}/distributed --gtest_filter=Distributed.${case}
     TIMEOUT 300)
+  # Real-time runs: nothing else on the two cores meanwhile.
+  set_tests_properties(Distributed.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()

@@ -364,21 +364,30 @@ TEST(Distributed, KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack) {
   std::this_thread::sleep_for(1s);
   ASSERT_EQ(monitor.state("RR")->controller_mode(), CONTROLLER_NORMAL);
 
+  // Vehicle time of the newest state before the kill: how long the corners
+  // take is measured in the vehicle's time (a loaded machine slows the
+  // simulated vehicle, not the rule), and printed in wall time too.
+  const std::int64_t vehicle_at_kill_ns = monitor.state("RR")->sample_time_ns();
   const auto killed_at = Clock::now();
   services.supervisor().kill(SIGKILL);
   services.supervisor().wait();
+  std::int64_t first_local_ns = 0;
   const auto all_local = [&] {
+    std::int64_t latest = 0;
     for (const auto& c : kCorners) {
       const auto s = monitor.state(c);
       if (!s || s->controller_mode() != CONTROLLER_LOCAL) return false;
+      latest = std::max<std::int64_t>(latest, s->sample_time_ns());
     }
+    first_local_ns = latest;
     return true;
   };
-  ASSERT_TRUE(wait_until(all_local, 2s)) << "the corners did not notice the supervisor was gone";
+  ASSERT_TRUE(wait_until(all_local, 5s)) << "the corners did not notice the supervisor was gone";
   const double noticed_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
-  // Three supervisor periods (30 ms) of vehicle time, plus a corner state
-  // period (20 ms) for the monitor to see it, plus delivery.
-  EXPECT_LE(noticed_ms, 150.0);
+  const double noticed_vehicle_ms = static_cast<double>(first_local_ns - vehicle_at_kill_ns) * 1e-6;
+  // Five supervisor periods (50 ms) without a demand, plus a corner state
+  // period (20 ms) each side of it for the states that show it.
+  EXPECT_LE(noticed_vehicle_ms, 50.0 + 2 * 20.0 + 10.0);
   for (const auto& c : kCorners) EXPECT_TRUE(services.corner(c).alive()) << c;
   const auto counter = monitor.state("FL")->counter();
   std::this_thread::sleep_for(300ms);
@@ -397,9 +406,36 @@ TEST(Distributed, KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack) {
   EXPECT_TRUE(services.stop());
   report::RunReport r;
   sim::read_json(dir + "/rt.json", r);
-  std::printf("supervisor killed: corners on local control after %.0f ms; late commands over the run %llu of %llu\n",
-              noticed_ms, static_cast<unsigned long long>(r.loop().late_commands()),
+  std::printf("supervisor killed: corners on local control after %.0f ms of vehicle time (%.0f ms wall); late commands "
+              "over the run %llu of %llu\n",
+              noticed_vehicle_ms, noticed_ms, static_cast<unsigned long long>(r.loop().late_commands()),
               static_cast<unsigned long long>(r.loop().samples()));
+}
+
+// ---------------------------------------------------------------------------
+
+TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
+  const std::string dir = out_dir("monitor");
+  const std::string monitor_bin = g_bin + "/tools/monitor/suspension-monitor";
+  ChildProcess empty({monitor_bin, "--config", config_path(), "--once", "--timeout", "1"}, dir + "/empty.log");
+  EXPECT_EQ(empty.wait(), 3);
+  EXPECT_NE(read_file(dir + "/empty.log").find("no suspension found on domain 0"), std::string::npos);
+
+  Services services(dir, "realtime");
+  services.start_all();
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/distributed_check.pb.txt",
+                    "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--quiet"},
+                   dir + "/sim.log");
+  std::this_thread::sleep_for(13s);  // past the stuck sensor at 11 s
+  ChildProcess late({monitor_bin, "--config", config_path(), "--once", "--json"}, dir + "/late.json");
+  EXPECT_EQ(late.wait(), 0);
+  const std::string out = read_file(dir + "/late.json");
+  EXPECT_NE(out.find("\"event\":\"vehicle_fault_state\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"health\":\"DEGRADED\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"type\":\"SENSOR_STUCK\""), std::string::npos) << out;
+  for (const auto& c : kCorners) EXPECT_NE(out.find("\"corner\":\"" + c + "\",\"t_s\""), std::string::npos) << c;
+  EXPECT_EQ(sim.wait(), 0);
+  EXPECT_TRUE(services.stop());
 }
 
 // ---------------------------------------------------------------------------

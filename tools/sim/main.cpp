@@ -214,9 +214,8 @@ int run(const Args& args) {
       node::CommonOptions common;
       common.config = args.config;
       common.dds_profile = args.dds_profile;
-      dds_options.participant.profile_file = node::profile_file(common, vehicle.value);
-      dds_options.participant.profile_name = vehicle.value.dds().participant_profile();
-      dds_options.participant.domain_id = args.domain.value_or(vehicle.value.dds().domain_id());
+      common.domain = args.domain;
+      dds_options.participant = node::participant_options(common, vehicle.value, "suspension-sim");
       link = std::make_unique<DdsLink>(vehicle.value, dds_options);
       link->wait_for_services();
       dds_link = link.get();

@@ -11,7 +11,7 @@
 // the in-process run, supervisor_core.h "Timing"). With --clock lockstep
 // the node waits until those have arrived, so a lockstep run is
 // deterministic; in real time it takes what it has, and a demand older
-// than three supervisor periods counts as none (local control).
+// than five supervisor periods counts as none (local control).
 
 #include "corner/core/corner_core.h"
 #include "dds/participant.h"

@@ -1,0 +1,5 @@
+# suspension-monitor: what an engineer runs to watch a vehicle's faults.
+add_executable(suspension-monitor main.cpp)
+target_link_libraries(suspension-monitor PRIVATE suspension::dds suspension::node_support suspension::log)
+suspension_warnings(suspension-monitor)
+install(TARGETS suspension-monitor RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
