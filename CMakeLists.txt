@@ -53,3 +53,12 @@ add_subdirectory(tools)
 if(SUSPENSION_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# Deployment material next to the binaries (each program installs itself):
+# profiles, vehicle configurations, scenarios under share/suspension (where
+# the default profile is looked for), the systemd units, the IDL.
+install(DIRECTORY deploy/dds deploy/config deploy/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension)
+install(FILES deploy/systemd/suspension-corner@.service deploy/systemd/suspension-supervisor.service
+        DESTINATION lib/systemd/system)
+install(DIRECTORY idl/dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/idl FILES_MATCHING PATTERN "*.idl")
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
