@@ -143,10 +143,12 @@ struct View {
           }
         }
       }
-      std::snprintf(line, sizeof line, "%-7s %-11s %-6s %-7s %-10s %7.1f kg %6.0f Ns/m %6.0f Ns/m %6.2f %8u\n",
-                    id.c_str(), h.c_str(), alive.c_str(), count.c_str(), mode_name(s.controller_mode()),
-                    s.body_mass_kg().value(), s.damping_compression_nspm().value(), s.damping_command_nspm(),
-                    s.parity_residual_normalised(), s.rejected_samples());
+      const double damping = s.damping_compression_nspm().value();
+      char damping_text[24] = "     - Ns/m";  // not estimated (yet)
+      if (std::isfinite(damping)) std::snprintf(damping_text, sizeof damping_text, "%6.0f Ns/m", damping);
+      std::snprintf(line, sizeof line, "%-7s %-11s %-6s %-7s %-10s %7.1f kg %s %6.0f Ns/m %6.2f %8u\n", id.c_str(),
+                    h.c_str(), alive.c_str(), count.c_str(), mode_name(s.controller_mode()), s.body_mass_kg().value(),
+                    damping_text, s.damping_command_nspm(), s.parity_residual_normalised(), s.rejected_samples());
       out += line;
     }
     out += "\nactive faults\n";

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace suspension::corner {
@@ -174,11 +175,15 @@ CornerStateOut CornerCore::state() const {
   s.body_mass_std_kg = e.body_mass_std_kg;
   s.body_mass_settled = e.body_mass_settled;
   s.spring_stiffness_npm = p.spring_stiffness_npm;
-  s.damping_compression_nspm = p.damping_compression_nspm;
-  s.damping_rebound_nspm = p.damping_rebound_nspm;
+  // The dynamic estimate exists once it has been updated (under a moving
+  // valve it waits: corner_core decide()); before that it is unknown.
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
+  const bool estimated = e.updates > 0;
+  s.damping_compression_nspm = estimated ? p.damping_compression_nspm : unknown;
+  s.damping_rebound_nspm = estimated ? p.damping_rebound_nspm : unknown;
   s.damping_settled = e.damping_settled;
-  s.friction_compression_n = p.friction_compression_n;
-  s.friction_rebound_n = p.friction_rebound_n;
+  s.friction_compression_n = estimated ? p.friction_compression_n : unknown;
+  s.friction_rebound_n = estimated ? p.friction_rebound_n : unknown;
   s.information_condition = estimator_.estimator().condition();
   s.excitation = static_cast<int>(e.excitation);
   s.parity_residual_mps2 = diagnosis_.residual();
