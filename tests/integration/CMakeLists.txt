@@ -21,11 +21,19 @@ add_executable(distributed_test distributed_test.cpp process.cpp)
 target_link_libraries(distributed_test PRIVATE suspension::dds suspension::sim GTest::gtest)
 suspension_warnings(distributed_test)
 add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim suspension-monitor)
-foreach(case IN ITEMS LockstepRunReproducesTheInProcessRun
-                      KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
-                      KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
+set(distributed_cases LockstepRunReproducesTheInProcessRun
                       BadInputOnTheWireIsRefusedCountedAndBecomesAFault
                       MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState)
+# The two whose checks are real-time deadlines (a lost corner within the
+# lease, corners back in normal control within seconds) assume a 1 kHz loop
+# the sanitized binaries cannot keep on two cores (measured: the corners fall
+# back to local control for lack of timely supervisor demands). Under the
+# sanitizers the other three still run every process sanitized.
+if(NOT SUSPENSION_SANITIZE)
+  list(APPEND distributed_cases KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
+                                KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack)
+endif()
+foreach(case IN LISTS distributed_cases)
   suspension_dds_test(Distributed.${case}
     COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
             --out ${CMAKE_CURRENT_BINARY_DIR}/distributed --gtest_filter=Distributed.${case}
