@@ -165,4 +165,8 @@ Loaded<VehicleConfig> load_vehicle_config(const std::string& path, const std::ve
   return parse_vehicle_config(text, path, overrides, std::filesystem::path(path).parent_path().string());
 }
 
+std::uint64_t samples_per_period(double sample_rate_hz, double rate_hz) {
+  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(sample_rate_hz / rate_hz)));
+}
+
 }  // namespace suspension::config

@@ -7,6 +7,7 @@
 
 #include "suspension/vehicle_config.pb.h"
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,5 +30,9 @@ Loaded<VehicleConfig> parse_vehicle_config(const std::string& text, const std::s
 
 // Index of the corner with this id, if there is one.
 std::optional<int> corner_index(const VehicleConfig& config, std::string_view id);
+
+// Samples between two events of a slower stream of the vehicle (the
+// supervisor's ticks, corner states, VehicleMotion): at least one.
+std::uint64_t samples_per_period(double sample_rate_hz, double rate_hz);
 
 }  // namespace suspension::config

@@ -129,7 +129,7 @@ bool from_wire(const DamperCommand& command, corner::ActuatorCommand& out, std::
     why = "damping demand " + std::to_string(command.damping_demand_nspm()) + " N s/m is not a damping";
     return false;
   }
-  if (std::isnan(command.valve_current_a()) == false && !std::isfinite(command.valve_current_a())) {
+  if (std::isinf(command.valve_current_a())) {  // NaN: no current (the damping demand drives the valve)
     why = "valve current is infinite";
     return false;
   }

@@ -53,6 +53,10 @@ dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle);
 dds::ParticipantOptions participant_options(const CommonOptions& options, const config::VehicleConfig& vehicle,
                                             const std::string& name);
 
+// For input a sender can flood us with: log the first occurrence and then
+// every 1000th (each one is counted anyway).
+inline bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
+
 void install_stop_handlers();
 bool stop_requested();
 // Set by SIGINT/SIGTERM: what a node's run() loop watches.

@@ -1,5 +1,6 @@
 #include "sim/dds_link.h"
 
+#include "config/vehicle_config.h"
 #include "messages/messages.h"
 
 #include <spdlog/spdlog.h>
@@ -14,22 +15,6 @@ namespace suspension::sim {
 namespace {
 
 using clock = std::chrono::steady_clock;
-
-std::uint64_t every(double rate_hz, double sub_rate_hz) {
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / sub_rate_hz)));
-}
-
-bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
-
-// Names of the participants seen, for "who is missing" at start-up.
-struct SeenParticipants {
-  std::mutex mutex;
-  std::set<std::string> names;
-};
-SeenParticipants& seen() {
-  static SeenParticipants s;  // one simulator per process; set by the participant's listener
-  return s;
-}
 
 // A steady-clock instant on the system clock (the middleware's reception
 // timestamps), through the offset between the two clocks now.
@@ -52,7 +37,7 @@ double percentile(std::vector<double> values, double p) {
 DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
     : vehicle_(vehicle),
       options_(std::move(options)),
-      supervisor_every_(every(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
+      supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
       period_(std::llround(1e9 / vehicle.sample_rate_hz())) {
   for (const auto& c : vehicle.corner()) corner_ids_.push_back(c.id());
   const auto n = corner_ids_.size();
@@ -63,10 +48,10 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   latencies_us_.reserve(1u << 18);
   auto participant_options = options_.participant;
   if (participant_options.name.empty()) participant_options.name = "suspension-sim";
-  participant_options.on_participant = [](const std::string& name, bool alive) {
-    std::lock_guard lock(seen().mutex);
-    if (alive) seen().names.insert(name);
-    else seen().names.erase(name);
+  participant_options.on_participant = [this](const std::string& name, bool alive) {
+    std::lock_guard lock(seen_mutex_);
+    if (alive) seen_names_.insert(name);
+    else seen_names_.erase(name);
   };
   participant_ = std::make_unique<dds::Participant>(participant_options);
   const auto timing = node::topic_timing(vehicle);
@@ -125,11 +110,11 @@ void DdsLink::wait_for_services() {
     if (clock::now() > deadline) {
       std::string missing;
       {
-        std::lock_guard lock(seen().mutex);
+        std::lock_guard lock(seen_mutex_);
         for (const auto& id : corner_ids_) {
-          if (!seen().names.count("suspension-corner-" + id)) missing += " suspension-corner-" + id;
+          if (!seen_names_.count("suspension-corner-" + id)) missing += " suspension-corner-" + id;
         }
-        if (supervisors > 0 && !seen().names.count("suspension-supervisor")) missing += " suspension-supervisor";
+        if (supervisors > 0 && !seen_names_.count("suspension-supervisor")) missing += " suspension-supervisor";
       }
       throw dds::DdsError("services not found on domain " + std::to_string(options_.participant.domain_id) +
                           " within " + std::to_string(options_.discovery_timeout.count()) + " ms:" +
@@ -163,7 +148,7 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
       why = "answers sample " + std::to_string(c.answers_sequence()) + ", never sent";
     }
     if (!why.empty()) {
-      if (worth_logging(++rejected_)) spdlog::warn("sim: DamperCommand refused: {}", why);
+      if (node::worth_logging(++rejected_)) spdlog::warn("sim: DamperCommand refused: {}", why);
       return;
     }
     const auto k = static_cast<std::size_t>(i);
@@ -248,7 +233,7 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
       drain(sequence, sample.time_ns, commands, published_at);
       if (all_answered(sample, commands, need_supervisor)) break;
       if (clock::now() > give_up) {
-        if (worth_logging(++lockstep_timeouts_)) {
+        if (node::worth_logging(++lockstep_timeouts_)) {
           spdlog::warn("sim: lockstep sample {} not answered by every service within {} ms", sequence,
                        options_.lockstep_timeout.count());
         }
@@ -278,7 +263,7 @@ void DdsLink::take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFau
 
 void DdsLink::finish() {
   // The last state and every fault report it refers to.
-  const std::uint64_t state_every = every(vehicle_.sample_rate_hz(), vehicle_.dds().corner_state_rate_hz());
+  const std::uint64_t state_every = config::samples_per_period(vehicle_.sample_rate_hz(), vehicle_.dds().corner_state_rate_hz());
   const std::uint64_t due = (last_sequence_ / state_every) * state_every;
   const auto give_up = clock::now() + std::chrono::seconds(2);
   std::vector<CommandSlot> ignored(corner_ids_.size());

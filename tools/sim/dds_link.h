@@ -29,6 +29,8 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,6 +79,10 @@ class DdsLink final : public ServiceLink {
   std::uint64_t supervisor_every_;
   std::chrono::nanoseconds period_;
 
+  // Participants seen, by name, for "who is missing" at start-up (set by
+  // the participant's listener; declared first, so it outlives it).
+  std::mutex seen_mutex_;
+  std::set<std::string> seen_names_;
   std::unique_ptr<dds::Participant> participant_;
   dds::Wakeup wakeup_;
   std::atomic<bool> commands_ready_{true}, states_ready_{true}, faults_ready_{true}, supervisor_ready_{true};

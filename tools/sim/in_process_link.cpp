@@ -1,5 +1,7 @@
 #include "sim/in_process_link.h"
 
+#include "config/vehicle_config.h"
+
 #include <cmath>
 
 namespace suspension::sim {
@@ -9,8 +11,7 @@ using supervisor::to_report;
 
 InProcessLink::InProcessLink(const config::VehicleConfig& vehicle)
     : supervisor_(vehicle),
-      supervisor_every_(std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(vehicle.sample_rate_hz() / vehicle.dds().supervisor_rate_hz())))) {
+      supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())) {
   const auto n = static_cast<std::size_t>(vehicle.corner_size());
   for (int i = 0; i < vehicle.corner_size(); ++i) corners_.emplace_back(vehicle, i);
   demands_.assign(n, corner::SupervisorDemand{});

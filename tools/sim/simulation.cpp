@@ -1,5 +1,7 @@
 #include "sim/simulation.h"
 
+#include "config/vehicle_config.h"
+
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -34,8 +36,7 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
       drive_(drive_profile(scenario, vehicle_)),
       faults_(scenario, vehicle_),
       link_(std::move(link)),
-      motion_every_(std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(vehicle_in.sample_rate_hz() / vehicle_in.dds().vehicle_motion_rate_hz())))) {
+      motion_every_(config::samples_per_period(vehicle_in.sample_rate_hz(), vehicle_in.dds().vehicle_motion_rate_hz())) {
   if (!link_) {
     auto in_process = std::make_unique<InProcessLink>(vehicle_);
     in_process_ = in_process.get();

@@ -2,6 +2,8 @@
 
 #include "dynamics/vehicle_params.h"
 
+#include "config/vehicle_config.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,6 +13,12 @@ namespace suspension::corner {
 namespace {
 
 constexpr double kManoeuvreAccel = 0.5;  // m/s^2, longitudinal or lateral
+
+// Both signals the corner's equations need, flagged valid and finite.
+bool signals_valid(const SensorReading& reading) {
+  return (reading.validity & kBodyAccelValid) != 0 && (reading.validity & kDeflectionValid) != 0 &&
+         std::isfinite(reading.body_accel_mps2) && std::isfinite(reading.deflection_m);
+}
 
 dynamics::CurrentMap make_current_map(const config::DamperActuator& actuator) {
   std::vector<dynamics::CurrentMap::Point> points;
@@ -44,8 +52,7 @@ estimation::CornerEstimatorParams estimator_params(const config::VehicleConfig& 
 CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
     : params_(make_params(vehicle, corner_index)),
       corner_index_(corner_index),
-      state_every_(std::max<std::uint64_t>(
-          1, static_cast<std::uint64_t>(std::llround(vehicle.sample_rate_hz() / vehicle.dds().corner_state_rate_hz())))),
+      state_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().corner_state_rate_hz())),
       current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())),
       estimator_(estimator_params(vehicle, corner_index)),
       controller_(control::corner_controller_params(
@@ -104,9 +111,7 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
   // which would otherwise feed back through the corner's health): invalid
   // signals or a confirmed fault asking for it. A change is a change of
   // the corner's health verdict.
-  const bool signals_valid = (reading.validity & kBodyAccelValid) != 0 && (reading.validity & kDeflectionValid) != 0 &&
-                             std::isfinite(reading.body_accel_mps2) && std::isfinite(reading.deflection_m);
-  own_fail_safe_ = !signals_valid || (diagnosis_enabled_ && diagnosis_.fail_safe());
+  own_fail_safe_ = !signals_valid(reading) || (diagnosis_enabled_ && diagnosis_.fail_safe());
   if (own_fail_safe_ != was_fail_safe) faults_changed_ = true;
   if (faults_changed_) ++fault_counter_;
   return last_command_;
@@ -114,9 +119,8 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
 
 ActuatorCommand CornerCore::decide(const SensorReading& reading, const SupervisorDemand& demand,
                                    double vehicle_speed_mps) {
-  const bool signals_valid = (reading.validity & kBodyAccelValid) != 0 && (reading.validity & kDeflectionValid) != 0 &&
-                             std::isfinite(reading.body_accel_mps2) && std::isfinite(reading.deflection_m);
-  if (signals_valid) {
+  const bool valid = signals_valid(reading);
+  if (valid) {
     const double wheel = (reading.validity & kWheelAccelValid) != 0 ? reading.wheel_accel_mps2
                                                                      : std::numeric_limits<double>::quiet_NaN();
     // (4.1) holds for a fixed damper: while the controller moves the valve
@@ -131,7 +135,7 @@ ActuatorCommand CornerCore::decide(const SensorReading& reading, const Superviso
     estimator_.step(reading.body_accel_mps2, wheel, reading.deflection_m, vehicle_speed_mps,
                     static_cast<double>(reading.sample_time_ns) * 1e-9, damping_varies || suspect);
   }
-  if (!signals_valid) {
+  if (!valid) {
     ++invalid_samples_;
     return damping_command(reading, ActuatorMode::kFailSafe, params_.fail_safe_damping_nspm);
   }

@@ -1,6 +1,7 @@
 #include "corner/node/corner_node.h"
 
 #include "estimation/snapshot_file.h"
+#include "config/vehicle_config.h"
 #include "messages/messages.h"
 
 #include <spdlog/spdlog.h>
@@ -12,14 +13,6 @@
 namespace suspension::corner {
 namespace {
 
-std::uint64_t every(double rate_hz, double sub_rate_hz) {
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / sub_rate_hz)));
-}
-
-// Logs the first occurrence and then every 1000th, so a flood of bad
-// input cannot flood the log.
-bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
-
 }  // namespace
 
 CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, dds::Participant& participant,
@@ -30,8 +23,8 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
       core_(vehicle, corner_index),
       period_ns_(std::llround(1e9 / vehicle.sample_rate_hz())),
       supervisor_period_ns_(std::llround(1e9 / vehicle.dds().supervisor_rate_hz())),
-      supervisor_every_(every(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
-      motion_every_(every(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
+      supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
+      motion_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
       samples_(participant, dds::Topic<SensorSample>::name,
                dds::Topic<SensorSample>::qos(node::topic_timing(vehicle)).with_depth(16),
                dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), corner_id_),
@@ -104,7 +97,7 @@ void CornerNode::pump(const std::atomic<bool>* source) {
     if (!inputs_ready(next)) {
       if (waiting_since_ == clock::time_point{}) waiting_since_ = clock::now();
       if (clock::now() - waiting_since_ < options_.lockstep_timeout) return;  // the input that is due wakes us
-      if (worth_logging(++counters_.lockstep_timeouts)) {
+      if (node::worth_logging(++counters_.lockstep_timeouts)) {
         spdlog::warn("corner {}: lockstep inputs for sample {} did not come within {} ms: going on without them",
                      corner_id_, next.sequence_number, options_.lockstep_timeout.count());
       }
@@ -131,7 +124,7 @@ void CornerNode::drain_motion() {
     supervisor::VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
-      if (worth_logging(++counters_.rejected_motion)) spdlog::warn("corner {}: VehicleMotion refused: {}", corner_id_, why);
+      if (node::worth_logging(++counters_.rejected_motion)) spdlog::warn("corner {}: VehicleMotion refused: {}", corner_id_, why);
       return;
     }
     // Newest first, by vehicle time.
@@ -162,7 +155,7 @@ void CornerNode::drain_supervisor() {
     } else if (!messages::from_wire(c, demand, why)) {
     }
     if (!why.empty()) {
-      if (worth_logging(++counters_.rejected_commands)) {
+      if (node::worth_logging(++counters_.rejected_commands)) {
         spdlog::warn("corner {}: SupervisorCommand refused: {}", corner_id_, why);
       }
       return;
@@ -226,7 +219,7 @@ void CornerNode::process(const SensorReading& reading) {
   // sensor produces: refused (the core refuses repeated and old ones).
   if (counters_.commands > 0 && reading.sample_time_ns > last_sample_time_ns_ &&
       reading.sample_time_ns - last_sample_time_ns_ < period_ns_ / 2) {
-    if (worth_logging(++counters_.too_early)) {
+    if (node::worth_logging(++counters_.too_early)) {
       spdlog::warn("corner {}: sample {} only {} ns after the last: refused ({} so far)", corner_id_,
                    reading.sequence_number, reading.sample_time_ns - last_sample_time_ns_, counters_.too_early);
     }

@@ -159,8 +159,11 @@ void SupervisorCore::mark_corner_lost(int corner) {
 }
 
 void SupervisorCore::update_health(double t_s) {
-  VehicleHealthOut next;
-  next.corners.resize(corners_.size());
+  // Built in the spare copy (its vectors keep their capacity: a tick
+  // allocates nothing once the fault list has been as long before).
+  VehicleHealthOut& next = next_health_;
+  next.corners.assign(corners_.size(), CornerStatusOut{});
+  next.faults.clear();
   int degraded_corners = 0;
   bool any_fault = false;
   int suspect_corner = -1;
@@ -226,7 +229,7 @@ void SupervisorCore::update_health(double t_s) {
   const bool fail_safe = degraded_corners > static_cast<int>(config_.max_degraded_corners());
   next.health = fail_safe ? Health::kFailSafe : (degraded_corners > 0 || any_fault) ? Health::kDegraded : Health::kOk;
   health_changed_ = !same_status(next, health_);
-  health_ = std::move(next);
+  std::swap(health_, next_health_);
 }
 
 void SupervisorCore::coordinate() {

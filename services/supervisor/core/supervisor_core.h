@@ -102,7 +102,7 @@ class SupervisorCore {
   diagnosis::FaultState consistency_fault_;
   int consistency_corner_ = -1;
   VehicleMotionIn motion_;
-  VehicleHealthOut health_;
+  VehicleHealthOut health_, next_health_;
   bool health_changed_ = false;
   std::vector<CornerDemandOut> demands_;
   std::vector<double> scratch_accel_, scratch_forces_;

@@ -1,5 +1,6 @@
 #include "supervisor/node/supervisor_node.h"
 
+#include "config/vehicle_config.h"
 #include "messages/messages.h"
 #include "supervisor/core/corner_exchange.h"
 
@@ -15,12 +16,6 @@ namespace {
 
 constexpr std::size_t kRing = 64;
 
-std::uint64_t every(double rate_hz, double sub_rate_hz) {
-  return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(rate_hz / sub_rate_hz)));
-}
-
-bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
-
 }  // namespace
 
 SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Participant& participant,
@@ -29,9 +24,9 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       options_(options),
       core_(vehicle),
       period_ns_(std::llround(1e9 / vehicle.sample_rate_hz())),
-      supervisor_every_(every(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
-      motion_every_(every(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
-      state_every_(every(vehicle.sample_rate_hz(), vehicle.dds().corner_state_rate_hz())),
+      supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
+      motion_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
+      state_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().corner_state_rate_hz())),
       samples_(participant, dds::Topic<SensorSample>::name,
                dds::Topic<SensorSample>::qos(node::topic_timing(vehicle)).with_depth(32),
                dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), "*"),
@@ -131,7 +126,7 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
     VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
-      if (worth_logging(++counters_.rejected_motion)) spdlog::warn("supervisor: VehicleMotion refused: {}", why);
+      if (node::worth_logging(++counters_.rejected_motion)) spdlog::warn("supervisor: VehicleMotion refused: {}", why);
       return;
     }
     motions_.insert(motions_.begin(), in);
@@ -140,7 +135,7 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
   if (source == &samples_ready_) samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
     const int i = corner_of(s.corner_id().to_string());
     if (i < 0) {
-      if (worth_logging(++counters_.unknown_corner)) {
+      if (node::worth_logging(++counters_.unknown_corner)) {
         spdlog::warn("supervisor: SensorSample for unknown corner '{}' refused", s.corner_id().to_string());
       }
       return;
@@ -248,7 +243,7 @@ void SupervisorNode::process(Row& row) {
   const auto n = static_cast<int>(corner_ids_.size());
   if (row.count < n) {
     ++counters_.incomplete_rows;
-    if (options_.clock == node::Clock::kLockstep && worth_logging(++counters_.lockstep_timeouts)) {
+    if (options_.clock == node::Clock::kLockstep && node::worth_logging(++counters_.lockstep_timeouts)) {
       spdlog::warn("supervisor: lockstep row {} incomplete after {} ms: going on without the missing corners",
                    row.sequence, options_.lockstep_timeout.count());
     }

@@ -112,7 +112,6 @@ class SupervisorNode {
   std::vector<std::map<std::uint64_t, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<HeldState> fed_;
   std::vector<std::atomic<bool>> lost_flags_;
-  std::chrono::steady_clock::time_point waiting_since_{};
   std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
   std::chrono::steady_clock::time_point last_health_publish_{};
   SupervisorNodeCounters counters_;
