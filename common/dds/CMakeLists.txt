@@ -1,4 +1,4 @@
-add_library(suspension_dds participant.cpp qos.cpp profile.cpp)
+add_library(suspension_dds participant.cpp qos.cpp profile.cpp profile_text.cpp)
 target_include_directories(suspension_dds PUBLIC "${PROJECT_SOURCE_DIR}/common")
 target_link_libraries(suspension_dds PUBLIC suspension::dds_types fastrtps fastcdr)
 target_compile_definitions(suspension_dds PRIVATE

@@ -1,6 +1,10 @@
 #include "dds/participant.h"
 
 #include "dds/profile.h"
+#include "dds/profile_text.h"
+
+#include <fstream>
+#include <sstream>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -39,8 +43,15 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
                    "(set SUSPENSION_DDS_PROFILE or --dds-profile)");
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  if (factory->load_XML_profiles_file(options_.profile_file) != ReturnCode_t::RETCODE_OK) {
-    throw DdsError("cannot load DDS profiles from '" + options_.profile_file + "'");
+  std::ifstream in(options_.profile_file);
+  if (!in) throw DdsError("cannot read DDS profile file '" + options_.profile_file + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const ExpandedProfile profile =
+      expand_profile(text.str(), options_.profile_file, ProfileEnvironment::of_this_process());
+  if (!profile.ok()) throw DdsError(profile.error);
+  if (factory->load_XML_profiles_string(profile.xml.data(), profile.xml.size()) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("cannot load DDS profiles from '" + options_.profile_file + "' (not valid Fast DDS XML)");
   }
   fdds::DomainParticipantQos qos;
   if (factory->get_participant_qos_from_profile(options_.profile_name, qos) != ReturnCode_t::RETCODE_OK) {

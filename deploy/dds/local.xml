@@ -27,7 +27,7 @@
       </transport_descriptor>
     </transport_descriptors>
 
-    <participant profile_name="suspension_local" is_default_profile="true">
+    <participant profile_name="suspension" is_default_profile="true">
       <rtps>
         <name>suspension</name>
         <useBuiltinTransports>false</useBuiltinTransports>

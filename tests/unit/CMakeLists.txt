@@ -37,3 +37,7 @@ suspension_unit_test(supervisor_test
   SOURCES supervisor_test.cpp
   LIBS suspension::supervisor_core suspension::control suspension::config)
 target_compile_definitions(supervisor_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+
+suspension_unit_test(profile_test
+  SOURCES profile_test.cpp
+  LIBS suspension::dds)
