@@ -17,7 +17,7 @@ template <typename Qos>
 void apply(const TopicQos& topic, Qos& qos) {
   switch (topic.kind) {
     case TopicQos::Kind::kStream:
-      qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      qos.reliability().kind = topic.lossless ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
       qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
       qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       qos.history().depth = topic.depth;
@@ -81,6 +81,9 @@ eprosima::fastdds::dds::DataWriterQos TopicQos::writer_qos() const {
     // Repair fast: the default heartbeat (3 s) stalls a lossy reliable
     // exchange for up to half a second (FASTDDS-NOTES.md).
     qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(100));
+  } else if (lossless) {
+    // A lockstep loop waits for the lost sample: repair within 10 ms.
+    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(10));
   }
   return qos;
 }

@@ -26,6 +26,9 @@ struct TopicQos {
   // Automatic liveliness lease of the writer: a writer whose participant
   // stops asserting it for this long is reported not alive.
   std::chrono::nanoseconds liveliness_lease = std::chrono::milliseconds(500);
+  // A stream that must lose nothing (lockstep): reliable, still volatile
+  // and keep last; a sample lost on the wire is repaired within a heartbeat.
+  bool lossless = false;
 
   static TopicQos stream(std::chrono::nanoseconds deadline, int depth = 4);
   static TopicQos latched(int depth = 1);
@@ -33,6 +36,10 @@ struct TopicQos {
 
   TopicQos& with_lease(std::chrono::nanoseconds lease) {
     liveliness_lease = lease;
+    return *this;
+  }
+  TopicQos& with_lossless(bool every_sample_must_arrive) {
+    lossless = every_sample_must_arrive;
     return *this;
   }
   TopicQos& with_depth(int history_depth) {

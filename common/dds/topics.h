@@ -26,6 +26,11 @@ struct TopicTiming {
   std::chrono::nanoseconds corner_state_period = std::chrono::milliseconds(20);
   std::chrono::nanoseconds supervisor_period = std::chrono::milliseconds(10);
   std::chrono::nanoseconds liveliness_lease = std::chrono::milliseconds(500);
+  // Lockstep: the per-sample streams lose nothing. Over UDP between ECUs a
+  // best-effort sample now and then never arrived (measured: one of 64000
+  // in most 16 s runs, each a 5 s stall of the loop); in real time a late
+  // sample is worth nothing, so there they stay best effort.
+  bool lossless_streams = false;
 };
 
 template <typename T>
@@ -42,7 +47,7 @@ struct Topic<suspension::SensorSample> {
   using PubSub = suspension::SensorSamplePubSubType;
   static constexpr const char* name = "suspension/sensor_sample";
   static TopicQos qos(const TopicTiming& t) {
-    return TopicQos::stream(detail::times(t.sample_period, t.sample_deadline_periods)).with_lease(t.liveliness_lease);
+    return TopicQos::stream(detail::times(t.sample_period, t.sample_deadline_periods)).with_lease(t.liveliness_lease).with_lossless(t.lossless_streams);
   }
 };
 
@@ -51,7 +56,7 @@ struct Topic<suspension::DamperCommand> {
   using PubSub = suspension::DamperCommandPubSubType;
   static constexpr const char* name = "suspension/damper_command";
   static TopicQos qos(const TopicTiming& t) {
-    return TopicQos::stream(detail::times(t.sample_period, t.sample_deadline_periods)).with_lease(t.liveliness_lease);
+    return TopicQos::stream(detail::times(t.sample_period, t.sample_deadline_periods)).with_lease(t.liveliness_lease).with_lossless(t.lossless_streams);
   }
 };
 
@@ -62,7 +67,7 @@ struct Topic<suspension::CornerState> {
   // Deadline ten periods: the supervisor takes a miss as a lost corner,
   // and three periods were missed by healthy corners under load.
   static TopicQos qos(const TopicTiming& t) {
-    return TopicQos::stream(detail::times(t.corner_state_period, 10)).with_lease(t.liveliness_lease);
+    return TopicQos::stream(detail::times(t.corner_state_period, 10)).with_lease(t.liveliness_lease).with_lossless(t.lossless_streams);
   }
 };
 
@@ -78,7 +83,7 @@ struct Topic<suspension::SupervisorCommand> {
   using PubSub = suspension::SupervisorCommandPubSubType;
   static constexpr const char* name = "suspension/supervisor_command";
   static TopicQos qos(const TopicTiming& t) {
-    return TopicQos::stream(detail::times(t.supervisor_period, 3)).with_lease(t.liveliness_lease);
+    return TopicQos::stream(detail::times(t.supervisor_period, 3)).with_lease(t.liveliness_lease).with_lossless(t.lossless_streams);
   }
 };
 
@@ -87,7 +92,7 @@ struct Topic<suspension::VehicleMotion> {
   using PubSub = suspension::VehicleMotionPubSubType;
   static constexpr const char* name = "suspension/vehicle_motion";
   static TopicQos qos(const TopicTiming& t) {
-    return TopicQos::stream(std::chrono::milliseconds(50)).with_lease(t.liveliness_lease);
+    return TopicQos::stream(std::chrono::milliseconds(50)).with_lease(t.liveliness_lease).with_lossless(t.lossless_streams);
   }
 };
 
@@ -96,7 +101,7 @@ struct Topic<suspension::BodyMotion> {
   using PubSub = suspension::BodyMotionPubSubType;
   static constexpr const char* name = "suspension/body_motion";
   static TopicQos qos(const TopicTiming& t) {
-    return TopicQos::stream(detail::times(t.supervisor_period, 3)).with_lease(t.liveliness_lease);
+    return TopicQos::stream(detail::times(t.supervisor_period, 3)).with_lease(t.liveliness_lease).with_lossless(t.lossless_streams);
   }
 };
 

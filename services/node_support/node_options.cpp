@@ -89,13 +89,14 @@ std::string profile_file(const CommonOptions& options, const config::VehicleConf
   return (std::filesystem::path(options.config).parent_path() / file).string();
 }
 
-dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle) {
+dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle, Clock clock) {
   using std::chrono::nanoseconds;
   dds::TopicTiming t;
   t.sample_period = nanoseconds(std::llround(1e9 / vehicle.sample_rate_hz()));
   t.sample_deadline_periods = vehicle.dds().sample_deadline_periods();
   t.corner_state_period = nanoseconds(std::llround(1e9 / vehicle.dds().corner_state_rate_hz()));
   t.supervisor_period = nanoseconds(std::llround(1e9 / vehicle.dds().supervisor_rate_hz()));
+  t.lossless_streams = clock == Clock::kLockstep;
   return t;
 }
 

@@ -45,8 +45,9 @@ std::optional<config::VehicleConfig> load_config(const CommonOptions& options);
 // config file's folder), else empty (the installation's default).
 std::string profile_file(const CommonOptions& options, const config::VehicleConfig& vehicle);
 
-// The topics' timing (deadlines, lease) from the configuration.
-dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle);
+// The topics' timing (deadlines, lease) from the configuration; with the
+// lockstep clock the per-sample streams are lossless.
+dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle, Clock clock);
 
 // The participant of a process: profile file and name from the options and
 // the config, domain from --domain or the config, `name` as others see it.

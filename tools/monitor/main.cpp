@@ -202,7 +202,8 @@ int main(int argc, char** argv) {
   try {
     const auto options = node::participant_options(common, *vehicle, "suspension-monitor");
     suspension::dds::Participant participant(options);
-    const auto timing = node::topic_timing(*vehicle);
+    // Best-effort readers match lockstep (lossless) and real-time writers alike.
+    const auto timing = node::topic_timing(*vehicle, node::Clock::kRealtime);
     View view;
     view.json = json && !once;
     suspension::dds::ReaderEvents<VehicleFaultState> he;

@@ -50,11 +50,15 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   if (participant_options.name.empty()) participant_options.name = "suspension-sim";
   participant_options.on_participant = [this](const std::string& name, bool alive) {
     std::lock_guard lock(seen_mutex_);
-    if (alive) seen_names_.insert(name);
-    else seen_names_.erase(name);
+    if (alive) {
+      seen_names_.insert(name);
+    } else {
+      seen_names_.erase(name);
+      spdlog::info("sim: participant '{}' left (or its lease ran out)", name);
+    }
   };
   participant_ = std::make_unique<dds::Participant>(participant_options);
-  const auto timing = node::topic_timing(vehicle);
+  const auto timing = node::topic_timing(vehicle, options_.clock);
   auto wake = [this](std::atomic<bool>& ready) {
     return [this, &ready] {
       ready.store(true);

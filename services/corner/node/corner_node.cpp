@@ -1,5 +1,7 @@
 #include "corner/node/corner_node.h"
 
+#include "node_support/lockstep_start.h"
+
 #include "estimation/snapshot_file.h"
 #include "config/vehicle_config.h"
 #include "messages/messages.h"
@@ -26,20 +28,20 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
       supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
       motion_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
       samples_(participant, dds::Topic<SensorSample>::name,
-               dds::Topic<SensorSample>::qos(node::topic_timing(vehicle)).with_depth(16),
+               dds::Topic<SensorSample>::qos(node::topic_timing(vehicle, options_.clock)).with_depth(16),
                dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), corner_id_),
       supervisor_(participant, dds::Topic<SupervisorCommand>::name,
-                  dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle)),
+                  dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle, options_.clock)),
                   dds::ReaderEvents<SupervisorCommand>::waking([this] { wake(supervisor_ready_); },
                        [this](const SupervisorCommand& key, std::uint32_t) {
                          if (key.corner_id() == corner_id_) supervisor_deadline_missed_.store(true);
                        }),
                   corner_id_),
-      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle)),
+      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<VehicleMotion>::waking([this] { wake(motion_ready_); })),
-      commands_(participant, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(node::topic_timing(vehicle))),
-      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle))),
-      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle))) {
+      commands_(participant, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(node::topic_timing(vehicle, options_.clock))),
+      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock))),
+      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock))) {
   restore_snapshot();
   last_snapshot_ = std::chrono::steady_clock::now();
   // The state a late subscriber finds before the first sample.
@@ -224,6 +226,13 @@ void CornerNode::process(const SensorReading& reading) {
                    reading.sequence_number, reading.sample_time_ns - last_sample_time_ns_, counters_.too_early);
     }
     return;
+  }
+  if (options_.clock == node::Clock::kLockstep && !readers_confirmed_) {
+    readers_confirmed_ = true;
+    // Its command waits at the vehicle, its state at the supervisor and the vehicle.
+    node::await_matched_readers({{"DamperCommand (the vehicle)", [this] { return commands_.matched_readers(); }, 1},
+                                 {"CornerState (supervisor, vehicle)", [this] { return states_.matched_readers(); }, 2}},
+                                options_.lockstep_start_timeout, "corner " + corner_id_);
   }
   const SupervisorDemand demand = demand_for(reading.sample_time_ns);
   const ActuatorCommand command = core_.step(reading, demand, context_for(reading.sample_time_ns));

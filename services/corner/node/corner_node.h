@@ -37,6 +37,8 @@ struct CornerNodeOptions {
   double snapshot_period_s = 10;   // wall clock
   // Lockstep: how long to wait for an input before going on without it.
   std::chrono::milliseconds lockstep_timeout{2000};
+  // Lockstep: how long the first answer waits for its writers' readers.
+  std::chrono::milliseconds lockstep_start_timeout{10000};
 };
 
 struct CornerNodeCounters {
@@ -92,7 +94,8 @@ class CornerNode {
 
   std::mutex mutex_;  // the core and everything below; taken by whichever thread delivers
   bool closing_ = false;
-  bool started_ = false;  // set at the end of the constructor: readers deliver before that
+  bool started_ = false;
+  bool readers_confirmed_ = false;  // lockstep: the first answer waited for every reader  // set at the end of the constructor: readers deliver before that
   std::atomic<bool> samples_ready_{true}, supervisor_ready_{true}, motion_ready_{true};
   dds::TopicReader<SensorSample> samples_;
   dds::TopicReader<SupervisorCommand> supervisor_;

@@ -1,4 +1,5 @@
 #include "supervisor/node/supervisor_node.h"
+#include "node_support/lockstep_start.h"
 
 #include "config/vehicle_config.h"
 #include "messages/messages.h"
@@ -28,21 +29,21 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       motion_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
       state_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().corner_state_rate_hz())),
       samples_(participant, dds::Topic<SensorSample>::name,
-               dds::Topic<SensorSample>::qos(node::topic_timing(vehicle)).with_depth(32),
+               dds::Topic<SensorSample>::qos(node::topic_timing(vehicle, options_.clock)).with_depth(32),
                dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), "*"),
-      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle)),
+      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<VehicleMotion>::waking([this] { wake(motion_ready_); })),
-      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle)),
+      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<CornerState>::waking([this] { wake(states_ready_); },
                    [this](const CornerState& key, std::uint32_t) {
                      const int i = corner_of(key.corner_id().to_string());
                      if (i >= 0) lost_flags_[static_cast<std::size_t>(i)].store(true);
                    })),
-      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle)),
+      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<CornerFault>::waking([this] { wake(faults_ready_); })),
-      body_(participant, dds::Topic<BodyMotion>::name, dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle))),
+      body_(participant, dds::Topic<BodyMotion>::name, dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle, options_.clock))),
       health_(participant, dds::Topic<VehicleFaultState>::name,
-              dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle))),
+              dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle, options_.clock))),
       lost_flags_(static_cast<std::size_t>(vehicle.corner_size())) {
   const auto n = static_cast<std::size_t>(vehicle.corner_size());
   for (const auto& c : vehicle.corner()) corner_ids_.push_back(c.id());
@@ -62,7 +63,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   for (const auto& id : corner_ids_) {
     commands_.push_back(std::make_unique<dds::TopicWriter<SupervisorCommand>>(
         participant, dds::Topic<SupervisorCommand>::name,
-        dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle)), dds::WriterEvents{}, id));
+        dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle, options_.clock)), dds::WriterEvents{}, id));
   }
   std::lock_guard lock(mutex_);
   started_ = true;
@@ -267,6 +268,16 @@ void SupervisorNode::process(Row& row) {
 
 void SupervisorNode::publish_tick(std::int64_t time_ns) {
   ++counters_.ticks;
+  if (options_.clock == node::Clock::kLockstep && !readers_confirmed_) {
+    readers_confirmed_ = true;
+    // Each corner's demand waits at that corner and at the vehicle.
+    std::vector<node::ReadersToMatch> writers;
+    for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+      writers.push_back({"SupervisorCommand " + corner_ids_[i] + " (corner, vehicle)",
+                         [this, i] { return commands_[i]->matched_readers(); }, 2});
+    }
+    node::await_matched_readers(writers, options_.lockstep_start_timeout, "supervisor");
+  }
   const auto& demands = core_.step_demands();
   const auto& health = core_.health();
   for (std::size_t i = 0; i < corner_ids_.size(); ++i) {

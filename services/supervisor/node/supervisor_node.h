@@ -40,6 +40,8 @@ namespace suspension::supervisor {
 struct SupervisorNodeOptions {
   node::Clock clock = node::Clock::kRealtime;
   std::chrono::milliseconds lockstep_timeout{2000};
+  // Lockstep: how long the first tick waits for its writers' readers.
+  std::chrono::milliseconds lockstep_start_timeout{10000};
 };
 
 struct SupervisorNodeCounters {
@@ -94,6 +96,7 @@ class SupervisorNode {
   std::mutex mutex_;  // everything below; taken by whichever thread delivers
   bool closing_ = false;
   bool started_ = false;  // set at the end of the constructor: readers deliver before that
+  bool readers_confirmed_ = false;  // lockstep: the first tick waited for every reader
   std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true};
   dds::TopicReader<SensorSample> samples_;
   dds::TopicReader<VehicleMotion> motion_;

@@ -1,0 +1,83 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  Several ECUs on one vehicle network: one process (or a few) per ECU, UDPv4
+  on the ECU's vehicle-network interface only, discovery by unicast to the
+  vehicle's address plan. One file for every ECU: what differs per ECU comes
+  from its environment (/etc/default/suspension for the systemd units):
+
+    SUSPENSION_DDS_INTERFACE   the interface DDS uses here, by name (eth1)
+                               or by its IPv4 address (10.23.0.11)
+
+  The address plan (edit initialPeersList for another network):
+    10.23.0.1        supervisor ECU (also runs the discovery server, discovery.xml)
+    10.23.0.2        vehicle gateway: sensors and actuators, other domains' VehicleMotion
+    10.23.0.3        diagnosis tool (suspension-monitor)
+    10.23.0.11-16    corner ECUs (FL FR RL RR, and ML MR on a six-wheeler)
+
+  Each address is asked for participant ids 0-3 (maxInitialPeersRange 4):
+  up to four processes per ECU. No shared memory: across ECUs it cannot
+  work, and Fast DDS would offer it to a peer it believes on the same host.
+  Nothing is multicast (a metatraffic unicast locator is given), so
+  discovery never reaches a network the plan does not name.
+  Participant lease 1 s, announced every 250 ms, as on one host.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>suspension_udp_vehicle_network</transport_id>
+        <type>UDPv4</type>
+        <maxInitialPeersRange>4</maxInitialPeersRange>
+        <interfaceWhiteList>
+          <address>${SUSPENSION_DDS_INTERFACE}</address>
+        </interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="suspension" is_default_profile="true">
+      <rtps>
+        <name>suspension</name>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>suspension_udp_vehicle_network</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration>
+              <sec>1</sec>
+            </leaseDuration>
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>250000000</nanosec>
+            </leaseAnnouncement>
+            <initialAnnouncements>
+              <count>5</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator>
+              <udpv4>
+                <address>${SUSPENSION_DDS_INTERFACE}</address>
+              </udpv4>
+            </locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>10.23.0.1</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.2</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.3</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.11</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.12</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.13</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.14</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.15</address></udpv4></locator>
+            <locator><udpv4><address>10.23.0.16</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
