@@ -59,6 +59,8 @@ endif()
 # the default profile is looked for), the systemd units, the IDL.
 install(DIRECTORY deploy/dds deploy/config deploy/scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension)
 install(FILES deploy/systemd/suspension-corner@.service deploy/systemd/suspension-supervisor.service
+              deploy/systemd/suspension-discovery-server.service
         DESTINATION lib/systemd/system)
+install(FILES deploy/systemd/suspension.default DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/systemd)
 install(DIRECTORY idl/dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/idl FILES_MATCHING PATTERN "*.idl")
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

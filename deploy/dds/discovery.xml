@@ -17,6 +17,11 @@
   the server every 100 ms until it answers (../shared/FASTDDS-NOTES.md: about
   1 s to match with the default period, 0.7 s with 100 ms). UDPv4 only, nothing multicast; data flows directly
   between the clients once they know each other.
+
+  Loopback is whitelisted too, for processes on one ECU: without it the
+  supervisor never met the discovery server on its own ECU (tools/multi-ecu;
+  Fast DDS reaches a peer at one of the host's own addresses through
+  127.0.0.1).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -26,6 +31,7 @@
         <type>UDPv4</type>
         <interfaceWhiteList>
           <address>${SUSPENSION_DDS_INTERFACE}</address>
+          <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

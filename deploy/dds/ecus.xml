@@ -20,6 +20,11 @@
   Nothing is multicast (a metatraffic unicast locator is given), so
   discovery never reaches a network the plan does not name.
   Participant lease 1 s, announced every 250 ms, as on one host.
+
+  Loopback is whitelisted too, for processes on one ECU: without it the
+  supervisor never met the discovery server on its own ECU (tools/multi-ecu;
+  Fast DDS reaches a peer at one of the host's own addresses through
+  127.0.0.1).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -30,6 +35,7 @@
         <maxInitialPeersRange>4</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>${SUSPENSION_DDS_INTERFACE}</address>
+          <address>127.0.0.1</address>
         </interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

@@ -23,7 +23,9 @@ suspension_warnings(distributed_test)
 add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim suspension-monitor)
 set(distributed_cases LockstepRunReproducesTheInProcessRun
                       BadInputOnTheWireIsRefusedCountedAndBecomesAFault
-                      MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState)
+                      MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState
+                      MultiEcuUnicastLockstepRunEqualsTheSingleHostRun
+                      MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun)
 # The two whose checks are real-time deadlines (a lost corner within the
 # lease, corners back in normal control within seconds) assume a 1 kHz loop
 # the sanitized binaries cannot keep on two cores (measured: the corners fall

@@ -207,25 +207,19 @@ void expect_close(double a, double b, const std::string& what) {
   EXPECT_LE(std::abs(a - b) / scale, 1e-9) << what << ": " << a << " vs " << b;
 }
 
-TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
-  const std::string dir = out_dir("lockstep");
-  const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
-  Services services(dir, "lockstep");
-  services.start_all();
-  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", scenario_path, "--dds", "--clock", "lockstep",
-                    "--report", dir + "/dds.json", "--quiet"},
-                   dir + "/sim.log");
-  ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
-  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
-
-  report::RunReport dds_report;
-  sim::read_json(dir + "/dds.json", dds_report);
+// The in-process run of a scenario on the sedan: what every lockstep run
+// over DDS must reproduce.
+report::RunReport in_process_run(const std::string& scenario_path) {
   const auto vehicle = load_vehicle();
   const auto scenario = config::load_scenario(scenario_path, {}, &vehicle);
-  ASSERT_TRUE(scenario.ok());
+  EXPECT_TRUE(scenario.ok());
   sim::Simulation in_process(vehicle, scenario.value);
-  const report::RunReport local = in_process.run();
+  return in_process.run();
+}
 
+// A lockstep run over DDS against the in-process one: equal to the last bit
+// in everything computed from truth, estimates and the fault's detection.
+void expect_same_run(const report::RunReport& dds_report, const report::RunReport& local) {
   // Nothing waited for in vain: the run was in lockstep all along.
   EXPECT_EQ(dds_report.loop().lockstep_waits_timed_out(), 0);
   EXPECT_EQ(dds_report.loop().commands(), dds_report.loop().samples());
@@ -259,11 +253,57 @@ TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
   expect_close(dds_report.faults(0).detected_at_s(), local.faults(0).detected_at_s(), "fault detection time");
   EXPECT_EQ(dds_report.faults(0).isolated_as(), local.faults(0).isolated_as());
   ASSERT_EQ(dds_report.diagnosis_events_size(), local.diagnosis_events_size());
+}
+
+TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
+  const std::string dir = out_dir("lockstep");
+  const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
+  Services services(dir, "lockstep");
+  services.start_all();
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", scenario_path, "--dds", "--clock", "lockstep",
+                    "--report", dir + "/dds.json", "--quiet"},
+                   dir + "/sim.log");
+  ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+
+  report::RunReport dds_report;
+  sim::read_json(dir + "/dds.json", dds_report);
+  const report::RunReport local = in_process_run(scenario_path);
+  expect_same_run(dds_report, local);
   std::printf("lockstep over DDS: %llu samples in %.2f s wall (%.2fx real time), comfort %.6f = %.6f, "
               "fault detected at %.3f s both ways\n",
               static_cast<unsigned long long>(dds_report.samples()), dds_report.wall_time_s(),
-              dds_report.real_time_factor(), a.comfort(), b.comfort(), dds_report.faults(0).detected_at_s());
+              dds_report.real_time_factor(), dds_report.vehicle().comfort(), local.vehicle().comfort(),
+              dds_report.faults(0).detected_at_s());
 }
+
+// Every service on its own "ECU": a network namespace with its own address on
+// a bridge, its own /dev/shm, only the multi-ECU profiles (tools/multi-ecu).
+// The lockstep result equals the single-host one (which equals in-process).
+void run_on_ecus(const std::string& discovery) {
+  const std::string dir = out_dir("multi_ecu_" + discovery);
+  const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
+  ChildProcess ecus({g_deploy + "/../tools/multi-ecu", "--bin", g_bin, "--config", config_path(), "--scenario",
+                     scenario_path, "--discovery", discovery, "--out", dir, "--log-level", "info"},
+                    dir + "/multi-ecu.log");
+  ASSERT_EQ(ecus.wait(), 0) << read_file(dir + "/multi-ecu.log") << read_file(dir + "/sim.log");
+  if (discovery == "server") {
+    // Found through the server, which ran on the supervisor's ECU.
+    EXPECT_NE(read_file(dir + "/discovery_server.log").find("Server is running"), std::string::npos);
+  }
+  report::RunReport dds_report;
+  sim::read_json(dir + "/report.json", dds_report);
+  const report::RunReport local = in_process_run(scenario_path);
+  expect_same_run(dds_report, local);
+  std::printf("%zu ECUs (discovery: %s): %llu samples in %.2f s wall (%.2fx real time), comfort %.6f = %.6f\n",
+              kCorners.size() + 2, discovery.c_str(), static_cast<unsigned long long>(dds_report.samples()),
+              dds_report.wall_time_s(), dds_report.real_time_factor(), dds_report.vehicle().comfort(),
+              local.vehicle().comfort());
+}
+
+TEST(Distributed, MultiEcuUnicastLockstepRunEqualsTheSingleHostRun) { run_on_ecus("unicast"); }
+
+TEST(Distributed, MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun) { run_on_ecus("server"); }
 
 // ---------------------------------------------------------------------------
 
