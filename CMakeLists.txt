@@ -64,3 +64,21 @@ install(FILES deploy/systemd/suspension-corner@.service deploy/systemd/suspensio
 install(FILES deploy/systemd/suspension.default DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/systemd)
 install(DIRECTORY idl/dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/idl FILES_MATCHING PATTERN "*.idl")
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# The topic types and catalog as a CMake package, for another vehicle
+# domain's code: find_package(SuspensionTopics) gives suspension::topic_types
+# (the generated IDL types) and suspension::topics (names and QoS,
+# <suspension_dds/topic_catalog.h>). Example: deploy/examples/other-domain.
+include(CMakePackageConfigHelpers)
+install(TARGETS suspension_dds_types suspension_topics EXPORT SuspensionTopicsTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT SuspensionTopicsTargets NAMESPACE suspension::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SuspensionTopics)
+configure_package_config_file(cmake/SuspensionTopicsConfig.cmake.in
+  "${PROJECT_BINARY_DIR}/SuspensionTopicsConfig.cmake"
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SuspensionTopics)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/SuspensionTopicsConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/SuspensionTopicsConfig.cmake"
+              "${PROJECT_BINARY_DIR}/SuspensionTopicsConfigVersion.cmake"
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SuspensionTopics)

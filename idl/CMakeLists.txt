@@ -24,9 +24,11 @@ endforeach()
 # Generated code: no project warnings, never -Werror (not ours to fix).
 add_library(suspension_dds_types STATIC ${dds_sources})
 target_include_directories(suspension_dds_types SYSTEM PUBLIC
-  "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/gen>")
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/gen>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_link_libraries(suspension_dds_types PUBLIC fastcdr fastrtps)
-set_target_properties(suspension_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(suspension_dds_types PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME topic_types)
+install(DIRECTORY "${dds_gen_dir}/" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/suspension_dds FILES_MATCHING PATTERN "*.h")
 add_library(suspension::dds_types ALIAS suspension_dds_types)
 
 # --- Protobuf schemas: configuration, scenarios, reports, snapshots --------

@@ -2,3 +2,12 @@
 add_test(NAME sim_cli COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh" $<TARGET_FILE:suspension-sim>
                               "${SUSPENSION_DEPLOY_DIR}")
 set_tests_properties(sim_cli PROPERTIES LABELS cli TIMEOUT 120)
+
+# Another domain's code built against the installed package, talking to the
+# installed services (a real install into a temporary prefix).
+suspension_dds_test(other_domain_package
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/other_domain_test.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}"
+          "${CMAKE_CURRENT_BINARY_DIR}/other_domain"
+  TIMEOUT 300)
+# Real time: nothing else on the two cores meanwhile.
+set_tests_properties(other_domain_package PROPERTIES RUN_SERIAL TRUE)
