@@ -11,3 +11,11 @@ suspension_dds_test(other_domain_package
   TIMEOUT 300)
 # Real time: nothing else on the two cores meanwhile.
 set_tests_properties(other_domain_package PROPERTIES RUN_SERIAL TRUE)
+
+# The README's demo command, shortened (an 8 s scenario), checked for content;
+# then Ctrl-C and a killed corner. Real time: alone on the cores.
+suspension_dds_test(demo
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}"
+          "${CMAKE_CURRENT_BINARY_DIR}/demo"
+  TIMEOUT 300)
+set_tests_properties(demo PROPERTIES RUN_SERIAL TRUE)

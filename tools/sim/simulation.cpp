@@ -3,6 +3,7 @@
 #include "config/vehicle_config.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 
@@ -487,7 +488,7 @@ void Simulation::write_trace_header() {
                              "est_excitation", "body_velocity_mps", "obs_body_velocity_mps",
                              "obs_deflection_velocity_mps", "obs_tyre_deflection_m", "obs_suspension_force_n",
                              "cmd_active_force_n", "cmd_spring_stiffness_npm", "ctl_fade", "diag_residual_mps2",
-                             "diag_mean_score", "diag_variance_score", "diag_isolated"}) {
+                             "diag_mean_score", "diag_variance_score", "diag_isolated", "diag_score_normalised"}) {
       out << ',' << id << '_' << name;
     }
   }
@@ -508,9 +509,22 @@ void Simulation::write_trace_row() {
         << c.damping_nspm << ',' << (c.lifted ? 1 : 0) << ',' << r.body_accel_mps2 << ',' << r.wheel_accel_mps2 << ','
         << r.deflection_m << ',' << commands_[i].damping_demand_nspm;
     if (in_process_ == nullptr) {
-      // Over DDS the simulator sees the corner's states, not its insides.
-      out << ",nan,nan,nan,nan," << c.body_velocity_mps << ",nan,nan,nan,nan," << commands_[i].active_force_n << ','
-          << commands_[i].spring_stiffness_demand_npm << ",nan,nan,nan,nan,nan";
+      // Over DDS the simulator sees the corner's states (the newest, at
+      // corner_state_rate_hz), not its insides.
+      const auto& state = link_->state(static_cast<int>(i));
+      if (state) {
+        out << ',' << state->damping_compression_nspm << ',' << state->damping_rebound_nspm << ','
+            << state->body_mass_kg << ',' << state->excitation;
+      } else {
+        out << ",nan,nan,nan,nan";
+      }
+      out << ',' << c.body_velocity_mps << ",nan,nan,nan,nan," << commands_[i].active_force_n << ','
+          << commands_[i].spring_stiffness_demand_npm << ",nan";
+      if (state) {
+        out << ',' << state->parity_residual_mps2 << ",nan,nan,nan," << state->parity_residual_normalised;
+      } else {
+        out << ",nan,nan,nan,nan,nan";
+      }
       continue;
     }
     const auto& core = in_process_->corner_core(static_cast<int>(i));
@@ -522,8 +536,9 @@ void Simulation::write_trace_row() {
         << o.tyre_deflection_m << ',' << o.suspension_force_n << ',' << commands_[i].active_force_n << ','
         << commands_[i].spring_stiffness_demand_npm << ',' << core.controller().fade_estimator().fade();
     const auto& dg = core.diagnosis();
-    out << ',' << dg.residual() << ',' << dg.evaluator().mean_score() << ',' << dg.evaluator().variance_score() << ','
-        << static_cast<int>(dg.isolated());
+    const auto& ev = dg.evaluator();
+    out << ',' << dg.residual() << ',' << ev.mean_score() << ',' << ev.variance_score() << ','
+        << static_cast<int>(dg.isolated()) << ',' << std::max(ev.mean_score(), ev.variance_score()) / ev.threshold();
   }
   out << '\n';
 }

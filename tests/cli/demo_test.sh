@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# The README's main command, end to end on a short scenario (8 s), with the
+# programs of this build tree: the distributed real-time run, the passive
+# and uncoordinated comparisons, the summary table and the plots; checked for
+# content. Then Ctrl-C, and a crashed corner: everything stops, nothing is
+# left running.
+#   demo_test.sh BUILD_DIR SOURCE_DIR WORK_DIR
+set -euo pipefail
+build=$1 src=$2 work=$3
+rm -rf "$work" && mkdir -p "$work"
+scenario=$src/deploy/scenarios/demo_short.pb.txt
+fail() { echo "FAIL: $*"; exit 1; }
+
+# --- the whole demo --------------------------------------------------------
+out=$work/run
+"$src/tools/demo" --bin "$build" --scenario "$scenario" --out "$out" > "$work/demo.out" 2>&1 || {
+  cat "$work/demo.out"; fail "tools/demo exited $?"; }
+cat "$work/demo.out"
+for table_line in "| comfort (RMS zB''/g) |" "| safety (RMS Fz,dyn/Fz,stat) |" "| roll peak |" "| pitch RMS |" \
+                  "| FL |" "| FR |" "| RL |" "| RR |" "| FR SENSOR_STUCK | 5.0 s |" "loop (realtime over DDS)"; do
+  grep -qF -- "$table_line" "$work/demo.out" || fail "summary has no '$table_line'"
+done
+/usr/bin/python3 - "$out" <<'PY'
+import json, os, sys
+out = sys.argv[1]
+r = json.load(open(os.path.join(out, "report.json")))
+assert r["loop"]["transport"] == "dds" and r["loop"]["clock"] == "realtime", r["loop"]
+assert int(r["samples"]) == 8000, r["samples"]
+# The loop was closed over DDS: commands came back for most samples (in time
+# for 82-97 % here: the 99.9 % real-time target is not met on 2 cores, README).
+assert int(r["loop"]["commands"]) > 0.5 * 4 * 8000, "commands came back: %s" % r["loop"]["commands"]
+assert r["loop"]["latency_p50_us"] > 0
+f = r["faults"][0]
+assert f["corner"] == "FR" and f["type"] == "SENSOR_STUCK", f
+assert "detected_at_s" in f and f["detected_at_s"] - f["injected_at_s"] < 0.5, "the stuck sensor was found: %s" % f
+assert f.get("isolated_as") == "SENSOR_STUCK", f
+for c in r["corners"]:
+    assert "body_mass_kg" in c["estimate"], "%s has a body mass estimate" % c["id"]
+    assert abs(c["estimate"]["body_mass_kg"] / c["truth"]["body_mass_kg"] - 1) < 0.25, c
+p = json.load(open(os.path.join(out, "passive.json")))
+assert p["controller"] == "PASSIVE" and p["vehicle"]["comfort"] > 0
+conflict = json.load(open(os.path.join(out, "conflict.json")))
+assert len(conflict["passive_curve"]) >= 8
+for name in ("conflict", "ride", "estimates", "diagnosis"):
+    png = os.path.join(out, name + ".png")
+    data = open(png, "rb").read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", "%s is a PNG" % png
+    assert len(data) > 20000, "%s has something drawn (%d bytes)" % (png, len(data))
+monitor = open(os.path.join(out, "monitor.txt")).read()
+assert "corner" in monitor and "FL" in monitor, "the monitor joined: %s" % monitor
+print("PASS: demo report, summary, plots and monitor")
+PY
+
+# --- Ctrl-C and a crashed service: everything stops --------------------------
+left_running() { pgrep -f -- "$1" || true; }
+for case in interrupt crash; do
+  out=$work/$case
+  # Job control: the demo in its own process group, with SIGINT not ignored
+  # (a non-interactive shell starts background jobs ignoring it).
+  set -m
+  # Its own namespace and /dev/shm, as when started from a terminal (not the
+  # test's: then what it leaves in /dev/shm would show here).
+  env -u SUSPENSION_IN_NETNS "$src/tools/demo" --bin "$build" --scenario "$scenario" --out "$out" \
+    > "$work/$case.out" 2>&1 &
+  demo=$!
+  set +m
+  for _ in $(seq 100); do [ -s "$out/corner_FR.log" ] || [ -e "$out/FR.snapshot" ] || pgrep -f -- "$out/FR.snapshot" >/dev/null && break; sleep 0.1; done
+  sleep 2
+  if [ "$case" = interrupt ]; then
+    kill -INT -- "-$demo"       # what Ctrl-C does: the whole process group
+  else
+    pkill -KILL -f -- "--corner FR .*$out/FR.snapshot" || fail "no FR corner to kill"
+  fi
+  rc=0
+  for _ in $(seq 150); do kill -0 "$demo" 2>/dev/null || break; sleep 0.1; done
+  kill -0 "$demo" 2>/dev/null && { kill -KILL -- "-$demo"; fail "$case: the demo did not stop within 15 s"; }
+  wait "$demo" || rc=$?
+  [ "$rc" -ne 0 ] || fail "$case: the demo exited 0"
+  sleep 0.5
+  [ -z "$(left_running "$out")" ] || { ps -ef | grep -F -- "$out" | grep -v grep; fail "$case: processes left running"; }
+  segments=$(find /dev/shm -name 'fastrtps*' | wc -l)
+  [ "$segments" -eq 0 ] || { ls -la /dev/shm; fail "$case: $segments shared-memory segments left"; }
+  [ "$case" = interrupt ] || grep -q "a service stopped" "$work/$case.out" || fail "crash: no message about the stopped service"
+  [ "$case" = crash ] || [ "$rc" -eq 130 ] || fail "interrupt: exit $rc, not 130"
+  echo "PASS: $case: the demo stopped (exit $rc), no process and no shared-memory segment left"
+done
