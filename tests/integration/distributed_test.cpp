@@ -454,6 +454,20 @@ TEST(Distributed, KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack) {
 
 // ---------------------------------------------------------------------------
 
+// The t_s of the first vehicle_fault_state event in a --json stream that
+// lists `fault` (a `"corner":..,"code":..,"type":..` fragment); NaN if none.
+double first_listing(const std::string& stream, const std::string& fault) {
+  std::istringstream lines(stream);
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find("\"event\":\"vehicle_fault_state\"") == std::string::npos || line.find(fault) == std::string::npos) {
+      continue;
+    }
+    const auto at = line.find("\"t_s\":");
+    if (at != std::string::npos) return std::stod(line.substr(at + 6));
+  }
+  return std::nan("");
+}
+
 TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   const std::string dir = out_dir("monitor");
   const std::string monitor_bin = g_bin + "/tools/monitor/suspension-monitor";
@@ -461,21 +475,66 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   EXPECT_EQ(empty.wait(), 3);
   EXPECT_NE(read_file(dir + "/empty.log").find("no suspension found on domain 0"), std::string::npos);
 
+  // What the scenario injects, and the code the fault topics must give it:
+  // (corner index + 1) * 100 + fault type.
+  const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
+  const auto vehicle = load_vehicle();
+  const auto scenario = config::load_scenario(scenario_path, {}, &vehicle);
+  ASSERT_TRUE(scenario.ok());
+  ASSERT_EQ(scenario.value.fault_size(), 1);
+  const auto& injected = scenario.value.fault(0);
+  int corner_index = -1;
+  for (int i = 0; i < vehicle.corner_size(); ++i) {
+    if (vehicle.corner(i).id() == injected.corner()) corner_index = i;
+  }
+  ASSERT_GE(corner_index, 0);
+  const std::string type = config::FaultType_Name(injected.type());
+  const std::string listed = "\"corner\":\"" + injected.corner() + "\",\"code\":" +
+                             std::to_string((corner_index + 1) * 100 + injected.type()) + ",\"type\":\"" + type + "\"";
+
   Services services(dir, "realtime");
   services.start_all();
-  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/distributed_check.pb.txt",
-                    "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--quiet"},
+  // A monitor following the vehicle from the start, one JSON object per event.
+  ChildProcess follower({monitor_bin, "--config", config_path(), "--json"}, dir + "/follow.json");
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", scenario_path, "--dds", "--clock", "realtime",
+                    "--report", dir + "/rt.json", "--quiet"},
                    dir + "/sim.log");
-  std::this_thread::sleep_for(13s);  // past the stuck sensor at 11 s
+  std::this_thread::sleep_for(std::chrono::duration<double>(injected.start_s() + 2.0));  // past the fault
   ChildProcess late({monitor_bin, "--config", config_path(), "--once", "--json"}, dir + "/late.json");
   EXPECT_EQ(late.wait(), 0);
+  ChildProcess late_text({monitor_bin, "--config", config_path(), "--once"}, dir + "/late.txt");
+  EXPECT_EQ(late_text.wait(), 0);
+  EXPECT_EQ(sim.wait(), 0);
+  follower.kill(SIGTERM);
+  EXPECT_EQ(follower.wait(), 0);
+  EXPECT_TRUE(services.stop());
+
+  // The late joiner (--once --json) gets the current state at once.
   const std::string out = read_file(dir + "/late.json");
   EXPECT_NE(out.find("\"event\":\"vehicle_fault_state\""), std::string::npos) << out;
   EXPECT_NE(out.find("\"health\":\"DEGRADED\""), std::string::npos) << out;
-  EXPECT_NE(out.find("\"type\":\"SENSOR_STUCK\""), std::string::npos) << out;
+  EXPECT_NE(out.find(listed), std::string::npos) << listed << " not in " << out;
   for (const auto& c : kCorners) EXPECT_NE(out.find("\"corner\":\"" + c + "\",\"t_s\""), std::string::npos) << c;
-  EXPECT_EQ(sim.wait(), 0);
-  EXPECT_TRUE(services.stop());
+  // The same in the terminal view: the fault's code, corner and type, the
+  // corner in fail-safe.
+  const std::string text = read_file(dir + "/late.txt");
+  EXPECT_NE(text.find("DEGRADED"), std::string::npos) << text;
+  EXPECT_NE(text.find(std::to_string((corner_index + 1) * 100 + injected.type())), std::string::npos) << text;
+  EXPECT_NE(text.find(type), std::string::npos) << text;
+  // The follower saw the vehicle healthy first, then the fault appear after
+  // its injection, within the detection time the report gives.
+  const std::string stream = read_file(dir + "/follow.json");
+  EXPECT_NE(stream.find("\"health\":\"OK\""), std::string::npos) << "never healthy before the fault";
+  report::RunReport rt;
+  sim::read_json(dir + "/rt.json", rt);
+  ASSERT_EQ(rt.faults_size(), 1);
+  ASSERT_TRUE(rt.faults(0).has_detected_at_s());
+  const double listed_at = first_listing(stream, listed);
+  ASSERT_FALSE(std::isnan(listed_at)) << listed << " never in the --json stream";
+  EXPECT_GE(listed_at, injected.start_s());
+  EXPECT_LE(listed_at, rt.faults(0).detected_at_s() + 0.5);
+  std::printf("monitor: %s %s injected at %.3f s, detected at %.3f s (report), first in the --json stream at %.3f s\n",
+              injected.corner().c_str(), type.c_str(), injected.start_s(), rt.faults(0).detected_at_s(), listed_at);
 }
 
 // ---------------------------------------------------------------------------
