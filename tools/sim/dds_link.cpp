@@ -54,7 +54,10 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
       seen_names_.insert(name);
     } else {
       seen_names_.erase(name);
-      spdlog::info("sim: participant '{}' left (or its lease ran out)", name);
+      // Services only: a monitor joins and leaves as it likes.
+      if (name.rfind("suspension-corner", 0) == 0 || name.rfind("suspension-supervisor", 0) == 0) {
+        spdlog::info("sim: participant '{}' left (or its lease ran out)", name);
+      }
     }
   };
   participant_ = std::make_unique<dds::Participant>(participant_options);

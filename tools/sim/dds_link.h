@@ -66,6 +66,10 @@ class DdsLink final : public ServiceLink {
 
   // Loop timing and bad input, for the report.
   report::LoopReport loop_report() const;
+  // Share of the commands so far that came within their sample period (cheap).
+  double within_period_share() const {
+    return published_ == 0 ? 0.0 : static_cast<double>(within_period_) / static_cast<double>(published_);
+  }
 
  private:
   int corner_of(const std::string& id) const;

@@ -198,14 +198,27 @@ int run(const Args& args) {
     options.trace_path = args.trace;
     options.trace_every = args.trace_every;
     options.config_name = args.config;
-    if (show_progress) {
-      options.progress = [](double t, double duration) {
-        std::fprintf(stderr, "\r  %6.1f / %.1f s", t, duration);
-        if (t >= duration) std::fprintf(stderr, "\n");
-      };
-    }
     std::unique_ptr<DdsLink> link;
     DdsLink* dds_link = nullptr;
+    if (show_progress) {
+      // One live line: vehicle time, each corner's mode as its CornerState
+      // says, and over DDS the share of commands in time.
+      options.progress = [&dds_link, &vehicle](const Simulation& s) {
+        std::string line;
+        for (int i = 0; i < vehicle.value.corner_size(); ++i) {
+          const auto& state = s.services().state(i);
+          const char* mode = !state                                           ? "-"
+                             : state->mode == corner::ActuatorMode::kFailSafe ? "FAIL-SAFE"
+                             : state->mode == corner::ActuatorMode::kPassive  ? "passive"
+                             : state->supervisor_lost                         ? "local"
+                                                                              : "ok";
+          line += "  " + vehicle.value.corner(i).id() + " " + mode;
+        }
+        if (dds_link != nullptr) line += "  in time " + std::to_string(std::lround(100 * dds_link->within_period_share())) + " %";
+        std::fprintf(stderr, "\r  %6.1f / %.1f s%s   ", s.time_s(), s.duration_s(), line.c_str());
+        if (s.time_s() >= s.duration_s()) std::fprintf(stderr, "\n");
+      };
+    }
     if (args.dds) {
       DdsLinkOptions dds_options;
       dds_options.clock = args.clock;

@@ -317,7 +317,7 @@ bool Simulation::step() {
   drive_.step(dt_s_);
   ++sample_;
   if (options_.progress && sample_ % static_cast<std::uint64_t>(vehicle_.sample_rate_hz()) == 0) {
-    options_.progress(time_s(), scenario_.duration_s());
+    options_.progress(*this);
   }
   return true;
 }

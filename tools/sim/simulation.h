@@ -33,8 +33,8 @@ struct SimOptions {
   std::optional<double> passive_damping_nspm;
   std::string trace_path;  // CSV time series of truth and sensors; empty: none
   int trace_every = 1;     // write every n-th sample
-  // Called about once per simulated second with (time, duration).
-  std::function<void(double, double)> progress;
+  // Called about once per simulated second, after the sample.
+  std::function<void(const class Simulation&)> progress;
   std::string config_name, scenario_name;  // for the report
 };
 
@@ -53,6 +53,9 @@ class Simulation {
   report::RunReport report() const;
 
   double time_s() const { return static_cast<double>(sample_) * dt_s_; }
+  double duration_s() const { return scenario_.duration_s(); }
+  // The services as the vehicle sees them (their newest states).
+  const ServiceLink& services() const { return *link_; }
   const dynamics::FullCar& car() const { return car_; }
   const dynamics::DriveProfile& drive() const { return drive_; }
   // What each corner was given at the last sample, and whether it was
