@@ -65,7 +65,8 @@ bool is_ipv4_address(std::string_view text) {
   return false;
 }
 
-ExpandedProfile expand_profile(std::string_view text, const std::string& source, const ProfileEnvironment& environment) {
+ExpandedProfile expand_profile(std::string_view text, const std::string& source,
+                               const ProfileEnvironment& environment) {
   ExpandedProfile out;
   out.xml.reserve(text.size());
   int line = 1;

@@ -18,8 +18,8 @@
 namespace suspension::node {
 
 struct ReadersToMatch {
-  std::string what;                // e.g. "DamperCommand (the vehicle)"
-  std::function<int()> matched;    // the writer's matched readers now
+  std::string what;              // e.g. "DamperCommand (the vehicle)"
+  std::function<int()> matched;  // the writer's matched readers now
   int needed = 1;
 };
 

@@ -70,6 +70,15 @@ bool wait_until(const std::function<bool()>& condition, std::chrono::millisecond
   return condition();
 }
 
+// The threads of a running child, for a test that finds it silent (gdb,
+// where installed; written to `path` too).
+std::string stacks_of(ChildProcess& child, const std::string& path) {
+  if (!child.alive() || !std::filesystem::exists("/usr/bin/gdb")) return "(no gdb, or not running)\n";
+  ChildProcess gdb({"/usr/bin/gdb", "-p", std::to_string(child.pid()), "-batch", "-ex", "thread apply all bt"}, path);
+  gdb.wait();
+  return read_file(path);
+}
+
 // Every service of the sedan as a process, logs in `dir`.
 class Services {
  public:
@@ -326,7 +335,8 @@ TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimate
   services.corner("FL").kill(SIGKILL);
   services.corner("FL").wait();
   ASSERT_TRUE(wait_until([&] { return monitor.status("FL") && !monitor.status("FL")->alive(); }, 3s))
-      << "the supervisor never reported FL lost";
+      << "the supervisor never reported FL lost; its threads then:\n"
+      << stacks_of(services.supervisor(), dir + "/supervisor_stacks.txt") << read_file(dir + "/supervisor.log");
   const double lost_after_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
   // Liveliness lease of the profile (1 s) plus 50 ms.
   EXPECT_LE(lost_after_ms, 1050.0);

@@ -31,8 +31,10 @@ TEST(ProfileText, VariablesAndDefaultsAreFilledIn) {
 }
 
 TEST(ProfileText, InterfaceVariablesTakeANameOrAnAddress) {
-  const auto env = fake({{"SUSPENSION_DDS_INTERFACE", "ecu0"}, {"OTHER_INTERFACE", "10.0.0.7"}}, {{"ecu0", "10.23.0.11"}});
-  const auto out = expand_profile("${SUSPENSION_DDS_INTERFACE} ${OTHER_INTERFACE} ${NOT_INTERFACE_X:-ecu0}", "p.xml", env);
+  const auto env =
+      fake({{"SUSPENSION_DDS_INTERFACE", "ecu0"}, {"OTHER_INTERFACE", "10.0.0.7"}}, {{"ecu0", "10.23.0.11"}});
+  const auto out =
+      expand_profile("${SUSPENSION_DDS_INTERFACE} ${OTHER_INTERFACE} ${NOT_INTERFACE_X:-ecu0}", "p.xml", env);
   ASSERT_TRUE(out.ok()) << out.error;
   // Only a *_INTERFACE variable is resolved; a default is a value like any other.
   EXPECT_EQ(out.xml, "10.23.0.11 10.0.0.7 ecu0");
@@ -63,8 +65,10 @@ TEST(ProfileText, TheHostsLoopbackResolves) {
 }
 
 TEST(ProfileText, Ipv4AddressesAreRecognised) {
-  for (const char* good : {"0.0.0.0", "10.23.0.11", "255.255.255.255", "127.0.0.1"}) EXPECT_TRUE(is_ipv4_address(good)) << good;
-  for (const char* bad : {"", "ecu0", "1.2.3", "1.2.3.4.5", "256.1.1.1", "1..2.3", "1.2.3.4.", "1234.1.1.1", "a.b.c.d"}) {
+  for (const char* good : {"0.0.0.0", "10.23.0.11", "255.255.255.255", "127.0.0.1"})
+    EXPECT_TRUE(is_ipv4_address(good)) << good;
+  for (const char* bad :
+       {"", "ecu0", "1.2.3", "1.2.3.4.5", "256.1.1.1", "1..2.3", "1.2.3.4.", "1234.1.1.1", "a.b.c.d"}) {
     EXPECT_FALSE(is_ipv4_address(bad)) << bad;
   }
 }

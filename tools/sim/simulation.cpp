@@ -138,6 +138,16 @@ void fill_parameters(const std::optional<corner::CornerStateOut>& state, const c
   truth->set_spring_stiffness_npm(car.corner(i).spring_stiffness_npm);
 }
 
+void fill_diagnosis_settings(const config::VehicleConfig& vehicle, report::DiagnosisSettings& out) {
+  const auto& d = vehicle.diagnosis();
+  out.set_enabled(d.enabled());
+  out.set_learn_period_s(d.learn_period_s());
+  out.set_threshold_sigma(d.threshold_sigma());
+  out.set_confirm_time_s(d.confirm_time_s());
+  out.set_heal_time_s(d.heal_time_s());
+  out.set_stuck_samples(d.stuck_samples());
+}
+
 void fill_controller_settings(const config::VehicleConfig& vehicle, report::ControllerSettings& out) {
   const auto& c = vehicle.controller();
   out.set_kind(config::ControllerConfig::Kind_Name(c.kind()));
@@ -347,6 +357,7 @@ report::RunReport Simulation::report() const {
   r.set_controller(config::ControllerConfig::Kind_Name(cc.kind()));
   r.set_passive_damping_nspm(cc.passive_damping_nspm());
   fill_controller_settings(vehicle_, *r.mutable_controller_settings());
+  fill_diagnosis_settings(vehicle_, *r.mutable_diagnosis_settings());
   double comfort_sq = 0, safety_sq = 0;
   std::uint64_t count = 0;
   const std::vector<double> sprung_masses = car_.static_sprung_masses_kg();

@@ -36,20 +36,28 @@ namespace {
 
 const char* health_name(suspension::Health h) {
   switch (h) {
-    case suspension::HEALTH_OK: return "OK";
-    case suspension::HEALTH_DEGRADED: return "DEGRADED";
-    case suspension::HEALTH_FAIL_SAFE: return "FAIL_SAFE";
-    case suspension::HEALTH_LOST: return "LOST";
+    case suspension::HEALTH_OK:
+      return "OK";
+    case suspension::HEALTH_DEGRADED:
+      return "DEGRADED";
+    case suspension::HEALTH_FAIL_SAFE:
+      return "FAIL_SAFE";
+    case suspension::HEALTH_LOST:
+      return "LOST";
   }
   return "?";
 }
 
 const char* status_name(suspension::FaultStatus s) {
   switch (s) {
-    case suspension::FAULT_SUSPECTED: return "suspected";
-    case suspension::FAULT_CONFIRMED: return "confirmed";
-    case suspension::FAULT_LATCHED: return "latched";
-    case suspension::FAULT_HEALED: return "healed";
+    case suspension::FAULT_SUSPECTED:
+      return "suspected";
+    case suspension::FAULT_CONFIRMED:
+      return "confirmed";
+    case suspension::FAULT_LATCHED:
+      return "latched";
+    case suspension::FAULT_HEALED:
+      return "healed";
   }
   return "?";
 }
@@ -85,12 +93,17 @@ int main(int argc, char** argv) {
   bool publish_motion = false;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
-    if (flag == "--publish-motion") publish_motion = true;
-    else if (flag == "--profile" && i + 1 < argc) profile = argv[++i];
-    else if (flag == "--domain" && i + 1 < argc) domain = std::atoi(argv[++i]);
-    else if (flag == "--seconds" && i + 1 < argc) seconds = std::atof(argv[++i]);
+    if (flag == "--publish-motion")
+      publish_motion = true;
+    else if (flag == "--profile" && i + 1 < argc)
+      profile = argv[++i];
+    else if (flag == "--domain" && i + 1 < argc)
+      domain = std::atoi(argv[++i]);
+    else if (flag == "--seconds" && i + 1 < argc)
+      seconds = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: suspension-domain-example --profile FILE [--domain N] [--seconds S] [--publish-motion]\n");
+      std::fprintf(stderr,
+                   "usage: suspension-domain-example --profile FILE [--domain N] [--seconds S] [--publish-motion]\n");
       return 2;
     }
   }
@@ -112,8 +125,9 @@ int main(int argc, char** argv) {
   // default configuration (1 kHz samples, 100 Hz supervisor).
   const suspension::dds::TopicTiming timing;
   fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-  fdds::DataReader* health = subscriber->create_datareader(
-      make_topic<suspension::VehicleFaultState>(participant), Topic<suspension::VehicleFaultState>::qos(timing).reader_qos());
+  fdds::DataReader* health =
+      subscriber->create_datareader(make_topic<suspension::VehicleFaultState>(participant),
+                                    Topic<suspension::VehicleFaultState>::qos(timing).reader_qos());
   fdds::DataWriter* motion = nullptr;
   if (publish_motion) {
     fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
