@@ -82,8 +82,9 @@ eprosima::fastdds::dds::DataWriterQos TopicQos::writer_qos() const {
     // exchange for up to half a second (FASTDDS-NOTES.md).
     qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(100));
   } else if (lossless) {
-    // A lockstep loop waits for the lost sample: repair within 10 ms.
-    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(10));
+    // A lockstep loop waits for the lost sample: repair within 50 ms (a
+    // writer writing every sample piggybacks heartbeats anyway).
+    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(50));
   }
   return qos;
 }

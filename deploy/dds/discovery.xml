@@ -18,6 +18,11 @@
   1 s to match with the default period, 0.7 s with 100 ms). UDPv4 only, nothing multicast; data flows directly
   between the clients once they know each other.
 
+  Participant lease 3 s, announced every 500 ms: with 1 s (local.xml's) the
+  lease ran out now and then in the emulated ECUs on this loaded 2-core
+  machine (the participant dropped and re-found, its samples in between
+  lost). A dead corner is found by its per-instance deadlines (10 state
+  periods) long before; the lease is the backstop.
   Loopback is whitelisted too, for processes on one ECU: without it the
   supervisor never met the discovery server on its own ECU (tools/multi-ecu;
   Fast DDS reaches a peer at one of the host's own addresses through
@@ -63,11 +68,11 @@
               <nanosec>100000000</nanosec>
             </clientAnnouncementPeriod>
             <leaseDuration>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseDuration>
             <leaseAnnouncement>
               <sec>0</sec>
-              <nanosec>250000000</nanosec>
+              <nanosec>500000000</nanosec>
             </leaseAnnouncement>
           </discovery_config>
           <metatrafficUnicastLocatorList>

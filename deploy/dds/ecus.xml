@@ -19,7 +19,11 @@
   work, and Fast DDS would offer it to a peer it believes on the same host.
   Nothing is multicast (a metatraffic unicast locator is given), so
   discovery never reaches a network the plan does not name.
-  Participant lease 1 s, announced every 250 ms, as on one host.
+  Participant lease 3 s, announced every 500 ms: with 1 s (local.xml's) the
+  lease ran out now and then in the emulated ECUs on this loaded 2-core
+  machine (the participant dropped and re-found, its samples in between
+  lost). A dead corner is found by its per-instance deadlines (10 state
+  periods) long before; the lease is the backstop.
 
   Loopback is whitelisted too, for processes on one ECU: without it the
   supervisor never met the discovery server on its own ECU (tools/multi-ecu;
@@ -50,11 +54,11 @@
         <builtin>
           <discovery_config>
             <leaseDuration>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseDuration>
             <leaseAnnouncement>
               <sec>0</sec>
-              <nanosec>250000000</nanosec>
+              <nanosec>500000000</nanosec>
             </leaseAnnouncement>
             <initialAnnouncements>
               <count>5</count>
