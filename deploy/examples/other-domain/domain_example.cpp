@@ -6,6 +6,10 @@
 //
 //   suspension-domain-example --profile FILE [--domain N] [--seconds S] [--publish-motion]
 //
+// The profile is read by Fast DDS as it is: local.xml works directly; the
+// ECU profiles (ecus.xml, discovery.xml) take ${VAR}s the suspension's own
+// processes fill in, so expand them first (e.g. `envsubst`).
+//
 // Prints the vehicle's health and every active fault as they arrive (a late
 // joiner gets the current state at once: the fault topics are transient
 // local), and with --publish-motion how many suspension readers its
