@@ -4,7 +4,11 @@ add_test(NAME sim_cli COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh" $<TA
 set_tests_properties(sim_cli PROPERTIES LABELS cli TIMEOUT 120)
 
 # Another domain's code built against the installed package, talking to the
-# installed services (a real install into a temporary prefix).
+# installed services (a real install into a temporary prefix). Not under the
+# sanitizers: the installed libraries are instrumented and the example is
+# not, and both this and the demo are real-time runs the sanitized binaries
+# cannot keep (as the kill tests, tests/integration).
+if(NOT SUSPENSION_SANITIZE)
 suspension_dds_test(other_domain_package
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/other_domain_test.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}"
           "${CMAKE_CURRENT_BINARY_DIR}/other_domain"
@@ -19,3 +23,4 @@ suspension_dds_test(demo
           "${CMAKE_CURRENT_BINARY_DIR}/demo"
   TIMEOUT 300)
 set_tests_properties(demo PROPERTIES RUN_SERIAL TRUE)
+endif()

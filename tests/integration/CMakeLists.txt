@@ -23,7 +23,6 @@ suspension_warnings(distributed_test)
 add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim suspension-monitor)
 set(distributed_cases LockstepRunReproducesTheInProcessRun
                       BadInputOnTheWireIsRefusedCountedAndBecomesAFault
-                      MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState
                       MultiEcuUnicastLockstepRunEqualsTheSingleHostRun
                       MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun)
 # The two whose checks are real-time deadlines (a lost corner within the
@@ -31,8 +30,11 @@ set(distributed_cases LockstepRunReproducesTheInProcessRun
 # the sanitized binaries cannot keep on two cores (measured: the corners fall
 # back to local control for lack of timely supervisor demands). Under the
 # sanitizers the other three still run every process sanitized.
+# The monitor's real-time run likewise (measured under ASan: the vehicle at
+# 9.4 s of its 16 s after 13 s of wall clock, every corner with sample gaps).
 if(NOT SUSPENSION_SANITIZE)
-  list(APPEND distributed_cases KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
+  list(APPEND distributed_cases MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState
+                                KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
                                 KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack)
 endif()
 foreach(case IN LISTS distributed_cases)
