@@ -64,7 +64,8 @@ for case in interrupt crash; do
     > "$work/$case.out" 2>&1 &
   demo=$!
   set +m
-  for _ in $(seq 100); do [ -s "$out/corner_FR.log" ] || [ -e "$out/FR.snapshot" ] || pgrep -f -- "$out/FR.snapshot" >/dev/null && break; sleep 0.1; done
+  # Until the FR corner runs (its command line names its snapshot).
+  for _ in $(seq 100); do pgrep -f -- "$out/FR.snapshot" >/dev/null && break; sleep 0.1; done
   sleep 2
   if [ "$case" = interrupt ]; then
     kill -INT -- "-$demo"       # what Ctrl-C does: the whole process group
