@@ -10,7 +10,6 @@
 
 #include <spdlog/spdlog.h>
 
-
 namespace {
 
 constexpr const char* kUsage =
@@ -24,24 +23,28 @@ int main(int argc, char** argv) {
   using namespace suspension;
   std::string corner_id;
   corner::CornerNodeOptions options;
-  const auto common = node::parse_common(argc, argv, "suspension-corner", kUsage, [&](const std::string& flag, const std::string& value) {
-    if (flag == "--corner") corner_id = value;
-    else if (flag == "--snapshot") options.snapshot_path = value;
-    else if (flag == "--snapshot-period") {
-      try {
-        options.snapshot_period_s = std::stod(value);
-      } catch (const std::exception&) {
-        options.snapshot_period_s = -1;
-      }
-      if (!(options.snapshot_period_s > 0)) {
-        std::fprintf(stderr, "suspension-corner: --snapshot-period needs a positive number of seconds, got '%s'\n", value.c_str());
-        std::exit(2);
-      }
-    } else {
-      return false;
-    }
-    return true;
-  });
+  const auto common = node::parse_common(
+      argc, argv, "suspension-corner", kUsage, [&](const std::string& flag, const std::string& value) {
+        if (flag == "--corner")
+          corner_id = value;
+        else if (flag == "--snapshot")
+          options.snapshot_path = value;
+        else if (flag == "--snapshot-period") {
+          try {
+            options.snapshot_period_s = std::stod(value);
+          } catch (const std::exception&) {
+            options.snapshot_period_s = -1;
+          }
+          if (!(options.snapshot_period_s > 0)) {
+            std::fprintf(stderr, "suspension-corner: --snapshot-period needs a positive number of seconds, got '%s'\n",
+                         value.c_str());
+            std::exit(2);
+          }
+        } else {
+          return false;
+        }
+        return true;
+      });
   if (corner_id.empty()) {
     std::fprintf(stderr, "suspension-corner: --corner is required\n%s", kUsage);
     return 2;
@@ -62,7 +65,8 @@ int main(int argc, char** argv) {
   options.clock = common.clock;
   node::install_stop_handlers();
   try {
-    suspension::dds::Participant participant(node::participant_options(common, *vehicle, "suspension-corner-" + corner_id));
+    suspension::dds::Participant participant(
+        node::participant_options(common, *vehicle, "suspension-corner-" + corner_id));
     corner::CornerNode corner_node(*vehicle, index, participant, options);
     corner_node.run(node::stop_flag());
   } catch (const std::exception& error) {

@@ -15,7 +15,9 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
+extern "C" void on_stop_signal(int) {
+  g_stop.store(true);
+}
 
 [[noreturn]] void usage_error(const std::string& program, const std::string& usage, const std::string& message) {
   std::cerr << program << ": " << message << "\n" << usage;
@@ -61,9 +63,12 @@ CommonOptions parse_common(int argc, char** argv, const std::string& program, co
       if (!log::parse_level(value)) usage_error(program, usage, "unknown log level '" + value + "'");
       o.log_level = value;
     } else if (flag == "--clock") {
-      if (value == "realtime") o.clock = Clock::kRealtime;
-      else if (value == "lockstep") o.clock = Clock::kLockstep;
-      else usage_error(program, usage, "--clock is realtime or lockstep, got '" + value + "'");
+      if (value == "realtime")
+        o.clock = Clock::kRealtime;
+      else if (value == "lockstep")
+        o.clock = Clock::kLockstep;
+      else
+        usage_error(program, usage, "--clock is realtime or lockstep, got '" + value + "'");
     } else if (!own(flag, value)) {
       usage_error(program, usage, "unknown option '" + flag + "'");
     }
@@ -110,14 +115,20 @@ dds::ParticipantOptions participant_options(const CommonOptions& options, const 
   return p;
 }
 
-const std::atomic<bool>& stop_flag() { return g_stop; }
+const std::atomic<bool>& stop_flag() {
+  return g_stop;
+}
 
 void install_stop_handlers() {
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 }
 
-bool stop_requested() { return g_stop.load(); }
-void request_stop() { g_stop.store(true); }
+bool stop_requested() {
+  return g_stop.load();
+}
+void request_stop() {
+  g_stop.store(true);
+}
 
 }  // namespace suspension::node

@@ -22,9 +22,9 @@ enum class Clock { kRealtime, kLockstep };
 
 struct CommonOptions {
   std::string config;
-  std::vector<std::string> sets;         // --set path=value on the vehicle config
-  std::string dds_profile;               // empty: the config's, else deploy/dds/local.xml
-  std::optional<std::uint32_t> domain;   // empty: the config's
+  std::vector<std::string> sets;        // --set path=value on the vehicle config
+  std::string dds_profile;              // empty: the config's, else deploy/dds/local.xml
+  std::optional<std::uint32_t> domain;  // empty: the config's
   std::string log_level = "info";
   Clock clock = Clock::kRealtime;
 };
@@ -56,7 +56,9 @@ dds::ParticipantOptions participant_options(const CommonOptions& options, const 
 
 // For input a sender can flood us with: log the first occurrence and then
 // every 1000th (each one is counted anyway).
-inline bool worth_logging(std::uint64_t count) { return count == 1 || count % 1000 == 0; }
+inline bool worth_logging(std::uint64_t count) {
+  return count == 1 || count % 1000 == 0;
+}
 
 void install_stop_handlers();
 bool stop_requested();

@@ -79,12 +79,12 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   commands_ = std::make_unique<dds::TopicReader<DamperCommand>>(
       *participant_, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(timing).with_depth(16),
       dds::ReaderEvents<DamperCommand>::waking(wake(commands_ready_)));
-  states_reader_ = std::make_unique<dds::TopicReader<CornerState>>(*participant_, dds::Topic<CornerState>::name,
-                                                                   dds::Topic<CornerState>::qos(timing),
-                                                                   dds::ReaderEvents<CornerState>::waking(wake(states_ready_)));
-  faults_reader_ = std::make_unique<dds::TopicReader<CornerFault>>(*participant_, dds::Topic<CornerFault>::name,
-                                                                   dds::Topic<CornerFault>::qos(timing),
-                                                                   dds::ReaderEvents<CornerFault>::waking(wake(faults_ready_)));
+  states_reader_ = std::make_unique<dds::TopicReader<CornerState>>(
+      *participant_, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(timing),
+      dds::ReaderEvents<CornerState>::waking(wake(states_ready_)));
+  faults_reader_ = std::make_unique<dds::TopicReader<CornerFault>>(
+      *participant_, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(timing),
+      dds::ReaderEvents<CornerFault>::waking(wake(faults_ready_)));
   supervisor_ = std::make_unique<dds::TopicReader<SupervisorCommand>>(
       *participant_, dds::Topic<SupervisorCommand>::name, dds::Topic<SupervisorCommand>::qos(timing).with_depth(8),
       dds::ReaderEvents<SupervisorCommand>::waking(wake(supervisor_ready_)), "*");
@@ -137,64 +137,68 @@ void DdsLink::wait_for_services() {
 void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<CommandSlot>& commands,
                     clock::time_point published_at) {
   const auto now = clock::now();
-  if (commands_ready_.exchange(false)) commands_->take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
-    const int i = corner_of(c.corner_id().to_string());
-    corner::ActuatorCommand command;
-    std::string why;
-    if (i >= 0 && meta.writer != command_writers_[static_cast<std::size_t>(i)]) {
-      // A (re)started corner service: its own counter.
-      command_writers_[static_cast<std::size_t>(i)] = meta.writer;
-      last_command_counter_[static_cast<std::size_t>(i)] = 0;
-    }
-    if (i < 0) {
-      why = "unknown corner '" + c.corner_id().to_string() + "'";
-    } else if (c.counter() <= last_command_counter_[static_cast<std::size_t>(i)]) {
-      why = "counter " + std::to_string(c.counter()) + " repeated or old";
-    } else if (!messages::from_wire(c, command, why)) {
-    } else if (c.answers_sequence() > sequence) {
-      why = "answers sample " + std::to_string(c.answers_sequence()) + ", never sent";
-    }
-    if (!why.empty()) {
-      if (node::worth_logging(++rejected_)) spdlog::warn("sim: DamperCommand refused: {}", why);
-      return;
-    }
-    const auto k = static_cast<std::size_t>(i);
-    last_command_counter_[k] = c.counter();
-    if (c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns) {
-      ++late_;  // its sample's period is over: the actuator already moved on
-      return;
-    }
-    if (commands[k].received) {
-      ++stale_;
-      return;
-    }
-    commands[k].received = true;
-    commands[k].command = command;
-    ++answered_;
-    // From the middleware's reception time where it has one (the sample
-    // may wait in the reader until this thread looks), else from now.
-    const std::int64_t published_ns = system_ns(published_at);
-    const double latency_us = meta.reception_timestamp_ns > published_ns
-                                  ? static_cast<double>(meta.reception_timestamp_ns - published_ns) * 1e-3
-                                  : std::chrono::duration<double, std::micro>(now - published_at).count();
-    latencies_us_.push_back(latency_us);
-    if (latency_us * 1e3 <= static_cast<double>(period_.count())) ++within_period_;
-  });
-  if (states_ready_.exchange(false)) states_reader_->take([&](const CornerState& s, const dds::SampleMeta&) {
-    const int i = corner_of(s.corner_id().to_string());
-    if (i >= 0) states_[static_cast<std::size_t>(i)] = messages::from_wire(s);
-  });
-  if (faults_ready_.exchange(false)) faults_reader_->take([&](const CornerFault& f, const dds::SampleMeta&) {
-    const int i = corner_of(f.corner_id().to_string());
-    if (i < 0) return;
-    auto& last = last_fault_counter_[static_cast<std::size_t>(i)];
-    if (f.counter() < last) return;
-    last = f.counter();
-    fault_reports_.emplace_back(i, messages::from_wire(f));
-  });
-  if (supervisor_ready_.exchange(false)) supervisor_->take([&](const SupervisorCommand& c, const dds::SampleMeta&) {
-    if (c.sample_time_ns() == supervisor_tick_ns_) ++supervisor_answers_;
-  });
+  if (commands_ready_.exchange(false))
+    commands_->take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
+      const int i = corner_of(c.corner_id().to_string());
+      corner::ActuatorCommand command;
+      std::string why;
+      if (i >= 0 && meta.writer != command_writers_[static_cast<std::size_t>(i)]) {
+        // A (re)started corner service: its own counter.
+        command_writers_[static_cast<std::size_t>(i)] = meta.writer;
+        last_command_counter_[static_cast<std::size_t>(i)] = 0;
+      }
+      if (i < 0) {
+        why = "unknown corner '" + c.corner_id().to_string() + "'";
+      } else if (c.counter() <= last_command_counter_[static_cast<std::size_t>(i)]) {
+        why = "counter " + std::to_string(c.counter()) + " repeated or old";
+      } else if (!messages::from_wire(c, command, why)) {
+      } else if (c.answers_sequence() > sequence) {
+        why = "answers sample " + std::to_string(c.answers_sequence()) + ", never sent";
+      }
+      if (!why.empty()) {
+        if (node::worth_logging(++rejected_)) spdlog::warn("sim: DamperCommand refused: {}", why);
+        return;
+      }
+      const auto k = static_cast<std::size_t>(i);
+      last_command_counter_[k] = c.counter();
+      if (c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns) {
+        ++late_;  // its sample's period is over: the actuator already moved on
+        return;
+      }
+      if (commands[k].received) {
+        ++stale_;
+        return;
+      }
+      commands[k].received = true;
+      commands[k].command = command;
+      ++answered_;
+      // From the middleware's reception time where it has one (the sample
+      // may wait in the reader until this thread looks), else from now.
+      const std::int64_t published_ns = system_ns(published_at);
+      const double latency_us = meta.reception_timestamp_ns > published_ns
+                                    ? static_cast<double>(meta.reception_timestamp_ns - published_ns) * 1e-3
+                                    : std::chrono::duration<double, std::micro>(now - published_at).count();
+      latencies_us_.push_back(latency_us);
+      if (latency_us * 1e3 <= static_cast<double>(period_.count())) ++within_period_;
+    });
+  if (states_ready_.exchange(false))
+    states_reader_->take([&](const CornerState& s, const dds::SampleMeta&) {
+      const int i = corner_of(s.corner_id().to_string());
+      if (i >= 0) states_[static_cast<std::size_t>(i)] = messages::from_wire(s);
+    });
+  if (faults_ready_.exchange(false))
+    faults_reader_->take([&](const CornerFault& f, const dds::SampleMeta&) {
+      const int i = corner_of(f.corner_id().to_string());
+      if (i < 0) return;
+      auto& last = last_fault_counter_[static_cast<std::size_t>(i)];
+      if (f.counter() < last) return;
+      last = f.counter();
+      fault_reports_.emplace_back(i, messages::from_wire(f));
+    });
+  if (supervisor_ready_.exchange(false))
+    supervisor_->take([&](const SupervisorCommand& c, const dds::SampleMeta&) {
+      if (c.sample_time_ns() == supervisor_tick_ns_) ++supervisor_answers_;
+    });
 }
 
 bool DdsLink::all_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands,
@@ -270,7 +274,8 @@ void DdsLink::take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFau
 
 void DdsLink::finish() {
   // The last state and every fault report it refers to.
-  const std::uint64_t state_every = config::samples_per_period(vehicle_.sample_rate_hz(), vehicle_.dds().corner_state_rate_hz());
+  const std::uint64_t state_every =
+      config::samples_per_period(vehicle_.sample_rate_hz(), vehicle_.dds().corner_state_rate_hz());
   const std::uint64_t due = (last_sequence_ / state_every) * state_every;
   const auto give_up = clock::now() + std::chrono::seconds(2);
   std::vector<CommandSlot> ignored(corner_ids_.size());
@@ -278,7 +283,8 @@ void DdsLink::finish() {
     drain(last_sequence_, last_time_ns_, ignored, clock::now());
     bool complete = true;
     for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
-      if (!states_[i] || states_[i]->sequence < due || states_[i]->fault_counter > last_fault_counter_[i]) complete = false;
+      if (!states_[i] || states_[i]->sequence < due || states_[i]->fault_counter > last_fault_counter_[i])
+        complete = false;
     }
     if (complete) return;
     wakeup_.wait_for(std::chrono::milliseconds(10));

@@ -30,8 +30,8 @@
 #include <chrono>
 #include <memory>
 #include <mutex>
-#include <set>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -102,7 +102,7 @@ class DdsLink final : public ServiceLink {
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<std::uint64_t> last_command_counter_;
   std::vector<eprosima::fastrtps::rtps::GUID_t> command_writers_;
-  int supervisor_answers_ = 0;              // commands of the current tick
+  int supervisor_answers_ = 0;  // commands of the current tick
   std::int64_t supervisor_tick_ns_ = -1;
   std::uint64_t motion_counter_ = 0;
   std::uint64_t last_sequence_ = 0;

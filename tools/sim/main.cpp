@@ -15,12 +15,12 @@
 #include "sim/report_json.h"
 #include "sim/simulation.h"
 
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace suspension::sim {
@@ -92,33 +92,51 @@ Args parse(int argc, char** argv) {
     }
     if (i + 1 >= argc) usage_error(flag + " needs a value");
     const std::string value = argv[++i];
-    if (flag == "--config") args.config = value;
-    else if (flag == "--scenario") args.scenario = value;
-    else if (flag == "--report") args.report = value;
-    else if (flag == "--trace") args.trace = value;
-    else if (flag == "--trace-every") args.trace_every = to_int(flag, value);
-    else if (flag == "--points") args.points = to_int(flag, value);
-    else if (flag == "--set") args.sets.push_back(value);
-    else if (flag == "--scenario-set") args.scenario_sets.push_back(value);
-    else if (flag == "--duration") args.scenario_sets.push_back("duration_s=" + value);
-    else if (flag == "--seed") args.scenario_sets.push_back("seed=" + value);
-    else if (flag == "--log-level") args.log_level = value;
-    else if (flag == "--controller") args.sets.push_back("controller.kind=" + value);
-    else if (flag == "--passive-curve") args.passive_curve = value;
+    if (flag == "--config")
+      args.config = value;
+    else if (flag == "--scenario")
+      args.scenario = value;
+    else if (flag == "--report")
+      args.report = value;
+    else if (flag == "--trace")
+      args.trace = value;
+    else if (flag == "--trace-every")
+      args.trace_every = to_int(flag, value);
+    else if (flag == "--points")
+      args.points = to_int(flag, value);
+    else if (flag == "--set")
+      args.sets.push_back(value);
+    else if (flag == "--scenario-set")
+      args.scenario_sets.push_back(value);
+    else if (flag == "--duration")
+      args.scenario_sets.push_back("duration_s=" + value);
+    else if (flag == "--seed")
+      args.scenario_sets.push_back("seed=" + value);
+    else if (flag == "--log-level")
+      args.log_level = value;
+    else if (flag == "--controller")
+      args.sets.push_back("controller.kind=" + value);
+    else if (flag == "--passive-curve")
+      args.passive_curve = value;
     else if (flag == "--clock") {
-      if (value == "lockstep") args.clock = node::Clock::kLockstep;
-      else if (value == "realtime") args.clock = node::Clock::kRealtime;
-      else usage_error("--clock is lockstep or realtime, got '" + value + "'");
-    } else if (flag == "--dds-profile") args.dds_profile = value;
+      if (value == "lockstep")
+        args.clock = node::Clock::kLockstep;
+      else if (value == "realtime")
+        args.clock = node::Clock::kRealtime;
+      else
+        usage_error("--clock is lockstep or realtime, got '" + value + "'");
+    } else if (flag == "--dds-profile")
+      args.dds_profile = value;
     else if (flag == "--domain") {
       if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos || value.size() > 3 ||
           std::stoi(value) > 232) {
         usage_error("--domain needs a DDS domain id 0..232, got '" + value + "'");
       }
       args.domain = static_cast<std::uint32_t>(std::stoi(value));
-    }
-    else if (flag == "--discovery-timeout") args.discovery_timeout_s = to_int(flag, value);
-    else usage_error("unknown option '" + flag + "'");
+    } else if (flag == "--discovery-timeout")
+      args.discovery_timeout_s = to_int(flag, value);
+    else
+      usage_error("unknown option '" + flag + "'");
   }
   if (!log::parse_level(args.log_level)) usage_error("unknown log level '" + args.log_level + "'");
   if (args.config.empty()) usage_error("--config is required");
@@ -137,11 +155,12 @@ void print_summary(const report::RunReport& r) {
                  1000 * c.travel_rms_m(), 1000 * c.travel_max_m(), c.lift_off_s());
   }
   const auto& v = r.vehicle();
-  std::fprintf(stderr, "  %-8s %9.4f %9.4f   roll rms %.2f deg (max %.2f), pitch rms %.2f deg (max %.2f)\n",
-               "vehicle", v.comfort(), v.safety(), v.roll_rms_rad() * 57.2958, v.roll_max_rad() * 57.2958,
+  std::fprintf(stderr, "  %-8s %9.4f %9.4f   roll rms %.2f deg (max %.2f), pitch rms %.2f deg (max %.2f)\n", "vehicle",
+               v.comfort(), v.safety(), v.roll_rms_rad() * 57.2958, v.roll_max_rad() * 57.2958,
                v.pitch_rms_rad() * 57.2958, v.pitch_max_rad() * 57.2958);
   for (const auto& f : r.faults()) {
-    std::fprintf(stderr, "  fault %s at %s injected at %.3f s\n", f.type().c_str(), f.corner().c_str(), f.injected_at_s());
+    std::fprintf(stderr, "  fault %s at %s injected at %.3f s\n", f.type().c_str(), f.corner().c_str(),
+                 f.injected_at_s());
   }
 }
 
@@ -186,11 +205,13 @@ int run(const Args& args) {
                      p.safety());
       }
       if (result.has_controlled()) {
-        std::fprintf(stderr, "  %s: comfort %.4f, safety %.4f: comfort %+.1f %% at equal safety%s, safety %+.1f %% at equal comfort\n",
-                     result.controlled().controller().c_str(), result.controlled().comfort(),
-                     result.controlled().safety(), 100 * result.comfort_improvement_at_equal_safety(),
-                     result.safety_beyond_passive_curve() ? " (safer than any passive setting)" : "",
-                     100 * result.safety_improvement_at_equal_comfort());
+        std::fprintf(
+            stderr,
+            "  %s: comfort %.4f, safety %.4f: comfort %+.1f %% at equal safety%s, safety %+.1f %% at equal comfort\n",
+            result.controlled().controller().c_str(), result.controlled().comfort(), result.controlled().safety(),
+            100 * result.comfort_improvement_at_equal_safety(),
+            result.safety_beyond_passive_curve() ? " (safer than any passive setting)" : "",
+            100 * result.safety_improvement_at_equal_comfort());
       }
     }
   } else {
@@ -214,7 +235,8 @@ int run(const Args& args) {
                                                                               : "ok";
           line += "  " + vehicle.value.corner(i).id() + " " + mode;
         }
-        if (dds_link != nullptr) line += "  in time " + std::to_string(std::lround(100 * dds_link->within_period_share())) + " %";
+        if (dds_link != nullptr)
+          line += "  in time " + std::to_string(std::lround(100 * dds_link->within_period_share())) + " %";
         std::fprintf(stderr, "\r  %6.1f / %.1f s%s   ", s.time_s(), s.duration_s(), line.c_str());
         if (s.time_s() >= s.duration_s()) std::fprintf(stderr, "\n");
       };
@@ -235,8 +257,10 @@ int run(const Args& args) {
     }
     Simulation simulation(vehicle.value, scenario.value, options, std::move(link));
     result = simulation.run();
-    if (dds_link != nullptr) *result.mutable_loop() = dds_link->loop_report();
-    else result.mutable_loop()->set_transport("in-process");
+    if (dds_link != nullptr)
+      *result.mutable_loop() = dds_link->loop_report();
+    else
+      result.mutable_loop()->set_transport("in-process");
     if (!args.quiet) print_summary(result);
   }
   if (args.report.empty()) {
