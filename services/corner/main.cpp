@@ -1,12 +1,13 @@
 // suspension-corner: the corner service of one corner, over DDS.
 //   suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]
-//       [--log-level LEVEL] [--clock realtime|lockstep] [--snapshot FILE]
+//       [--log-level LEVEL] [--clock realtime|lockstep] [--rt-priority N] [--snapshot FILE]
 //       [--snapshot-period S] [--set path=value]...
 // Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
 
 #include "corner/node/corner_node.h"
 #include "log/logging.h"
 #include "node_support/node_options.h"
+#include "node_support/realtime.h"
 
 #include <spdlog/spdlog.h>
 
@@ -14,7 +15,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]\n"
-    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep]\n"
+    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep] [--rt-priority N]\n"
     "         [--snapshot FILE] [--snapshot-period S] [--set path=value]...\n";
 
 }  // namespace
@@ -64,6 +65,7 @@ int main(int argc, char** argv) {
   }
   options.clock = common.clock;
   node::install_stop_handlers();
+  node::enter_realtime(common.rt_priority, "suspension-corner");
   try {
     suspension::dds::Participant participant(
         node::participant_options(common, *vehicle, "suspension-corner-" + corner_id));

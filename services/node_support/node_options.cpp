@@ -2,6 +2,7 @@
 
 #include "config/vehicle_config.h"
 #include "log/logging.h"
+#include "node_support/realtime.h"
 
 #include <atomic>
 #include <cmath>
@@ -69,6 +70,10 @@ CommonOptions parse_common(int argc, char** argv, const std::string& program, co
         o.clock = Clock::kLockstep;
       else
         usage_error(program, usage, "--clock is realtime or lockstep, got '" + value + "'");
+    } else if (flag == "--rt-priority") {
+      if (!parse_rt_priority(value, o.rt_priority)) {
+        usage_error(program, usage, "--rt-priority needs 0 (off) or a SCHED_FIFO priority 1..99, got '" + value + "'");
+      }
     } else if (!own(flag, value)) {
       usage_error(program, usage, "unknown option '" + flag + "'");
     }

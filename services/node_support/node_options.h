@@ -1,7 +1,7 @@
 #pragma once
 // What every suspension process takes on its command line and how it stops:
 //   --config FILE  --dds-profile FILE  --domain N  --log-level LEVEL
-//   --clock realtime|lockstep  (and the process's own options)
+//   --clock realtime|lockstep  --rt-priority N  (and the process's own options)
 // SIGINT and SIGTERM ask for a clean shutdown (stop_requested()).
 
 #include "dds/participant.h"
@@ -27,6 +27,7 @@ struct CommonOptions {
   std::optional<std::uint32_t> domain;  // empty: the config's
   std::string log_level = "info";
   Clock clock = Clock::kRealtime;
+  int rt_priority = 0;  // SCHED_FIFO priority, 0: normal policy (realtime.h)
 };
 
 // Parses the common options; an option it does not know is handed to

@@ -1,11 +1,12 @@
 // suspension-supervisor: roll/pitch coordination and fault aggregation for
 // the whole vehicle, over DDS.
 //   suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]
-//       [--log-level LEVEL] [--clock realtime|lockstep] [--set path=value]...
+//       [--log-level LEVEL] [--clock realtime|lockstep] [--rt-priority N] [--set path=value]...
 // Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
 
 #include "log/logging.h"
 #include "node_support/node_options.h"
+#include "node_support/realtime.h"
 #include "supervisor/node/supervisor_node.h"
 
 #include <spdlog/spdlog.h>
@@ -17,7 +18,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]\n"
-    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep]\n"
+    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep] [--rt-priority N]\n"
     "         [--set path=value]...\n";
 
 }  // namespace
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   const auto vehicle = node::load_config(common);
   if (!vehicle) return 2;
   node::install_stop_handlers();
+  node::enter_realtime(common.rt_priority, "suspension-supervisor");
   try {
     supervisor::SupervisorNodeOptions options;
     options.clock = common.clock;

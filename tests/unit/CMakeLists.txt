@@ -41,3 +41,7 @@ target_compile_definitions(supervisor_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSP
 suspension_unit_test(profile_test
   SOURCES profile_test.cpp
   LIBS suspension::dds)
+
+suspension_unit_test(realtime_test
+  SOURCES realtime_test.cpp
+  LIBS suspension::node_support)

@@ -10,6 +10,7 @@
 #include "config/scenario_config.h"
 #include "config/vehicle_config.h"
 #include "log/logging.h"
+#include "node_support/realtime.h"
 #include "sim/conflict.h"
 #include "sim/dds_link.h"
 #include "sim/report_json.h"
@@ -41,6 +42,7 @@ struct Args {
   std::string dds_profile;
   std::optional<std::uint32_t> domain;
   int discovery_timeout_s = 30;
+  int rt_priority = 0;  // --dds only: SCHED_FIFO for the vehicle's clock (node_support/realtime.h)
 };
 
 constexpr const char* kUsage =
@@ -50,7 +52,7 @@ constexpr const char* kUsage =
     "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
     "         [--log-level trace|debug|info|warn|error|off]\n"
     "         [--dds [--clock lockstep|realtime] [--dds-profile FILE] [--domain N]\n"
-    "          [--no-supervisor] [--discovery-timeout S]]\n";
+    "          [--no-supervisor] [--discovery-timeout S] [--rt-priority N]]\n";
 
 [[noreturn]] void usage_error(const std::string& message) {
   std::cerr << "suspension-sim: " << message << "\n" << kUsage;
@@ -135,7 +137,11 @@ Args parse(int argc, char** argv) {
       args.domain = static_cast<std::uint32_t>(std::stoi(value));
     } else if (flag == "--discovery-timeout")
       args.discovery_timeout_s = to_int(flag, value);
-    else
+    else if (flag == "--rt-priority") {
+      if (!node::parse_rt_priority(value, args.rt_priority)) {
+        usage_error("--rt-priority needs 0 (off) or a SCHED_FIFO priority 1..99, got '" + value + "'");
+      }
+    } else
       usage_error("unknown option '" + flag + "'");
   }
   if (!log::parse_level(args.log_level)) usage_error("unknown log level '" + args.log_level + "'");
@@ -251,6 +257,7 @@ int run(const Args& args) {
       common.dds_profile = args.dds_profile;
       common.domain = args.domain;
       dds_options.participant = node::participant_options(common, vehicle.value, "suspension-sim");
+      node::enter_realtime(args.rt_priority, "suspension-sim");
       link = std::make_unique<DdsLink>(vehicle.value, dds_options);
       link->wait_for_services();
       dds_link = link.get();
