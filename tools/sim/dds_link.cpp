@@ -62,10 +62,16 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   };
   participant_ = std::make_unique<dds::Participant>(participant_options);
   const auto timing = node::topic_timing(vehicle, options_.clock);
-  auto wake = [this](std::atomic<bool>& ready) {
-    return [this, &ready] {
+  inbox_.reserve(256);
+  inbox_taken_.reserve(256);
+  // Lockstep waits for every answer, so every arrival wakes the loop; in
+  // real time the loop sleeps through its period and what else arrives
+  // (states, faults, supervisor commands) waits for its next look.
+  const bool wake_on_each = options_.clock == node::Clock::kLockstep;
+  auto wake = [this, wake_on_each](std::atomic<bool>& ready) {
+    return [this, &ready, wake_on_each] {
       ready.store(true);
-      wakeup_.notify();
+      if (wake_on_each) wakeup_.notify();
     };
   };
   // One sample writer per corner, in the corner's partition.
@@ -78,7 +84,8 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
                                                               dds::Topic<VehicleMotion>::qos(timing));
   commands_ = std::make_unique<dds::TopicReader<DamperCommand>>(
       *participant_, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(timing).with_depth(16),
-      dds::ReaderEvents<DamperCommand>::waking(wake(commands_ready_)));
+      dds::ReaderEvents<DamperCommand>::waking([this] { take_commands(); }));
+  commands_open_.store(true);
   states_reader_ = std::make_unique<dds::TopicReader<CornerState>>(
       *participant_, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(timing),
       dds::ReaderEvents<CornerState>::waking(wake(states_ready_)));
@@ -134,53 +141,30 @@ void DdsLink::wait_for_services() {
   spdlog::info("sim: {} corner services{} found", n, supervisors > 0 ? " and the supervisor" : "");
 }
 
+void DdsLink::take_commands() {
+  if (!commands_open_.load()) return;  // still being built: the next arrival takes this one too
+  const auto awaited = awaited_sequence_.load();
+  int arrived = 0;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    commands_->take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
+      inbox_.push_back({c, meta, clock::now()});
+      if (c.answers_sequence() == awaited) ++arrived;
+    });
+  }
+  // A repeated command may wake the loop early; it looks and waits again.
+  const int total = answers_arrived_.fetch_add(arrived) + arrived;
+  if (options_.clock == node::Clock::kLockstep || (arrived > 0 && total >= awaited_answers_.load())) wakeup_.notify();
+}
+
 void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<CommandSlot>& commands,
                     clock::time_point published_at) {
-  const auto now = clock::now();
-  if (commands_ready_.exchange(false))
-    commands_->take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
-      const int i = corner_of(c.corner_id().to_string());
-      corner::ActuatorCommand command;
-      std::string why;
-      if (i >= 0 && meta.writer != command_writers_[static_cast<std::size_t>(i)]) {
-        // A (re)started corner service: its own counter.
-        command_writers_[static_cast<std::size_t>(i)] = meta.writer;
-        last_command_counter_[static_cast<std::size_t>(i)] = 0;
-      }
-      if (i < 0) {
-        why = "unknown corner '" + c.corner_id().to_string() + "'";
-      } else if (c.counter() <= last_command_counter_[static_cast<std::size_t>(i)]) {
-        why = "counter " + std::to_string(c.counter()) + " repeated or old";
-      } else if (!messages::from_wire(c, command, why)) {
-      } else if (c.answers_sequence() > sequence) {
-        why = "answers sample " + std::to_string(c.answers_sequence()) + ", never sent";
-      }
-      if (!why.empty()) {
-        if (node::worth_logging(++rejected_)) spdlog::warn("sim: DamperCommand refused: {}", why);
-        return;
-      }
-      const auto k = static_cast<std::size_t>(i);
-      last_command_counter_[k] = c.counter();
-      if (c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns) {
-        ++late_;  // its sample's period is over: the actuator already moved on
-        return;
-      }
-      if (commands[k].received) {
-        ++stale_;
-        return;
-      }
-      commands[k].received = true;
-      commands[k].command = command;
-      ++answered_;
-      // From the middleware's reception time where it has one (the sample
-      // may wait in the reader until this thread looks), else from now.
-      const std::int64_t published_ns = system_ns(published_at);
-      const double latency_us = meta.reception_timestamp_ns > published_ns
-                                    ? static_cast<double>(meta.reception_timestamp_ns - published_ns) * 1e-3
-                                    : std::chrono::duration<double, std::micro>(now - published_at).count();
-      latencies_us_.push_back(latency_us);
-      if (latency_us * 1e3 <= static_cast<double>(period_.count())) ++within_period_;
-    });
+  {
+    std::lock_guard lock(inbox_mutex_);
+    inbox_taken_.swap(inbox_);
+  }
+  for (const auto& arrived : inbox_taken_) accept_command(arrived, sequence, time_ns, commands, published_at);
+  inbox_taken_.clear();
   if (states_ready_.exchange(false))
     states_reader_->take([&](const CornerState& s, const dds::SampleMeta&) {
       const int i = corner_of(s.corner_id().to_string());
@@ -201,6 +185,58 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
     });
 }
 
+void DdsLink::accept_command(const ArrivedCommand& arrived, std::uint64_t sequence, std::int64_t time_ns,
+                             std::vector<CommandSlot>& commands, clock::time_point published_at) {
+  const DamperCommand& c = arrived.message;
+  const dds::SampleMeta& meta = arrived.meta;
+  const int i = corner_of(c.corner_id().to_string());
+  corner::ActuatorCommand command;
+  std::string why;
+  if (i >= 0 && meta.writer != command_writers_[static_cast<std::size_t>(i)]) {
+    // A (re)started corner service: its own counter.
+    command_writers_[static_cast<std::size_t>(i)] = meta.writer;
+    last_command_counter_[static_cast<std::size_t>(i)] = 0;
+  }
+  if (i < 0) {
+    why = "unknown corner '" + c.corner_id().to_string() + "'";
+  } else if (c.counter() <= last_command_counter_[static_cast<std::size_t>(i)]) {
+    why = "counter " + std::to_string(c.counter()) + " repeated or old";
+  } else if (!messages::from_wire(c, command, why)) {
+  } else if (c.answers_sequence() > sequence) {
+    why = "answers sample " + std::to_string(c.answers_sequence()) + ", never sent";
+  }
+  if (!why.empty()) {
+    if (node::worth_logging(++rejected_)) spdlog::warn("sim: DamperCommand refused: {}", why);
+    return;
+  }
+  const auto k = static_cast<std::size_t>(i);
+  last_command_counter_[k] = c.counter();
+  if (c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns) {
+    ++late_;  // its sample's period is over: the actuator already moved on
+    return;
+  }
+  if (commands[k].received) {
+    ++stale_;
+    return;
+  }
+  // From the middleware's reception time where it has one, else from when
+  // the delivering thread took it.
+  const std::int64_t published_ns = system_ns(published_at);
+  const double latency_us = meta.reception_timestamp_ns > published_ns
+                                ? static_cast<double>(meta.reception_timestamp_ns - published_ns) * 1e-3
+                                : std::chrono::duration<double, std::micro>(arrived.taken_at - published_at).count();
+  latencies_us_.push_back(latency_us);
+  const bool in_time = latency_us * 1e3 <= static_cast<double>(period_.count());
+  if (in_time) ++within_period_;
+  if (!in_time && options_.clock == node::Clock::kRealtime) {
+    ++late_;  // came after the next sample: the actuator held the last command
+    return;
+  }
+  commands[k].received = true;
+  commands[k].command = command;
+  ++answered_;
+}
+
 bool DdsLink::all_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands,
                            bool need_supervisor) const {
   for (std::size_t i = 0; i < commands.size(); ++i) {
@@ -219,18 +255,35 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
     supervisor_answers_ = 0;
   }
   if (start_ == clock::time_point{}) start_ = clock::now();
-  const auto period_start = start_ + period_ * static_cast<std::int64_t>(sample.sample);
-  const auto deadline = period_start + period_;
+  auto period_start = start_ + period_ * static_cast<std::int64_t>(sample.sample);
   if (!lockstep) {
     // Real time: this period's sample goes out at its start.
     // (A command for the last sample arriving meanwhile is late: the next
     // drain counts it so.)
     std::this_thread::sleep_until(period_start);
-    if (clock::now() > deadline) ++overruns_;
+    const auto woke = clock::now();
+    const auto lateness = woke - period_start;
+    if (lateness > period_) ++overruns_;
+    if (lateness > period_ / 4) {
+      // The host held this process, which is the vehicle, and a vehicle's
+      // sensors do not stall. Move the clock on instead of squeezing the
+      // next periods: catching up would hand the services samples faster
+      // than the sample rate and count their answers late for it.
+      start_ += lateness;
+      ++clock_slips_;
+      clock_slip_ += lateness;
+      period_start = woke;
+    }
   }
+  const auto deadline = period_start + period_;
   if (sample.motion != nullptr) motion_->write(messages::to_wire(++motion_counter_, *sample.motion));
-  const auto published_at = clock::now();
   const auto sequence = sample.sample + 1;
+  int expected = 0;
+  for (std::size_t i = 0; i < corner_ids_.size(); ++i) expected += (*sample.published)[i] ? 1 : 0;
+  awaited_answers_.store(expected);
+  answers_arrived_.store(0);
+  awaited_sequence_.store(sequence);
+  const auto published_at = clock::now();
   for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
     if (!(*sample.published)[i]) continue;
     samples_[i]->write(messages::to_wire(corner_ids_[i], (*sample.readings)[i]));
@@ -306,6 +359,8 @@ report::LoopReport DdsLink::loop_report() const {
   r.set_stale_commands(stale_);
   r.set_rejected_commands(rejected_);
   r.set_overruns(overruns_);
+  r.set_clock_slips(clock_slips_);
+  r.set_clock_slip_ms(std::chrono::duration<double, std::milli>(clock_slip_).count());
   r.set_lockstep_waits_timed_out(static_cast<double>(lockstep_timeouts_));
   return r;
 }

@@ -89,10 +89,28 @@ class DdsLink final : public ServiceLink {
   std::set<std::string> seen_names_;
   std::unique_ptr<dds::Participant> participant_;
   dds::Wakeup wakeup_;
-  std::atomic<bool> commands_ready_{true}, states_ready_{true}, faults_ready_{true}, supervisor_ready_{true};
+  std::atomic<bool> states_ready_{true}, faults_ready_{true}, supervisor_ready_{true};
   std::vector<std::unique_ptr<dds::TopicWriter<SensorSample>>> samples_;  // per corner (its partition)
   std::unique_ptr<dds::TopicWriter<VehicleMotion>> motion_;
   std::unique_ptr<dds::TopicReader<DamperCommand>> commands_;
+  // Commands are taken where they arrive (the reader's delivering thread)
+  // and stamped there, so whether one came within its period does not
+  // depend on when this thread looks. In real time the delivering thread
+  // wakes this one only once every corner has answered the sample it waits
+  // for (one wake-up a period instead of one per command: two cores).
+  struct ArrivedCommand {
+    DamperCommand message;
+    dds::SampleMeta meta;
+    std::chrono::steady_clock::time_point taken_at;
+  };
+  void take_commands();
+  void accept_command(const ArrivedCommand& arrived, std::uint64_t sequence, std::int64_t time_ns,
+                      std::vector<CommandSlot>& commands, std::chrono::steady_clock::time_point published_at);
+  std::atomic<bool> commands_open_{false};  // the reader exists: its thread may take
+  std::mutex inbox_mutex_;
+  std::vector<ArrivedCommand> inbox_, inbox_taken_;
+  std::atomic<std::uint64_t> awaited_sequence_{0};
+  std::atomic<int> awaited_answers_{0}, answers_arrived_{0};
   std::unique_ptr<dds::TopicReader<CornerState>> states_reader_;
   std::unique_ptr<dds::TopicReader<CornerFault>> faults_reader_;
   std::unique_ptr<dds::TopicReader<SupervisorCommand>> supervisor_;
@@ -112,7 +130,8 @@ class DdsLink final : public ServiceLink {
   std::chrono::steady_clock::time_point start_{};
   std::vector<double> latencies_us_;
   std::uint64_t published_ = 0, answered_ = 0, within_period_ = 0, late_ = 0, stale_ = 0, rejected_ = 0;
-  std::uint64_t overruns_ = 0, lockstep_timeouts_ = 0;
+  std::uint64_t overruns_ = 0, lockstep_timeouts_ = 0, clock_slips_ = 0;
+  std::chrono::nanoseconds clock_slip_{0};
 };
 
 }  // namespace suspension::sim
