@@ -20,3 +20,7 @@ suspension_warnings(bench_control)
 add_executable(dds_pingpong dds_pingpong.cpp)
 target_link_libraries(dds_pingpong PRIVATE suspension::dds)
 suspension_warnings(dds_pingpong)
+
+# The host's own timer lateness at 1 kHz: the floor under the loop's figure.
+add_executable(timer_jitter timer_jitter.cpp)
+suspension_warnings(timer_jitter)
