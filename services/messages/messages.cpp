@@ -10,19 +10,27 @@ constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 FaultStatus to_status(diagnosis::FaultPhase phase) {
   switch (phase) {
-    case diagnosis::FaultPhase::kConfirmed: return FAULT_CONFIRMED;
-    case diagnosis::FaultPhase::kLatched: return FAULT_LATCHED;
-    case diagnosis::FaultPhase::kHealed: return FAULT_HEALED;
-    default: return FAULT_SUSPECTED;
+    case diagnosis::FaultPhase::kConfirmed:
+      return FAULT_CONFIRMED;
+    case diagnosis::FaultPhase::kLatched:
+      return FAULT_LATCHED;
+    case diagnosis::FaultPhase::kHealed:
+      return FAULT_HEALED;
+    default:
+      return FAULT_SUSPECTED;
   }
 }
 
 diagnosis::FaultPhase from_status(FaultStatus status) {
   switch (status) {
-    case FAULT_CONFIRMED: return diagnosis::FaultPhase::kConfirmed;
-    case FAULT_LATCHED: return diagnosis::FaultPhase::kLatched;
-    case FAULT_HEALED: return diagnosis::FaultPhase::kHealed;
-    default: return diagnosis::FaultPhase::kSuspected;
+    case FAULT_CONFIRMED:
+      return diagnosis::FaultPhase::kConfirmed;
+    case FAULT_LATCHED:
+      return diagnosis::FaultPhase::kLatched;
+    case FAULT_HEALED:
+      return diagnosis::FaultPhase::kHealed;
+    default:
+      return diagnosis::FaultPhase::kSuspected;
   }
 }
 
@@ -50,40 +58,56 @@ ActiveFault to_fault(const std::string& corner_id, const diagnosis::FaultEntry& 
 
 ActuatorMode to_mode(corner::ActuatorMode mode) {
   switch (mode) {
-    case corner::ActuatorMode::kFailSafe: return ACTUATOR_FAIL_SAFE;
-    case corner::ActuatorMode::kPassive: return ACTUATOR_PASSIVE;
-    default: return ACTUATOR_NORMAL;
+    case corner::ActuatorMode::kFailSafe:
+      return ACTUATOR_FAIL_SAFE;
+    case corner::ActuatorMode::kPassive:
+      return ACTUATOR_PASSIVE;
+    default:
+      return ACTUATOR_NORMAL;
   }
 }
 
 corner::ActuatorMode from_mode(ActuatorMode mode) {
   switch (mode) {
-    case ACTUATOR_FAIL_SAFE: return corner::ActuatorMode::kFailSafe;
-    case ACTUATOR_PASSIVE: return corner::ActuatorMode::kPassive;
-    default: return corner::ActuatorMode::kNormal;
+    case ACTUATOR_FAIL_SAFE:
+      return corner::ActuatorMode::kFailSafe;
+    case ACTUATOR_PASSIVE:
+      return corner::ActuatorMode::kPassive;
+    default:
+      return corner::ActuatorMode::kNormal;
   }
 }
 
 }  // namespace
 
-std::int64_t to_ns(double t_s) { return std::isfinite(t_s) ? std::llround(t_s * 1e9) : 0; }
+std::int64_t to_ns(double t_s) {
+  return std::isfinite(t_s) ? std::llround(t_s * 1e9) : 0;
+}
 
 ::suspension::Health to_wire(diagnosis::Health health) {
   switch (health) {
-    case diagnosis::Health::kOk: return HEALTH_OK;
-    case diagnosis::Health::kDegraded: return HEALTH_DEGRADED;
-    case diagnosis::Health::kFailSafe: return HEALTH_FAIL_SAFE;
-    case diagnosis::Health::kLost: return HEALTH_LOST;
+    case diagnosis::Health::kOk:
+      return HEALTH_OK;
+    case diagnosis::Health::kDegraded:
+      return HEALTH_DEGRADED;
+    case diagnosis::Health::kFailSafe:
+      return HEALTH_FAIL_SAFE;
+    case diagnosis::Health::kLost:
+      return HEALTH_LOST;
   }
   return HEALTH_LOST;
 }
 
 diagnosis::Health from_wire(::suspension::Health health) {
   switch (health) {
-    case HEALTH_OK: return diagnosis::Health::kOk;
-    case HEALTH_DEGRADED: return diagnosis::Health::kDegraded;
-    case HEALTH_FAIL_SAFE: return diagnosis::Health::kFailSafe;
-    default: return diagnosis::Health::kLost;
+    case HEALTH_OK:
+      return diagnosis::Health::kOk;
+    case HEALTH_DEGRADED:
+      return diagnosis::Health::kDegraded;
+    case HEALTH_FAIL_SAFE:
+      return diagnosis::Health::kFailSafe;
+    default:
+      return diagnosis::Health::kLost;
   }
 }
 
@@ -230,7 +254,7 @@ CornerState to_wire(const std::string& corner_id, std::uint64_t counter, const c
   out.excitation(static_cast<ExcitationStatus>(s.excitation));
   out.parity_residual(s.parity_residual_mps2);
   out.parity_residual_normalised(s.parity_residual_normalised);
-  out.controller_mode(s.mode == corner::ActuatorMode::kFailSafe ? CONTROLLER_FAIL_SAFE
+  out.controller_mode(s.mode == corner::ActuatorMode::kFailSafe  ? CONTROLLER_FAIL_SAFE
                       : s.mode == corner::ActuatorMode::kPassive ? CONTROLLER_PASSIVE
                       : s.supervisor_lost                        ? CONTROLLER_LOCAL
                                                                  : CONTROLLER_NORMAL);
@@ -298,7 +322,7 @@ diagnosis::CornerFaultReport from_wire(const CornerFault& in) {
   for (const auto& f : in.faults()) {
     diagnosis::FaultEntry e;
     e.type = config::FaultType_IsValid(f.fault_type()) ? static_cast<config::FaultType>(f.fault_type())
-                                                        : config::UNKNOWN_FAULT;
+                                                       : config::UNKNOWN_FAULT;
     e.code = f.code();
     e.phase = from_status(f.status());
     e.severity = f.severity();

@@ -42,10 +42,18 @@ using namespace std::chrono_literals;
 std::string g_bin, g_deploy, g_out;
 const std::vector<std::string> kCorners = {"FL", "FR", "RL", "RR"};
 
-std::string config_path() { return g_deploy + "/config/sedan.pb.txt"; }
-std::string corner_bin() { return g_bin + "/services/corner/suspension-corner"; }
-std::string supervisor_bin() { return g_bin + "/services/supervisor/suspension-supervisor"; }
-std::string sim_bin() { return g_bin + "/tools/sim/suspension-sim"; }
+std::string config_path() {
+  return g_deploy + "/config/sedan.pb.txt";
+}
+std::string corner_bin() {
+  return g_bin + "/services/corner/suspension-corner";
+}
+std::string supervisor_bin() {
+  return g_bin + "/services/supervisor/suspension-supervisor";
+}
+std::string sim_bin() {
+  return g_bin + "/tools/sim/suspension-sim";
+}
 
 std::string out_dir(const std::string& test) {
   const std::string dir = g_out + "/" + test;
@@ -91,7 +99,8 @@ class Services {
   }
   void start_supervisor() {
     supervisor_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{supervisor_bin(), "--config", config_path(), "--clock", clock_}, dir_ + "/supervisor.log");
+        std::vector<std::string>{supervisor_bin(), "--config", config_path(), "--clock", clock_},
+        dir_ + "/supervisor.log");
   }
   void start_corner(const std::string& id) {
     std::vector<std::string> argv{corner_bin(), "--corner", id, "--config", config_path(), "--clock", clock_};
@@ -235,7 +244,8 @@ void expect_same_run(const report::RunReport& dds_report, const report::RunRepor
   ASSERT_EQ(dds_report.samples(), local.samples());
   // Metrics, from truth: equal only if every command was.
   const auto &a = dds_report.vehicle(), &b = local.vehicle();
-  for (auto [x, y, name] : {std::tuple{a.comfort(), b.comfort(), "comfort"}, {a.safety(), b.safety(), "safety"},
+  for (auto [x, y, name] : {std::tuple{a.comfort(), b.comfort(), "comfort"},
+                            {a.safety(), b.safety(), "safety"},
                             {a.roll_rms_rad(), b.roll_rms_rad(), "roll rms"},
                             {a.pitch_rms_rad(), b.pitch_rms_rad(), "pitch rms"},
                             {a.roll_max_rad(), b.roll_max_rad(), "roll max"},
@@ -279,11 +289,11 @@ TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
   sim::read_json(dir + "/dds.json", dds_report);
   const report::RunReport local = in_process_run(scenario_path);
   expect_same_run(dds_report, local);
-  std::printf("lockstep over DDS: %llu samples in %.2f s wall (%.2fx real time), comfort %.6f = %.6f, "
-              "fault detected at %.3f s both ways\n",
-              static_cast<unsigned long long>(dds_report.samples()), dds_report.wall_time_s(),
-              dds_report.real_time_factor(), dds_report.vehicle().comfort(), local.vehicle().comfort(),
-              dds_report.faults(0).detected_at_s());
+  std::printf(
+      "lockstep over DDS: %llu samples in %.2f s wall (%.2fx real time), comfort %.6f = %.6f, "
+      "fault detected at %.3f s both ways\n",
+      static_cast<unsigned long long>(dds_report.samples()), dds_report.wall_time_s(), dds_report.real_time_factor(),
+      dds_report.vehicle().comfort(), local.vehicle().comfort(), dds_report.faults(0).detected_at_s());
 }
 
 // Every service on its own "ECU": a network namespace with its own address on
@@ -310,9 +320,13 @@ void run_on_ecus(const std::string& discovery) {
               local.vehicle().comfort());
 }
 
-TEST(Distributed, MultiEcuUnicastLockstepRunEqualsTheSingleHostRun) { run_on_ecus("unicast"); }
+TEST(Distributed, MultiEcuUnicastLockstepRunEqualsTheSingleHostRun) {
+  run_on_ecus("unicast");
+}
 
-TEST(Distributed, MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun) { run_on_ecus("server"); }
+TEST(Distributed, MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun) {
+  run_on_ecus("server");
+}
 
 // ---------------------------------------------------------------------------
 
@@ -321,10 +335,10 @@ TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimate
   Monitor monitor;
   Services services(dir, "realtime", dir);
   services.start_all();
-  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt",
-                    "--duration", "14", "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--trace",
-                    dir + "/trace.csv", "--quiet"},
-                   dir + "/sim.log");
+  ChildProcess sim(
+      {sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt", "--duration",
+       "14", "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--trace", dir + "/trace.csv", "--quiet"},
+      dir + "/sim.log");
   ASSERT_TRUE(wait_until([&] { return monitor.all_alive() && monitor.state("FL").has_value(); }, 20s))
       << "the vehicle never came up: " << read_file(dir + "/sim.log");
   std::this_thread::sleep_for(3s);  // long enough for a snapshot (every 0.5 s)
@@ -395,9 +409,10 @@ TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimate
   }
   EXPECT_GE(longest, 200) << "FL's actuator never held its fail-safe damping for 0.2 s";
   EXPECT_GT(fr_max - fr_min, 100.0) << "FR stopped controlling while FL was gone";
-  std::printf("FL killed: reported lost after %.0f ms, actuator fail-safe for %d ms, back %.0f ms after restart; "
-              "body mass %.1f kg before, %.1f kg restored\n",
-              lost_after_ms, longest, back_after_ms, mass_before, mass_after);
+  std::printf(
+      "FL killed: reported lost after %.0f ms, actuator fail-safe for %d ms, back %.0f ms after restart; "
+      "body mass %.1f kg before, %.1f kg restored\n",
+      lost_after_ms, longest, back_after_ms, mass_before, mass_after);
 }
 
 // ---------------------------------------------------------------------------
@@ -456,10 +471,11 @@ TEST(Distributed, KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack) {
   EXPECT_TRUE(services.stop());
   report::RunReport r;
   sim::read_json(dir + "/rt.json", r);
-  std::printf("supervisor killed: corners on local control after %.0f ms of vehicle time (%.0f ms wall); late commands "
-              "over the run %llu of %llu\n",
-              noticed_vehicle_ms, noticed_ms, static_cast<unsigned long long>(r.loop().late_commands()),
-              static_cast<unsigned long long>(r.loop().samples()));
+  std::printf(
+      "supervisor killed: corners on local control after %.0f ms of vehicle time (%.0f ms wall); late commands "
+      "over the run %llu of %llu\n",
+      noticed_vehicle_ms, noticed_ms, static_cast<unsigned long long>(r.loop().late_commands()),
+      static_cast<unsigned long long>(r.loop().samples()));
 }
 
 // ---------------------------------------------------------------------------
@@ -499,8 +515,9 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   }
   ASSERT_GE(corner_index, 0);
   const std::string type = config::FaultType_Name(injected.type());
-  const std::string listed = "\"corner\":\"" + injected.corner() + "\",\"code\":" +
-                             std::to_string((corner_index + 1) * 100 + injected.type()) + ",\"type\":\"" + type + "\"";
+  const std::string listed = "\"corner\":\"" + injected.corner() +
+                             "\",\"code\":" + std::to_string((corner_index + 1) * 100 + injected.type()) +
+                             ",\"type\":\"" + type + "\"";
 
   Services services(dir, "realtime");
   services.start_all();
@@ -559,9 +576,9 @@ TEST(Distributed, BadInputOnTheWireIsRefusedCountedAndBecomesAFault) {
   dds::TopicTiming timing{};
   std::map<std::string, std::unique_ptr<dds::TopicWriter<SensorSample>>> writers;
   for (const std::string id : {"FL", "FR", "RL", "RR", "XX"}) {
-    writers[id] = std::make_unique<dds::TopicWriter<SensorSample>>(
-        monitor.participant, dds::Topic<SensorSample>::name, dds::Topic<SensorSample>::qos(timing), dds::WriterEvents{},
-        id);
+    writers[id] = std::make_unique<dds::TopicWriter<SensorSample>>(monitor.participant, dds::Topic<SensorSample>::name,
+                                                                   dds::Topic<SensorSample>::qos(timing),
+                                                                   dds::WriterEvents{}, id);
   }
   ASSERT_TRUE(wait_until(
       [&] {
@@ -615,7 +632,8 @@ TEST(Distributed, BadInputOnTheWireIsRefusedCountedAndBecomesAFault) {
     t_ns += 1'000'000;
     sample("FL", seq, t_ns, i % 2 ? std::nan("") : 1e6, i % 3 ? 0.0 : std::nan(""));
     for (const std::string c : {"FR", "RL", "RR"}) {
-      sample(c, seq, t_ns, 0.3 * std::sin(static_cast<double>(seq) * 0.07), 0.01 * std::sin(static_cast<double>(seq) * 0.05));
+      sample(c, seq, t_ns, 0.3 * std::sin(static_cast<double>(seq) * 0.07),
+             0.01 * std::sin(static_cast<double>(seq) * 0.05));
     }
     std::this_thread::sleep_for(1ms);
   }
@@ -660,9 +678,12 @@ int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   for (int i = 1; i + 1 < argc; ++i) {
     const std::string flag = argv[i];
-    if (flag == "--bin") suspension::test::g_bin = argv[++i];
-    else if (flag == "--deploy") suspension::test::g_deploy = argv[++i];
-    else if (flag == "--out") suspension::test::g_out = argv[++i];
+    if (flag == "--bin")
+      suspension::test::g_bin = argv[++i];
+    else if (flag == "--deploy")
+      suspension::test::g_deploy = argv[++i];
+    else if (flag == "--out")
+      suspension::test::g_out = argv[++i];
   }
   if (suspension::test::g_bin.empty() || suspension::test::g_deploy.empty() || suspension::test::g_out.empty()) {
     std::fprintf(stderr, "usage: distributed_test --bin DIR --deploy DIR --out DIR [gtest flags]\n");

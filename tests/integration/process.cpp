@@ -1,10 +1,10 @@
 #include "process.h"
 
-#include <csignal>
 #include <fcntl.h>
 #include <spawn.h>
-#include <stdexcept>
 #include <sys/wait.h>
+#include <csignal>
+#include <stdexcept>
 
 extern char** environ;
 

@@ -2,8 +2,8 @@
 // Child processes for multi-process tests: started with posix_spawn, killed
 // and reaped on destruction so a failing test leaves nothing behind.
 
-#include <string>
 #include <sys/types.h>
+#include <string>
 #include <vector>
 
 namespace suspension::test {

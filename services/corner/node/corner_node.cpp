@@ -2,8 +2,8 @@
 
 #include "node_support/lockstep_start.h"
 
-#include "estimation/snapshot_file.h"
 #include "config/vehicle_config.h"
+#include "estimation/snapshot_file.h"
 #include "messages/messages.h"
 
 #include <spdlog/spdlog.h>
@@ -13,9 +13,7 @@
 #include <thread>
 
 namespace suspension::corner {
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, dds::Participant& participant,
                        CornerNodeOptions options)
@@ -33,15 +31,20 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
       supervisor_(participant, dds::Topic<SupervisorCommand>::name,
                   dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle, options_.clock)),
                   dds::ReaderEvents<SupervisorCommand>::waking([this] { wake(supervisor_ready_); },
-                       [this](const SupervisorCommand& key, std::uint32_t) {
-                         if (key.corner_id() == corner_id_) supervisor_deadline_missed_.store(true);
-                       }),
+                                                               [this](const SupervisorCommand& key, std::uint32_t) {
+                                                                 if (key.corner_id() == corner_id_)
+                                                                   supervisor_deadline_missed_.store(true);
+                                                               }),
                   corner_id_),
-      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle, options_.clock)),
+      motion_(participant, dds::Topic<VehicleMotion>::name,
+              dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<VehicleMotion>::waking([this] { wake(motion_ready_); })),
-      commands_(participant, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(node::topic_timing(vehicle, options_.clock))),
-      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock))),
-      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock))) {
+      commands_(participant, dds::Topic<DamperCommand>::name,
+                dds::Topic<DamperCommand>::qos(node::topic_timing(vehicle, options_.clock))),
+      states_(participant, dds::Topic<CornerState>::name,
+              dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock))),
+      faults_(participant, dds::Topic<CornerFault>::name,
+              dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock))) {
   restore_snapshot();
   last_snapshot_ = std::chrono::steady_clock::now();
   // The state a late subscriber finds before the first sample.
@@ -63,8 +66,8 @@ void CornerNode::restore_snapshot() {
   estimation::EstimatorSnapshot snapshot;
   std::string why;
   if (!estimation::load_snapshot(options_.snapshot_path, snapshot, why)) {
-    spdlog::warn("corner {}: no estimator snapshot restored from '{}': {}; starting from the configuration",
-                 corner_id_, options_.snapshot_path, why);
+    spdlog::warn("corner {}: no estimator snapshot restored from '{}': {}; starting from the configuration", corner_id_,
+                 options_.snapshot_path, why);
     return;
   }
   if (!core_.restore_estimator(snapshot, why)) {
@@ -126,7 +129,8 @@ void CornerNode::drain_motion() {
     supervisor::VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
-      if (node::worth_logging(++counters_.rejected_motion)) spdlog::warn("corner {}: VehicleMotion refused: {}", corner_id_, why);
+      if (node::worth_logging(++counters_.rejected_motion))
+        spdlog::warn("corner {}: VehicleMotion refused: {}", corner_id_, why);
       return;
     }
     // Newest first, by vehicle time.
@@ -230,9 +234,10 @@ void CornerNode::process(const SensorReading& reading) {
   if (options_.clock == node::Clock::kLockstep && !readers_confirmed_) {
     readers_confirmed_ = true;
     // Its command waits at the vehicle, its state at the supervisor and the vehicle.
-    node::await_matched_readers({{"DamperCommand (the vehicle)", [this] { return commands_.matched_readers(); }, 1},
-                                 {"CornerState (supervisor, vehicle)", [this] { return states_.matched_readers(); }, 2}},
-                                options_.lockstep_start_timeout, "corner " + corner_id_);
+    node::await_matched_readers(
+        {{"DamperCommand (the vehicle)", [this] { return commands_.matched_readers(); }, 1},
+         {"CornerState (supervisor, vehicle)", [this] { return states_.matched_readers(); }, 2}},
+        options_.lockstep_start_timeout, "corner " + corner_id_);
   }
   const SupervisorDemand demand = demand_for(reading.sample_time_ns);
   const ActuatorCommand command = core_.step(reading, demand, context_for(reading.sample_time_ns));
