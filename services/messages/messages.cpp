@@ -157,6 +157,16 @@ bool from_wire(const DamperCommand& command, corner::ActuatorCommand& out, std::
     why = "valve current is infinite";
     return false;
   }
+  // NaN: no such actuator fitted (corner_io.h); infinite is nobody's demand.
+  if (std::isinf(command.active_force_n())) {
+    why = "active force is infinite";
+    return false;
+  }
+  const double spring = command.spring_stiffness_demand_npm();
+  if (std::isinf(spring) || spring < 0) {
+    why = "spring demand " + std::to_string(spring) + " N/m is not a stiffness";
+    return false;
+  }
   out.answers_sequence = command.answers_sequence();
   out.answers_sample_time_ns = command.answers_sample_time_ns();
   out.mode = from_mode(command.mode());

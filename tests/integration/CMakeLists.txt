@@ -23,6 +23,7 @@ suspension_warnings(distributed_test)
 add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim suspension-monitor)
 set(distributed_cases LockstepRunReproducesTheInProcessRun
                       BadInputOnTheWireIsRefusedCountedAndBecomesAFault
+                      BadSupervisorCommandsAreRefusedCountedAndChangeNothing
                       MultiEcuUnicastLockstepRunEqualsTheSingleHostRun
                       MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun)
 # The two whose checks are real-time deadlines (a lost corner within the
@@ -35,7 +36,8 @@ set(distributed_cases LockstepRunReproducesTheInProcessRun
 if(NOT SUSPENSION_SANITIZE)
   list(APPEND distributed_cases MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState
                                 KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
-                                KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack)
+                                KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
+                                BadDamperCommandsAreRefusedCountedByTheVehicle)
 endif()
 foreach(case IN LISTS distributed_cases)
   suspension_dds_test(Distributed.${case}

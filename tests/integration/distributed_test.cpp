@@ -24,6 +24,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -669,6 +670,180 @@ TEST(Distributed, BadInputOnTheWireIsRefusedCountedAndBecomesAFault) {
   std::printf("bad input: FL refused %u, invalid %u; FR invalid %u\n",
               end.rejected_samples() - start.rejected_samples(), end.invalid_samples() - start.invalid_samples(),
               fr->invalid_samples());
+}
+
+// The supervisor's side of the wire, forged: one corner service fed by a
+// rogue vehicle and a rogue supervisor in its partition. Every bad command
+// is refused and counted, none moves the corner off its good ones, and a
+// finite but absurd force demand leaves the command within the valve's range.
+TEST(Distributed, BadSupervisorCommandsAreRefusedCountedAndChangeNothing) {
+  const std::string dir = out_dir("bad_supervisor_commands");
+  Monitor monitor;
+  Services services(dir, "realtime");
+  services.start_corner("FL");
+  dds::TopicTiming timing{};
+  dds::TopicWriter<SensorSample> samples(monitor.participant, dds::Topic<SensorSample>::name,
+                                         dds::Topic<SensorSample>::qos(timing), dds::WriterEvents{}, "FL");
+  dds::TopicWriter<SupervisorCommand> commands(monitor.participant, dds::Topic<SupervisorCommand>::name,
+                                               dds::Topic<SupervisorCommand>::qos(timing), dds::WriterEvents{}, "FL");
+  ASSERT_TRUE(wait_until([&] { return samples.matched_readers() >= 1 && commands.matched_readers() >= 1; }, 10s));
+  std::this_thread::sleep_for(500ms);
+  std::uint64_t seq = 0, counter = 0;
+  std::int64_t t_ns = 0;
+  auto command = [&](std::uint64_t c, std::int64_t at_ns, double force_n, double floor_nspm,
+                     const char* corner = "FL") {
+    SupervisorCommand m;
+    m.corner_id(corner);
+    m.counter(c);
+    m.sample_time_ns(at_ns);
+    m.force_demand_n(force_n);
+    m.damping_demand_nspm(floor_nspm);
+    m.vehicle_health(HEALTH_OK);
+    m.fail_safe(false);
+    commands.write(m);
+  };
+  // A sample every millisecond, a good demand every tenth (100 Hz) with
+  // `force_n`, and `bad(i)` after the sample of step i when given.
+  auto drive = [&](int steps, double force_n, const std::function<void(int)>& bad = {}) {
+    for (int i = 0; i < steps; ++i) {
+      ++seq;
+      t_ns += 1'000'000;
+      SensorSample m;
+      m.corner_id("FL");
+      m.sequence_number(seq);
+      m.sample_time_ns(t_ns);
+      m.body_accel_mps2(0.5 * std::sin(static_cast<double>(seq) * 0.07));
+      m.wheel_accel_mps2(std::nan(""));
+      m.deflection_m(0.01 * std::sin(static_cast<double>(seq) * 0.05));
+      m.validity(1 | 4);
+      samples.write(m);
+      if (seq % 10 == 0) command(++counter, t_ns, force_n, std::nan(""));
+      if (bad) bad(i);
+      std::this_thread::sleep_for(1ms);
+    }
+  };
+  drive(1500, 0.0);
+  auto fl = [&] { return monitor.state("FL"); };
+  ASSERT_TRUE(wait_until([&] { return fl().has_value() && fl()->controller_mode() == CONTROLLER_NORMAL; }, 3s))
+      << "FL under the rogue supervisor's good demands";
+  const auto start = *fl();
+  const double nan = std::nan("");
+  int sent_bad = 0;
+  drive(600, 0.0, [&](int i) {
+    if (i % 10 != 5) return;              // between two good demands
+    const std::int64_t fresh = t_ns + 1;  // newer than the held demand
+    switch ((i / 10) % 6) {
+      case 0:
+        command(counter, fresh, 0, nan);
+        break;  // counter repeated
+      case 1:
+        command(counter > 3 ? counter - 3 : 0, fresh, 0, nan);
+        break;  // counter old
+      case 2:
+        command(counter + 1000, t_ns - 50'000'000, 0, nan);
+        break;  // computed for an older sample
+      case 3:
+        command(counter + 1000, fresh, nan, nan);
+        break;  // force not finite
+      case 4:
+        command(counter + 1000, fresh, 0, (i / 60) % 2 ? -500.0 : std::numeric_limits<double>::infinity());
+        break;  // not a damping
+      case 5:
+        command(counter + 1000, fresh, 0, nan, "RR");
+        break;  // another corner's, in FL's partition
+    }
+    ++sent_bad;
+  });
+  // The refused ones must not have moved the counter on: good demands
+  // still count from `counter`, and are taken (mode stays NORMAL).
+  drive(300, 0.0);
+  std::this_thread::sleep_for(200ms);
+  const auto after_bad = *fl();
+  EXPECT_EQ(after_bad.rejected_commands() - start.rejected_commands(), static_cast<unsigned>(sent_bad))
+      << "every forged supervisor command refused and counted, and nothing else";
+  EXPECT_EQ(after_bad.controller_mode(), CONTROLLER_NORMAL) << "the good demands after them are still taken";
+  EXPECT_EQ(after_bad.rejected_samples(), start.rejected_samples());
+  // Finite but absurd: 10 MN on a corner. Taken (the corner clips), and the
+  // valve command never leaves its range.
+  const auto vehicle = load_vehicle();
+  const double lo = vehicle.corner(0).damper_actuator().damping_min_nspm();
+  const double hi = vehicle.corner(0).damper_actuator().damping_max_nspm();
+  double seen_lo = INFINITY, seen_hi = -INFINITY;
+  drive(500, 1e7, [&](int i) {
+    if (i % 20 != 0) return;
+    const auto s = fl();
+    if (!s) return;
+    seen_lo = std::min(seen_lo, s->damping_command_nspm());
+    seen_hi = std::max(seen_hi, s->damping_command_nspm());
+  });
+  EXPECT_GE(seen_lo, lo);
+  EXPECT_LE(seen_hi, hi);
+  EXPECT_TRUE(services.corner("FL").alive());
+  EXPECT_TRUE(services.stop());
+  const std::string log = services.log("corner_FL");
+  EXPECT_NE(log.find("SupervisorCommand refused"), std::string::npos);
+  std::printf(
+      "bad supervisor commands: %d sent, %u refused; damping command under 10 MN demands %.0f..%.0f N s/m "
+      "(range %.0f..%.0f)\n",
+      sent_bad, after_bad.rejected_commands() - start.rejected_commands(), seen_lo, seen_hi, lo, hi);
+}
+
+// The corners' side of the wire, forged, while the vehicle runs in real
+// time with four real corners: commands for a corner that does not exist,
+// non-finite and negative dampings, an infinite force, a negative spring and
+// answers to samples never sent are
+// refused and counted by the vehicle, and the real corners' commands still
+// drive it.
+TEST(Distributed, BadDamperCommandsAreRefusedCountedByTheVehicle) {
+  const std::string dir = out_dir("bad_damper_commands");
+  Monitor monitor;
+  Services services(dir, "realtime");
+  for (const auto& c : kCorners) services.start_corner(c);
+  const std::string report_path = dir + "/report.json";
+  ChildProcess sim(
+      {sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt", "--dds",
+       "--clock", "realtime", "--no-supervisor", "--duration", "6", "--report", report_path, "--quiet"},
+      dir + "/sim.log");
+  dds::TopicTiming timing{};
+  dds::TopicWriter<DamperCommand> forged(monitor.participant, dds::Topic<DamperCommand>::name,
+                                         dds::Topic<DamperCommand>::qos(timing));
+  // The loop runs once the corners report.
+  ASSERT_TRUE(wait_until([&] { return monitor.state("FL").has_value() && forged.matched_readers() >= 1; }, 30s));
+  std::this_thread::sleep_for(500ms);
+  const double nan = std::nan("");
+  int sent = 0;
+  for (int i = 0; i < 60; ++i) {
+    DamperCommand m;
+    const int kind = i % 6;
+    m.corner_id(kind == 0 ? "XX" : "FL");  // a corner nobody has
+    m.counter(1'000'000 + static_cast<std::uint64_t>(i));
+    m.answers_sequence(kind == 3 ? 1ull << 40 : 1);  // a sample never sent
+    m.answers_sample_time_ns(0);
+    m.mode(ACTUATOR_NORMAL);
+    m.damping_demand_nspm(kind == 1 ? nan : kind == 2 ? -100.0 : 1500.0);  // not a damping
+    m.valve_current_a(nan);
+    m.active_force_n(kind == 4 ? std::numeric_limits<double>::infinity() : nan);
+    m.spring_stiffness_demand_npm(kind == 5 ? -2e4 : nan);
+    forged.write(m);
+    ++sent;
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(wait_until([&] { return !sim.alive(); }, 30s)) << "the run did not end";
+  EXPECT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  report::RunReport r;
+  sim::read_json(report_path, r);
+  EXPECT_EQ(r.loop().rejected_commands(), static_cast<std::uint64_t>(sent));
+  // The real corners kept driving the vehicle (real time on two cores:
+  // most, not all, in their period).
+  EXPECT_GT(static_cast<double>(r.loop().commands()), 0.9 * static_cast<double>(r.loop().samples()));
+  for (const auto& c : kCorners) EXPECT_TRUE(services.corner(c).alive()) << c;
+  EXPECT_TRUE(services.stop());
+  const std::string log = read_file(dir + "/sim.log");
+  EXPECT_NE(log.find("unknown corner 'XX'"), std::string::npos) << log;
+  std::printf("forged damper commands: %d sent, %llu refused; %llu of %llu samples answered\n", sent,
+              static_cast<unsigned long long>(r.loop().rejected_commands()),
+              static_cast<unsigned long long>(r.loop().commands()),
+              static_cast<unsigned long long>(r.loop().samples()));
 }
 
 }  // namespace

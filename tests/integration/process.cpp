@@ -34,7 +34,10 @@ bool ChildProcess::alive() {
   int status = 0;
   const pid_t r = waitpid(pid_, &status, WNOHANG);
   if (r == 0) return true;
-  if (r == pid_) pid_ = -1;
+  if (r == pid_) {
+    exit_code_ = code_of(status);
+    pid_ = -1;
+  }
   return false;
 }
 
@@ -49,15 +52,20 @@ void ChildProcess::kill(int signal) {
   if (pid_ > 0) ::kill(pid_, signal);
 }
 
+int ChildProcess::code_of(int status) {
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return -1;
+}
+
 int ChildProcess::wait() {
-  if (pid_ <= 0) return -1;
+  if (pid_ <= 0) return exit_code_;
   int status = 0;
   while (waitpid(pid_, &status, 0) < 0) {
   }
   pid_ = -1;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
-  return -1;
+  exit_code_ = code_of(status);
+  return exit_code_;
 }
 
 }  // namespace suspension::test

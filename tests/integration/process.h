@@ -22,11 +22,14 @@ class ChildProcess {
   void kill(int signal);
   // Still running (not exited, not killed)?
   bool alive();
-  // Waits for the child; returns its exit code, or 128 + signal.
+  // Waits for the child; returns its exit code, or 128 + signal (also
+  // after alive() found it ended; -1 if it was never started).
   int wait();
 
  private:
+  static int code_of(int status);
   pid_t pid_ = -1;
+  int exit_code_ = -1;
 };
 
 }  // namespace suspension::test

@@ -142,9 +142,18 @@ void CornerNode::drain_motion() {
 
 void CornerNode::drain_supervisor() {
   supervisor_.take([&](const SupervisorCommand& c, const dds::SampleMeta& meta) {
-    if (c.corner_id() != corner_id_) return;
     std::string why;
     SupervisorDemand demand;
+    if (c.corner_id() != corner_id_) {
+      // In this corner's partition but addressed to another: a writer that
+      // has its partitions wrong. Refused, counted, and it does not take
+      // over as the supervisor's writer.
+      if (node::worth_logging(++counters_.rejected_commands)) {
+        spdlog::warn("corner {}: SupervisorCommand refused: addressed to corner '{}'", corner_id_,
+                     c.corner_id().to_string());
+      }
+      return;
+    }
     // Counters are per writer: a restarted (or standby) supervisor starts
     // its own. Vehicle time must still move forward.
     if (meta.writer != supervisor_writer_) {
