@@ -21,9 +21,11 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -77,6 +79,26 @@ bool wait_until(const std::function<bool()>& condition, std::chrono::millisecond
     std::this_thread::sleep_for(2ms);
   }
   return condition();
+}
+
+// When the first log line containing `needle` was written, in ms after
+// `since` (spdlog's local-time stamp, "YYYY-MM-DDTHH:MM:SS.mmm", to the ms).
+std::optional<double> log_delay_ms(const std::string& log, const std::string& needle,
+                                   std::chrono::system_clock::time_point since) {
+  const auto at = log.find(needle);
+  if (at == std::string::npos) return std::nullopt;
+  const auto line_start = log.rfind('\n', at);
+  const std::string stamp = log.substr(line_start == std::string::npos ? 0 : line_start + 1, 23);
+  std::tm tm{};
+  std::istringstream in(stamp);
+  in >> std::get_time(&tm, "%Y-%m-%dT%H:%M:%S");
+  int ms = 0;
+  char dot = 0;
+  in >> dot >> ms;
+  if (in.fail() || dot != '.') return std::nullopt;
+  tm.tm_isdst = -1;
+  const auto written = std::chrono::system_clock::from_time_t(std::mktime(&tm)) + std::chrono::milliseconds(ms);
+  return std::chrono::duration<double, std::milli>(written - since).count();
 }
 
 // The threads of a running child, for a test that finds it silent (gdb,
@@ -364,6 +386,30 @@ TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimate
   EXPECT_EQ(monitor.state("FR")->controller_mode(), CONTROLLER_NORMAL);
   EXPECT_TRUE(services.corner("FR").alive());
   EXPECT_TRUE(services.supervisor().alive());
+  // Each way of noticing fired on its own and says when: FL's CornerState
+  // instance missed its deadline (per instance, although the reader has
+  // four writers), and its participant left or ran out of lease. No other
+  // corner's deadline was missed.
+  const auto wall_killed = std::chrono::system_clock::now() -
+                           std::chrono::duration_cast<std::chrono::system_clock::duration>(Clock::now() - killed_at);
+  std::optional<double> deadline_ms, participant_ms;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string log = services.log("supervisor");
+        deadline_ms = log_delay_ms(log, "corner FL: CornerState deadline missed", wall_killed);
+        participant_ms = log_delay_ms(log, "corner FL: its participant left or its lease ran out", wall_killed);
+        return deadline_ms && participant_ms;
+      },
+      3s))
+      << "a way of noticing never fired:\n"
+      << services.log("supervisor");
+  const auto deadline = dds::Topic<CornerState>::qos(dds::TopicTiming{}).deadline.value();
+  const double deadline_period_ms = std::chrono::duration<double, std::milli>(deadline).count();
+  EXPECT_LE(*deadline_ms, deadline_period_ms + 100.0);
+  EXPECT_LE(*participant_ms, 1050.0) << "participant lease 1 s (local.xml) plus 50 ms";
+  for (const std::string c : {"FR", "RL", "RR"}) {
+    EXPECT_EQ(services.log("supervisor").find("corner " + c + ": CornerState deadline missed"), std::string::npos) << c;
+  }
 
   // Back with what it had learned.
   const auto restarted_at = Clock::now();
@@ -411,9 +457,9 @@ TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimate
   EXPECT_GE(longest, 200) << "FL's actuator never held its fail-safe damping for 0.2 s";
   EXPECT_GT(fr_max - fr_min, 100.0) << "FR stopped controlling while FL was gone";
   std::printf(
-      "FL killed: reported lost after %.0f ms, actuator fail-safe for %d ms, back %.0f ms after restart; "
-      "body mass %.1f kg before, %.1f kg restored\n",
-      lost_after_ms, longest, back_after_ms, mass_before, mass_after);
+      "FL killed: reported lost after %.0f ms (deadline missed after %.0f ms, participant gone after %.0f ms), "
+      "actuator fail-safe for %d ms, back %.0f ms after restart; body mass %.1f kg before, %.1f kg restored\n",
+      lost_after_ms, *deadline_ms, *participant_ms, longest, back_after_ms, mass_before, mass_after);
 }
 
 // ---------------------------------------------------------------------------

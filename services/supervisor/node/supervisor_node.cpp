@@ -31,17 +31,23 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       samples_(participant, dds::Topic<SensorSample>::name,
                dds::Topic<SensorSample>::qos(node::topic_timing(vehicle, options_.clock)).with_depth(32),
                dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), "*"),
-      motion_(participant, dds::Topic<VehicleMotion>::name, dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle, options_.clock)),
+      motion_(participant, dds::Topic<VehicleMotion>::name,
+              dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<VehicleMotion>::waking([this] { wake(motion_ready_); })),
-      states_(participant, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock)),
-              dds::ReaderEvents<CornerState>::waking([this] { wake(states_ready_); },
-                   [this](const CornerState& key, std::uint32_t) {
-                     const int i = corner_of(key.corner_id().to_string());
-                     if (i >= 0) lost_flags_[static_cast<std::size_t>(i)].store(true);
-                   })),
-      faults_(participant, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock)),
+      states_(
+          participant, dds::Topic<CornerState>::name,
+          dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock)),
+          dds::ReaderEvents<CornerState>::waking([this] { wake(states_ready_); },
+                                                 [this](const CornerState& key, std::uint32_t) {
+                                                   const int i = corner_of(key.corner_id().to_string());
+                                                   if (i >= 0)
+                                                     lost_flags_[static_cast<std::size_t>(i)].fetch_or(kLostByDeadline);
+                                                 })),
+      faults_(participant, dds::Topic<CornerFault>::name,
+              dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<CornerFault>::waking([this] { wake(faults_ready_); })),
-      body_(participant, dds::Topic<BodyMotion>::name, dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle, options_.clock))),
+      body_(participant, dds::Topic<BodyMotion>::name,
+            dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle, options_.clock))),
       health_(participant, dds::Topic<VehicleFaultState>::name,
               dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle, options_.clock))),
       lost_flags_(static_cast<std::size_t>(vehicle.corner_size())) {
@@ -57,7 +63,8 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   fault_reports_.resize(n);
   fed_.resize(n);
   logged_alive_.assign(n, true);
-  for (auto& flag : lost_flags_) flag.store(false);
+  for (auto& flag : lost_flags_) flag.store(0);
+  lost_reasons_logged_.assign(n, 0);
   // One writer per corner, in the corner's partition (its process takes
   // only its own).
   for (const auto& id : corner_ids_) {
@@ -86,7 +93,7 @@ void SupervisorNode::on_participant(const std::string& name, bool alive) {
   if (alive || name.rfind(prefix, 0) != 0) return;
   const int i = corner_of(name.substr(prefix.size()));
   if (i < 0) return;
-  lost_flags_[static_cast<std::size_t>(i)].store(true);
+  lost_flags_[static_cast<std::size_t>(i)].fetch_or(kLostByParticipant);
 }
 
 void SupervisorNode::wake(std::atomic<bool>& ready) {
@@ -100,7 +107,24 @@ void SupervisorNode::pump(const std::atomic<bool>* source) {
   drain_inputs(source);
   if (options_.clock == node::Clock::kRealtime) {
     for (std::size_t i = 0; i < lost_flags_.size(); ++i) {
-      if (lost_flags_[i].exchange(false)) core_.mark_corner_lost(static_cast<int>(i));
+      const unsigned why = lost_flags_[i].exchange(0);
+      if (why == 0) continue;
+      core_.mark_corner_lost(static_cast<int>(i));
+      // Each way of noticing says so once per absence: which one fired, and
+      // when, is what shows each works on its own (Fast DDS 2.9 does not
+      // report a lost writer to a reader that has several: the per-instance
+      // deadline and the participant lease stand in for it).
+      const unsigned fresh = why & ~lost_reasons_logged_[i];
+      if (fresh & kLostByDeadline) {
+        spdlog::warn("supervisor: corner {}: CornerState deadline missed (no state within {} ms)", corner_ids_[i],
+                     std::chrono::duration_cast<std::chrono::milliseconds>(
+                         dds::Topic<CornerState>::qos(node::topic_timing(vehicle_, options_.clock)).deadline.value())
+                         .count());
+      }
+      if (fresh & kLostByParticipant) {
+        spdlog::warn("supervisor: corner {}: its participant left or its lease ran out", corner_ids_[i]);
+      }
+      lost_reasons_logged_[i] |= why;
     }
   }
   feed_reports();
@@ -296,8 +320,17 @@ void SupervisorNode::publish_tick(std::int64_t time_ns) {
       }
       for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
         if (health.corners[i].alive != logged_alive_[i]) {
-          if (!health.corners[i].alive) spdlog::warn("supervisor: corner {} lost", corner_ids_[i]);
-          else spdlog::info("supervisor: corner {} alive", corner_ids_[i]);
+          if (!health.corners[i].alive) {
+            const unsigned why = lost_reasons_logged_[i];
+            spdlog::warn("supervisor: corner {} lost ({})", corner_ids_[i],
+                         why == 0                    ? "no CornerState for the corner timeout of vehicle time"
+                         : why == kLostByDeadline    ? "deadline"
+                         : why == kLostByParticipant ? "participant"
+                                                     : "deadline and participant");
+          } else {
+            spdlog::info("supervisor: corner {} alive", corner_ids_[i]);
+            lost_reasons_logged_[i] = 0;
+          }
           logged_alive_[i] = health.corners[i].alive;
         }
       }

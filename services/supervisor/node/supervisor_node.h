@@ -114,7 +114,12 @@ class SupervisorNode {
   std::vector<std::vector<corner::CornerStateOut>> waiting_states_;
   std::vector<std::map<std::uint64_t, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<HeldState> fed_;
-  std::vector<std::atomic<bool>> lost_flags_;
+  // Why a corner was taken for lost since the last look, from the
+  // middleware's threads (kLostBy* bits), and every reason seen in its
+  // current absence (logged once each, cleared when it is heard again).
+  static constexpr unsigned kLostByDeadline = 1, kLostByParticipant = 2;
+  std::vector<std::atomic<unsigned>> lost_flags_;
+  std::vector<unsigned> lost_reasons_logged_;
   std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
   std::chrono::steady_clock::time_point last_health_publish_{};
   SupervisorNodeCounters counters_;
