@@ -24,6 +24,7 @@ add_dependencies(distributed_test suspension-corner suspension-supervisor suspen
 set(distributed_cases LockstepRunReproducesTheInProcessRun
                       BadInputOnTheWireIsRefusedCountedAndBecomesAFault
                       BadSupervisorCommandsAreRefusedCountedAndChangeNothing
+                      CorruptOrMismatchedSnapshotIsReportedAndIgnored
                       MultiEcuUnicastLockstepRunEqualsTheSingleHostRun
                       MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun)
 # The two whose checks are real-time deadlines (a lost corner within the

@@ -892,6 +892,43 @@ TEST(Distributed, BadDamperCommandsAreRefusedCountedByTheVehicle) {
               static_cast<unsigned long long>(r.loop().samples()));
 }
 
+// A corner's snapshot that is not one, or is another corner's: reported,
+// ignored, and the corner starts from its configuration; its own snapshot,
+// written on shutdown over the bad one, is restored the next time.
+TEST(Distributed, CorruptOrMismatchedSnapshotIsReportedAndIgnored) {
+  const std::string dir = out_dir("bad_snapshot");
+  Services services(dir, "realtime", dir);
+  const std::string fl_snapshot = dir + "/FL.snapshot", rr_snapshot = dir + "/RR.snapshot";
+  std::ofstream(fl_snapshot) << "this is not an estimator snapshot\n";
+  auto started = [&](const std::string& id) {
+    return wait_until([&] { return services.log("corner_" + id).find("running") != std::string::npos; }, 10s);
+  };
+  services.start_corner("FL");
+  ASSERT_TRUE(started("FL")) << services.log("corner_FL");
+  EXPECT_NE(services.log("corner_FL").find("no estimator snapshot restored from '" + fl_snapshot + "'"),
+            std::string::npos)
+      << services.log("corner_FL");
+  std::this_thread::sleep_for(300ms);
+  EXPECT_TRUE(services.corner("FL").alive());
+  services.corner("FL").kill(SIGTERM);
+  EXPECT_EQ(services.corner("FL").wait(), 0);
+  // FL's own snapshot, now valid, given to RR.
+  std::filesystem::copy_file(fl_snapshot, rr_snapshot);
+  services.start_corner("RR");
+  ASSERT_TRUE(started("RR")) << services.log("corner_RR");
+  EXPECT_NE(services.log("corner_RR").find("ignored: snapshot is of corner 'FL', not 'RR'"), std::string::npos)
+      << services.log("corner_RR");
+  std::this_thread::sleep_for(300ms);
+  EXPECT_TRUE(services.corner("RR").alive());
+  // And FL takes its own.
+  std::filesystem::remove(dir + "/corner_FL.log");
+  services.start_corner("FL");
+  ASSERT_TRUE(started("FL")) << services.log("corner_FL");
+  EXPECT_NE(services.log("corner_FL").find("estimator restored from '" + fl_snapshot + "'"), std::string::npos)
+      << services.log("corner_FL");
+  EXPECT_TRUE(services.stop());
+}
+
 }  // namespace
 }  // namespace suspension::test
 
