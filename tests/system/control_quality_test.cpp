@@ -219,9 +219,20 @@ TEST(Coordination, HoldsRollInALaneChangeAndPitchUnderBrakingWithoutCostingComfo
   const auto semi_on = run_scenario("lane_change.pb.txt", {});
   const auto semi_off = run_scenario("lane_change.pb.txt", {"supervisor.coordination=false"});
   const double semi_roll = cut(semi_on.vehicle().roll_max_rad(), semi_off.vehicle().roll_max_rad());
-  std::printf("semi-active corners: lane change roll peak -%.0f %%, rms -%.0f %%\n", 100 * semi_roll,
-              100 * cut(semi_on.vehicle().roll_rms_rad(), semi_off.vehicle().roll_rms_rad()));
+  // What dissipation can do at most here: every damper held at the top of
+  // its range (5000 N s/m) through the whole manoeuvre. At the roll peak the
+  // roll rate is zero and so is every damper force: the peak is quasi-static,
+  // set by springs and bars, which is why 30 % is out of a damper's reach
+  // (about 15000 N s/m held would be needed).
+  const auto held_max =
+      run_scenario("lane_change.pb.txt", {"controller.kind=PASSIVE", "controller.passive_damping_nspm=5000"});
+  const double held_roll = cut(held_max.vehicle().roll_max_rad(), semi_off.vehicle().roll_max_rad());
+  std::printf(
+      "semi-active corners: lane change roll peak -%.0f %%, rms -%.0f %%; every damper held at 5000 N s/m: "
+      "peak -%.0f %%\n",
+      100 * semi_roll, 100 * cut(semi_on.vehicle().roll_rms_rad(), semi_off.vehicle().roll_rms_rad()), 100 * held_roll);
   EXPECT_GT(semi_roll, 0.10);
+  EXPECT_GE(semi_roll, held_roll) << "coordination does at least what the stiffest dampers would";
 }
 
 }  // namespace
