@@ -8,7 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <functional>
+#include <random>
 #include <vector>
 
 namespace suspension {
@@ -229,3 +232,123 @@ TEST(SupervisorCore, AnInconsistentAccelerometerIsAVehicleFaultIsolatedWithTheCo
 
 }  // namespace
 }  // namespace suspension
+
+// ---------------------------------------------------------------------------
+// The vehicle-level accelerometer check on its own, over four accelerometers
+// on a rigid plate (FL, FR, RL, RR at x = +-1.3 m, y = +-0.75 m), where
+// 0.5 (a_FL - a_FR - a_RL + a_RR) is the redundant combination.
+
+namespace suspension::accel_check {
+
+struct Plate {
+  std::mt19937 noise_source{7};
+  std::normal_distribution<double> noise{0.0, 0.02};
+  double offset[4] = {0, 0, 0, 0}, gain[4] = {1, 1, 1, 1};
+
+  // Readings at time t (heave, pitch and roll accelerations of a body on a
+  // rough road, plus sensor noise and the faults set).
+  std::array<double, 4> read(double t) {
+    const double pi2 = 2 * M_PI;
+    const double heave = 0.8 * std::sin(pi2 * 1.3 * t) + 0.3 * std::sin(pi2 * 7.0 * t);
+    const double pitch = 0.5 * std::sin(pi2 * 1.7 * t + 1.0), roll = 0.6 * std::sin(pi2 * 2.1 * t + 2.0);
+    const double x[4] = {1.3, 1.3, -1.3, -1.3}, y[4] = {0.75, -0.75, 0.75, -0.75};
+    std::array<double, 4> a{};
+    for (int i = 0; i < 4; ++i) a[i] = gain[i] * (heave + x[i] * pitch + y[i] * roll) + offset[i] + noise(noise_source);
+    return a;
+  }
+};
+
+struct CheckRun {
+  supervisor::AccelConsistencyCheck check;
+  Plate plate;
+  double t = 0;
+  explicit CheckRun(double learn_s) : check(params(learn_s), 4) {}
+  static supervisor::AccelConsistencyParams params(double learn_s) {
+    supervisor::AccelConsistencyParams p;
+    p.learn_period_s = learn_s;
+    return p;
+  }
+  // Runs `seconds`; returns the first time `done` held at a tick (NaN: never).
+  double run(double seconds, const std::function<bool(const supervisor::AccelConsistencyCheck&)>& done = {}) {
+    double first = std::nan("");
+    const int n = static_cast<int>(std::lround(seconds * 1000));
+    for (int k = 0; k < n; ++k) {
+      t += 1e-3;
+      const auto a = plate.read(t);
+      check.observe(0.5 * (a[0] - a[1] - a[2] + a[3]), a.data(), t);
+      if (k % 10 == 0) {
+        check.evaluate(t, -1);
+        if (done && std::isnan(first) && done(check)) first = t;
+      }
+    }
+    return first;
+  }
+};
+
+bool detected(const supervisor::AccelConsistencyCheck& c) {
+  return c.fault().active();
+}
+
+TEST(AccelConsistency, QuietOnAMovingRigidBody) {
+  CheckRun r(5.0);
+  const double alarm = r.run(120.0, [](const auto& c) { return c.fault().phase() != diagnosis::FaultPhase::kNone; });
+  EXPECT_TRUE(std::isnan(alarm)) << "suspected at " << alarm << " s";
+  EXPECT_TRUE(r.check.learned());
+  EXPECT_DOUBLE_EQ(r.check.threshold_mps2(), 0.05) << "noise 0.02 m/s^2 per sensor stays under the floor";
+}
+
+TEST(AccelConsistency, AnOffsetIsFoundWithin50msAndIsolatedToItsCorner) {
+  CheckRun r(5.0);
+  r.run(10.0);
+  r.plate.offset[2] = 0.6;  // RL, 3 % of a 20 m/s^2 full scale
+  const double t0 = r.t;
+  const double found = r.run(0.1, detected);
+  ASSERT_FALSE(std::isnan(found));
+  EXPECT_LE(found - t0, 0.05);
+  const double isolated = r.run(2.0, [](const auto& c) { return c.kind() != config::FAULT_NONE; });
+  ASSERT_FALSE(std::isnan(isolated));
+  EXPECT_EQ(r.check.corner(), 2);
+  EXPECT_EQ(r.check.kind(), config::BODY_ACCEL_OFFSET);
+  std::printf("offset 0.6 m/s^2 at RL: detected after %.0f ms, isolated after %.2f s\n", 1e3 * (found - t0),
+              isolated - t0);
+}
+
+TEST(AccelConsistency, AGainErrorIsFoundWithin3sAndIsolatedToItsCorner) {
+  CheckRun r(5.0);
+  r.run(10.0);
+  r.plate.gain[1] = 1.2;  // FR +20 %
+  const double t0 = r.t;
+  const double found = r.run(3.0, detected);
+  ASSERT_FALSE(std::isnan(found));
+  EXPECT_LE(found - t0, 3.0);
+  r.run(3.0);
+  EXPECT_EQ(r.check.corner(), 1);
+  EXPECT_EQ(r.check.kind(), config::BODY_ACCEL_GAIN);
+  std::printf("gain +20 %% at FR: detected after %.0f ms\n", 1e3 * (found - t0));
+}
+
+TEST(AccelConsistency, AFaultDuringLearningIsNotLearnedAsNormal) {
+  CheckRun r(5.0);
+  r.run(1.0);
+  r.plate.offset[0] = 0.6;  // FL, while still learning
+  r.run(8.0);
+  EXPECT_TRUE(r.check.learned());
+  EXPECT_LT(r.check.threshold_mps2(), 0.1);
+  EXPECT_TRUE(r.check.fault().active());
+  EXPECT_EQ(r.check.corner(), 0);
+  EXPECT_EQ(r.check.kind(), config::BODY_ACCEL_OFFSET);
+}
+
+TEST(AccelConsistency, RemovedFaultHeals) {
+  CheckRun r(5.0);
+  r.run(10.0);
+  r.plate.offset[3] = -0.6;
+  r.run(2.0);
+  ASSERT_EQ(r.check.kind(), config::BODY_ACCEL_OFFSET);
+  r.plate.offset[3] = 0;
+  r.run(7.0);  // heal time 5 s
+  EXPECT_EQ(r.check.fault().phase(), diagnosis::FaultPhase::kHealed);
+  EXPECT_EQ(r.check.corner(), -1);
+}
+
+}  // namespace suspension::accel_check

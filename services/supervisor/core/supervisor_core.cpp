@@ -37,10 +37,6 @@ std::vector<control::CornerPosition> positions(const config::VehicleConfig& vehi
   return out;
 }
 
-bool at_rest(diagnosis::FaultPhase phase) {
-  return phase == diagnosis::FaultPhase::kNone || phase == diagnosis::FaultPhase::kHealed;
-}
-
 bool same_status(const VehicleHealthOut& a, const VehicleHealthOut& b) {
   if (a.health != b.health || a.corners.size() != b.corners.size() || a.faults.size() != b.faults.size()) return false;
   for (std::size_t i = 0; i < a.corners.size(); ++i) {
@@ -52,6 +48,19 @@ bool same_status(const VehicleHealthOut& a, const VehicleHealthOut& b) {
     if (x.corner != y.corner || x.fault.type != y.fault.type || x.fault.phase != y.fault.phase) return false;
   }
   return true;
+}
+
+AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) {
+  AccelConsistencyParams p;
+  p.enabled = vehicle.diagnosis().enabled();
+  p.dt_s = 1.0 / vehicle.sample_rate_hz();
+  p.time_constant_s = vehicle.supervisor().accel_consistency_time_constant_s();
+  p.floor_mps2 = vehicle.supervisor().accel_consistency_threshold_mps2();
+  p.learn_period_s = vehicle.diagnosis().learn_period_s();
+  p.threshold_sigma = vehicle.diagnosis().threshold_sigma();
+  p.confirm_time_s = vehicle.diagnosis().confirm_time_s();
+  p.heal_time_s = vehicle.diagnosis().heal_time_s();
+  return p;
 }
 
 }  // namespace
@@ -66,16 +75,15 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       sensor_modes_(positions(vehicle)),
       actuator_modes_(positions(vehicle)),
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
-      consistency_alpha_(1.0 - std::exp(-dt_s_ / vehicle.supervisor().accel_consistency_time_constant_s())),
-      consistency_fault_(config::ACCEL_CONSISTENCY, vehicle.diagnosis().confirm_time_s(),
-                         vehicle.diagnosis().heal_time_s()),
+      consistency_(consistency_params(vehicle), vehicle.corner_size()),
       demands_(static_cast<std::size_t>(vehicle.corner_size())),
       scratch_accel_(static_cast<std::size_t>(vehicle.corner_size())),
       scratch_forces_(static_cast<std::size_t>(vehicle.corner_size())),
       usable_(static_cast<std::size_t>(vehicle.corner_size()), true),
       vehicle_estimator_(vehicle_estimator_params(vehicle)),
       nominal_corner_masses_kg_(dynamics::corner_sprung_masses_kg(vehicle)),
-      static_alpha_(1.0 - std::exp(-1.0 / (vehicle.sample_rate_hz() * vehicle.estimator().static_mass_time_constant_s()))),
+      static_alpha_(1.0 -
+                    std::exp(-1.0 / (vehicle.sample_rate_hz() * vehicle.estimator().static_mass_time_constant_s()))),
       mean_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), 0.0) {
   for (int i = 0; i < vehicle.corner_size(); ++i) {
     const auto& c = vehicle.corner(i);
@@ -143,8 +151,8 @@ void SupervisorCore::update_modes(const double* body_accel_mps2, const double* d
     double redundant[16] = {};
     for (std::size_t i = 0; i < usable_.size(); ++i) scratch_accel_[i] = body_accel_mps2[i];
     sensor_modes_.redundant(scratch_accel_.data(), redundant);
-    body_.accel_consistency_residual_mps2 +=
-        consistency_alpha_ * (redundant[0] - body_.accel_consistency_residual_mps2);
+    consistency_.observe(redundant[0], body_accel_mps2, t_s_);
+    body_.accel_consistency_residual_mps2 = consistency_.residual_mps2();
   }
 }
 
@@ -208,24 +216,11 @@ void SupervisorCore::update_health(double t_s) {
   }
   // The vehicle-level accelerometer check, isolated with the corners' own
   // residuals (the redundant combination alone cannot say which of four).
-  const bool inconsistent =
-      std::abs(body_.accel_consistency_residual_mps2) > config_.accel_consistency_threshold_mps2();
-  if (consistency_fault_.update(inconsistent, t_s) && consistency_fault_.phase() == diagnosis::FaultPhase::kSuspected) {
-    consistency_corner_ = -1;
-  }
-  if (!at_rest(consistency_fault_.phase())) {
-    if (consistency_corner_ < 0) consistency_corner_ = suspect_corner;
-    diagnosis::FaultEntry e;
-    e.type = config::ACCEL_CONSISTENCY;
-    e.code = diagnosis::fault_code(consistency_corner_, config::ACCEL_CONSISTENCY);
-    e.phase = consistency_fault_.phase();
-    e.severity = 1.0;
-    e.first_seen_s = consistency_fault_.suspected_at_s();
-    e.confirmed_s = consistency_fault_.active() ? consistency_fault_.confirmed_at_s() : 0.0;
-    e.last_change_s = consistency_fault_.active() ? consistency_fault_.confirmed_at_s() : e.first_seen_s;
-    next.faults.push_back({consistency_corner_, e});
-    if (consistency_fault_.active()) any_fault = true;
-  }
+  consistency_.evaluate(t_s, suspect_corner);
+  consistency_entries_.clear();
+  consistency_.append_entries(consistency_entries_);
+  for (const auto& [corner, entry] : consistency_entries_) next.faults.push_back({corner, entry});
+  if (consistency_.fault().active()) any_fault = true;
   const bool fail_safe = degraded_corners > static_cast<int>(config_.max_degraded_corners());
   next.health = fail_safe ? Health::kFailSafe : (degraded_corners > 0 || any_fault) ? Health::kDegraded : Health::kOk;
   health_changed_ = !same_status(next, health_);
@@ -239,6 +234,15 @@ void SupervisorCore::coordinate() {
     usable_[i] = h != Health::kLost && h != Health::kFailSafe;
     demands_[i] = CornerDemandOut{};
     demands_[i].fail_safe = vehicle_fail_safe;
+  }
+  // A corner whose body accelerometer the vehicle-level check isolated is
+  // told to fail-safe (the reaction to a faulty sensor, fault_state.h), and
+  // leaves the allocation as a corner in fail-safe does.
+  const int faulty = consistency_.corner();
+  if (faulty >= 0 && consistency_.fault().active() &&
+      (consistency_.kind() == config::BODY_ACCEL_OFFSET || consistency_.kind() == config::BODY_ACCEL_GAIN)) {
+    demands_[static_cast<std::size_t>(faulty)].fail_safe = true;
+    usable_[static_cast<std::size_t>(faulty)] = false;
   }
   // The partner of a corner without control holds the fail-safe damping too.
   for (std::size_t i = 0; i < corners_.size(); ++i) {

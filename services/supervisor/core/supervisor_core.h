@@ -28,6 +28,7 @@
 #include "control/body_modes.h"
 #include "diagnosis/fault_state.h"
 #include "estimation/vehicle_estimator.h"
+#include "supervisor/core/accel_consistency.h"
 #include "supervisor/core/supervisor_io.h"
 
 #include "suspension/vehicle_config.pb.h"
@@ -59,6 +60,8 @@ class SupervisorCore {
   const std::vector<CornerDemandOut>& step_demands() const { return demands_; }
   const BodyMotionOut& body_motion() const { return body_; }
   const VehicleHealthOut& health() const { return health_; }
+  // The vehicle-level accelerometer check (threshold, isolation).
+  const AccelConsistencyCheck& accel_consistency() const { return consistency_; }
   // The last tick changed the vehicle health, a corner status or a fault.
   bool health_changed() const { return health_changed_; }
   const VehicleMotionIn& motion() const { return motion_; }
@@ -98,9 +101,8 @@ class SupervisorCore {
   BodyMotionOut body_;
   Eigen::Vector3d modal_velocity_ = Eigen::Vector3d::Zero();
   double velocity_leak_;
-  double consistency_alpha_;
-  diagnosis::FaultState consistency_fault_;
-  int consistency_corner_ = -1;
+  AccelConsistencyCheck consistency_;
+  std::vector<std::pair<int, diagnosis::FaultEntry>> consistency_entries_;
   VehicleMotionIn motion_;
   VehicleHealthOut health_, next_health_;
   bool health_changed_ = false;

@@ -1,0 +1,166 @@
+#include "supervisor/core/accel_consistency.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace suspension::supervisor {
+namespace {
+
+// Index of the largest and the second largest of |values|.
+std::pair<int, int> two_largest(const std::vector<double>& values) {
+  int best = -1, second = -1;
+  for (int i = 0; i < static_cast<int>(values.size()); ++i) {
+    const double v = std::abs(values[static_cast<std::size_t>(i)]);
+    if (best < 0 || v > std::abs(values[static_cast<std::size_t>(best)])) {
+      second = best;
+      best = i;
+    } else if (second < 0 || v > std::abs(values[static_cast<std::size_t>(second)])) {
+      second = i;
+    }
+  }
+  return {best, second};
+}
+
+}  // namespace
+
+AccelConsistencyCheck::AccelConsistencyCheck(const AccelConsistencyParams& params, int corners)
+    : params_(params),
+      corners_(corners),
+      alpha_(1.0 - std::exp(-params.dt_s / params.time_constant_s)),
+      rms_alpha_(1.0 - std::exp(-params.dt_s / (10 * params.time_constant_s))),
+      threshold_(params.floor_mps2),
+      fault_(config::ACCEL_CONSISTENCY, params.confirm_time_s, params.heal_time_s),
+      sum_a_(static_cast<std::size_t>(corners), 0.0),
+      sum_aa_(static_cast<std::size_t>(corners), 0.0),
+      sum_ra_(static_cast<std::size_t>(corners), 0.0),
+      mean_(static_cast<std::size_t>(corners), 0.0),
+      correlation_(static_cast<std::size_t>(corners), 0.0) {}
+
+void AccelConsistencyCheck::observe(double redundant_mps2, const double* accel_mps2, double t_s) {
+  if (!params_.enabled) return;
+  residual_ += alpha_ * (redundant_mps2 - residual_);
+  mean_square_ += rms_alpha_ * (residual_ * residual_ - mean_square_);
+  if (learned_s_ < params_.learn_period_s) {
+    // The filtered combination's RMS about zero (a rigid body puts no mean
+    // in it), over fault-free driving. What is over the threshold is not
+    // learned as normal (a fault during learning stays a fault); the
+    // threshold still grows to a noisier car's spread, sample by sample.
+    learned_s_ += params_.dt_s;
+    if (std::abs(residual_) <= threshold_) {
+      sum_sq_ += residual_ * residual_;
+      ++learned_count_;
+    }
+  }
+  if (learned_count_ > 0 && learned_s_ <= params_.learn_period_s) {
+    threshold_ = std::max(params_.floor_mps2,
+                          params_.threshold_sigma * std::sqrt(sum_sq_ / static_cast<double>(learned_count_)));
+  }
+  const bool symptom = std::abs(residual_) > threshold_ || mean_square_ > threshold_ * threshold_;
+  if (!isolating_ && symptom && !fault_.active()) start_isolation(t_s);
+  if (!isolating_) return;
+  ++samples_;
+  sum_r_ += redundant_mps2;
+  sum_rr_ += redundant_mps2 * redundant_mps2;
+  for (std::size_t i = 0; i < sum_a_.size(); ++i) {
+    sum_a_[i] += accel_mps2[i];
+    sum_aa_[i] += accel_mps2[i] * accel_mps2[i];
+    sum_ra_[i] += redundant_mps2 * accel_mps2[i];
+  }
+}
+
+void AccelConsistencyCheck::start_isolation(double t_s) {
+  isolating_ = true;
+  onset_s_ = t_s;
+  samples_ = 0;
+  sum_r_ = 0;
+  sum_rr_ = 0;
+  std::fill(sum_a_.begin(), sum_a_.end(), 0.0);
+  std::fill(sum_aa_.begin(), sum_aa_.end(), 0.0);
+  std::fill(sum_ra_.begin(), sum_ra_.end(), 0.0);
+}
+
+void AccelConsistencyCheck::try_isolation(double t_s) {
+  if (!isolating_ || kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) return;
+  if (t_s - onset_s_ < params_.isolate_after_s || samples_ == 0 || corners_ < 2) return;
+  const double n = static_cast<double>(samples_);
+  auto& mean = mean_;
+  auto& correlation = correlation_;
+  // Correlation about the means: an offset moves a mean and the
+  // combination's level, and must not pass for a waveform that matches.
+  const double mean_r = sum_r_ / n;
+  const double var_r = sum_rr_ / n - mean_r * mean_r;
+  for (std::size_t i = 0; i < sum_a_.size(); ++i) {
+    mean[i] = sum_a_[i] / n;
+    const double var_a = sum_aa_[i] / n - mean[i] * mean[i];
+    const double covariance = sum_ra_[i] / n - mean_r * mean[i];
+    correlation[i] = var_a > 0 && var_r > 0 ? covariance / std::sqrt(var_a * var_r) : 0.0;
+  }
+  const auto [m1, m2] = two_largest(mean);
+  const double mean1 = std::abs(mean[static_cast<std::size_t>(m1)]),
+               mean2 = std::abs(mean[static_cast<std::size_t>(m2)]);
+  if (mean1 > 2 * params_.floor_mps2 && mean1 > params_.mean_ratio * mean2) {
+    corner_ = m1;
+    kind_ = config::BODY_ACCEL_OFFSET;
+  } else {
+    const auto [c1, c2] = two_largest(correlation);
+    const double corr1 = std::abs(correlation[static_cast<std::size_t>(c1)]);
+    const double corr2 = std::abs(correlation[static_cast<std::size_t>(c2)]);
+    if (corr1 >= 0.8 && corr1 - corr2 >= params_.correlation_margin) {
+      corner_ = c1;
+      kind_ = config::BODY_ACCEL_GAIN;
+    }
+  }
+  if (kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) {
+    isolated_at_s_ = t_s;
+    isolated_fault_ = diagnosis::FaultState(kind_, 0.0, params_.heal_time_s);
+  }
+}
+
+bool AccelConsistencyCheck::evaluate(double t_s, int hint) {
+  if (!params_.enabled) return false;
+  const bool symptom = std::abs(residual_) > threshold_ || mean_square_ > threshold_ * threshold_;
+  bool changed = fault_.update(symptom, t_s);
+  if (fault_.phase() == diagnosis::FaultPhase::kNone || fault_.phase() == diagnosis::FaultPhase::kHealed) {
+    // At rest: the next onset starts a new isolation.
+    if (!symptom) {
+      isolating_ = false;
+      if (kind_ != config::FAULT_NONE) changed = true;
+      corner_ = -1;
+      kind_ = config::FAULT_NONE;
+    }
+    return changed;
+  }
+  const int before = corner_;
+  const auto kind_before = kind_;
+  try_isolation(t_s);
+  if (kind_ == config::FAULT_NONE && hint >= 0) {
+    corner_ = hint;
+    kind_ = config::ACCEL_CONSISTENCY;
+  }
+  if (kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) {
+    changed = isolated_fault_.update(symptom || fault_.active(), t_s) || changed;
+  }
+  return changed || corner_ != before || kind_ != kind_before;
+}
+
+void AccelConsistencyCheck::append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const {
+  const auto phase = fault_.phase();
+  if (phase == diagnosis::FaultPhase::kNone || phase == diagnosis::FaultPhase::kHealed) return;
+  auto entry = [&](config::FaultType type, const diagnosis::FaultState& state) {
+    diagnosis::FaultEntry e;
+    e.type = type;
+    e.code = diagnosis::fault_code(corner_, type);
+    e.phase = state.phase();
+    e.severity = 1.0;
+    e.first_seen_s = state.suspected_at_s();
+    e.confirmed_s = state.active() ? state.confirmed_at_s() : 0.0;
+    e.last_change_s = state.active() ? state.confirmed_at_s() : e.first_seen_s;
+    return e;
+  };
+  out.emplace_back(corner_, entry(config::ACCEL_CONSISTENCY, fault_));
+  if (kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) {
+    out.emplace_back(corner_, entry(kind_, isolated_fault_));
+  }
+}
+
+}  // namespace suspension::supervisor

@@ -1,0 +1,103 @@
+#pragma once
+// The vehicle-level accelerometer check (section 6, analytic redundancy
+// across corners): the body accelerometers of all corners sit on one rigid
+// body, so with N >= 4 of them N - 3 combinations of their readings are
+// zero whatever the body does (control/body_modes.h). A faulty sensor shows
+// in the first of them as w_k * (its error), w_k its weight.
+//
+// Detection: the combination, low-passed (time constant), and its RMS over
+// ten time constants (a gain error is zero-mean: it shows in the RMS, not
+// the mean), against the larger of a floor and threshold_sigma times its
+// spread learned over the fault-free learning period; debounced by the
+// fault state machine.
+// One combination cannot say which sensor (four corners, one relation), so
+// isolation uses what the faulty sensor's error looks like, from the onset:
+// - an offset d moves that sensor's mean by d, while a body's acceleration
+//   averages out (its velocity stays bounded): the corner whose mean since
+//   the onset stands out;
+// - a gain error g makes the combination w_k g a_k(t), the waveform of the
+//   faulty sensor itself: the corner whose reading correlates (about the
+//   means) with the combination clearly best.
+// Both are tried at every tick from isolate_after_s on: the longer the
+// window, the closer a healthy sensor's mean is to zero.
+// Until then the corner's own residuals may name it (the supervisor's hint).
+// Bounded time, no allocation per sample.
+
+#include "diagnosis/fault_report.h"
+#include "diagnosis/fault_state.h"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace suspension::supervisor {
+
+struct AccelConsistencyParams {
+  bool enabled = true;  // diagnosis.enabled
+  double dt_s = 0.001;
+  double time_constant_s = 0.02;
+  double floor_mps2 = 0.05;
+  double learn_period_s = 30;
+  double threshold_sigma = 6;
+  double confirm_time_s = 0.02;
+  double heal_time_s = 5;
+  // Isolation: not before this long after the onset; a mean stands out when
+  // it is this many times the next one and over twice the floor, a
+  // correlation when it is at least 0.8 and this much above the next.
+  double isolate_after_s = 0.5;
+  double mean_ratio = 3;
+  double correlation_margin = 0.15;
+};
+
+class AccelConsistencyCheck {
+ public:
+  AccelConsistencyCheck(const AccelConsistencyParams& params, int corners);
+
+  // One sample with every accelerometer usable: the first redundant
+  // combination and each corner's reading.
+  void observe(double redundant_mps2, const double* accel_mps2, double t_s);
+  // At a supervisor tick; `hint` a corner whose own diagnosis suspects its
+  // accelerometer (-1: none). Returns true when anything changed.
+  bool evaluate(double t_s, int hint);
+
+  double residual_mps2() const { return residual_; }
+  double residual_rms_mps2() const { return std::sqrt(mean_square_); }
+  double threshold_mps2() const { return threshold_; }
+  bool learned() const { return learned_s_ >= params_.learn_period_s; }
+  const diagnosis::FaultState& fault() const { return fault_; }
+  // After isolation: which corner and what (BODY_ACCEL_OFFSET / _GAIN, or
+  // ACCEL_CONSISTENCY when only a hint named the corner); -1 / FAULT_NONE before.
+  int corner() const { return corner_; }
+  config::FaultType kind() const { return kind_; }
+  double isolated_at_s() const { return isolated_at_s_; }
+  // The entries the supervisor lists for it (VehicleFaultState): the
+  // detection (at its corner once known, else the vehicle) and, once
+  // isolated, the fault it was isolated as. Appended to `out`.
+  void append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const;
+
+ private:
+  void start_isolation(double t_s);
+  void try_isolation(double t_s);
+
+  AccelConsistencyParams params_;
+  int corners_;
+  double alpha_, rms_alpha_;
+  double residual_ = 0, mean_square_ = 0, threshold_;
+  double learned_s_ = 0, sum_sq_ = 0;
+  long learned_count_ = 0;
+  diagnosis::FaultState fault_;
+  diagnosis::FaultState isolated_fault_;
+  // Since the onset: per corner sum of readings, of readings squared and of
+  // reading x combination; and of the combination squared.
+  bool isolating_ = false;
+  double onset_s_ = 0;
+  long samples_ = 0;
+  std::vector<double> sum_a_, sum_aa_, sum_ra_;
+  std::vector<double> mean_, correlation_;  // scratch of try_isolation
+  double sum_r_ = 0, sum_rr_ = 0;
+  int corner_ = -1;
+  config::FaultType kind_ = config::FAULT_NONE;
+  double isolated_at_s_ = 0;
+};
+
+}  // namespace suspension::supervisor
