@@ -326,21 +326,23 @@ CornerFault to_wire(const std::string& corner_id, std::uint64_t counter, std::in
   return out;
 }
 
+diagnosis::FaultEntry from_wire(const ActiveFault& f) {
+  diagnosis::FaultEntry e;
+  e.type = config::FaultType_IsValid(f.fault_type()) ? static_cast<config::FaultType>(f.fault_type())
+                                                     : config::UNKNOWN_FAULT;
+  e.code = f.code();
+  e.phase = from_status(f.status());
+  e.severity = f.severity();
+  e.first_seen_s = static_cast<double>(f.first_seen_ns()) * 1e-9;
+  e.confirmed_s = static_cast<double>(f.confirmed_ns()) * 1e-9;
+  e.last_change_s = static_cast<double>(f.last_change_ns()) * 1e-9;
+  return e;
+}
+
 diagnosis::CornerFaultReport from_wire(const CornerFault& in) {
   diagnosis::CornerFaultReport r;
   r.health = from_wire(in.health());
-  for (const auto& f : in.faults()) {
-    diagnosis::FaultEntry e;
-    e.type = config::FaultType_IsValid(f.fault_type()) ? static_cast<config::FaultType>(f.fault_type())
-                                                       : config::UNKNOWN_FAULT;
-    e.code = f.code();
-    e.phase = from_status(f.status());
-    e.severity = f.severity();
-    e.first_seen_s = static_cast<double>(f.first_seen_ns()) * 1e-9;
-    e.confirmed_s = static_cast<double>(f.confirmed_ns()) * 1e-9;
-    e.last_change_s = static_cast<double>(f.last_change_ns()) * 1e-9;
-    r.faults.push_back(e);
-  }
+  for (const auto& f : in.faults()) r.faults.push_back(from_wire(f));
   return r;
 }
 

@@ -47,6 +47,8 @@ corner::CornerStateOut from_wire(const CornerState& state);
 CornerFault to_wire(const std::string& corner_id, std::uint64_t counter, std::int64_t time_ns,
                     const diagnosis::CornerFaultReport& report);
 diagnosis::CornerFaultReport from_wire(const CornerFault& fault);
+// One fault of a CornerFault or VehicleFaultState (its corner is the caller's).
+diagnosis::FaultEntry from_wire(const ActiveFault& fault);
 
 BodyMotion to_wire(std::uint64_t counter, std::int64_t time_ns, const supervisor::BodyMotionOut& body);
 

@@ -9,3 +9,8 @@ suspension_unit_test(control_quality_test
   LIBS suspension::sim
   TIMEOUT 3600)
 target_compile_definitions(control_quality_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+
+suspension_unit_test(diagnosis_quality_test
+  SOURCES diagnosis_quality_test.cpp
+  LIBS suspension::sim)
+target_compile_definitions(diagnosis_quality_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")

@@ -161,7 +161,10 @@ TEST(Simulator, ReportJsonUsesTheSchemaNames) {
 // samples to `check(t, clean, faulty)`.
 template <typename Check>
 void compare_runs(const std::string& fault_text, Check check, const std::string& corner_overrides = "") {
-  const auto v = vehicle();
+  // What the injection does to the signals, with nobody reacting to it:
+  // the diagnosis' reaction (a corner told to fail-safe) would move the car.
+  auto v = vehicle();
+  v.mutable_diagnosis()->set_enabled(false);
   const std::string base = "name: \"f\" duration_s: 6 seed: 3 speed_mps: 20 road { random { road_class: C } }\n" +
                            corner_overrides;
   Simulation clean(v, scenario_text(base));

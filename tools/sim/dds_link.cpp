@@ -95,6 +95,9 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   supervisor_ = std::make_unique<dds::TopicReader<SupervisorCommand>>(
       *participant_, dds::Topic<SupervisorCommand>::name, dds::Topic<SupervisorCommand>::qos(timing).with_depth(8),
       dds::ReaderEvents<SupervisorCommand>::waking(wake(supervisor_ready_)), "*");
+  health_reader_ = std::make_unique<dds::TopicReader<VehicleFaultState>>(
+      *participant_, dds::Topic<VehicleFaultState>::name, dds::Topic<VehicleFaultState>::qos(timing),
+      dds::ReaderEvents<VehicleFaultState>::waking(wake(health_ready_)));
 }
 
 DdsLink::~DdsLink() = default;
@@ -179,6 +182,19 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
       last = f.counter();
       fault_reports_.emplace_back(i, messages::from_wire(f));
     });
+  if (health_ready_.exchange(false)) {
+    health_reader_->take([&](const VehicleFaultState& h, const dds::SampleMeta&) {
+      // Repeats (a state published again, a restarted supervisor) are
+      // told apart by the fault's own times (Simulation::watch_fault_reports).
+      latest_vehicle_faults_.clear();
+      for (const auto& f : h.faults()) {
+        latest_vehicle_faults_.push_back(
+            {f.corner_id().to_string().empty() ? -1 : corner_of(f.corner_id().to_string()), messages::from_wire(f)});
+        vehicle_faults_.push_back(
+            {f.corner_id().to_string().empty() ? -1 : corner_of(f.corner_id().to_string()), messages::from_wire(f)});
+      }
+    });
+  }
   if (supervisor_ready_.exchange(false))
     supervisor_->take([&](const SupervisorCommand& c, const dds::SampleMeta&) {
       if (c.sample_time_ns() == supervisor_tick_ns_) ++supervisor_answers_;
@@ -318,6 +334,11 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
     wakeup_.wait_until(deadline);
   }
   drain(sequence, sample.time_ns, commands, published_at);
+}
+
+void DdsLink::take_vehicle_faults(std::vector<supervisor::VehicleFault>& out) {
+  out.swap(vehicle_faults_);
+  vehicle_faults_.clear();
 }
 
 void DdsLink::take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) {

@@ -62,6 +62,8 @@ class DdsLink final : public ServiceLink {
     return states_[static_cast<std::size_t>(corner)];
   }
   void take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) override;
+  void take_vehicle_faults(std::vector<supervisor::VehicleFault>& out) override;
+  const std::vector<supervisor::VehicleFault>& vehicle_faults() const override { return latest_vehicle_faults_; }
   void finish() override;
 
   // Loop timing and bad input, for the report.
@@ -89,6 +91,7 @@ class DdsLink final : public ServiceLink {
   std::set<std::string> seen_names_;
   std::unique_ptr<dds::Participant> participant_;
   dds::Wakeup wakeup_;
+  std::atomic<bool> health_ready_{true};
   std::atomic<bool> states_ready_{true}, faults_ready_{true}, supervisor_ready_{true};
   std::vector<std::unique_ptr<dds::TopicWriter<SensorSample>>> samples_;  // per corner (its partition)
   std::unique_ptr<dds::TopicWriter<VehicleMotion>> motion_;
@@ -114,6 +117,8 @@ class DdsLink final : public ServiceLink {
   std::unique_ptr<dds::TopicReader<CornerState>> states_reader_;
   std::unique_ptr<dds::TopicReader<CornerFault>> faults_reader_;
   std::unique_ptr<dds::TopicReader<SupervisorCommand>> supervisor_;
+  std::unique_ptr<dds::TopicReader<VehicleFaultState>> health_reader_;
+  std::vector<supervisor::VehicleFault> vehicle_faults_, latest_vehicle_faults_;
 
   std::vector<std::optional<corner::CornerStateOut>> states_;
   std::vector<std::uint64_t> last_fault_counter_;

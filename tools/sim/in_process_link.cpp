@@ -51,7 +51,18 @@ void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSl
   if (sample.sample % supervisor_every_ == 0) {
     const auto& out = supervisor_.step(t_s);
     for (std::size_t i = 0; i < demands_.size(); ++i) demands_[i] = to_demand(out[i]);
+    // As the VehicleFaultState the node publishes on a change lists them
+    // (the corners' faults again, and the supervisor's own).
+    if (supervisor_.health_changed()) {
+      latest_vehicle_faults_ = supervisor_.health().faults;
+      for (const auto& f : supervisor_.health().faults) vehicle_faults_.push_back(f);
+    }
   }
+}
+
+void InProcessLink::take_vehicle_faults(std::vector<supervisor::VehicleFault>& out) {
+  out.swap(vehicle_faults_);
+  vehicle_faults_.clear();
 }
 
 void InProcessLink::take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) {

@@ -23,6 +23,8 @@ class InProcessLink final : public ServiceLink {
     return states_[static_cast<std::size_t>(corner)];
   }
   void take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) override;
+  void take_vehicle_faults(std::vector<supervisor::VehicleFault>& out) override;
+  const std::vector<supervisor::VehicleFault>& vehicle_faults() const override { return latest_vehicle_faults_; }
 
   const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
   const supervisor::SupervisorCore& supervisor() const { return supervisor_; }
@@ -30,6 +32,7 @@ class InProcessLink final : public ServiceLink {
  private:
   std::vector<corner::CornerCore> corners_;
   supervisor::SupervisorCore supervisor_;
+  std::vector<supervisor::VehicleFault> vehicle_faults_, latest_vehicle_faults_;
   std::uint64_t supervisor_every_;
   corner::VehicleContext context_;
   std::vector<corner::SupervisorDemand> demands_;

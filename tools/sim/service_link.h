@@ -40,6 +40,12 @@ class ServiceLink {
   virtual const std::optional<corner::CornerStateOut>& state(int corner) const = 0;
   // Fault reports that arrived since the last call (CornerFault), per corner.
   virtual void take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) = 0;
+  // Every fault the supervisor's VehicleFaultState listed since the last
+  // call: the corners' own again, and the supervisor's vehicle-level ones
+  // (corner -1 while it cannot say which).
+  virtual void take_vehicle_faults(std::vector<supervisor::VehicleFault>& out) = 0;
+  // The newest such list as a whole (what is not at rest now).
+  virtual const std::vector<supervisor::VehicleFault>& vehicle_faults() const = 0;
   // After the last sample: wait for what is still on its way.
   virtual void finish() {}
 };

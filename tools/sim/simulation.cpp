@@ -278,10 +278,34 @@ void Simulation::watch_fault_reports() {
       const auto it = seen.find(static_cast<int>(f.type));
       if (it != seen.end() && it->second == f.confirmed_s) continue;
       seen[static_cast<int>(f.type)] = f.confirmed_s;
-      confirmations_.push_back({corner, f.type, f.confirmed_s});
+      add_confirmation(corner, f.type, f.confirmed_s);
     }
     last_fault_reports_[c] = std::move(report);
   }
+  // The supervisor's list: the corners' faults again (the same
+  // confirmations, already counted) and its own vehicle-level verdicts,
+  // listed again in every state while they hold, at the vehicle until it
+  // can say which corner. Each (corner, type, time) counts once.
+  link_->take_vehicle_faults(vehicle_fault_scratch_);
+  for (const auto& f : vehicle_fault_scratch_) {
+    if (f.fault.confirmed_s > 0) add_confirmation(f.corner, f.fault.type, f.fault.confirmed_s);
+  }
+}
+
+void Simulation::add_confirmation(int corner, config::FaultType type, double at_s) {
+  // Over DDS the supervisor's copy of a corner's fault may come before the
+  // corner's own report: whichever comes first counts (times to the ns).
+  // A vehicle-level confirmation listed again once the supervisor knows the
+  // corner is the same one, now with its corner.
+  for (auto& c : confirmations_) {
+    if (c.type != type || std::abs(c.at_s - at_s) >= 1e-6) continue;
+    if (c.corner == corner) return;
+    if (c.corner < 0 && corner >= 0) {
+      c.corner = corner;
+      return;
+    }
+  }
+  confirmations_.push_back({corner, type, at_s});
 }
 
 void Simulation::accumulate_metrics() {
@@ -423,7 +447,11 @@ report::RunReport Simulation::report() const {
 namespace {
 
 bool is_isolation(config::FaultType type) {
-  return type != config::PARITY_RESIDUAL && type != config::SAMPLE_GAP;
+  return type != config::PARITY_RESIDUAL && type != config::SAMPLE_GAP && type != config::ACCEL_CONSISTENCY;
+}
+
+bool is_accelerometer_fault(const std::string& type) {
+  return type == "BODY_ACCEL_OFFSET" || type == "BODY_ACCEL_GAIN";
 }
 
 }  // namespace
@@ -431,13 +459,37 @@ bool is_isolation(config::FaultType type) {
 // The phase of a fault in the corner's newest report; a fault it no longer
 // lists has healed.
 std::string Simulation::final_phase(int corner, config::FaultType type) const {
-  for (const auto& f : last_fault_reports_[static_cast<std::size_t>(corner)].faults) {
-    if (f.type == type) return diagnosis::phase_name(f.phase);
+  // The corner's own newest report and the supervisor's list (its own
+  // verdicts, such as an accelerometer it isolated, and the corners' again):
+  // the strongest phase any of them gives.
+  auto rank = [](diagnosis::FaultPhase p) {
+    switch (p) {
+      case diagnosis::FaultPhase::kConfirmed:
+        return 3;
+      case diagnosis::FaultPhase::kLatched:
+        return 2;
+      case diagnosis::FaultPhase::kSuspected:
+        return 1;
+      default:
+        return 0;
+    }
+  };
+  auto phase = diagnosis::FaultPhase::kHealed;
+  for (const auto& f : link_->vehicle_faults()) {
+    if (f.corner == corner && f.fault.type == type && rank(f.fault.phase) > rank(phase)) phase = f.fault.phase;
   }
-  return diagnosis::phase_name(diagnosis::FaultPhase::kHealed);
+  for (const auto& f : last_fault_reports_[static_cast<std::size_t>(corner)].faults) {
+    if (f.type == type && rank(f.phase) > rank(phase)) phase = f.phase;
+  }
+  return diagnosis::phase_name(phase);
 }
 
 void Simulation::fill_diagnosis(report::RunReport& r) const {
+  // In time order (over DDS the two sources interleave as they arrive).
+  auto confirmations = confirmations_;
+  std::stable_sort(confirmations.begin(), confirmations.end(), [](const Confirmation& a, const Confirmation& b) {
+    return a.at_s != b.at_s ? a.at_s < b.at_s : a.corner != b.corner ? a.corner < b.corner : a.type < b.type;
+  });
   const auto injected = faults_.reports();
   auto corner_of = [&](const std::string& id) {
     for (int i = 0; i < vehicle_.corner_size(); ++i) {
@@ -449,8 +501,13 @@ void Simulation::fill_diagnosis(report::RunReport& r) const {
     auto* out = r.add_faults();
     *out = f;
     const int corner = corner_of(f.corner());
-    for (const auto& c : confirmations_) {
-      if (c.corner != corner || c.at_s < f.injected_at_s()) continue;
+    for (const auto& c : confirmations) {
+      if (c.at_s < f.injected_at_s()) continue;
+      // The vehicle-level check detects an accelerometer fault wherever it
+      // is, before it can say which corner (the corners' residuals isolate).
+      const bool vehicle_level = c.type == config::ACCEL_CONSISTENCY && is_accelerometer_fault(f.type()) &&
+                                 (c.corner < 0 || c.corner == corner);
+      if (c.corner != corner && !vehicle_level) continue;
       if (!out->has_detected_at_s()) {
         out->set_detected_at_s(c.at_s);
         out->set_detected_as(config::FaultType_Name(c.type));
@@ -468,20 +525,23 @@ void Simulation::fill_diagnosis(report::RunReport& r) const {
       out->set_final_state(final_phase(corner, config::PARITY_RESIDUAL));
     }
   }
-  for (const auto& c : confirmations_) {
+  auto corner_name = [&](int corner) { return corner < 0 ? std::string("vehicle") : vehicle_.corner(corner).id(); };
+  for (const auto& c : confirmations) {
     auto* event = r.add_diagnosis_events();
-    event->set_corner(vehicle_.corner(c.corner).id());
+    event->set_corner(corner_name(c.corner));
     event->set_type(config::FaultType_Name(c.type));
     event->set_at_s(c.at_s);
   }
-  for (const auto& c : confirmations_) {
+  for (const auto& c : confirmations) {
     bool explained = false;
     for (const auto& f : injected) {
-      if (corner_of(f.corner()) == c.corner && f.injected_at_s() <= c.at_s) explained = true;
+      if (f.injected_at_s() > c.at_s) continue;
+      if (corner_of(f.corner()) == c.corner) explained = true;
+      if (c.type == config::ACCEL_CONSISTENCY && c.corner < 0 && is_accelerometer_fault(f.type())) explained = true;
     }
     if (explained) continue;
     auto* alarm = r.add_false_alarms();
-    alarm->set_corner(vehicle_.corner(c.corner).id());
+    alarm->set_corner(corner_name(c.corner));
     alarm->set_type(config::FaultType_Name(c.type));
     alarm->set_at_s(c.at_s);
   }

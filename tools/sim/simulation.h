@@ -75,6 +75,7 @@ class Simulation {
   void accumulate_metrics();
   void watch_fault_reports();
   void fill_diagnosis(report::RunReport& r) const;
+  void add_confirmation(int corner, config::FaultType type, double at_s);
   std::string final_phase(int corner, config::FaultType type) const;
   void write_trace_header();
   void write_trace_row();
@@ -108,7 +109,9 @@ class Simulation {
 
   std::vector<dynamics::CornerMetrics> corner_metrics_;
   std::vector<CommandStats> command_stats_;
-  // Every confirmation of a fault by the corners' diagnosis: (corner, type, time).
+  // Every confirmation of a fault by the corners' diagnosis, or by the
+  // supervisor's vehicle-level check (corner -1 while it cannot say which):
+  // (corner, type, time).
   struct Confirmation {
     int corner;
     config::FaultType type;
@@ -120,6 +123,7 @@ class Simulation {
   std::vector<std::map<int, double>> seen_confirmations_;
   std::vector<diagnosis::CornerFaultReport> last_fault_reports_;
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> report_scratch_;
+  std::vector<supervisor::VehicleFault> vehicle_fault_scratch_;
   dynamics::VehicleMetrics vehicle_metrics_;
   double wall_time_s_ = 0;
 
