@@ -24,3 +24,8 @@ suspension_warnings(dds_pingpong)
 # The host's own timer lateness at 1 kHz: the floor under the loop's figure.
 add_executable(timer_jitter timer_jitter.cpp)
 suspension_warnings(timer_jitter)
+
+add_executable(bench_diagnosis bench_diagnosis.cpp)
+target_link_libraries(bench_diagnosis PRIVATE suspension::diagnosis suspension::supervisor_core benchmark::benchmark)
+target_compile_definitions(bench_diagnosis PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+suspension_warnings(bench_diagnosis)

@@ -1,0 +1,84 @@
+// Diagnosis cost per sample: the parity equation (6.3) with its evaluation
+// (mean and variance tests), one corner's whole diagnosis (signal checks,
+// parity, signature estimator, state machines), and the supervisor's
+// vehicle-level accelerometer check over four corners.
+
+#include "config/vehicle_config.h"
+#include "diagnosis/corner_diagnosis.h"
+#include "diagnosis/parity_residual.h"
+#include "diagnosis/residual_evaluator.h"
+#include "supervisor/core/accel_consistency.h"
+
+#include <benchmark/benchmark.h>
+
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace {
+
+using namespace suspension;
+
+// A corner's signals on a rough road: deflection, body acceleration.
+struct Signals {
+  std::mt19937 rng{1};
+  std::normal_distribution<double> n{0.0, 1.0};
+  double t = 0;
+  std::array<double, 2> next() {
+    t += 1e-3;
+    return {0.01 * std::sin(2 * M_PI * 1.4 * t) + 0.002 * n(rng), 0.8 * std::sin(2 * M_PI * 1.2 * t) + 0.05 * n(rng)};
+  }
+};
+
+void BM_ParityAndEvaluation(benchmark::State& state) {
+  diagnosis::ParityResidual parity(diagnosis::ParityParams{});
+  diagnosis::ResidualEvaluator evaluator(diagnosis::EvaluatorParams{});
+  Signals s;
+  for (auto _ : state) {
+    const auto [d, a] = s.next();
+    const double r = parity.step(d, a, 1500.0);
+    evaluator.update(r, 1.0, true);
+    benchmark::DoNotOptimize(evaluator);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_ParityAndEvaluation);
+
+void BM_CornerDiagnosisUpdate(benchmark::State& state) {
+  const auto vehicle = config::load_vehicle_config(SUSPENSION_DEPLOY_DIR "/config/sedan.pb.txt");
+  if (!vehicle.ok()) {
+    state.SkipWithError("sedan.pb.txt did not load");
+    return;
+  }
+  diagnosis::CornerDiagnosis diag(diagnosis::corner_diagnosis_params(vehicle.value, 0, 389.0));
+  Signals s;
+  diagnosis::DiagnosisInputs in;
+  for (auto _ : state) {
+    const auto [d, a] = s.next();
+    in.deflection_m = d;
+    in.body_accel_mps2 = a;
+    benchmark::DoNotOptimize(diag.update(in, s.t));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CornerDiagnosisUpdate);
+
+void BM_AccelConsistencyObserve(benchmark::State& state) {
+  supervisor::AccelConsistencyCheck check(supervisor::AccelConsistencyParams{}, 4);
+  Signals s;
+  long k = 0;
+  for (auto _ : state) {
+    const auto [d, a] = s.next();
+    const std::array<double, 4> accel{a, 0.9 * a, 1.1 * a + d, a - d};
+    check.observe(0.5 * (accel[0] - accel[1] - accel[2] + accel[3]), accel.data(), s.t);
+    if (++k % 10 == 0) check.evaluate(s.t, -1);  // the supervisor's tick
+    benchmark::DoNotOptimize(check);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_AccelConsistencyObserve);
+
+}  // namespace
+
+BENCHMARK_MAIN();
