@@ -216,8 +216,15 @@ TEST(SupervisorCore, AnInconsistentAccelerometerIsAVehicleFaultIsolatedWithTheCo
   parity.type = config::PARITY_RESIDUAL;
   parity.phase = diagnosis::FaultPhase::kSuspected;
   h.reports[2].faults.push_back(parity);
-  h.run(1.0);  // five time constants of the mean
+  const auto demands = h.run(1.0);
   EXPECT_NEAR(std::abs(h.core.body_motion().accel_consistency_residual_mps2), 0.75, 0.01);
+  // Isolated by its mean: RL is told to fail-safe, and its reading left the
+  // modal estimate (the body is still: heave 0, not 1.5 / 4).
+  EXPECT_EQ(h.core.accel_consistency().corner(), 2);
+  EXPECT_EQ(h.core.accel_consistency().kind(), config::BODY_ACCEL_OFFSET);
+  EXPECT_TRUE(demands[2].fail_safe);
+  EXPECT_FALSE(demands[0].fail_safe);
+  EXPECT_NEAR(h.core.body_motion().heave_accel_mps2, 0.0, 1e-9);
   bool found = false;
   for (const auto& f : h.core.health().faults) {
     if (f.fault.type == config::ACCEL_CONSISTENCY) {

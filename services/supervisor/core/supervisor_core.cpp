@@ -73,6 +73,7 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       cog_height_m_(vehicle.body().cog_height_m()),
       corners_(static_cast<std::size_t>(vehicle.corner_size())),
       sensor_modes_(positions(vehicle)),
+      redundancy_modes_(positions(vehicle)),
       actuator_modes_(positions(vehicle)),
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
       consistency_(consistency_params(vehicle), vehicle.corner_size()),
@@ -124,9 +125,23 @@ void SupervisorCore::observe_samples(const double* body_accel_mps2, const double
 
 void SupervisorCore::update_modes(const double* body_accel_mps2, const double* deflection_m) {
   bool all = true;
+  // An accelerometer the vehicle check has isolated leaves the modal
+  // estimate (three corners still determine the three modes), not the
+  // redundancy, which needs every corner and shows when it heals.
+  const int faulty = consistency_.fault().active() && (consistency_.kind() == config::BODY_ACCEL_OFFSET ||
+                                                       consistency_.kind() == config::BODY_ACCEL_GAIN)
+                         ? consistency_.corner()
+                         : -1;
   for (std::size_t i = 0; i < usable_.size(); ++i) {
-    usable_[i] = std::isfinite(body_accel_mps2[i]) && std::isfinite(deflection_m[i]);
-    all = all && usable_[i];
+    const bool finite = std::isfinite(body_accel_mps2[i]) && std::isfinite(deflection_m[i]);
+    all = all && finite;
+    usable_[i] = finite && static_cast<int>(i) != faulty;
+  }
+  if (all && redundancy_modes_.redundant_count() > 0) {
+    double redundant[16] = {};
+    redundancy_modes_.redundant(body_accel_mps2, redundant);
+    consistency_.observe(redundant[0], body_accel_mps2, t_s_);
+    body_.accel_consistency_residual_mps2 = consistency_.residual_mps2();
   }
   if (!sensor_modes_.set_usable(usable_)) return;  // fewer than three corners: hold the last estimate
   for (std::size_t i = 0; i < usable_.size(); ++i) scratch_accel_[i] = usable_[i] ? body_accel_mps2[i] : 0.0;
@@ -144,16 +159,6 @@ void SupervisorCore::update_modes(const double* body_accel_mps2, const double* d
   body_.pitch_rad = relative[1];
   body_.roll_rate_radps = modal_velocity_[2];
   body_.roll_rad = relative[2];
-  // Rigid-body redundancy: with every corner's accelerometer, the part of
-  // their readings no rigid motion explains (N - 3 combinations; the first
-  // is watched, which for four corners is all there is).
-  if (all && sensor_modes_.redundant_count() > 0) {
-    double redundant[16] = {};
-    for (std::size_t i = 0; i < usable_.size(); ++i) scratch_accel_[i] = body_accel_mps2[i];
-    sensor_modes_.redundant(scratch_accel_.data(), redundant);
-    consistency_.observe(redundant[0], body_accel_mps2, t_s_);
-    body_.accel_consistency_residual_mps2 = consistency_.residual_mps2();
-  }
 }
 
 void SupervisorCore::observe_corner_report(int corner, const CornerReportIn& report) {

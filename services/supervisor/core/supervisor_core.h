@@ -97,6 +97,10 @@ class SupervisorCore {
   double body_mass_kg_, cog_height_m_;
   std::vector<CornerSlot> corners_;
   control::BodyModes sensor_modes_;  // over the corners with valid signals
+  // Over every corner: the rigid-body redundancy of the accelerometers
+  // (N - 3 combinations no rigid motion explains; the first is watched,
+  // which for four corners is all there is).
+  control::BodyModes redundancy_modes_;
   control::BodyModes actuator_modes_;  // over the corners that can act
   BodyMotionOut body_;
   Eigen::Vector3d modal_velocity_ = Eigen::Vector3d::Zero();
