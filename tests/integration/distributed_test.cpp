@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -137,14 +138,17 @@ class Services {
   // SIGTERM to everything still running; true if every one exited 0.
   bool stop() {
     bool clean = true;
-    auto stop_one = [&](std::unique_ptr<ChildProcess>& p) {
+    // Says who did not exit 0 (a crash while shutting down shows as 128 + signal).
+    auto stop_one = [&](std::unique_ptr<ChildProcess>& p, const std::string& name) {
       if (p && p->alive()) {
         p->kill(SIGTERM);
-        clean = p->wait() == 0 && clean;
+        const int code = p->wait();
+        if (code != 0) std::fprintf(stderr, "%s exited %d on SIGTERM\n", name.c_str(), code);
+        clean = code == 0 && clean;
       }
     };
-    for (auto& c : corners_) stop_one(c);
-    stop_one(supervisor_);
+    for (std::size_t i = 0; i < corners_.size(); ++i) stop_one(corners_[i], "suspension-corner " + kCorners[i]);
+    stop_one(supervisor_, "suspension-supervisor");
     return clean;
   }
   std::string log(const std::string& name) const { return read_file(dir_ + "/" + name + ".log"); }
@@ -573,7 +577,21 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", scenario_path, "--dds", "--clock", "realtime",
                     "--report", dir + "/rt.json", "--quiet"},
                    dir + "/sim.log");
-  std::this_thread::sleep_for(std::chrono::duration<double>(injected.start_s() + 2.0));  // past the fault
+  // Past the fault in vehicle time, as the follower sees it (wall time is
+  // not vehicle time: after a host stall the vehicle's clock moves on
+  // rather than catching up, and discovery comes first).
+  auto vehicle_time_s = [&] {
+    std::istringstream lines(read_file(dir + "/follow.json"));
+    double latest = 0;
+    for (std::string line; std::getline(lines, line);) {
+      const auto at = line.find("\"t_s\":");
+      if (line.find("\"event\":\"corner_state\"") == std::string::npos || at == std::string::npos) continue;
+      latest = std::max(latest, std::atof(line.c_str() + at + 6));
+    }
+    return latest;
+  };
+  ASSERT_TRUE(wait_until([&] { return vehicle_time_s() > injected.start_s() + 2.0; }, 60s))
+      << "the vehicle never got 2 s past the fault: " << read_file(dir + "/sim.log");
   ChildProcess late({monitor_bin, "--config", config_path(), "--once", "--json"}, dir + "/late.json");
   EXPECT_EQ(late.wait(), 0);
   ChildProcess late_text({monitor_bin, "--config", config_path(), "--once"}, dir + "/late.txt");
