@@ -61,7 +61,11 @@ std::string sim_bin() {
 
 std::string out_dir(const std::string& test) {
   const std::string dir = g_out + "/" + test;
-  std::filesystem::remove_all(dir);
+  // The attempt before stays beside it (a failure's logs survive a rerun).
+  if (std::filesystem::exists(dir)) {
+    std::filesystem::remove_all(dir + ".previous");
+    std::filesystem::rename(dir, dir + ".previous");
+  }
   std::filesystem::create_directories(dir);
   return dir;
 }

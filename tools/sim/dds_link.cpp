@@ -146,14 +146,22 @@ void DdsLink::wait_for_services() {
 
 void DdsLink::take_commands() {
   if (!commands_open_.load()) return;  // still being built: the next arrival takes this one too
+  // Taken outside the inbox's lock: two delivering threads (shared memory
+  // and UDP) may call this at once, each holding the reader's own lock while
+  // it does; holding the inbox's lock across take() deadlocked one against
+  // the other, and the loop behind them (a lockstep run stalled at start).
+  thread_local std::vector<ArrivedCommand> taken;
+  taken.clear();
   const auto awaited = awaited_sequence_.load();
   int arrived = 0;
+  commands_->take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
+    taken.push_back({c, meta, clock::now()});
+    if (c.answers_sequence() == awaited) ++arrived;
+  });
+  if (taken.empty()) return;
   {
     std::lock_guard lock(inbox_mutex_);
-    commands_->take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
-      inbox_.push_back({c, meta, clock::now()});
-      if (c.answers_sequence() == awaited) ++arrived;
-    });
+    inbox_.insert(inbox_.end(), taken.begin(), taken.end());
   }
   // A repeated command may wake the loop early; it looks and waits again.
   const int total = answers_arrived_.fetch_add(arrived) + arrived;
