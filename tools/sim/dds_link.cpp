@@ -196,10 +196,9 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
       // told apart by the fault's own times (Simulation::watch_fault_reports).
       latest_vehicle_faults_.clear();
       for (const auto& f : h.faults()) {
-        latest_vehicle_faults_.push_back(
-            {f.corner_id().to_string().empty() ? -1 : corner_of(f.corner_id().to_string()), messages::from_wire(f)});
-        vehicle_faults_.push_back(
-            {f.corner_id().to_string().empty() ? -1 : corner_of(f.corner_id().to_string()), messages::from_wire(f)});
+        const std::string corner = f.corner_id().to_string();
+        latest_vehicle_faults_.push_back({corner.empty() ? -1 : corner_of(corner), messages::from_wire(f)});
+        vehicle_faults_.push_back(latest_vehicle_faults_.back());
       }
     });
   }

@@ -80,7 +80,7 @@ void AccelConsistencyCheck::start_isolation(double t_s) {
 }
 
 void AccelConsistencyCheck::try_isolation(double t_s) {
-  if (!isolating_ || kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) return;
+  if (!isolating_ || isolated()) return;
   if (t_s - onset_s_ < params_.isolate_after_s || samples_ == 0 || corners_ < 2) return;
   const double n = static_cast<double>(samples_);
   auto& mean = mean_;
@@ -110,7 +110,7 @@ void AccelConsistencyCheck::try_isolation(double t_s) {
       kind_ = config::BODY_ACCEL_GAIN;
     }
   }
-  if (kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) {
+  if (isolated()) {
     isolated_at_s_ = t_s;
     isolated_fault_ = diagnosis::FaultState(kind_, 0.0, params_.heal_time_s);
   }
@@ -137,7 +137,7 @@ bool AccelConsistencyCheck::evaluate(double t_s, int hint) {
     corner_ = hint;
     kind_ = config::ACCEL_CONSISTENCY;
   }
-  if (kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) {
+  if (isolated()) {
     changed = isolated_fault_.update(symptom || fault_.active(), t_s) || changed;
   }
   return changed || corner_ != before || kind_ != kind_before;
@@ -158,7 +158,7 @@ void AccelConsistencyCheck::append_entries(std::vector<std::pair<int, diagnosis:
     return e;
   };
   out.emplace_back(corner_, entry(config::ACCEL_CONSISTENCY, fault_));
-  if (kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN) {
+  if (isolated()) {
     out.emplace_back(corner_, entry(kind_, isolated_fault_));
   }
 }

@@ -70,12 +70,16 @@ class AccelConsistencyCheck {
   int corner() const { return corner_; }
   config::FaultType kind() const { return kind_; }
   double isolated_at_s() const { return isolated_at_s_; }
+  // The corner whose accelerometer is known faulty now (confirmed and
+  // isolated as offset or gain), else -1: what the supervisor reacts to.
+  int faulty_corner() const { return fault_.active() && isolated() ? corner_ : -1; }
   // The entries the supervisor lists for it (VehicleFaultState): the
   // detection (at its corner once known, else the vehicle) and, once
   // isolated, the fault it was isolated as. Appended to `out`.
   void append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const;
 
  private:
+  bool isolated() const { return kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN; }
   void start_isolation(double t_s);
   void try_isolation(double t_s);
 

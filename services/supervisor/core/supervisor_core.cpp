@@ -128,10 +128,7 @@ void SupervisorCore::update_modes(const double* body_accel_mps2, const double* d
   // An accelerometer the vehicle check has isolated leaves the modal
   // estimate (three corners still determine the three modes), not the
   // redundancy, which needs every corner and shows when it heals.
-  const int faulty = consistency_.fault().active() && (consistency_.kind() == config::BODY_ACCEL_OFFSET ||
-                                                       consistency_.kind() == config::BODY_ACCEL_GAIN)
-                         ? consistency_.corner()
-                         : -1;
+  const int faulty = consistency_.faulty_corner();
   for (std::size_t i = 0; i < usable_.size(); ++i) {
     const bool finite = std::isfinite(body_accel_mps2[i]) && std::isfinite(deflection_m[i]);
     all = all && finite;
@@ -243,9 +240,8 @@ void SupervisorCore::coordinate() {
   // A corner whose body accelerometer the vehicle-level check isolated is
   // told to fail-safe (the reaction to a faulty sensor, fault_state.h), and
   // leaves the allocation as a corner in fail-safe does.
-  const int faulty = consistency_.corner();
-  if (faulty >= 0 && consistency_.fault().active() &&
-      (consistency_.kind() == config::BODY_ACCEL_OFFSET || consistency_.kind() == config::BODY_ACCEL_GAIN)) {
+  const int faulty = consistency_.faulty_corner();
+  if (faulty >= 0) {
     demands_[static_cast<std::size_t>(faulty)].fail_safe = true;
     usable_[static_cast<std::size_t>(faulty)] = false;
   }
