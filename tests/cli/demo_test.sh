@@ -16,6 +16,12 @@ out=$work/run
 "$src/tools/demo" --bin "$build" --scenario "$scenario" --out "$out" > "$work/demo.out" 2>&1 || {
   cat "$work/demo.out"; fail "tools/demo exited $?"; }
 cat "$work/demo.out"
+# Every process of the run left the bus cleanly (here: this test's private
+# /dev/shm, the run's namespace). One that crashed or was killed leaves its
+# segment and its references on its peers' ports; tools/demo names a
+# service that did not exit 0 and a monitor that failed.
+segments=$(find /dev/shm -name 'fastrtps*' | wc -l)
+[ "$segments" -eq 0 ] || { ls -la /dev/shm; ls "$out"; fail "the demo's DDS run left $segments shared-memory segments"; }
 for table_line in "| comfort (RMS zB''/g) |" "| safety (RMS Fz,dyn/Fz,stat) |" "| roll peak |" "| pitch RMS |" \
                   "| FL |" "| FR |" "| RL |" "| RR |" "| FR SENSOR_STUCK | 5.0 s |" "loop (realtime over DDS)"; do
   grep -qF -- "$table_line" "$work/demo.out" || fail "summary has no '$table_line'"

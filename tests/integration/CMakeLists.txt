@@ -25,6 +25,7 @@ set(distributed_cases LockstepRunReproducesTheInProcessRun
                       BadInputOnTheWireIsRefusedCountedAndBecomesAFault
                       BadSupervisorCommandsAreRefusedCountedAndChangeNothing
                       CorruptOrMismatchedSnapshotIsReportedAndIgnored
+                      StoppedVehicleReportsWhatRanAndLeavesCleanly
                       MultiEcuUnicastLockstepRunEqualsTheSingleHostRun
                       MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun)
 # The two whose checks are real-time deadlines (a lost corner within the

@@ -951,6 +951,43 @@ TEST(Distributed, CorruptOrMismatchedSnapshotIsReportedAndIgnored) {
   EXPECT_TRUE(services.stop());
 }
 
+// Stopped as a service manager or Ctrl-C stops it: the vehicle ends the run
+// at the current sample, reports what ran (marked interrupted), leaves the
+// bus cleanly and says so in its exit code; the services stop cleanly too,
+// and nobody leaves a shared-memory segment behind (with a profile that
+// uses shared memory, a participant killed by the default action of SIGTERM
+// leaves its own and its references on every peer's port; the default
+// profile has none, deploy/dds/local.xml says why).
+TEST(Distributed, StoppedVehicleReportsWhatRanAndLeavesCleanly) {
+  const std::string dir = out_dir("vehicle_stopped");
+  Services services(dir, "lockstep");
+  services.start_all();
+  ChildProcess sim(
+      {sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/distributed_check.pb.txt",
+       "--duration", "120", "--dds", "--clock", "lockstep", "--report", dir + "/dds.json", "--quiet"},
+      dir + "/sim.log");
+  ASSERT_TRUE(wait_until([&] { return read_file(dir + "/sim.log").find("found") != std::string::npos; }, 30s))
+      << read_file(dir + "/sim.log");
+  std::this_thread::sleep_for(1500ms);
+  sim.kill(SIGTERM);
+  EXPECT_EQ(sim.wait(), 130) << read_file(dir + "/sim.log");
+  report::RunReport report;
+  sim::read_json(dir + "/dds.json", report);
+  EXPECT_TRUE(report.interrupted());
+  EXPECT_GT(report.duration_s(), 0.1);
+  EXPECT_LT(report.duration_s(), 120.0);
+  EXPECT_EQ(report.samples(), static_cast<std::uint64_t>(std::llround(report.duration_s() * report.sample_rate_hz())));
+  ASSERT_EQ(report.corners_size(), 4);
+  EXPECT_GT(report.vehicle().comfort(), 0.0);
+  EXPECT_NE(read_file(dir + "/sim.log").find("interrupted at"), std::string::npos) << read_file(dir + "/sim.log");
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+  std::vector<std::string> left;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm")) {
+    if (entry.path().filename().string().find("fastrtps") != std::string::npos) left.push_back(entry.path());
+  }
+  EXPECT_TRUE(left.empty()) << left.size() << " shared-memory files left, first " << left.front();
+}
+
 }  // namespace
 }  // namespace suspension::test
 

@@ -124,6 +124,7 @@ void DdsLink::wait_for_services() {
            motion_->matched_readers() >= n + supervisors && supervisor_->matched_writers() >= supervisors;
   };
   while (!matched()) {
+    if (stopping()) throw dds::DdsError("interrupted while waiting for the services");
     if (clock::now() > deadline) {
       std::string missing;
       {
@@ -318,7 +319,7 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
     const auto give_up = published_at + options_.lockstep_timeout;
     while (true) {
       drain(sequence, sample.time_ns, commands, published_at);
-      if (all_answered(sample, commands, need_supervisor)) break;
+      if (all_answered(sample, commands, need_supervisor) || stopping()) break;
       if (clock::now() > give_up) {
         if (node::worth_logging(++lockstep_timeouts_)) {
           spdlog::warn("sim: lockstep sample {} not answered by every service within {} ms", sequence,

@@ -46,6 +46,9 @@ struct DdsLinkOptions {
   // Also wait for the supervisor (lockstep barrier, discovery); false runs
   // the corners alone.
   bool expect_supervisor = true;
+  // When set (SIGINT/SIGTERM), waiting for the services or for a lockstep
+  // answer gives up at once.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 class DdsLink final : public ServiceLink {
@@ -78,6 +81,7 @@ class DdsLink final : public ServiceLink {
   void drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<CommandSlot>& commands,
              std::chrono::steady_clock::time_point published_at);
   bool all_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands, bool need_supervisor) const;
+  bool stopping() const { return options_.stop != nullptr && options_.stop->load(); }
 
   config::VehicleConfig vehicle_;
   DdsLinkOptions options_;

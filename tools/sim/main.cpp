@@ -27,6 +27,10 @@
 namespace suspension::sim {
 namespace {
 
+// --dds: SIGINT/SIGTERM ended the run before the scenario's end (the
+// shells' code for Ctrl-C); the report covers what ran.
+constexpr int kExitInterrupted = 130;
+
 struct Args {
   std::string command = "run";
   std::string config, scenario, report, trace, passive_curve;
@@ -52,7 +56,9 @@ constexpr const char* kUsage =
     "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
     "         [--log-level trace|debug|info|warn|error|off]\n"
     "         [--dds [--clock lockstep|realtime] [--dds-profile FILE] [--domain N]\n"
-    "          [--no-supervisor] [--discovery-timeout S] [--rt-priority N]]\n";
+    "          [--no-supervisor] [--discovery-timeout S] [--rt-priority N]]\n"
+    "exit: 0 done, 1 failed, 2 bad usage, 130 --dds run stopped by SIGINT/SIGTERM\n"
+    "      (the report covers what ran and says interrupted)\n";
 
 [[noreturn]] void usage_error(const std::string& message) {
   std::cerr << "suspension-sim: " << message << "\n" << kUsage;
@@ -248,6 +254,12 @@ int run(const Args& args) {
       };
     }
     if (args.dds) {
+      // Ctrl-C or a service manager's stop ends the run at the current
+      // sample with a report of what ran, and the participant leaves
+      // cleanly (killed by the default action, it would leave its shared-
+      // memory segment and its references on the services' ports behind).
+      node::install_stop_handlers();
+      options.stop = &node::stop_flag();
       DdsLinkOptions dds_options;
       dds_options.clock = args.clock;
       dds_options.expect_supervisor = args.with_supervisor;
@@ -257,6 +269,7 @@ int run(const Args& args) {
       common.dds_profile = args.dds_profile;
       common.domain = args.domain;
       dds_options.participant = node::participant_options(common, vehicle.value, "suspension-sim");
+      dds_options.stop = &node::stop_flag();
       node::enter_realtime(args.rt_priority, "suspension-sim");
       link = std::make_unique<DdsLink>(vehicle.value, dds_options);
       link->wait_for_services();
@@ -276,6 +289,10 @@ int run(const Args& args) {
     write_json(args.report, result);
     logger->info("report written to {}", args.report);
   }
+  if (result.interrupted()) {
+    logger->warn("interrupted at {:.3f} s of {:.1f} s", result.duration_s(), scenario.value.duration_s());
+    return kExitInterrupted;
+  }
   return 0;
 }
 
@@ -288,6 +305,6 @@ int main(int argc, char** argv) {
     return suspension::sim::run(args);
   } catch (const std::exception& error) {
     spdlog::error("suspension-sim: {}", error.what());
-    return 1;
+    return suspension::node::stop_requested() ? suspension::sim::kExitInterrupted : 1;
   }
 }

@@ -358,9 +358,12 @@ bool Simulation::step() {
 
 report::RunReport Simulation::run() {
   const auto start = std::chrono::steady_clock::now();
-  while (step()) {
+  const auto stopped = [this] { return options_.stop != nullptr && options_.stop->load(); };
+  while (!stopped() && step()) {
   }
-  link_->finish();
+  interrupted_ = stopped() && time_s() < duration_s();
+  // Stopped: out now, without waiting for the services' last words.
+  if (!interrupted_) link_->finish();
   watch_fault_reports();
   wall_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (trace_) trace_->flush();
@@ -374,6 +377,7 @@ report::RunReport Simulation::report() const {
   r.set_vehicle_name(vehicle_.name());
   r.set_seed(scenario_.seed());
   r.set_duration_s(time_s());
+  if (interrupted_) r.set_interrupted(true);
   r.set_samples(sample_);
   r.set_sample_rate_hz(vehicle_.sample_rate_hz());
   r.set_integrator_substeps(scenario_.integrator_substeps());

@@ -18,6 +18,7 @@
 #include "suspension/scenario.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
+#include <atomic>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -36,6 +37,9 @@ struct SimOptions {
   // Called about once per simulated second, after the sample.
   std::function<void(const class Simulation&)> progress;
   std::string config_name, scenario_name;  // for the report
+  // When set (SIGINT/SIGTERM), run() ends after the current sample and
+  // reports what ran, marked interrupted.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 class Simulation {
@@ -126,6 +130,7 @@ class Simulation {
   std::vector<supervisor::VehicleFault> vehicle_fault_scratch_;
   dynamics::VehicleMetrics vehicle_metrics_;
   double wall_time_s_ = 0;
+  bool interrupted_ = false;
 
   std::unique_ptr<std::ofstream> trace_;
 };
