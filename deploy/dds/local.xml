@@ -1,22 +1,32 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  Default profile: one host. Shared memory plus UDPv4 restricted to
-  127.0.0.1, discovery by unicast to localhost only. Nothing is ever sent out
-  of a real interface, even when a process is started by hand on a laptop
+  Default profile: one host. UDPv4 restricted to 127.0.0.1, discovery by
+  unicast to localhost only. Nothing is ever sent out of a real interface,
+  even when a process is started by hand on a laptop
   (../shared/FASTDDS-NOTES.md: "Discovery without leaking onto the network").
   maxInitialPeersRange 32 covers six corners, the supervisor, the simulator,
   monitors and test tools (an address-only initial peer reaches participant
   ids 0-3 only by default).
   Participant lease 1 s, announced every 250 ms: a killed process is noticed
   within about a second even without the per-topic deadlines.
+
+  No shared-memory transport, on purpose. Fast DDS 2.9 guards each shared-
+  memory port with a process-shared mutex that is not robust: a process
+  killed while it holds one (pushing into a peer's port) leaves it locked,
+  and every later push into that port waits 1 s for the lock and fails. One
+  corner killed at that instant left the simulator's inbox deaf to every
+  corner for the rest of the run (reproduced: a corner made to SIGKILL
+  itself right after taking such a lock, 2 of 2 times; a clean-clone CI run
+  lost all four corners for a second the same way). Measured over the real
+  loop (tools/bench/distributed-loop, 30 s, two runs each): sensor to
+  command p50 245-263 us over UDP against 283-285 us with shared memory,
+  p99 484-571 against 520-549 us, 99.53-99.54 % against 99.60-99.81 % in
+  the period (the host floor varied 0.15-1.68 % meanwhile), a corner
+  process 11-14 % of a core against 15 %.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>suspension_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>suspension_udp_loopback</transport_id>
         <type>UDPv4</type>
@@ -32,7 +42,6 @@
         <name>suspension</name>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>suspension_shm</transport_id>
           <transport_id>suspension_udp_loopback</transport_id>
         </userTransports>
         <builtin>
