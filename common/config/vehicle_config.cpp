@@ -2,6 +2,7 @@
 
 #include "config/checked_parse.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -140,6 +141,15 @@ void check_dds(Checker& checker, const Checker::Node& root, VehicleConfig& confi
 }
 
 }  // namespace
+
+double wheelbase_m(const VehicleConfig& config) {
+  double front = -1e9, rear = 1e9;
+  for (const auto& c : config.corner()) {
+    front = std::max(front, c.x_m());
+    rear = std::min(rear, c.x_m());
+  }
+  return config.corner_size() > 0 ? front - rear : 0.0;
+}
 
 std::optional<int> corner_index(const VehicleConfig& config, std::string_view id) {
   for (int i = 0; i < config.corner_size(); ++i) {

@@ -31,6 +31,9 @@ Loaded<VehicleConfig> parse_vehicle_config(const std::string& text, const std::s
 // Index of the corner with this id, if there is one.
 std::optional<int> corner_index(const VehicleConfig& config, std::string_view id);
 
+// Distance from the rearmost to the foremost corner (x_m), m.
+double wheelbase_m(const VehicleConfig& config);
+
 // Samples between two events of a slower stream of the vehicle (the
 // supervisor's ticks, corner states, VehicleMotion): at least one.
 std::uint64_t samples_per_period(double sample_rate_hz, double rate_hz);

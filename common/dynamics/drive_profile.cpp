@@ -14,11 +14,21 @@ double trapezoid(double tau, double duration, double ramp) {
   return std::clamp(std::min(tau / ramp, (duration - tau) / ramp), 0.0, 1.0);
 }
 
+// One step of a first-order response (exact for an input held over the
+// step); an immediate one for a time constant of 0.
+double lag(double y, double u, double time_constant_s, double dt_s) {
+  if (time_constant_s <= 0.0) return u;
+  return y + (1.0 - std::exp(-dt_s / time_constant_s)) * (u - y);
+}
+
 }  // namespace
 
 DriveProfile::DriveProfile(double initial_speed_mps, std::vector<SpeedPoint> speed_profile,
-                           std::vector<ManoeuvreParams> manoeuvres, double wheelbase_m)
-    : profile_(std::move(speed_profile)), manoeuvres_(std::move(manoeuvres)), wheelbase_m_(wheelbase_m) {
+                           std::vector<ManoeuvreParams> manoeuvres, double wheelbase_m, DriveResponse response)
+    : profile_(std::move(speed_profile)),
+      manoeuvres_(std::move(manoeuvres)),
+      wheelbase_m_(wheelbase_m),
+      response_(response) {
   state_.speed_mps = profile_.empty() ? initial_speed_mps : profile_speed(0.0);
   state_.lateral_accel_mps2 = lateral_accel_at(0.0);
   state_.longitudinal_accel_mps2 = longitudinal_accel_at(0.0);
@@ -72,18 +82,25 @@ void DriveProfile::step(double dt_s) {
     const double v = profile_speed(t);
     state_.longitudinal_accel_mps2 = (v - state_.speed_mps) / dt_s;
     state_.speed_mps = v;
+    // A speed profile is driven by the brake where it slows down.
+    state_.brake_pressure_pa = state_.longitudinal_accel_mps2 < 0.0
+                                   ? -state_.longitudinal_accel_mps2 / response_.deceleration_per_brake_pressure_mps2ppa
+                                   : 0.0;
   } else {
-    double ax = longitudinal_accel_at(t);
+    double wanted_ax = longitudinal_accel_at(t);
     // A braking car stops; it does not reverse.
-    if (state_.speed_mps <= 0.0 && ax < 0.0) ax = 0.0;
-    state_.longitudinal_accel_mps2 = ax;
-    state_.speed_mps = std::max(0.0, state_.speed_mps + ax * dt_s);
+    if (state_.speed_mps <= 0.0 && wanted_ax < 0.0) wanted_ax = 0.0;
+    state_.brake_pressure_pa = wanted_ax < 0.0 ? -wanted_ax / response_.deceleration_per_brake_pressure_mps2ppa : 0.0;
+    const double ax = lag(state_.longitudinal_accel_mps2, wanted_ax, response_.longitudinal_time_constant_s, dt_s);
+    state_.longitudinal_accel_mps2 = state_.speed_mps <= 0.0 && ax < 0.0 ? 0.0 : ax;
+    state_.speed_mps = std::max(0.0, state_.speed_mps + state_.longitudinal_accel_mps2 * dt_s);
   }
   state_.braking = state_.longitudinal_accel_mps2 < -0.1;
-  state_.lateral_accel_mps2 = state_.speed_mps > 0.5 ? lateral_accel_at(t) : 0.0;
+  const double wanted_ay = state_.speed_mps > 0.5 ? lateral_accel_at(t) : 0.0;
+  state_.lateral_accel_mps2 = lag(state_.lateral_accel_mps2, wanted_ay, response_.lateral_time_constant_s, dt_s);
   const double v = std::max(state_.speed_mps, 0.5);
   state_.yaw_rate_radps = state_.lateral_accel_mps2 / v;
-  state_.steering_angle_rad = wheelbase_m_ * state_.lateral_accel_mps2 / (v * v);
+  state_.steering_angle_rad = wheelbase_m_ * wanted_ay / (v * v);
 }
 
 }  // namespace suspension::dynamics

@@ -216,7 +216,7 @@ VehicleMotion to_wire(std::uint64_t counter, const supervisor::VehicleMotionIn& 
   m.lateral_accel_mps2(motion.lateral_accel_mps2);
   m.yaw_rate_radps(motion.yaw_rate_radps);
   m.steering_angle_rad(motion.steering_angle_rad);
-  m.brake_pressure_pa(0.0);
+  m.brake_pressure_pa(motion.brake_pressure_pa);
   m.brake_active(motion.brake_active);
   return m;
 }
@@ -239,8 +239,21 @@ bool from_wire(const VehicleMotion& motion, supervisor::VehicleMotionIn& out, st
   out.longitudinal_accel_mps2 = motion.longitudinal_accel_mps2();
   out.lateral_accel_mps2 = motion.lateral_accel_mps2();
   out.yaw_rate_radps = motion.yaw_rate_radps();
-  out.steering_angle_rad = motion.steering_angle_rad();
   out.brake_active = motion.brake_active();
+  // The steering and the brake only sharpen the feed-forward: a bad one is
+  // dropped (NaN, said in why) and the accelerations are still taken.
+  // About 1 rad is beyond any road wheel's lock; 40 MPa beyond any brake.
+  out.steering_angle_rad = motion.steering_angle_rad();
+  if (!std::isfinite(out.steering_angle_rad) || std::abs(out.steering_angle_rad) > 1.0) {
+    why = "steering angle " + std::to_string(out.steering_angle_rad) + " rad is not one a road wheel has";
+    out.steering_angle_rad = std::nan("");
+  }
+  out.brake_pressure_pa = motion.brake_pressure_pa();
+  if (!std::isfinite(out.brake_pressure_pa) || out.brake_pressure_pa < 0 || out.brake_pressure_pa > 40e6) {
+    why += std::string(why.empty() ? "" : "; ") + "brake pressure " + std::to_string(out.brake_pressure_pa) +
+           " Pa is not one a brake has";
+    out.brake_pressure_pa = std::nan("");
+  }
   return true;
 }
 

@@ -38,6 +38,9 @@ SupervisorCommand to_wire(const std::string& corner_id, std::uint64_t counter, s
 bool from_wire(const SupervisorCommand& command, corner::SupervisorDemand& out, std::string& why);
 
 VehicleMotion to_wire(std::uint64_t counter, const supervisor::VehicleMotionIn& motion);
+// False for accelerations or a speed no car has. A bad steering angle or
+// brake pressure alone is dropped (NaN in out) and said in why; the message
+// is still taken.
 bool from_wire(const VehicleMotion& motion, supervisor::VehicleMotionIn& out, std::string& why);
 
 CornerState to_wire(const std::string& corner_id, std::uint64_t counter, const corner::CornerStateOut& state,

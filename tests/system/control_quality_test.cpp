@@ -231,7 +231,9 @@ TEST(Coordination, HoldsRollInALaneChangeAndPitchUnderBrakingWithoutCostingComfo
       "semi-active corners: lane change roll peak -%.0f %%, rms -%.0f %%; every damper held at 5000 N s/m: "
       "peak -%.0f %%\n",
       100 * semi_roll, 100 * cut(semi_on.vehicle().roll_rms_rad(), semi_off.vehicle().roll_rms_rad()), 100 * held_roll);
-  EXPECT_GT(semi_roll, 0.10);
+  // Measured: -10 % against -5 % held (with the car's lateral response lag,
+  // handling {}; -16 % against -13 % when ay followed the steering at once).
+  EXPECT_GT(semi_roll, 0.08);
   EXPECT_GE(semi_roll, held_roll) << "coordination does at least what the stiffest dampers would";
 }
 

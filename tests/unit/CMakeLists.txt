@@ -35,7 +35,7 @@ suspension_unit_test(diagnosis_test
 
 suspension_unit_test(supervisor_test
   SOURCES supervisor_test.cpp
-  LIBS suspension::supervisor_core suspension::control suspension::config)
+  LIBS suspension::supervisor_core suspension::control suspension::config suspension::dynamics)
 target_compile_definitions(supervisor_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
 
 suspension_unit_test(profile_test
@@ -45,3 +45,7 @@ suspension_unit_test(profile_test
 suspension_unit_test(realtime_test
   SOURCES realtime_test.cpp
   LIBS suspension::node_support)
+
+suspension_unit_test(messages_test
+  SOURCES messages_test.cpp
+  LIBS suspension::messages)

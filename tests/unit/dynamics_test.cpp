@@ -167,6 +167,34 @@ TEST(DriveProfile, ManoeuvresGiveTheirAccelerationsAndSpeed) {
   EXPECT_NEAR(drive.state().distance_m, 20.0 * 8.0 + (20.0 + 12.5) / 2 * 2.0 + 12.5 * 1.0, 0.2);
 }
 
+// The car answers the driver with a lag (Handling): the steering and the
+// brake pressure say what comes, the accelerations follow.
+TEST(DriveProfile, TheCarAnswersSteeringAndBrakeWithItsResponseLag) {
+  const double dt = 0.001, tau_y = 0.12, tau_x = 0.08, k = 1e-6;  // 1 m/s^2 per MPa
+  DriveProfile drive(20.0, {},
+                     {{ManoeuvreParams::Kind::kSteadyCornering, 1.0, 3.0, 4.0, 0.0},
+                      {ManoeuvreParams::Kind::kBraking, 5.0, 2.0, 5.0, 0.0}},
+                     2.7, {tau_y, tau_x, k});
+  // The step is in from the sample at its start: n samples of it by then.
+  auto share = [&](double start_s, double tau) { return 1 - std::exp(-(drive.state().time_s - start_s + dt) / tau); };
+  while (drive.state().time_s < 1.0 + tau_y - 1e-9) drive.step(dt);
+  // One time constant into a step of 4 m/s^2: 63 % of it; the steering
+  // asks for all of it from the start.
+  EXPECT_NEAR(share(1.0, tau_y), 1 - std::exp(-1.0), 0.01);
+  EXPECT_NEAR(drive.state().lateral_accel_mps2, 4.0 * share(1.0, tau_y), 1e-9);
+  EXPECT_NEAR(drive.state().steering_angle_rad, 2.7 * 4.0 / 400.0, 1e-9);
+  while (drive.state().time_s < 3.5 - 1e-9) drive.step(dt);
+  EXPECT_NEAR(drive.state().lateral_accel_mps2, 4.0, 1e-6);  // steady state
+  EXPECT_DOUBLE_EQ(drive.state().brake_pressure_pa, 0.0);
+  while (drive.state().time_s < 5.0 + tau_x - 1e-9) drive.step(dt);
+  EXPECT_NEAR(drive.state().brake_pressure_pa, 5.0e6, 1e-3);  // 5 m/s^2 at 1 m/s^2 per MPa
+  EXPECT_NEAR(drive.state().longitudinal_accel_mps2, -5.0 * share(5.0, tau_x), 1e-9);
+  EXPECT_TRUE(drive.state().braking);
+  while (drive.state().time_s < 7.0 + tau_x - 1e-9) drive.step(dt);
+  EXPECT_DOUBLE_EQ(drive.state().brake_pressure_pa, 0.0);  // released
+  EXPECT_LT(drive.state().longitudinal_accel_mps2, -1.0);  // the car still slowing
+}
+
 TEST(DriveProfile, SpeedProfileIsPiecewiseLinear) {
   DriveProfile drive(0.0, {{0.0, 10.0}, {2.0, 20.0}, {4.0, 20.0}}, {}, 2.7);
   for (int k = 0; k < 1000; ++k) drive.step(0.001);

@@ -4,12 +4,15 @@
 
 #include "config/vehicle_config.h"
 #include "control/body_modes.h"
+#include "dynamics/drive_profile.h"
+#include "supervisor/core/manoeuvre_preview.h"
 #include "supervisor/core/supervisor_core.h"
 
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <random>
 #include <vector>
@@ -135,6 +138,8 @@ TEST(SupervisorCore, HoldsTheRollMomentOfALaneChangeAndThePitchMomentOfBraking) 
   motion.valid = true;
   motion.speed_mps = 20;
   motion.lateral_accel_mps2 = 4;  // to the left: the body rolls left side up
+  // Steered for it (neutral steer), so the preview sees a steady state.
+  motion.steering_angle_rad = config::wheelbase_m(h.vehicle) * 4 / (20 * 20);
   auto d = h.run(0.5, motion);
   ASSERT_EQ(h.core.health().health, diagnosis::Health::kOk);
   const double m = 1400, height = 0.55;
@@ -149,7 +154,9 @@ TEST(SupervisorCore, HoldsTheRollMomentOfALaneChangeAndThePitchMomentOfBraking) 
   EXPECT_NEAR(pitch, 0, 1e-6);
   EXPECT_NEAR(heave, 0, 1e-6);
   motion.lateral_accel_mps2 = 0;
+  motion.steering_angle_rad = 0;
   motion.longitudinal_accel_mps2 = -5;  // braking: nose down
+  motion.brake_pressure_pa = 5 / (h.vehicle.handling().deceleration_per_brake_pressure_mps2pmpa() * 1e-6);
   d = h.run(0.1, motion);
   pitch = 0;
   for (int i = 0; i < 4; ++i) pitch += -h.vehicle.corner(i).x_m() * d[static_cast<std::size_t>(i)].force_demand_n;
@@ -157,6 +164,94 @@ TEST(SupervisorCore, HoldsTheRollMomentOfALaneChangeAndThePitchMomentOfBraking) 
   // The front corners pull the nose up (push up), the rear ones down.
   EXPECT_GT(d[0].force_demand_n, 0);
   EXPECT_LT(d[2].force_demand_n, 0);
+}
+
+TEST(ManoeuvrePreview, LeadsByThePreviewAndKeepsTheMeasuredSteadyState) {
+  supervisor::ManoeuvrePreviewParams p;
+  p.preview_s = 0.025;
+  p.wheelbase_m = 2.7;
+  p.lateral_time_constant_s = 0.1;
+  p.longitudinal_time_constant_s = 0.05;
+  p.deceleration_per_brake_pressure_mps2ppa = 1e-6;
+  supervisor::VehicleMotionIn m;
+  m.valid = true;
+  m.speed_mps = 20;
+  // Steered for 4 m/s^2, the car at 1 so far: a quarter of the way on.
+  m.steering_angle_rad = 2.7 * 4.0 / 400.0;
+  m.lateral_accel_mps2 = 1.0;
+  EXPECT_NEAR(supervisor::preview_manoeuvre(p, m).lateral_mps2, 1.0 + 0.25 * 3.0, 1e-12);
+  m.lateral_accel_mps2 = 4.0;  // there: the measured value stands
+  EXPECT_NEAR(supervisor::preview_manoeuvre(p, m).lateral_mps2, 4.0, 1e-12);
+  // Braking at 6 MPa with -2 m/s^2 so far: half of the way to -6 (T/tau 0.5).
+  m.brake_pressure_pa = 6e6;
+  m.longitudinal_accel_mps2 = -2.0;
+  EXPECT_NEAR(supervisor::preview_manoeuvre(p, m).longitudinal_mps2, -4.0, 1e-12);
+  // Released with the car still slowing: towards 0.
+  m.brake_pressure_pa = 0;
+  EXPECT_NEAR(supervisor::preview_manoeuvre(p, m).longitudinal_mps2, -1.0, 1e-12);
+  // Accelerating (no brake): as measured.
+  m.longitudinal_accel_mps2 = 2.0;
+  EXPECT_DOUBLE_EQ(supervisor::preview_manoeuvre(p, m).longitudinal_mps2, 2.0);
+  // A steering or brake value the node dropped (NaN), no speed, or no
+  // preview: the measured accelerations.
+  m.lateral_accel_mps2 = 1.0;
+  m.brake_pressure_pa = std::nan("");
+  m.longitudinal_accel_mps2 = -2.0;
+  m.steering_angle_rad = std::nan("");
+  EXPECT_DOUBLE_EQ(supervisor::preview_manoeuvre(p, m).lateral_mps2, 1.0);
+  EXPECT_DOUBLE_EQ(supervisor::preview_manoeuvre(p, m).longitudinal_mps2, -2.0);
+  m.steering_angle_rad = 0.04;
+  m.speed_mps = std::nan("");
+  EXPECT_DOUBLE_EQ(supervisor::preview_manoeuvre(p, m).lateral_mps2, 1.0);
+  m.speed_mps = 20;
+  p.preview_s = 0;
+  EXPECT_DOUBLE_EQ(supervisor::preview_manoeuvre(p, m).lateral_mps2, 1.0);
+}
+
+// Against the car it anticipates (the simulator's DriveProfile with the
+// same response): over a lane change and a braking, the preview is nearer
+// the acceleration the car has a preview later than the measurement is.
+TEST(ManoeuvrePreview, IsNearerTheComingAccelerationThanTheMeasurementOverALaneChangeAndBraking) {
+  const double dt = 0.001, preview = 0.025;
+  const dynamics::DriveResponse response{0.12, 0.08, 1e-6};
+  dynamics::DriveProfile drive(20.0, {},
+                               {{dynamics::ManoeuvreParams::Kind::kLaneChange, 0.5, 2.5, 6.0, 0.5},
+                                {dynamics::ManoeuvreParams::Kind::kBraking, 3.5, 2.0, 6.0, 0.3}},
+                               2.7, response);
+  supervisor::ManoeuvrePreviewParams p{preview, 2.7, response.lateral_time_constant_s,
+                                       response.longitudinal_time_constant_s,
+                                       response.deceleration_per_brake_pressure_mps2ppa};
+  std::vector<supervisor::VehicleMotionIn> motions;
+  std::vector<double> ay, ax;
+  while (drive.state().time_s < 6.5) {
+    drive.step(dt);
+    const auto& s = drive.state();
+    supervisor::VehicleMotionIn m;
+    m.valid = true;
+    m.speed_mps = s.speed_mps;
+    m.lateral_accel_mps2 = s.lateral_accel_mps2;
+    m.longitudinal_accel_mps2 = s.longitudinal_accel_mps2;
+    m.steering_angle_rad = s.steering_angle_rad;
+    m.brake_pressure_pa = s.brake_pressure_pa;
+    motions.push_back(m);
+    ay.push_back(s.lateral_accel_mps2);
+    ax.push_back(s.longitudinal_accel_mps2);
+  }
+  const auto steps = static_cast<std::size_t>(std::lround(preview / dt));
+  double lat_measured = 0, lat_preview = 0, lon_measured = 0, lon_preview = 0;
+  for (std::size_t k = 0; k + steps < motions.size(); ++k) {
+    const auto ahead = supervisor::preview_manoeuvre(p, motions[k]);
+    lat_measured += std::pow(ay[k + steps] - ay[k], 2);
+    lat_preview += std::pow(ay[k + steps] - ahead.lateral_mps2, 2);
+    lon_measured += std::pow(ax[k + steps] - ax[k], 2);
+    lon_preview += std::pow(ax[k + steps] - ahead.longitudinal_mps2, 2);
+  }
+  std::printf(
+      "squared error of the acceleration %.0f ms ahead: lateral %.4g by the preview, %.4g as measured; "
+      "longitudinal %.4g, %.4g\n",
+      1000 * preview, lat_preview, lat_measured, lon_preview, lon_measured);
+  EXPECT_LT(lat_preview, 0.02 * lat_measured) << lat_preview << " vs " << lat_measured;
+  EXPECT_LT(lon_preview, 0.02 * lon_measured) << lon_preview << " vs " << lon_measured;
 }
 
 TEST(SupervisorCore, SemiActiveDemandsStayWithinTheirLimitAndKeepTheirDirection) {

@@ -6,15 +6,6 @@
 
 namespace suspension::sim {
 
-double wheelbase_m(const config::VehicleConfig& vehicle) {
-  double front = -1e9, rear = 1e9;
-  for (const auto& c : vehicle.corner()) {
-    front = std::max(front, c.x_m());
-    rear = std::min(rear, c.x_m());
-  }
-  return front - rear;
-}
-
 dynamics::DriveProfile drive_profile(const config::Scenario& scenario, const config::VehicleConfig& vehicle) {
   std::vector<dynamics::SpeedPoint> profile;
   for (const auto& p : scenario.speed_profile()) profile.push_back({p.time_s(), p.speed_mps()});
@@ -33,7 +24,13 @@ dynamics::DriveProfile drive_profile(const config::Scenario& scenario, const con
     mp.ramp_s = m.ramp_s();
     manoeuvres.push_back(mp);
   }
-  return dynamics::DriveProfile(scenario.speed_mps(), std::move(profile), std::move(manoeuvres), wheelbase_m(vehicle));
+  const auto& handling = vehicle.handling();
+  dynamics::DriveResponse response;
+  response.lateral_time_constant_s = handling.lateral_response_time_constant_s();
+  response.longitudinal_time_constant_s = handling.longitudinal_response_time_constant_s();
+  response.deceleration_per_brake_pressure_mps2ppa = handling.deceleration_per_brake_pressure_mps2pmpa() * 1e-6;
+  return dynamics::DriveProfile(scenario.speed_mps(), std::move(profile), std::move(manoeuvres),
+                                config::wheelbase_m(vehicle), response);
 }
 
 namespace {
@@ -68,7 +65,7 @@ double travel_m(const config::Scenario& scenario, const config::VehicleConfig& v
   auto drive = drive_profile(scenario, vehicle);
   const double dt = 0.01;
   for (double t = 0; t < scenario.duration_s(); t += dt) drive.step(dt);
-  return drive.state().distance_m + 2.0 * wheelbase_m(vehicle) + 10.0;
+  return drive.state().distance_m + 2.0 * config::wheelbase_m(vehicle) + 10.0;
 }
 
 }  // namespace

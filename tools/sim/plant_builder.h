@@ -19,9 +19,6 @@ namespace suspension::sim {
 using dynamics::full_car_params;
 using dynamics::sensor_params;
 
-// Distance from the front to the rear-most axle.
-double wheelbase_m(const config::VehicleConfig& vehicle);
-
 dynamics::DriveProfile drive_profile(const config::Scenario& scenario, const config::VehicleConfig& vehicle);
 
 // The road of a scenario: random part, obstacles, or a test rig.

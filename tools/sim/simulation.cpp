@@ -236,7 +236,8 @@ void Simulation::exchange(std::int64_t time_ns) {
     motion_.lateral_accel_mps2 = drive.lateral_accel_mps2;
     motion_.yaw_rate_radps = drive.yaw_rate_radps;
     motion_.steering_angle_rad = drive.steering_angle_rad;
-    motion_.brake_active = drive.longitudinal_accel_mps2 < -0.5;
+    motion_.brake_pressure_pa = drive.brake_pressure_pa;
+    motion_.brake_active = drive.brake_pressure_pa > 0.0;
     out.motion = &motion_;
   }
   link_->exchange(out, slots_);

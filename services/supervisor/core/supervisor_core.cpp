@@ -101,6 +101,12 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
     corners_[static_cast<std::size_t>(r)].partner = l;
   }
   health_.corners.assign(corners_.size(), CornerStatusOut{});
+  preview_.preview_s = config_.feedforward_preview_s();
+  preview_.wheelbase_m = config::wheelbase_m(vehicle);
+  preview_.lateral_time_constant_s = vehicle.handling().lateral_response_time_constant_s();
+  preview_.longitudinal_time_constant_s = vehicle.handling().longitudinal_response_time_constant_s();
+  preview_.deceleration_per_brake_pressure_mps2ppa =
+      vehicle.handling().deceleration_per_brake_pressure_mps2pmpa() * 1e-6;
 }
 
 void SupervisorCore::observe_motion(const VehicleMotionIn& motion) {
@@ -257,10 +263,11 @@ void SupervisorCore::coordinate() {
   // Modal wrench [F, M_pitch, M_roll] on the body (full_car.cpp signs):
   // skyhook against the rates, springs against the angles, and the
   // manoeuvre moments m h ax (pitch) and m h ay (roll) cancelled by the
-  // feed-forward share.
+  // feed-forward share, taken a preview ahead (manoeuvre_preview.h).
   const double mass = body_mass_kg_;
-  const double ax = motion_.valid ? motion_.longitudinal_accel_mps2 : 0.0;
-  const double ay = motion_.valid ? motion_.lateral_accel_mps2 : 0.0;
+  const ManoeuvreAccels manoeuvre = motion_.valid ? preview_manoeuvre(preview_, motion_) : ManoeuvreAccels{};
+  const double ax = manoeuvre.longitudinal_mps2;
+  const double ay = manoeuvre.lateral_mps2;
   Eigen::Vector3d wrench;
   wrench[0] = -config_.heave_skyhook_nspm() * body_.heave_velocity_mps;
   wrench[1] = -config_.pitch_skyhook_nmsprad() * body_.pitch_rate_radps - config_.pitch_stiffness_nmprad() * body_.pitch_rad +

@@ -29,6 +29,7 @@
 #include "diagnosis/fault_state.h"
 #include "estimation/vehicle_estimator.h"
 #include "supervisor/core/accel_consistency.h"
+#include "supervisor/core/manoeuvre_preview.h"
 #include "supervisor/core/supervisor_io.h"
 
 #include "suspension/vehicle_config.pb.h"
@@ -108,6 +109,7 @@ class SupervisorCore {
   AccelConsistencyCheck consistency_;
   std::vector<std::pair<int, diagnosis::FaultEntry>> consistency_entries_;
   VehicleMotionIn motion_;
+  ManoeuvrePreviewParams preview_;
   VehicleHealthOut health_, next_health_;
   bool health_changed_ = false;
   std::vector<CornerDemandOut> demands_;

@@ -21,7 +21,8 @@ struct VehicleMotionIn {
   double longitudinal_accel_mps2 = 0;  // forward positive
   double lateral_accel_mps2 = 0;       // to the left positive
   double yaw_rate_radps = 0;
-  double steering_angle_rad = 0;
+  double steering_angle_rad = 0;  // road-wheel angle, left positive
+  double brake_pressure_pa = 0;   // master cylinder
   bool brake_active = false;
 };
 

@@ -154,6 +154,9 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
       if (node::worth_logging(++counters_.rejected_motion)) spdlog::warn("supervisor: VehicleMotion refused: {}", why);
       return;
     }
+    if (!why.empty() && node::worth_logging(++counters_.motion_fields_dropped)) {
+      spdlog::warn("supervisor: VehicleMotion: {}; dropped, the accelerations taken", why);
+    }
     motions_.insert(motions_.begin(), in);
     if (motions_.size() > 4) motions_.pop_back();
   });

@@ -45,7 +45,8 @@ struct SupervisorNodeOptions {
 };
 
 struct SupervisorNodeCounters {
-  std::uint64_t rows = 0, incomplete_rows = 0, ticks = 0, unknown_corner = 0, rejected_motion = 0;
+  std::uint64_t rows = 0, incomplete_rows = 0, ticks = 0, unknown_corner = 0, rejected_motion = 0,
+                motion_fields_dropped = 0;
   std::uint64_t stale_samples = 0, lockstep_timeouts = 0, corners_lost = 0;
 };
 
