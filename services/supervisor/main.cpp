@@ -11,8 +11,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <memory>
+#include <mutex>
 
 namespace {
 
@@ -37,16 +37,24 @@ int main(int argc, char** argv) {
     options.clock = common.clock;
     // The node exists after the participant; discovery events before it
     // are of no interest (nothing was known to be alive yet).
-    std::atomic<supervisor::SupervisorNode*> node_ptr{nullptr};
+    // The participant outlives the node: the lock keeps a discovery event
+    // from reaching the node while, or after, it is destroyed.
+    std::mutex node_mutex;
+    supervisor::SupervisorNode* node_ptr = nullptr;
     auto po = node::participant_options(common, *vehicle, "suspension-supervisor");
-    po.on_participant = [&node_ptr](const std::string& name, bool alive) {
-      if (auto* n = node_ptr.load()) n->on_participant(name, alive);
+    po.on_participant = [&node_mutex, &node_ptr](const std::string& name, bool alive) {
+      std::lock_guard lock(node_mutex);
+      if (node_ptr != nullptr) node_ptr->on_participant(name, alive);
     };
     suspension::dds::Participant participant(po);
     supervisor::SupervisorNode supervisor_node(*vehicle, participant, options);
-    node_ptr.store(&supervisor_node);
+    {
+      std::lock_guard lock(node_mutex);
+      node_ptr = &supervisor_node;
+    }
     supervisor_node.run(node::stop_flag());
-    node_ptr.store(nullptr);
+    std::lock_guard lock(node_mutex);
+    node_ptr = nullptr;
   } catch (const std::exception& error) {
     spdlog::error("supervisor: {}", error.what());
     return 1;

@@ -654,7 +654,7 @@ TEST(Distributed, BadInputOnTheWireIsRefusedCountedAndBecomesAFault) {
         for (const auto& c : kCorners) {
           if (writers[c]->matched_readers() < 2) return false;  // the corner and the supervisor
         }
-        return true;
+        return writers["XX"]->matched_readers() >= 1;  // the supervisor, which reads every partition
       },
       10s));
   std::this_thread::sleep_for(500ms);
@@ -692,8 +692,11 @@ TEST(Distributed, BadInputOnTheWireIsRefusedCountedAndBecomesAFault) {
     t_ns += 100'000;
     for (const auto& c : kCorners) sample(c, seq, t_ns, 0, 0);
   }
-  // An unknown corner.
-  for (int i = 0; i < 50; ++i) sample("XX", seq + static_cast<std::uint64_t>(i), t_ns, 0, 0);
+  // An unknown corner (at the rate: the burst is the case above).
+  for (int i = 0; i < 50; ++i) {
+    sample("XX", seq + static_cast<std::uint64_t>(i), t_ns, 0, 0);
+    std::this_thread::sleep_for(1ms);
+  }
   good(200);
   // NaN and out-of-range values, held long enough to be a fault.
   for (int i = 0; i < 500; ++i) {
@@ -960,21 +963,29 @@ TEST(Distributed, CorruptOrMismatchedSnapshotIsReportedAndIgnored) {
 // profile has none, deploy/dds/local.xml says why).
 TEST(Distributed, StoppedVehicleReportsWhatRanAndLeavesCleanly) {
   const std::string dir = out_dir("vehicle_stopped");
+  std::optional<Monitor> monitor(std::in_place);
   Services services(dir, "lockstep");
   services.start_all();
   ChildProcess sim(
       {sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/distributed_check.pb.txt",
        "--duration", "120", "--dds", "--clock", "lockstep", "--report", dir + "/dds.json", "--quiet"},
       dir + "/sim.log");
-  ASSERT_TRUE(wait_until([&] { return read_file(dir + "/sim.log").find("found") != std::string::npos; }, 30s))
+  // Past the scenario's warm-up, so the ride metrics have samples (the
+  // sanitized build runs at about a third of real time here).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto s = monitor->state("FL");
+        return s && s->sample_time_ns() > 2'000'000'000;
+      },
+      60s))
       << read_file(dir + "/sim.log");
-  std::this_thread::sleep_for(1500ms);
+  monitor.reset();  // this process leaves the bus before the check of /dev/shm
   sim.kill(SIGTERM);
   EXPECT_EQ(sim.wait(), 130) << read_file(dir + "/sim.log");
   report::RunReport report;
   sim::read_json(dir + "/dds.json", report);
   EXPECT_TRUE(report.interrupted());
-  EXPECT_GT(report.duration_s(), 0.1);
+  EXPECT_GT(report.duration_s(), 2.0);
   EXPECT_LT(report.duration_s(), 120.0);
   EXPECT_EQ(report.samples(), static_cast<std::uint64_t>(std::llround(report.duration_s() * report.sample_rate_hz())));
   ASSERT_EQ(report.corners_size(), 4);

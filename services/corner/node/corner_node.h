@@ -95,8 +95,11 @@ class CornerNode {
   std::mutex mutex_;  // the core and everything below; taken by whichever thread delivers
   bool closing_ = false;
   bool started_ = false;
-  bool readers_confirmed_ = false;  // lockstep: the first answer waited for every reader  // set at the end of the constructor: readers deliver before that
+  bool readers_confirmed_ = false;  // lockstep: the first answer waited for every reader
   std::atomic<bool> samples_ready_{true}, supervisor_ready_{true}, motion_ready_{true};
+  // Set by the SupervisorCommand reader's deadline callback, without the
+  // lock: declared before the readers so it outlives them.
+  std::atomic<bool> supervisor_deadline_missed_{false};
   dds::TopicReader<SensorSample> samples_;
   dds::TopicReader<SupervisorCommand> supervisor_;
   dds::TopicReader<VehicleMotion> motion_;
@@ -115,7 +118,6 @@ class CornerNode {
   std::int64_t last_sample_time_ns_ = std::numeric_limits<std::int64_t>::min();
   std::chrono::steady_clock::time_point waiting_since_{};
   bool supervisor_was_lost_ = true;
-  std::atomic<bool> supervisor_deadline_missed_{false};
 
   std::uint64_t command_counter_ = 0, state_counter_ = 0;
   double last_t_s_ = 0;

@@ -28,6 +28,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
       motion_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
       state_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().corner_state_rate_hz())),
+      lost_flags_(static_cast<std::size_t>(vehicle.corner_size())),
       samples_(participant, dds::Topic<SensorSample>::name,
                dds::Topic<SensorSample>::qos(node::topic_timing(vehicle, options_.clock)).with_depth(32),
                dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), "*"),
@@ -49,8 +50,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       body_(participant, dds::Topic<BodyMotion>::name,
             dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle, options_.clock))),
       health_(participant, dds::Topic<VehicleFaultState>::name,
-              dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle, options_.clock))),
-      lost_flags_(static_cast<std::size_t>(vehicle.corner_size())) {
+              dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle, options_.clock))) {
   const auto n = static_cast<std::size_t>(vehicle.corner_size());
   for (const auto& c : vehicle.corner()) corner_ids_.push_back(c.id());
   rows_.resize(kRing);

@@ -99,6 +99,13 @@ class SupervisorNode {
   bool started_ = false;  // set at the end of the constructor: readers deliver before that
   bool readers_confirmed_ = false;  // lockstep: the first tick waited for every reader
   std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true};
+  // Why a corner was taken for lost since the last look, set from the
+  // middleware's threads (kLostBy* bits). Declared before the readers and
+  // touched by their deadline callbacks without the lock, so it outlives
+  // them (destroyed after them, it was written freed: ASan, a deadline
+  // missed while the node shut down).
+  static constexpr unsigned kLostByDeadline = 1, kLostByParticipant = 2;
+  std::vector<std::atomic<unsigned>> lost_flags_;
   dds::TopicReader<SensorSample> samples_;
   dds::TopicReader<VehicleMotion> motion_;
   dds::TopicReader<CornerState> states_;
@@ -115,11 +122,8 @@ class SupervisorNode {
   std::vector<std::vector<corner::CornerStateOut>> waiting_states_;
   std::vector<std::map<std::uint64_t, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<HeldState> fed_;
-  // Why a corner was taken for lost since the last look, from the
-  // middleware's threads (kLostBy* bits), and every reason seen in its
-  // current absence (logged once each, cleared when it is heard again).
-  static constexpr unsigned kLostByDeadline = 1, kLostByParticipant = 2;
-  std::vector<std::atomic<unsigned>> lost_flags_;
+  // Every reason a corner was taken for lost in its current absence
+  // (logged once each, cleared when it is heard again).
   std::vector<unsigned> lost_reasons_logged_;
   std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
   std::chrono::steady_clock::time_point last_health_publish_{};
