@@ -12,11 +12,14 @@
 
   No shared-memory transport, on purpose. Fast DDS 2.9 guards each shared-
   memory port with a process-shared mutex that is not robust: a process
-  killed while it holds one (pushing into a peer's port) leaves it locked,
-  and every later push into that port waits 1 s for the lock and fails. One
-  corner killed at that instant left the simulator's inbox deaf to every
-  corner for the rest of the run (reproduced: a corner made to SIGKILL
-  itself right after taking such a lock, 2 of 2 times; a clean-clone CI run
+  killed while it holds one (its own port's, as its listener takes a
+  message, or a peer's, as it pushes) leaves it locked, and every later
+  push into that port waits 1 s for the lock and fails, stalling the
+  writer. A corner killed at that instant stalled the loop: the supervisor
+  lost all four corners at once, and in the run left going the vehicle did
+  not recover (reproduced: a corner made to SIGKILL itself right after
+  taking such a lock: 3 of 4 such kills; the fourth held its own memory
+  segment's lock, not a port's, and changed nothing; a clean-clone CI run
   lost all four corners for a second the same way). Measured over the real
   loop (tools/bench/distributed-loop, 30 s, two runs each): sensor to
   command p50 245-263 us over UDP against 283-285 us with shared memory,
