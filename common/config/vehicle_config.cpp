@@ -151,6 +151,10 @@ double wheelbase_m(const VehicleConfig& config) {
   return config.corner_size() > 0 ? front - rear : 0.0;
 }
 
+double brake_deceleration_mps2ppa(const VehicleConfig& config) {
+  return config.handling().deceleration_per_brake_pressure_mps2pmpa() * 1e-6;
+}
+
 std::optional<int> corner_index(const VehicleConfig& config, std::string_view id) {
   for (int i = 0; i < config.corner_size(); ++i) {
     if (config.corner(i).id() == id) return i;

@@ -34,6 +34,10 @@ std::optional<int> corner_index(const VehicleConfig& config, std::string_view id
 // Distance from the rearmost to the foremost corner (x_m), m.
 double wheelbase_m(const VehicleConfig& config);
 
+// handling.deceleration_per_brake_pressure in SI units: m/s^2 per Pa (the
+// config says per MPa; VehicleMotion carries Pa).
+double brake_deceleration_mps2ppa(const VehicleConfig& config);
+
 // Samples between two events of a slower stream of the vehicle (the
 // supervisor's ticks, corner states, VehicleMotion): at least one.
 std::uint64_t samples_per_period(double sample_rate_hz, double rate_hz);

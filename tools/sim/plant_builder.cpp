@@ -28,7 +28,7 @@ dynamics::DriveProfile drive_profile(const config::Scenario& scenario, const con
   dynamics::DriveResponse response;
   response.lateral_time_constant_s = handling.lateral_response_time_constant_s();
   response.longitudinal_time_constant_s = handling.longitudinal_response_time_constant_s();
-  response.deceleration_per_brake_pressure_mps2ppa = handling.deceleration_per_brake_pressure_mps2pmpa() * 1e-6;
+  response.deceleration_per_brake_pressure_mps2ppa = config::brake_deceleration_mps2ppa(vehicle);
   return dynamics::DriveProfile(scenario.speed_mps(), std::move(profile), std::move(manoeuvres),
                                 config::wheelbase_m(vehicle), response);
 }

@@ -50,6 +50,16 @@ bool same_status(const VehicleHealthOut& a, const VehicleHealthOut& b) {
   return true;
 }
 
+ManoeuvrePreviewParams preview_params(const config::VehicleConfig& vehicle) {
+  ManoeuvrePreviewParams p;
+  p.preview_s = vehicle.supervisor().feedforward_preview_s();
+  p.wheelbase_m = config::wheelbase_m(vehicle);
+  p.lateral_time_constant_s = vehicle.handling().lateral_response_time_constant_s();
+  p.longitudinal_time_constant_s = vehicle.handling().longitudinal_response_time_constant_s();
+  p.deceleration_per_brake_pressure_mps2ppa = config::brake_deceleration_mps2ppa(vehicle);
+  return p;
+}
+
 AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) {
   AccelConsistencyParams p;
   p.enabled = vehicle.diagnosis().enabled();
@@ -77,6 +87,7 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       actuator_modes_(positions(vehicle)),
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
       consistency_(consistency_params(vehicle), vehicle.corner_size()),
+      preview_(preview_params(vehicle)),
       demands_(static_cast<std::size_t>(vehicle.corner_size())),
       scratch_accel_(static_cast<std::size_t>(vehicle.corner_size())),
       scratch_forces_(static_cast<std::size_t>(vehicle.corner_size())),
@@ -101,12 +112,6 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
     corners_[static_cast<std::size_t>(r)].partner = l;
   }
   health_.corners.assign(corners_.size(), CornerStatusOut{});
-  preview_.preview_s = config_.feedforward_preview_s();
-  preview_.wheelbase_m = config::wheelbase_m(vehicle);
-  preview_.lateral_time_constant_s = vehicle.handling().lateral_response_time_constant_s();
-  preview_.longitudinal_time_constant_s = vehicle.handling().longitudinal_response_time_constant_s();
-  preview_.deceleration_per_brake_pressure_mps2ppa =
-      vehicle.handling().deceleration_per_brake_pressure_mps2pmpa() * 1e-6;
 }
 
 void SupervisorCore::observe_motion(const VehicleMotionIn& motion) {

@@ -109,7 +109,7 @@ class SupervisorCore {
   AccelConsistencyCheck consistency_;
   std::vector<std::pair<int, diagnosis::FaultEntry>> consistency_entries_;
   VehicleMotionIn motion_;
-  ManoeuvrePreviewParams preview_;
+  const ManoeuvrePreviewParams preview_;
   VehicleHealthOut health_, next_health_;
   bool health_changed_ = false;
   std::vector<CornerDemandOut> demands_;
