@@ -123,6 +123,10 @@ void check_estimator(Checker& checker, const Checker::Node& root, const VehicleC
   if (e.derivative_cutoff_hz() >= 0.5 * config.sample_rate_hz()) {
     checker.fail(node, "derivative_cutoff_hz", "must be below half the sample rate");
   }
+  if (e.side_velocity_half_window_s() > e.excitation_lookahead_s()) {
+    checker.fail(node, "side_velocity_half_window_s",
+                 "must be at most excitation_lookahead_s (the centred fit needs samples after the one it decides)");
+  }
   if (e.derivative_cutoff_hz() <= e.filter_cutoff_hz()) {
     checker.fail(node, "derivative_cutoff_hz", "must be above filter_cutoff_hz");
   }

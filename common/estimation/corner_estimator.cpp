@@ -1,5 +1,6 @@
 #include "estimation/corner_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace suspension::estimation {
@@ -9,23 +10,26 @@ std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::Estim
   const bool dsfi = c.algorithm() == config::EstimatorConfig::DSFI;
   const double p0 = c.initial_covariance();
   const double fc = c.filter_cutoff_hz();
+  // The look-ahead less what the centred side fit already holds back.
+  const int delay = static_cast<int>(std::lround(c.excitation_lookahead_s() / dt_s)) -
+                    static_cast<int>(std::lround(c.side_velocity_half_window_s() / dt_s));
   switch (c.damper_model()) {
     case config::EstimatorConfig::LINEAR: {
       LinearDamperModel m{spring_stiffness_npm};
-      if (dsfi) return std::make_unique<ModelEstimator<LinearDamperModel, true>>(m, p0, fc, dt_s);
-      return std::make_unique<ModelEstimator<LinearDamperModel, false>>(m, p0, fc, dt_s);
+      if (dsfi) return std::make_unique<ModelEstimator<LinearDamperModel, true>>(m, p0, fc, dt_s, delay);
+      return std::make_unique<ModelEstimator<LinearDamperModel, false>>(m, p0, fc, dt_s, delay);
     }
     case config::EstimatorConfig::NONLINEAR: {
       NonlinearDamperModel m{spring_stiffness_npm};
-      if (dsfi) return std::make_unique<ModelEstimator<NonlinearDamperModel, true>>(m, p0, fc, dt_s);
-      return std::make_unique<ModelEstimator<NonlinearDamperModel, false>>(m, p0, fc, dt_s);
+      if (dsfi) return std::make_unique<ModelEstimator<NonlinearDamperModel, true>>(m, p0, fc, dt_s, delay);
+      return std::make_unique<ModelEstimator<NonlinearDamperModel, false>>(m, p0, fc, dt_s, delay);
     }
     case config::EstimatorConfig::PIECEWISE_SIX:
     default: {
       PiecewiseDamperModel m{spring_stiffness_npm, c.breakpoint_v13_mps(), c.breakpoint_v35_mps(),
                              c.breakpoint_v24_mps(), c.breakpoint_v46_mps()};
-      if (dsfi) return std::make_unique<ModelEstimator<PiecewiseDamperModel, true>>(m, p0, fc, dt_s);
-      return std::make_unique<ModelEstimator<PiecewiseDamperModel, false>>(m, p0, fc, dt_s);
+      if (dsfi) return std::make_unique<ModelEstimator<PiecewiseDamperModel, true>>(m, p0, fc, dt_s, delay);
+      return std::make_unique<ModelEstimator<PiecewiseDamperModel, false>>(m, p0, fc, dt_s, delay);
     }
   }
 }
@@ -47,7 +51,37 @@ CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
       damping_compression_(params.config.settle_band(), params.config.settle_time_s()),
       damping_rebound_(params.config.settle_band(), params.config.settle_time_s()),
       body_mass_(params.config.settle_band(), params.config.settle_time_s()),
-      error_alpha_(1.0 - std::exp(-params.dt_s / 2.0)) {}
+      side_half_window_(static_cast<int>(std::lround(params.config.side_velocity_half_window_s() / params.dt_s))),
+      error_alpha_(1.0 - std::exp(-params.dt_s / 2.0)) {
+  recent_.resize(static_cast<std::size_t>(2 * side_half_window_ + 1));
+  double sum_k2 = 0;
+  for (int k = -side_half_window_; k <= side_half_window_; ++k) sum_k2 += static_cast<double>(k) * k;
+  slope_norm_ = sum_k2 > 0 ? 1.0 / (sum_k2 * params.dt_s) : 0.0;
+}
+
+bool CornerEstimator::centre_sample(const RegressionSignals& newest, RegressionSignals& centre) {
+  const std::size_t n = recent_.size();
+  recent_[recent_head_] = newest;
+  const std::size_t newest_index = recent_head_;
+  recent_head_ = recent_head_ + 1 == n ? 0 : recent_head_ + 1;
+  recent_count_ = std::min(recent_count_ + 1, n);
+  if (side_half_window_ == 0) {
+    centre = newest;
+    return true;
+  }
+  // Age a (0 = newest) sits at newest_index - a; the centre is age m, and
+  // the slope of D over ages 2m..0 is sum k D(m - k) / (dt sum k^2).
+  const auto at_age = [&](int age) -> const RegressionSignals& {
+    return recent_[(newest_index + n - static_cast<std::size_t>(age)) % n];
+  };
+  centre = at_age(side_half_window_);
+  double slope = 0;
+  for (int k = -side_half_window_; k <= side_half_window_; ++k) {
+    slope += k * at_age(side_half_window_ - k).deflection_m;
+  }
+  centre.side_velocity_mps = slope * slope_norm_;
+  return recent_count_ == n;
+}
 
 void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, double deflection_m, double speed_mps,
                            double t_s, bool blocked) {
@@ -58,22 +92,34 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   body_velocity_.update(body_accel_mps2);
   if (c.static_mass_estimate()) static_mass_.update(deflection_m);
 
-  RegressionSignals s;
-  s.deflection_m = deflection_filter_.value();
-  s.deflection_velocity_mps = deflection_filter_.derivative();
-  s.deflection_accel_mps2 = deflection_filter_.second_derivative();
+  RegressionSignals fast;
+  fast.deflection_m = deflection_filter_.value();
+  fast.deflection_velocity_mps = deflection_filter_.derivative();
+  fast.deflection_accel_mps2 = deflection_filter_.second_derivative();
   // (4.4): zB'' = zW'' - D'' when the wheel accelerometer is used instead.
-  s.body_accel_mps2 = c.use_wheel_accel() ? wheel_filter_.value() - s.deflection_accel_mps2 : body_filter_.value();
+  fast.body_accel_mps2 =
+      c.use_wheel_accel() ? wheel_filter_.value() - fast.deflection_accel_mps2 : body_filter_.value();
 
-  estimator_->filter(s);
   state_deflection_.step(deflection_m);
   state_body_.step(body_accel_mps2);
 
-  if (std::abs(s.deflection_velocity_mps) < c.stick_velocity_mps()) last_stick_s_ = t_s;
+  // The sample side_velocity_half_window_s ago, with the centred slope of D
+  // around it deciding its side and whether the damper sticks there (where
+  // F0 sign(Ddot) does not hold). The fast Ddot's noise (0.03 m/s for
+  // 0.2 mm of deflection noise) would put low-velocity samples on the
+  // wrong side and let them through the stick test at random: those are
+  // the body-mode samples that separate mB from dB at stiff settings.
+  RegressionSignals s;
+  const bool filled = centre_sample(fast, s);
+  const double side_velocity = std::isnan(s.side_velocity_mps) ? s.deflection_velocity_mps : s.side_velocity_mps;
+  if (std::abs(side_velocity) < c.stick_velocity_mps()) last_stick_s_ = t_s;
   const bool sticking = t_s - last_stick_s_ < c.stick_hold_s();
+  estimator_->filter(s, filled && !sticking && !blocked);
   out_.excitation = excitation_.update(state_body_.value(), state_deflection_.value(), speed_mps, blocked);
   out_.excited = excitation_.excited();
-  if (out_.excitation == Excitation::kOk && !sticking) {
+  // The excitation now, the sample's own flags from when it was taken
+  // (excitation_lookahead_s ago).
+  if (out_.excitation == Excitation::kOk && estimator_->usable()) {
     // Wind-up guard: forget only while every direction keeps information.
     const double forgetting =
         estimator_->min_information() < c.min_information() ? 1.0 : c.forgetting_factor();

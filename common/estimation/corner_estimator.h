@@ -21,6 +21,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace suspension::estimation {
 
@@ -73,6 +74,10 @@ class CornerEstimator {
   bool restore(const EstimatorSnapshot& snapshot, std::string& why);
 
  private:
+  // Stores the newest fast signals and gives the sample half a side window
+  // ago with its centred side velocity; false until the window is full.
+  bool centre_sample(const RegressionSignals& newest, RegressionSignals& centre);
+
   CornerEstimatorParams params_;
   std::unique_ptr<ParameterEstimator> estimator_;
   StateVariableFilter deflection_filter_, body_filter_, wheel_filter_;  // fast: regressor signals
@@ -81,6 +86,12 @@ class CornerEstimator {
   BodyVelocityEstimator body_velocity_;
   StaticMassEstimator static_mass_;
   SettleTracker damping_compression_, damping_rebound_, body_mass_;
+  // The fast signals of the last 2 m + 1 samples, for the centred slope of
+  // D that decides the side of the sample m ago (side_velocity_half_window_s).
+  std::vector<RegressionSignals> recent_;
+  std::size_t recent_head_ = 0, recent_count_ = 0;
+  int side_half_window_ = 0;
+  double slope_norm_ = 0;  // 1 / (dt sum k^2)
   double error_variance_ = 0;
   double last_stick_s_ = -1e9;  // last time |Ddot| was in the stick band
   double error_alpha_;

@@ -15,8 +15,9 @@
 #include <array>
 #include <cmath>
 #include <memory>
-#include <type_traits>
 #include <string>
+#include <type_traits>
+#include <vector>
 
 namespace suspension::estimation {
 
@@ -25,10 +26,15 @@ class ParameterEstimator {
   virtual ~ParameterEstimator() = default;
   // Builds psi and y from the (fast-filtered) signals and passes each
   // through the regression filter; every sample, excited or not, so the
-  // filters stay in step.
-  virtual void filter(const RegressionSignals& signals) = 0;
-  // One estimator update with the latest filtered psi and y.
+  // filters stay in step. `usable` says whether this sample may teach the
+  // estimator (the damper not sticking, nothing withheld); it travels with
+  // the sample through the delay line.
+  virtual void filter(const RegressionSignals& signals, bool usable = true) = 0;
+  // One estimator update with the filtered psi and y of the delay line's
+  // end (the latest sample when there is no delay).
   virtual void update(double forgetting) = 0;
+  // Whether the sample update() would use was flagged usable.
+  virtual bool usable() const = 0;
   virtual PhysicalEstimate physical() const = 0;
   // Damper force of the estimated characteristic at deflection velocity v.
   virtual double damper_force(double v) const = 0;
@@ -49,8 +55,15 @@ class ModelEstimator final : public ParameterEstimator {
   using Algorithm = std::conditional_t<kSquareRoot, Dsfi<N>, Rls<N>>;
 
   // filter_cutoff_hz <= 0: no regression filter (psi, y used as given).
-  ModelEstimator(const Model& model, double initial_covariance, double filter_cutoff_hz = 0.0, double dt_s = 0.001)
-      : model_(model), algorithm_(1.0, initial_covariance) {
+  // delay_samples > 0: update() takes the sample filtered that many
+  // samples ago, so that whoever decides whether to update (the
+  // excitation indicator) has seen what followed it. The line is
+  // allocated here, once.
+  ModelEstimator(const Model& model, double initial_covariance, double filter_cutoff_hz = 0.0, double dt_s = 0.001,
+                 int delay_samples = 0)
+      : model_(model),
+        algorithm_(1.0, initial_covariance),
+        line_(static_cast<std::size_t>(std::max(delay_samples, 0)) + 1) {
     if (filter_cutoff_hz > 0.0) {
       for (auto& f : psi_filters_) f = StateVariableFilter(filter_cutoff_hz, dt_s);
       y_filter_ = StateVariableFilter(filter_cutoff_hz, dt_s);
@@ -58,22 +71,31 @@ class ModelEstimator final : public ParameterEstimator {
     }
   }
 
-  void filter(const RegressionSignals& signals) override {
+  void filter(const RegressionSignals& signals, bool usable = true) override {
     const typename Algorithm::Vector psi = model_.regressor(signals);
     const double y = model_.output(signals);
+    Sample& in = line_[head_];
+    in.usable = usable;
     if (!filtered_) {
-      psi_ = psi;
-      y_ = y;
-      return;
+      in.psi = psi;
+      in.y = y;
+    } else {
+      for (int i = 0; i < N; ++i) {
+        psi_filters_[static_cast<std::size_t>(i)].step(psi[i]);
+        in.psi[i] = psi_filters_[static_cast<std::size_t>(i)].value();
+      }
+      y_filter_.step(y);
+      in.y = y_filter_.value();
     }
-    for (int i = 0; i < N; ++i) {
-      psi_filters_[static_cast<std::size_t>(i)].step(psi[i]);
-      psi_[i] = psi_filters_[static_cast<std::size_t>(i)].value();
-    }
-    y_filter_.step(y);
-    y_ = y_filter_.value();
+    // The oldest sample in the line is the one after the newest.
+    head_ = head_ + 1 == line_.size() ? 0 : head_ + 1;
+    out_ = line_.size() == 1 ? 0 : head_;
   }
-  void update(double forgetting) override { error_ = algorithm_.update(psi_, y_, forgetting); }
+  void update(double forgetting) override {
+    const Sample& s = line_[out_];
+    error_ = algorithm_.update(s.psi, s.y, forgetting);
+  }
+  bool usable() const override { return line_[out_].usable; }
   PhysicalEstimate physical() const override { return model_.physical(algorithm_.estimate()); }
   double damper_force(double v) const override { return model_.damper_force(algorithm_.estimate(), v); }
   double condition() const override { return algorithm_.condition(); }
@@ -145,13 +167,18 @@ class ModelEstimator final : public ParameterEstimator {
   }
 
  private:
+  struct Sample {
+    typename Algorithm::Vector psi = Algorithm::Vector::Zero();
+    double y = 0;
+    bool usable = false;  // a line not yet filled holds nothing to learn
+  };
   Model model_;
   Algorithm algorithm_;
   std::array<StateVariableFilter, N> psi_filters_{};
   StateVariableFilter y_filter_;
   bool filtered_ = false;
-  typename Algorithm::Vector psi_ = Algorithm::Vector::Zero();
-  double y_ = 0;
+  std::vector<Sample> line_;  // ring: head_ is written next, out_ is used by update()
+  std::size_t head_ = 0, out_ = 0;
   double error_ = 0;
 };
 

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -26,6 +27,13 @@ struct RegressionSignals {
   // Commanded damping over the nominal one (the diagnosis form under a
   // semi-active controller; 1 for a fixed damper).
   double damping_ratio = 1;
+  // The velocity that decides the side (compression or rebound, the sign of
+  // Fgl) when it is not Ddot itself: a less noisy, zero-lag estimate
+  // (corner_estimator.h). NaN: Ddot decides.
+  double side_velocity_mps = std::numeric_limits<double>::quiet_NaN();
+  bool compression() const {
+    return (std::isnan(side_velocity_mps) ? deflection_velocity_mps : side_velocity_mps) >= 0;
+  }
 };
 
 inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
@@ -52,7 +60,7 @@ struct LinearDamperModel {
   Vector regressor(const RegressionSignals& s) const {
     const double v = s.deflection_velocity_mps;
     Vector psi;
-    if (v >= 0) {
+    if (s.compression()) {
       psi << -v, 0, -1, 0, s.body_accel_mps2;
     } else {
       psi << 0, -v, 0, -1, s.body_accel_mps2;
@@ -90,7 +98,7 @@ struct PiecewiseDamperModel {
     const double v = s.deflection_velocity_mps;
     Vector psi = Vector::Zero();
     psi[8] = s.body_accel_mps2;
-    if (v >= 0) {
+    if (s.compression()) {
       psi[6] = -1;
       psi[0] = -std::min(v, v13);
       if (v > v13) psi[2] = -(std::min(v, v35) - v13);
@@ -135,10 +143,12 @@ struct NonlinearDamperModel {
   Vector regressor(const RegressionSignals& s) const {
     const double v = s.deflection_velocity_mps;
     Vector psi;
-    if (v >= 0) {
-      psi << -v, -std::sqrt(v), 0, 0, -1, 0, s.body_accel_mps2;
+    // Near a crossing the side and Ddot can disagree by a little; the root
+    // then takes 0, not NaN.
+    if (s.compression()) {
+      psi << -v, -std::sqrt(std::max(v, 0.0)), 0, 0, -1, 0, s.body_accel_mps2;
     } else {
-      psi << 0, 0, -v, std::sqrt(-v), 0, -1, s.body_accel_mps2;
+      psi << 0, 0, -v, std::sqrt(std::max(-v, 0.0)), 0, -1, s.body_accel_mps2;
     }
     return psi;
   }

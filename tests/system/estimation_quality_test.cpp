@@ -4,8 +4,8 @@
 //    friction +100 N / -50 N: the six-segment and the nonlinear model both
 //    reproduce the true characteristic over -1..1 m/s.
 //  - Figs. 14/15: the full car over 2 cm boards at 30 km/h; damping from
-//    (4.1) per corner, soft within 5 % and settled within 2.5 s, the three
-//    settings clearly apart.
+//    (4.1) per corner, soft and medium within 5 % of truth from 2.5 s after
+//    the first board, the three settings clearly apart.
 //  - No wind-up: a minute standing after convergence leaves the estimates.
 
 #include "config/scenario_config.h"
@@ -89,8 +89,9 @@ TEST(EstimationQuality, Fig7BothModelsReproduceTheCharacteristic) {
 }
 
 struct BoardRun {
-  double worst_error = 0;        // relative, over corners and sides
-  double latest_settle_s = 0;    // after the first board
+  double worst_error = 0;           // relative, over corners and sides, at the end
+  double latest_settle_s = 0;       // the estimator's own settling (settle_band), after the first board
+  double within_truth_after_s = 0;  // from then on every estimate within 5 % of truth, after the first board
   double mean_estimate = 0;
 };
 
@@ -102,9 +103,27 @@ BoardRun boards(double damping_nspm) {
   EXPECT_TRUE(vehicle.ok()) << config::to_string(vehicle.errors);
   auto scenario = config::load_scenario(kDeploy + "/scenarios/boards_30kmh.pb.txt", {}, &vehicle.value);
   EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
-  const double first_board_s = scenario.value.road().obstacle(0).position_m() / scenario.value.speed_mps();
-  const auto report = sim::Simulation(vehicle.value, scenario.value).run();
+  sim::Simulation simulation(vehicle.value, scenario.value);
+  // The first board is when the front wheels reach it (the scenario's
+  // position is the centre of gravity's).
+  double first_board_s = -1, last_outside_s = 0;
+  while (simulation.step()) {
+    const int corners = simulation.car().corner_count();
+    if (first_board_s < 0) {
+      for (int i = 0; i < corners; ++i) {
+        if (simulation.car().corner(i).road_m > 0) first_board_s = simulation.time_s();
+      }
+    }
+    for (int i = 0; i < corners; ++i) {
+      const auto& p = simulation.corner_core(i).estimator().estimates().parameters;
+      for (double estimate : {p.damping_compression_nspm, p.damping_rebound_nspm}) {
+        if (!(std::abs(estimate / damping_nspm - 1.0) <= 0.05)) last_outside_s = simulation.time_s();
+      }
+    }
+  }
+  const auto report = simulation.report();
   BoardRun run;
+  run.within_truth_after_s = last_outside_s - first_board_s;
   int n = 0;
   for (const auto& c : report.corners()) {
     for (const auto& [estimate, truth, settled] :
@@ -112,6 +131,7 @@ BoardRun boards(double damping_nspm) {
                      c.settled_at().damping_compression_s()},
           std::tuple{c.estimate().damping_rebound_nspm(), c.truth().damping_rebound_nspm(),
                      c.settled_at().damping_rebound_s()}}) {
+      EXPECT_DOUBLE_EQ(truth, damping_nspm) << c.id();
       run.worst_error = std::max(run.worst_error, std::abs(estimate / truth - 1.0));
       run.latest_settle_s = std::max(run.latest_settle_s, settled - first_board_s);
       run.mean_estimate += estimate;
@@ -120,21 +140,33 @@ BoardRun boards(double damping_nspm) {
     EXPECT_TRUE(c.settled_at().has_damping_compression_s()) << c.id();
   }
   run.mean_estimate /= n;
-  std::printf("boards 30 km/h, damping %.0f Ns/m: worst error %.1f %%, settled %.2f s after the first board, "
-              "mean estimate %.0f Ns/m\n",
-              damping_nspm, 100 * run.worst_error, run.latest_settle_s, run.mean_estimate);
+  std::printf(
+      "boards 30 km/h, damping %.0f Ns/m: worst error %.1f %%, every estimate within 5 %% of truth from "
+      "%.2f s after the first board, settled (own band) %.2f s after it, mean estimate %.0f Ns/m\n",
+      damping_nspm, 100 * run.worst_error, run.within_truth_after_s, run.latest_settle_s, run.mean_estimate);
   return run;
 }
 
+// The paper's figure, read as strictly as it can be: from 2.5 s after the
+// first board on, every corner's damping on both sides within 5 % of truth.
 TEST(EstimationQuality, BoardsSoftDampingWithinFivePercentSettledWithinTwoPointFiveSeconds) {
   const auto soft = boards(600);
   EXPECT_LT(soft.worst_error, 0.05);
+  EXPECT_LT(soft.within_truth_after_s, 2.5);
   EXPECT_LT(soft.latest_settle_s, 2.5);
+}
+
+TEST(EstimationQuality, BoardsMediumDampingWithinFivePercentFromTwoPointFiveSeconds) {
+  const auto medium = boards(1500);
+  EXPECT_LT(medium.worst_error, 0.05);
+  EXPECT_LT(medium.within_truth_after_s, 2.5);
 }
 
 TEST(EstimationQuality, BoardsSoftMediumStiffClearlyApart) {
   const auto soft = boards(600), medium = boards(1500), stiff = boards(3000);
-  // Each within 10 % of its setting, so the three do not overlap.
+  // Each within 10 % of its setting, so the three do not overlap. (At
+  // 3000 N s/m the rear corners see the front's board through pitch, which
+  // (4.1) does not hold: the 5 % target is not met there, README.)
   EXPECT_LT(medium.worst_error, 0.10);
   EXPECT_LT(stiff.worst_error, 0.10);
   EXPECT_GT(medium.mean_estimate, 1.5 * soft.mean_estimate);

@@ -187,6 +187,14 @@ TEST(VehicleConfig, OverridesAreValidatedLikeTheFile) {
   EXPECT_NE(loaded.errors[0].reason.find("must be > 0"), std::string::npos);
 }
 
+TEST(VehicleConfig, SideWindowMustFitInTheLookAhead) {
+  const auto loaded =
+      parse(kMinimal, {"estimator.excitation_lookahead_s=0.005", "estimator.side_velocity_half_window_s=0.01"});
+  ASSERT_EQ(loaded.errors.size(), 1u) << to_string(loaded.errors);
+  EXPECT_EQ(loaded.errors[0].field, "estimator.side_velocity_half_window_s");
+  EXPECT_NE(loaded.errors[0].reason.find("excitation_lookahead_s"), std::string::npos);
+}
+
 TEST(VehicleConfig, BadOverridesAreNamed) {
   struct Case {
     std::string assignment;

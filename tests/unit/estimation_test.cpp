@@ -190,6 +190,53 @@ TEST(Regressors, LinearAndDiagnosisFormsRecoverTheirParameters) {
   }
 }
 
+TEST(Regressors, SideVelocityDecidesTheSideAndTheRootStaysFinite) {
+  RegressionSignals s;
+  s.deflection_velocity_mps = -0.004;  // the fast Ddot, noisy, just below 0
+  s.body_accel_mps2 = 1.0;
+  EXPECT_FALSE(s.compression());
+  s.side_velocity_mps = 0.05;  // the centred slope says compression
+  EXPECT_TRUE(s.compression());
+  const auto linear = LinearDamperModel{20000}.regressor(s);
+  EXPECT_DOUBLE_EQ(linear[0], 0.004);  // compression column, Ddot's own value
+  EXPECT_DOUBLE_EQ(linear[2], -1.0);   // Fgl1, the compression friction
+  EXPECT_DOUBLE_EQ(linear[1], 0.0);
+  const auto nonlinear = NonlinearDamperModel{20000}.regressor(s);
+  EXPECT_TRUE(nonlinear.allFinite());
+  EXPECT_DOUBLE_EQ(nonlinear[1], 0.0);  // sqrt of a velocity on the other side: 0, not NaN
+}
+
+TEST(Regressors, DelayLineUpdatesWithTheSampleFilteredThatLongAgo) {
+  // Without a regression filter the line passes samples through unchanged:
+  // the update after the k-th filter() must use sample k - 3, and the
+  // first three (the line not yet filled) are not usable.
+  const double cb = 20000, mb = 380;
+  auto force = [](double v) { return v >= 0 ? 1400 * v + 80 : 1900 * v - 60; };
+  const auto samples = exact_samples(force, cb, mb, 8);
+  LinearDamperModel model{cb};
+  ModelEstimator<LinearDamperModel, true> delayed(model, 1e8, 0.0, 0.001, 3);
+  Dsfi<LinearDamperModel::kParams> reference(1.0, 1e8);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    // Samples 10..19 are flagged unusable when filtered; the line keeps the
+    // flag with the sample.
+    delayed.filter(samples[k], k < 10 || k >= 20);
+    if (k < 3) {
+      EXPECT_FALSE(delayed.usable()) << k;
+      continue;
+    }
+    const std::size_t used = k - 3;
+    EXPECT_EQ(delayed.usable(), used < 10 || used >= 20) << k;
+    if (!delayed.usable()) continue;
+    delayed.update(1.0);
+    reference.update(model.regressor(samples[used]), model.output(samples[used]), 1.0);
+  }
+  const auto p = delayed.physical();
+  const auto q = model.physical(reference.estimate());
+  EXPECT_NEAR(p.damping_compression_nspm, q.damping_compression_nspm, 1e-9 * q.damping_compression_nspm);
+  EXPECT_NEAR(p.damping_rebound_nspm, 1900, 1e-3);
+  EXPECT_NEAR(p.body_mass_kg, mb, 1e-4);
+}
+
 // --- signal conditioning --------------------------------------------------------
 
 TEST(Filters, StateVariableFilterGivesConsistentDerivatives) {
