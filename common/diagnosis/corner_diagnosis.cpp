@@ -125,7 +125,7 @@ void CornerDiagnosis::update_signature(const DiagnosisInputs& in, double deflect
   s.deflection_velocity_mps = fast_deflection_.derivative();
   s.body_accel_mps2 = fast_accel_.value();
   s.damping_ratio = in.damping_nspm / params_.nominal_damping_nspm;
-  signature_estimator_.filter(s);
+  signature_estimator_.filter(s, true);
   if (in.excited && std::abs(s.deflection_velocity_mps) > kStickVelocity) {
     signature_estimator_.update(kForgetting);
     ++signature_updates_;

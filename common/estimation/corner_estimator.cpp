@@ -52,35 +52,26 @@ CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
       damping_rebound_(params.config.settle_band(), params.config.settle_time_s()),
       body_mass_(params.config.settle_band(), params.config.settle_time_s()),
       side_half_window_(static_cast<int>(std::lround(params.config.side_velocity_half_window_s() / params.dt_s))),
+      recent_(static_cast<std::size_t>(2 * side_half_window_)),
       error_alpha_(1.0 - std::exp(-params.dt_s / 2.0)) {
-  recent_.resize(static_cast<std::size_t>(2 * side_half_window_ + 1));
   double sum_k2 = 0;
   for (int k = -side_half_window_; k <= side_half_window_; ++k) sum_k2 += static_cast<double>(k) * k;
   slope_norm_ = sum_k2 > 0 ? 1.0 / (sum_k2 * params.dt_s) : 0.0;
 }
 
 bool CornerEstimator::centre_sample(const RegressionSignals& newest, RegressionSignals& centre) {
-  const std::size_t n = recent_.size();
-  recent_[recent_head_] = newest;
-  const std::size_t newest_index = recent_head_;
-  recent_head_ = recent_head_ + 1 == n ? 0 : recent_head_ + 1;
-  recent_count_ = std::min(recent_count_ + 1, n);
-  if (side_half_window_ == 0) {
-    centre = newest;
-    return true;
-  }
-  // Age a (0 = newest) sits at newest_index - a; the centre is age m, and
-  // the slope of D over ages 2m..0 is sum k D(m - k) / (dt sum k^2).
-  const auto at_age = [&](int age) -> const RegressionSignals& {
-    return recent_[(newest_index + n - static_cast<std::size_t>(age)) % n];
-  };
-  centre = at_age(side_half_window_);
+  recent_.push(newest);
+  const auto m = static_cast<std::size_t>(side_half_window_);
+  centre = recent_.at_age(m);
+  if (m == 0) return true;
+  // The least-squares slope of D over ages 2m..0 about the centre (age m):
+  // sum_k k D(age m - k) / (dt sum k^2).
   double slope = 0;
   for (int k = -side_half_window_; k <= side_half_window_; ++k) {
-    slope += k * at_age(side_half_window_ - k).deflection_m;
+    slope += k * recent_.at_age(static_cast<std::size_t>(side_half_window_ - k)).deflection_m;
   }
   centre.side_velocity_mps = slope * slope_norm_;
-  return recent_count_ == n;
+  return recent_.full();
 }
 
 void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, double deflection_m, double speed_mps,
@@ -111,8 +102,7 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   // the body-mode samples that separate mB from dB at stiff settings.
   RegressionSignals s;
   const bool filled = centre_sample(fast, s);
-  const double side_velocity = std::isnan(s.side_velocity_mps) ? s.deflection_velocity_mps : s.side_velocity_mps;
-  if (std::abs(side_velocity) < c.stick_velocity_mps()) last_stick_s_ = t_s;
+  if (std::abs(s.side_velocity()) < c.stick_velocity_mps()) last_stick_s_ = t_s;
   const bool sticking = t_s - last_stick_s_ < c.stick_hold_s();
   estimator_->filter(s, filled && !sticking && !blocked);
   out_.excitation = excitation_.update(state_body_.value(), state_deflection_.value(), speed_mps, blocked);

@@ -10,6 +10,7 @@
 // estimate. Bounded time, no allocation per sample.
 
 #include "estimation/body_velocity.h"
+#include "estimation/delay_line.h"
 #include "estimation/excitation.h"
 #include "estimation/parameter_estimator.h"
 #include "estimation/settle_tracker.h"
@@ -21,7 +22,6 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 
 namespace suspension::estimation {
 
@@ -88,9 +88,8 @@ class CornerEstimator {
   SettleTracker damping_compression_, damping_rebound_, body_mass_;
   // The fast signals of the last 2 m + 1 samples, for the centred slope of
   // D that decides the side of the sample m ago (side_velocity_half_window_s).
-  std::vector<RegressionSignals> recent_;
-  std::size_t recent_head_ = 0, recent_count_ = 0;
   int side_half_window_ = 0;
+  DelayLine<RegressionSignals> recent_;
   double slope_norm_ = 0;  // 1 / (dt sum k^2)
   double error_variance_ = 0;
   double last_stick_s_ = -1e9;  // last time |Ddot| was in the stick band

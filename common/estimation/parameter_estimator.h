@@ -4,6 +4,7 @@
 // configuration; the per-sample work is one virtual call on fixed-size
 // types.
 
+#include "estimation/delay_line.h"
 #include "estimation/dsfi.h"
 #include "estimation/regressors.h"
 #include "estimation/rls.h"
@@ -17,7 +18,6 @@
 #include <memory>
 #include <string>
 #include <type_traits>
-#include <vector>
 
 namespace suspension::estimation {
 
@@ -29,7 +29,7 @@ class ParameterEstimator {
   // filters stay in step. `usable` says whether this sample may teach the
   // estimator (the damper not sticking, nothing withheld); it travels with
   // the sample through the delay line.
-  virtual void filter(const RegressionSignals& signals, bool usable = true) = 0;
+  virtual void filter(const RegressionSignals& signals, bool usable) = 0;
   // One estimator update with the filtered psi and y of the delay line's
   // end (the latest sample when there is no delay).
   virtual void update(double forgetting) = 0;
@@ -63,7 +63,7 @@ class ModelEstimator final : public ParameterEstimator {
                  int delay_samples = 0)
       : model_(model),
         algorithm_(1.0, initial_covariance),
-        line_(static_cast<std::size_t>(std::max(delay_samples, 0)) + 1) {
+        line_(static_cast<std::size_t>(std::max(delay_samples, 0))) {
     if (filter_cutoff_hz > 0.0) {
       for (auto& f : psi_filters_) f = StateVariableFilter(filter_cutoff_hz, dt_s);
       y_filter_ = StateVariableFilter(filter_cutoff_hz, dt_s);
@@ -71,31 +71,23 @@ class ModelEstimator final : public ParameterEstimator {
     }
   }
 
-  void filter(const RegressionSignals& signals, bool usable = true) override {
-    const typename Algorithm::Vector psi = model_.regressor(signals);
-    const double y = model_.output(signals);
-    Sample& in = line_[head_];
-    in.usable = usable;
-    if (!filtered_) {
-      in.psi = psi;
-      in.y = y;
-    } else {
+  void filter(const RegressionSignals& signals, bool usable) override {
+    Sample in{model_.regressor(signals), model_.output(signals), usable};
+    if (filtered_) {
       for (int i = 0; i < N; ++i) {
-        psi_filters_[static_cast<std::size_t>(i)].step(psi[i]);
+        psi_filters_[static_cast<std::size_t>(i)].step(in.psi[i]);
         in.psi[i] = psi_filters_[static_cast<std::size_t>(i)].value();
       }
-      y_filter_.step(y);
+      y_filter_.step(in.y);
       in.y = y_filter_.value();
     }
-    // The oldest sample in the line is the one after the newest.
-    head_ = head_ + 1 == line_.size() ? 0 : head_ + 1;
-    out_ = line_.size() == 1 ? 0 : head_;
+    line_.push(in);
   }
   void update(double forgetting) override {
-    const Sample& s = line_[out_];
+    const Sample& s = line_.oldest();
     error_ = algorithm_.update(s.psi, s.y, forgetting);
   }
-  bool usable() const override { return line_[out_].usable; }
+  bool usable() const override { return line_.oldest().usable; }
   PhysicalEstimate physical() const override { return model_.physical(algorithm_.estimate()); }
   double damper_force(double v) const override { return model_.damper_force(algorithm_.estimate(), v); }
   double condition() const override { return algorithm_.condition(); }
@@ -177,8 +169,7 @@ class ModelEstimator final : public ParameterEstimator {
   std::array<StateVariableFilter, N> psi_filters_{};
   StateVariableFilter y_filter_;
   bool filtered_ = false;
-  std::vector<Sample> line_;  // ring: head_ is written next, out_ is used by update()
-  std::size_t head_ = 0, out_ = 0;
+  DelayLine<Sample> line_;  // update() takes its oldest
   double error_ = 0;
 };
 

@@ -31,9 +31,8 @@ struct RegressionSignals {
   // Fgl) when it is not Ddot itself: a less noisy, zero-lag estimate
   // (corner_estimator.h). NaN: Ddot decides.
   double side_velocity_mps = std::numeric_limits<double>::quiet_NaN();
-  bool compression() const {
-    return (std::isnan(side_velocity_mps) ? deflection_velocity_mps : side_velocity_mps) >= 0;
-  }
+  double side_velocity() const { return std::isnan(side_velocity_mps) ? deflection_velocity_mps : side_velocity_mps; }
+  bool compression() const { return side_velocity() >= 0; }
 };
 
 inline constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();

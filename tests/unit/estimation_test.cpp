@@ -4,6 +4,7 @@
 
 #include "estimation/body_velocity.h"
 #include "estimation/corner_estimator.h"
+#include "estimation/delay_line.h"
 #include "estimation/dsfi.h"
 #include "estimation/excitation.h"
 #include "estimation/regressors.h"
@@ -204,6 +205,26 @@ TEST(Regressors, SideVelocityDecidesTheSideAndTheRootStaysFinite) {
   const auto nonlinear = NonlinearDamperModel{20000}.regressor(s);
   EXPECT_TRUE(nonlinear.allFinite());
   EXPECT_DOUBLE_EQ(nonlinear[1], 0.0);  // sqrt of a velocity on the other side: 0, not NaN
+}
+
+TEST(Filters, DelayLineAddressesByAgeAndSaysWhenFull) {
+  DelayLine<int> line(2, -1);
+  EXPECT_EQ(line.oldest(), -1);
+  line.push(10);
+  line.push(11);
+  EXPECT_FALSE(line.full());
+  EXPECT_EQ(line.oldest(), -1);  // not yet pushed: the initial value
+  line.push(12);
+  EXPECT_TRUE(line.full());
+  EXPECT_EQ(line.at_age(0), 12);
+  EXPECT_EQ(line.at_age(1), 11);
+  EXPECT_EQ(line.oldest(), 10);
+  line.push(13);
+  EXPECT_EQ(line.oldest(), 11);
+  DelayLine<int> none(0);
+  none.push(5);
+  EXPECT_TRUE(none.full());
+  EXPECT_EQ(none.oldest(), 5);
 }
 
 TEST(Regressors, DelayLineUpdatesWithTheSampleFilteredThatLongAgo) {
