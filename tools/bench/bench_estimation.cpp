@@ -41,6 +41,12 @@ void BM_CornerEstimatorStep(benchmark::State& state) {
   CornerEstimatorParams p;
   p.config.set_damper_model(static_cast<suspension::config::EstimatorConfig::DamperModel>(state.range(0)));
   p.config.set_min_speed_mps(0);
+  // Second argument 0: without the side fit and the look-ahead (the fast
+  // Ddot decides, updates on the latest sample), to show what they cost.
+  if (state.range(1) == 0) {
+    p.config.set_side_velocity_half_window_s(0);
+    p.config.set_excitation_lookahead_s(0);
+  }
   p.corner_id = "FL";
   CornerEstimator estimator(p);
   std::mt19937_64 rng(2);
@@ -52,9 +58,12 @@ void BM_CornerEstimatorStep(benchmark::State& state) {
     benchmark::DoNotOptimize(estimator.estimates());
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel(suspension::config::EstimatorConfig::DamperModel_Name(p.config.damper_model()));
+  state.counters["update_share"] =
+      static_cast<double>(estimator.estimates().updates) / static_cast<double>(state.iterations());
+  state.SetLabel(suspension::config::EstimatorConfig::DamperModel_Name(p.config.damper_model()) +
+                 (state.range(1) ? "" : ", no side fit or look-ahead"));
 }
-BENCHMARK(BM_CornerEstimatorStep)->Arg(0)->Arg(1)->Arg(2);
+BENCHMARK(BM_CornerEstimatorStep)->ArgsProduct({{0, 1, 2}, {1, 0}});
 
 // The supervisor's vehicle-level step: 4 or 6 corners (18 or 24 parameters,
 // three DSFI rows per sample).
