@@ -165,8 +165,8 @@ TEST(EstimationQuality, BoardsMediumDampingWithinFivePercentFromTwoPointFiveSeco
 TEST(EstimationQuality, BoardsSoftMediumStiffClearlyApart) {
   const auto soft = boards(600), medium = boards(1500), stiff = boards(3000);
   // Each within 10 % of its setting, so the three do not overlap. (At
-  // 3000 N s/m the rear corners see the front's board through pitch, which
-  // (4.1) does not hold: the 5 % target is not met there, README.)
+  // 3000 N s/m the 5 % target is not met: the deflection sensor's noise
+  // biases the rear corners low, README.)
   EXPECT_LT(medium.worst_error, 0.10);
   EXPECT_LT(stiff.worst_error, 0.10);
   EXPECT_GT(medium.mean_estimate, 1.5 * soft.mean_estimate);
