@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace suspension::diagnosis {
 namespace {
@@ -76,7 +77,12 @@ CornerDiagnosis::CornerDiagnosis(const CornerDiagnosisParams& p)
     // The parity symptom is debounced too: a load settling shows in the
     // deflection's mean within a few tens of ms.
     const bool debounced = signal || type == config::PARITY_RESIDUAL;
-    faults_[i] = FaultState(type, debounced ? std::max(p.config.confirm_time_s(), 0.03) : 0.0, p.config.heal_time_s());
+    // The model-based findings confirm only where the configuration lets
+    // them (corner_model_confirms); otherwise they stay suspected, hints.
+    const double confirm_s = !signal && !p.config.corner_model_confirms()
+                                 ? std::numeric_limits<double>::infinity()
+                                 : (debounced ? std::max(p.config.confirm_time_s(), 0.03) : 0.0);
+    faults_[i] = FaultState(type, confirm_s, p.config.heal_time_s());
   }
 }
 

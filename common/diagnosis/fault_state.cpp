@@ -34,6 +34,7 @@ Severity severity_of(config::FaultType type) {
       return Severity::kCritical;
     case config::SAMPLE_GAP:
     case config::PARITY_RESIDUAL:
+    case config::VEHICLE_PARITY:
     case config::UNKNOWN_FAULT:
     case config::DAMPING_CHANGE:
     case config::FRICTION_INCREASE:

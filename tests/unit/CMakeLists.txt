@@ -49,3 +49,7 @@ suspension_unit_test(realtime_test
 suspension_unit_test(messages_test
   SOURCES messages_test.cpp
   LIBS suspension::messages)
+
+suspension_unit_test(vehicle_parity_test
+  SOURCES vehicle_parity_test.cpp
+  LIBS suspension::supervisor_core suspension::estimation)

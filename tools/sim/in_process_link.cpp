@@ -18,6 +18,7 @@ InProcessLink::InProcessLink(const config::VehicleConfig& vehicle)
   states_.assign(n, std::nullopt);
   accel_.assign(n, 0.0);
   deflection_.assign(n, 0.0);
+  damping_demand_.assign(n, std::nan(""));
 }
 
 void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& commands) {
@@ -48,6 +49,12 @@ void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSl
     deflection_[i] = valid ? readings[i].deflection_m : std::nan("");
   }
   supervisor_.observe_samples(accel_.data(), deflection_.data(), t_s);
+  // What the valves were told answering this sample acts from the next on
+  // (the supervisor reads DamperCommand as the actuators do).
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    damping_demand_[i] = commands[i].received ? commands[i].command.damping_demand_nspm : std::nan("");
+  }
+  supervisor_.observe_damping_demands(damping_demand_.data());
   if (sample.sample % supervisor_every_ == 0) {
     const auto& out = supervisor_.step(t_s);
     for (std::size_t i = 0; i < demands_.size(); ++i) demands_[i] = to_demand(out[i]);

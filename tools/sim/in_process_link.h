@@ -38,7 +38,7 @@ class InProcessLink final : public ServiceLink {
   std::vector<corner::SupervisorDemand> demands_;
   std::vector<std::optional<corner::CornerStateOut>> states_;
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
-  std::vector<double> accel_, deflection_;
+  std::vector<double> accel_, deflection_, damping_demand_;
 };
 
 }  // namespace suspension::sim

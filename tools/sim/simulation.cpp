@@ -452,11 +452,30 @@ report::RunReport Simulation::report() const {
 namespace {
 
 bool is_isolation(config::FaultType type) {
-  return type != config::PARITY_RESIDUAL && type != config::SAMPLE_GAP && type != config::ACCEL_CONSISTENCY;
+  return type != config::PARITY_RESIDUAL && type != config::SAMPLE_GAP && type != config::ACCEL_CONSISTENCY &&
+         type != config::VEHICLE_PARITY;
 }
 
 bool is_accelerometer_fault(const std::string& type) {
   return type == "BODY_ACCEL_OFFSET" || type == "BODY_ACCEL_GAIN";
+}
+
+// What the vehicle-level force balance covers (vehicle_parity.h).
+bool is_force_balance_fault(const std::string& type) {
+  return type == "DEFLECTION_OFFSET" || type == "DEFLECTION_GAIN" || type == "DAMPING_CHANGE" ||
+         type == "FRICTION_INCREASE" || type == "SPRING_STIFFNESS_CHANGE";
+}
+
+// A vehicle-level detection before it can say which corner: of any fault
+// of its kind wherever it is.
+bool vehicle_level_detection(config::FaultType detected, const std::string& injected) {
+  return (detected == config::ACCEL_CONSISTENCY && is_accelerometer_fault(injected)) ||
+         (detected == config::VEHICLE_PARITY && is_force_balance_fault(injected));
+}
+
+// A load is no fault: nothing the diagnosis says is explained by it.
+bool is_fault(const std::string& injected) {
+  return injected != "BODY_MASS_CHANGE";
 }
 
 }  // namespace
@@ -510,8 +529,7 @@ void Simulation::fill_diagnosis(report::RunReport& r) const {
       if (c.at_s < f.injected_at_s()) continue;
       // The vehicle-level check detects an accelerometer fault wherever it
       // is, before it can say which corner (the corners' residuals isolate).
-      const bool vehicle_level = c.type == config::ACCEL_CONSISTENCY && is_accelerometer_fault(f.type()) &&
-                                 (c.corner < 0 || c.corner == corner);
+      const bool vehicle_level = vehicle_level_detection(c.type, f.type()) && (c.corner < 0 || c.corner == corner);
       if (c.corner != corner && !vehicle_level) continue;
       if (!out->has_detected_at_s()) {
         out->set_detected_at_s(c.at_s);
@@ -540,9 +558,9 @@ void Simulation::fill_diagnosis(report::RunReport& r) const {
   for (const auto& c : confirmations) {
     bool explained = false;
     for (const auto& f : injected) {
-      if (f.injected_at_s() > c.at_s) continue;
+      if (f.injected_at_s() > c.at_s || !is_fault(f.type())) continue;
       if (corner_of(f.corner()) == c.corner) explained = true;
-      if (c.type == config::ACCEL_CONSISTENCY && c.corner < 0 && is_accelerometer_fault(f.type())) explained = true;
+      if (c.corner < 0 && vehicle_level_detection(c.type, f.type())) explained = true;
     }
     if (explained) continue;
     auto* alarm = r.add_false_alarms();

@@ -73,6 +73,27 @@ AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) 
   return p;
 }
 
+VehicleParityParams parity_params(const config::VehicleConfig& vehicle) {
+  VehicleParityParams p;
+  p.model = vehicle_estimator_params(vehicle);
+  // The force balance models semi-active dampers and fixed springs; an
+  // active actuator's or a variable spring's force it does not know.
+  p.enabled = vehicle.diagnosis().enabled() && vehicle.corner_size() >= 3;
+  for (const auto& c : vehicle.corner()) {
+    const auto& a = c.damper_actuator();
+    if (a.kind() != config::DamperActuator::SEMI_ACTIVE || c.active_actuator().fitted() ||
+        c.variable_spring().fitted()) {
+      p.enabled = false;
+    }
+    p.valves.push_back({a.damping_min_nspm(), a.damping_max_nspm(), a.time_constant_s(), a.dead_time_s(),
+                        vehicle.controller().passive_damping_nspm()});
+  }
+  p.nominal_body_mass_kg = vehicle.body().mass_kg();
+  p.learn_period_s = vehicle.diagnosis().learn_period_s();
+  p.heal_time_s = vehicle.diagnosis().heal_time_s();
+  return p;
+}
+
 }  // namespace
 
 SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
@@ -87,6 +108,8 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       actuator_modes_(positions(vehicle)),
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
       consistency_(consistency_params(vehicle), vehicle.corner_size()),
+      parity_(parity_params(vehicle)),
+      damping_demand_nspm_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       preview_(preview_params(vehicle)),
       demands_(static_cast<std::size_t>(vehicle.corner_size())),
       scratch_accel_(static_cast<std::size_t>(vehicle.corner_size())),
@@ -118,6 +141,13 @@ void SupervisorCore::observe_motion(const VehicleMotionIn& motion) {
   if (!motion.valid || !std::isfinite(motion.longitudinal_accel_mps2) || !std::isfinite(motion.lateral_accel_mps2)) {
     return;  // the node counts it; the last valid motion stands
   }
+  // The slope since the previous one: the force balance extrapolates the
+  // accelerations between VehicleMotion's ticks (held, a lane change's
+  // roll moment would be 10 ms old at the end of each).
+  const double dt = 1e-9 * static_cast<double>(motion.sample_time_ns - motion_.sample_time_ns);
+  const bool slope_known = motion_.valid && dt > 0 && dt < 0.1;
+  motion_slope_[0] = slope_known ? (motion.longitudinal_accel_mps2 - motion_.longitudinal_accel_mps2) / dt : 0.0;
+  motion_slope_[1] = slope_known ? (motion.lateral_accel_mps2 - motion_.lateral_accel_mps2) / dt : 0.0;
   motion_ = motion;
 }
 
@@ -132,6 +162,20 @@ void SupervisorCore::observe_samples(const double* body_accel_mps2, const double
   }
   vehicle_estimator_.step(body_accel_mps2, deflection_m, motion_.longitudinal_accel_mps2, motion_.lateral_accel_mps2,
                           motion_.speed_mps, t_s);
+  // While the accelerometer check sees something, the force balance's
+  // inertia side is not to be trusted.
+  const auto accel_phase = consistency_.fault().phase();
+  const bool accel_suspect =
+      accel_phase != diagnosis::FaultPhase::kNone && accel_phase != diagnosis::FaultPhase::kHealed;
+  const double since_s =
+      motion_.valid ? std::clamp(t_s - 1e-9 * static_cast<double>(motion_.sample_time_ns), 0.0, 0.1) : 0.0;
+  parity_.observe(body_accel_mps2, deflection_m, damping_demand_nspm_.data(),
+                  motion_.longitudinal_accel_mps2 + motion_slope_[0] * since_s,
+                  motion_.lateral_accel_mps2 + motion_slope_[1] * since_s, motion_.speed_mps, accel_suspect, t_s);
+}
+
+void SupervisorCore::observe_damping_demands(const double* damping_nspm) {
+  for (std::size_t i = 0; i < damping_demand_nspm_.size(); ++i) damping_demand_nspm_[i] = damping_nspm[i];
 }
 
 void SupervisorCore::update_modes(const double* body_accel_mps2, const double* deflection_m) {
@@ -234,6 +278,12 @@ void SupervisorCore::update_health(double t_s) {
   consistency_.append_entries(consistency_entries_);
   for (const auto& [corner, entry] : consistency_entries_) next.faults.push_back({corner, entry});
   if (consistency_.fault().active()) any_fault = true;
+  // The vehicle-level force balance (deflection sensors, dampers, springs).
+  parity_.evaluate(t_s);
+  parity_entries_.clear();
+  parity_.append_entries(parity_entries_);
+  for (const auto& [corner, entry] : parity_entries_) next.faults.push_back({corner, entry});
+  if (parity_.fault().active()) any_fault = true;
   const bool fail_safe = degraded_corners > static_cast<int>(config_.max_degraded_corners());
   next.health = fail_safe ? Health::kFailSafe : (degraded_corners > 0 || any_fault) ? Health::kDegraded : Health::kOk;
   health_changed_ = !same_status(next, health_);
@@ -251,8 +301,9 @@ void SupervisorCore::coordinate() {
   // A corner whose body accelerometer the vehicle-level check isolated is
   // told to fail-safe (the reaction to a faulty sensor, fault_state.h), and
   // leaves the allocation as a corner in fail-safe does.
-  const int faulty = consistency_.faulty_corner();
-  if (faulty >= 0) {
+  // So is one whose deflection sensor the force balance isolated.
+  for (const int faulty : {consistency_.faulty_corner(), parity_.faulty_sensor_corner()}) {
+    if (faulty < 0) continue;
     demands_[static_cast<std::size_t>(faulty)].fail_safe = true;
     usable_[static_cast<std::size_t>(faulty)] = false;
   }

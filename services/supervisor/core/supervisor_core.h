@@ -31,6 +31,7 @@
 #include "supervisor/core/accel_consistency.h"
 #include "supervisor/core/manoeuvre_preview.h"
 #include "supervisor/core/supervisor_io.h"
+#include "supervisor/core/vehicle_parity.h"
 
 #include "suspension/vehicle_config.pb.h"
 
@@ -46,6 +47,9 @@ class SupervisorCore {
   // Every sample, in order: the corners' body accelerations and deflections
   // in configuration order, NaN where a corner's sample is missing or invalid.
   void observe_samples(const double* body_accel_mps2, const double* deflection_m, double t_s);
+  // The damping each corner last asked of its valve (DamperCommand), in
+  // configuration order; NaN where not known. Held until the next.
+  void observe_damping_demands(const double* damping_nspm);
   // The latest VehicleMotion (held until the next one).
   void observe_motion(const VehicleMotionIn& motion);
   // A corner's report; takes effect at the first tick after report.t_s.
@@ -63,6 +67,8 @@ class SupervisorCore {
   const VehicleHealthOut& health() const { return health_; }
   // The vehicle-level accelerometer check (threshold, isolation).
   const AccelConsistencyCheck& accel_consistency() const { return consistency_; }
+  // The vehicle-level force balance (deflection sensors, dampers, springs).
+  const VehicleParity& vehicle_parity() const { return parity_; }
   // The last tick changed the vehicle health, a corner status or a fault.
   bool health_changed() const { return health_changed_; }
   const VehicleMotionIn& motion() const { return motion_; }
@@ -108,7 +114,11 @@ class SupervisorCore {
   double velocity_leak_;
   AccelConsistencyCheck consistency_;
   std::vector<std::pair<int, diagnosis::FaultEntry>> consistency_entries_;
+  VehicleParity parity_;
+  std::vector<std::pair<int, diagnosis::FaultEntry>> parity_entries_;
+  std::vector<double> damping_demand_nspm_;
   VehicleMotionIn motion_;
+  double motion_slope_[2] = {0, 0};  // d/dt of ax, ay between the last two
   const ManoeuvrePreviewParams preview_;
   VehicleHealthOut health_, next_health_;
   bool health_changed_ = false;

@@ -1,0 +1,458 @@
+#include "supervisor/core/vehicle_parity.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace suspension::supervisor {
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr int kColumnsPerCorner = 4;  // D, dB(t) Ddot, sign(Ddot), zB''
+
+}  // namespace
+
+config::FaultType fault_type(ParityKind kind) {
+  switch (kind) {
+    case ParityKind::kDeflectionOffset:
+      return config::DEFLECTION_OFFSET;
+    case ParityKind::kDeflectionGain:
+      return config::DEFLECTION_GAIN;
+    case ParityKind::kDamping:
+      return config::DAMPING_CHANGE;
+    case ParityKind::kFriction:
+      return config::FRICTION_INCREASE;
+    case ParityKind::kSpring:
+      return config::SPRING_STIFFNESS_CHANGE;
+  }
+  return config::UNKNOWN_FAULT;
+}
+
+VehicleParity::VehicleParity(const VehicleParityParams& params)
+    : params_(params),
+      n_(static_cast<int>(params.model.corners.size())),
+      fault_(config::VEHICLE_PARITY, params.detect_confirm_s, params.heal_time_s),
+      isolated_fault_(config::VEHICLE_PARITY, 0.0, params.heal_time_s) {
+  const auto& m = params_.model;
+  const Eigen::Index n = n_;
+  const Eigen::Index p = kBody + kPerCorner * n;
+  levers_.resize(3, n);
+  Eigen::MatrixXd geometry(n, 3);
+  double lever_pitch = 0, lever_roll = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& c = m.corners[static_cast<std::size_t>(i)];
+    levers_.col(i) << 1.0, -c.x_m, c.y_m;
+    geometry.row(i) << 1.0, -c.x_m, c.y_m;  // zB_i'' = zc'' - x_i th'' + y_i ph''
+    lever_pitch += c.x_m * c.x_m / static_cast<double>(n);
+    lever_roll += c.y_m * c.y_m / static_cast<double>(n);
+  }
+  accel_fit_ = geometry.completeOrthogonalDecomposition().pseudoInverse();
+  // The first combination of corner values no rigid motion makes (for the
+  // sedan 0.5 (FL - FR - RL + RR)); none with three corners.
+  warp_weights_ = Eigen::VectorXd::Zero(n);
+  if (n > 3) {
+    const Eigen::MatrixXd kernel = Eigen::FullPivLU<Eigen::MatrixXd>(geometry.transpose()).kernel();
+    warp_weights_ = kernel.col(0) / (2.0 * kernel.col(0).cwiseAbs().maxCoeff());
+  }
+  // Moments weighed as forces at the corners' mean lever.
+  row_weight_ << 1.0, 1.0 / std::max(lever_pitch, 1e-6), 1.0 / std::max(lever_roll, 1e-6);
+  offset_pattern_.resize(3, n);
+  Eigen::VectorXd unit = Eigen::VectorXd::Zero(n), force = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    unit.setZero();
+    unit[i] = 1.0;
+    estimation::spring_and_bar_forces(m, unit, force);
+    offset_pattern_.col(i) = levers_ * force;
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto& v = i < static_cast<Eigen::Index>(params_.valves.size()) ? params_.valves[static_cast<std::size_t>(i)]
+                                                                         : VehicleParityParams::Valve{};
+    valve_delay_.emplace_back(v.dead_time_s, m.dt_s, v.initial_nspm);
+    valve_lag_.emplace_back(v.time_constant_s, m.dt_s, v.initial_nspm);
+    // Ddot comes from the state-variable filter, which delays it by its
+    // low-frequency group delay 2 / w (third-order Butterworth); the
+    // damping multiplying it must be as old (measured: with 0 samples the
+    // residual of a noise-free car under LQ is 30-40 N, with this 1.5-3 N).
+    align_.emplace_back(2.0 / (2.0 * std::numbers::pi * m.derivative_cutoff_hz), m.dt_s, v.initial_nspm);
+    fast_deflection_.emplace_back(m.derivative_cutoff_hz, m.dt_s);
+    fast_accel_.emplace_back(m.derivative_cutoff_hz, m.dt_s);
+  }
+  if (params_.valves.size() < static_cast<std::size_t>(n)) params_.valves.resize(static_cast<std::size_t>(n));
+  filters_.assign(static_cast<std::size_t>(kColumnsPerCorner * n + 2),
+                  estimation::StateVariableFilter(m.filter_cutoff_hz, m.dt_s));
+  d_ = damper_ = sign_ = accel_ = spring_force_ = Eigen::VectorXd::Zero(n);
+  phi_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, p);
+  normal_ = Eigen::MatrixXd::Zero(p, p);
+  rhs_ = Eigen::VectorXd::Zero(p);
+  rhs_rows_ = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(p, 3);
+  normal_rows_.assign(3, Eigen::MatrixXd::Zero(p, p));
+  theta_ = Eigen::VectorXd::Zero(p);
+  row_ = Eigen::VectorXd::Zero(p);
+  s_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
+  q_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
+  lambda_ = std::exp(-params_.decimation_s / params_.memory_s);
+  pitch_ = roll_ = ComplementaryAngle(3, m.dt_s);
+  roll_residual_ = pitch_residual_ = HighPass(params_.angle_highpass_hz, params_.decimation_s);
+  roll_pattern_.assign(static_cast<std::size_t>(n * kParityKinds), roll_residual_);
+  pitch_pattern_ = roll_pattern_;
+  roll_load_.fill(roll_residual_);
+  pitch_load_.fill(roll_residual_);
+  jumps_.assign(static_cast<std::size_t>(n), Jump{});
+  settle_fast_alpha_ = 1.0 - std::exp(-params_.decimation_s / 0.5);
+  settle_slow_alpha_ = 1.0 - std::exp(-params_.decimation_s / params_.memory_s);
+  noise_alpha_ = 1.0 - std::exp(-params_.decimation_s / params_.noise_time_constant_s);
+}
+
+double VehicleParity::statistic(int corner, ParityKind kind) const {
+  const auto h = static_cast<std::size_t>(hypothesis(corner, kind));
+  return q_[h] > 0 ? s_[h] * s_[h] / q_[h] / noise_ratio_ : 0.0;
+}
+
+double VehicleParity::magnitude(int corner, ParityKind kind) const {
+  const auto h = static_cast<std::size_t>(hypothesis(corner, kind));
+  return q_[h] > 0 ? s_[h] / q_[h] : 0.0;
+}
+
+void VehicleParity::start_learning() {
+  normal_.setZero();
+  rhs_.setZero();
+  rhs_rows_.setZero();
+  for (auto& a : normal_rows_) a.setZero();
+  yy_.setZero();
+  learned_s_ = 0;
+  learned_count_ = 0;
+  learned_ = false;
+  std::fill(s_.begin(), s_.end(), 0.0);
+  std::fill(q_.begin(), q_.end(), 0.0);
+  load_s_.setZero();
+  load_q_.setZero();
+  warp_sum_ = warp_sum_sq_ = 0;
+  roll_residual_ = pitch_residual_ = HighPass(params_.angle_highpass_hz, params_.decimation_s);
+  std::fill(roll_pattern_.begin(), roll_pattern_.end(), roll_residual_);
+  std::fill(pitch_pattern_.begin(), pitch_pattern_.end(), roll_residual_);
+  roll_load_.fill(roll_residual_);
+  pitch_load_.fill(roll_residual_);
+  heave_fast_ = heave_slow_ = 0;
+  settling_ = false;
+  load_statistic_ = 0;
+  best_statistic_ = best_magnitude_ = 0;
+  best_corner_ = -1;
+  symptom_ = candidate_ = false;
+  candidate_since_s_ = -1;
+}
+
+void VehicleParity::rows(Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, Eigen::Vector3d& y) const {
+  const double h = params_.model.cog_height_m;
+  const Eigen::Vector3d modal = accel_fit_ * accel_;
+  // Known side: the springs and bars, and the manoeuvre moments (moved
+  // over from the body's side of pitch and roll).
+  const double mh = params_.nominal_body_mass_kg * h;
+  y = levers_ * spring_force_;
+  y[1] += mh * (-ax_ + kGravity * pitch_rad_);
+  y[2] += mh * (ay_ + kGravity * roll_rad_);
+  phi.setZero();
+  phi(0, 0) = modal[0];
+  phi(1, 1) = modal[1];
+  phi(2, 2) = modal[2];
+  phi(0, 3) = phi(1, 4) = phi(2, 5) = -1.0;
+  for (int i = 0; i < n_; ++i) {
+    const int k = kBody + kPerCorner * i;
+    for (int r = 0; r < 3; ++r) {
+      phi(r, k) = -levers_(r, i) * damper_[i];
+      phi(r, k + 1) = -levers_(r, i) * sign_[i];
+    }
+  }
+}
+
+void VehicleParity::learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, const Eigen::Vector3d& y) {
+  for (int r = 0; r < 3; ++r) {
+    row_ = phi.row(r).transpose();
+    normal_rows_[static_cast<std::size_t>(r)].noalias() += row_ * row_.transpose();
+    rhs_rows_.col(r) += y[r] * row_;
+    yy_[r] += y[r] * y[r];
+  }
+  warp_sum_ += warp_;
+  warp_sum_sq_ += warp_ * warp_;
+  ++learned_count_;
+  learned_s_ += params_.model.dt_s;
+  if (learned_s_ < params_.learn_period_s) return;
+  normal_.setZero();
+  rhs_.setZero();
+  for (int r = 0; r < 3; ++r) {
+    normal_ += row_weight_[r] * normal_rows_[static_cast<std::size_t>(r)];
+    rhs_ += row_weight_[r] * rhs_rows_.col(r);
+  }
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal_);
+  const Eigen::VectorXd theta = ldlt.solve(rhs_);
+  if (ldlt.info() != Eigen::Success || !theta.allFinite() || theta[0] <= 0 || theta[1] <= 0 || theta[2] <= 0) {
+    start_learning();  // not identifiable from this stretch: learn on
+    return;
+  }
+  theta_ = theta;
+  const double count = static_cast<double>(learned_count_);
+  for (int r = 0; r < 3; ++r) {
+    const auto& a = normal_rows_[static_cast<std::size_t>(r)];
+    const double sse = yy_[r] - 2.0 * theta_.dot(rhs_rows_.col(r)) + theta_.dot(a * theta_);
+    noise_var_[r] = std::max(sse / count, 1e-6);
+  }
+  warp_mean_ = warp_sum_ / count;
+  noise_var_[3] =
+      std::max(warp_sum_sq_ / count - warp_mean_ * warp_mean_, params_.min_warp_spread_m * params_.min_warp_spread_m);
+  learned_ = true;
+  noise_now_ = noise_var_;
+  next_test_s_ = t_s_;
+}
+
+void VehicleParity::observe(const double* body_accel_mps2, const double* deflection_m,
+                            const double* damping_demand_nspm, double ax, double ay, double speed_mps, bool hold,
+                            double t_s) {
+  if (!params_.enabled) return;
+  t_s_ = t_s;
+  for (int i = 0; i < n_; ++i) {
+    if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
+  }
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const auto& v = params_.valves[k];
+    const double demand = damping_demand_nspm[i];
+    // The valve realises the clamped demand after its dead time and lag; a
+    // demand not known (NaN) holds the last.
+    const double clamped =
+        std::isfinite(demand) ? std::clamp(demand, v.damping_min_nspm, v.damping_max_nspm) : valve_lag_[k].value();
+    const double damping = align_[k].step(valve_lag_[k].step(valve_delay_[k].step(clamped)));
+    // A step of the sensor: the second difference of the raw deflection
+    // far beyond what the wheel's acceleration allows (0.1 mm per sample
+    // squared at 100 m/s^2) and the noise (0.5 mm for 0.2 mm white).
+    auto& jump = jumps_[k];
+    const double step_m = deflection_m[i] - jump.last_m;
+    // (The sample after a step differs back by as much: not a second one.)
+    if (jump.have_last && std::abs(step_m - jump.last_step_m) > params_.jump_threshold_m &&
+        t_s - jump.at_s > 2.5 * params_.model.dt_s) {
+      jump.at_s = t_s;
+      jump.size_m = step_m - jump.last_step_m;
+    }
+    jump.last_step_m = jump.have_last ? step_m : 0.0;
+    jump.last_m = deflection_m[i];
+    jump.have_last = true;
+    auto& fd = fast_deflection_[k];
+    fd.step(deflection_m[i]);
+    fast_accel_[k].step(body_accel_mps2[i]);
+    const double ddot = fd.derivative();
+    const std::size_t base = kColumnsPerCorner * k;
+    filters_[base].step(fd.value());
+    filters_[base + 1].step(damping * ddot);
+    filters_[base + 2].step(ddot >= 0 ? 1.0 : -1.0);
+    filters_[base + 3].step(fast_accel_[k].value());
+    d_[i] = filters_[base].value();
+    damper_[i] = filters_[base + 1].value();
+    sign_[i] = filters_[base + 2].value();
+    accel_[i] = filters_[base + 3].value();
+  }
+  const std::size_t m = kColumnsPerCorner * static_cast<std::size_t>(n_);
+  filters_[m].step(std::isfinite(ax) ? ax : 0.0);
+  filters_[m + 1].step(std::isfinite(ay) ? ay : 0.0);
+  ax_ = filters_[m].value();
+  ay_ = filters_[m + 1].value();
+  estimation::spring_and_bar_forces(params_.model, d_, spring_force_);
+  warp_ = warp_weights_.dot(d_);
+  {
+    // The body's angles for the gravity terms: relative to the wheels
+    // (D = zW - zB) and from the angular accelerations.
+    const Eigen::Vector3d modal = accel_fit_ * accel_;
+    const Eigen::Vector3d relative = -(accel_fit_ * d_);
+    pitch_rad_ = pitch_.step(modal[1], relative[1]);
+    roll_rad_ = roll_.step(modal[2], relative[2]);
+  }
+  rows(phi_, y_);
+  const bool moving = !std::isfinite(speed_mps) || speed_mps >= params_.model.min_speed_mps;
+  if (!learned_) {
+    residual_.setZero();
+    if (!hold && moving && t_s >= learn_from_s_) learn(phi_, y_);
+    return;
+  }
+  residual_ = y_ - phi_ * theta_;
+  if (hold || !moving || t_s < next_test_s_) return;
+  next_test_s_ = t_s + params_.decimation_s;
+  test();
+}
+
+void VehicleParity::test() {
+  // The rows the tests read: heave as it is; pitch and roll without their
+  // slow parts (below angle_highpass_hz), which the road's own grade and
+  // cross-slope fill through M g h th and M g h ph and which no sensor
+  // here sees (measured on the simulator's roads: tens to hundreds of N m,
+  // drifting over minutes); and the warp of the deflections about its
+  // learned mean, where a deflection offset shows and a load (a rigid body
+  // on its springs) does not.
+  Row4 e;
+  e << residual_[0], pitch_residual_.step(residual_[1]), roll_residual_.step(residual_[2]), warp_ - warp_mean_;
+  // A static force still moving (a load being placed, the first seconds
+  // of an offset): what it is is decided once it has settled.
+  heave_fast_ += settle_fast_alpha_ * (residual_[0] - heave_fast_);
+  heave_slow_ += settle_slow_alpha_ * (residual_[0] - heave_slow_);
+  settling_ = std::abs(heave_fast_ - heave_slow_) > params_.settling_n;
+  // Weights from the learned noise, so that magnitudes are fitted alike
+  // over the memory; the statistics are read against the noise the
+  // residual has now, which a rougher road or a lower speed raises (model
+  // errors grow with excitation, README): its level while nothing is
+  // suspected, each sample clipped at three of its deviations (an onset
+  // must not teach it), never below the learned level.
+  if (!symptom_) {
+    const Row4 clipped = e.cwiseAbs2().cwiseMin(9.0 * noise_now_);
+    noise_now_ += noise_alpha_ * (clipped - noise_now_);
+  }
+  noise_ratio_ = std::max(1.0, noise_now_.head<3>().cwiseQuotient(noise_var_.head<3>()).maxCoeff());
+  const double ratio = noise_ratio_;
+  const Row4 w = noise_var_.cwiseInverse();
+  const Row4 we = w.cwiseProduct(e);
+  double best = 0, best_score = -1e300, second_score = -1e300;
+  int best_h = -1;
+  bool any = false;
+  const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,
+                                        params_.min_friction_n, params_.min_spring_change};
+  // Beyond these a hypothesis no longer means what it says (a spring at
+  // half its rate is broken, not changed; a load sinking a corner reads as
+  // its spring going soft by 100 %).
+  const double maximum[kParityKinds] = {params_.max_offset_m, params_.max_gain, params_.max_damping_change,
+                                        params_.max_friction_n, params_.max_spring_change};
+  const double penalty = params_.penalty_per_parameter;
+  for (int i = 0; i < n_; ++i) {
+    const double scale = theta_[kBody + kPerCorner * i];
+    const Eigen::Vector3d lever = levers_.col(i);
+    const Eigen::Vector3d damper = lever * (scale * damper_[i]);
+    const Eigen::Vector3d force_pattern[kParityKinds] = {
+        offset_pattern_.col(i),                   // offset: constant
+        offset_pattern_.col(i) * d_[i] + damper,  // gain: every force D_i makes
+        -damper,                                  // damping scale
+        -lever * sign_[i],                        // friction
+        -lever * (params_.model.corners[static_cast<std::size_t>(i)].spring_stiffness_npm * d_[i]),  // spring
+    };
+    for (int k = 0; k < kParityKinds; ++k) {
+      const auto h = static_cast<std::size_t>(hypothesis(i, static_cast<ParityKind>(k)));
+      Row4 pattern;
+      pattern << force_pattern[k][0], pitch_pattern_[h].step(force_pattern[k][1]),
+          roll_pattern_[h].step(force_pattern[k][2]),
+          k == static_cast<int>(ParityKind::kDeflectionOffset) ? warp_weights_[i] : 0.0;
+      s_[h] = lambda_ * s_[h] + pattern.dot(we);
+      q_[h] = lambda_ * q_[h] + pattern.dot(w.cwiseProduct(pattern));
+      const double t = q_[h] > 0 ? s_[h] * s_[h] / q_[h] / ratio : 0.0;
+      const double magnitude = q_[h] > 0 ? s_[h] / q_[h] : 0.0;
+      // What the evidence rules out does not compete: a magnitude the
+      // hypothesis cannot mean, an offset without its step (its corner's
+      // deflection jumped, with the same sign, faster than any suspension
+      // moves).
+      bool admissible = std::abs(magnitude) < maximum[k];
+      if (k == static_cast<int>(ParityKind::kDeflectionOffset)) {
+        const auto& jump = jumps_[static_cast<std::size_t>(i)];
+        admissible = admissible && t_s_ - jump.at_s <= params_.jump_memory_s && jump.size_m * magnitude > 0;
+      }
+      if (!admissible) continue;
+      const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
+      any = any || significant;
+      const double score = t - penalty;
+      if (significant && score > best_score) {
+        second_score = std::max(second_score, best_score);
+        best_score = score;
+        best = t;
+        best_h = static_cast<int>(h);
+      } else {
+        second_score = std::max(second_score, score);
+      }
+    }
+  }
+  // A load: the body's own parameters moved (mass, inertias, the weight
+  // and its pitch moment), at once, with the body's columns as regressors.
+  // (Its roll moment is constant, which the high-passed roll row cannot
+  // see: a load's side is not known, and need not be.)
+  Eigen::Matrix<double, 4, kLoad> body = Eigen::Matrix<double, 4, kLoad>::Zero();
+  body.topRows<3>() = phi_.leftCols<kLoad>();
+  for (int j = 0; j < kLoad; ++j) {
+    body(1, j) = pitch_load_[static_cast<std::size_t>(j)].step(body(1, j));
+    body(2, j) = roll_load_[static_cast<std::size_t>(j)].step(body(2, j));
+  }
+  load_s_ = lambda_ * load_s_ + body.transpose() * we;
+  load_q_ = lambda_ * load_q_ + body.transpose() * w.asDiagonal() * body;
+  const Eigen::LDLT<Eigen::Matrix<double, kLoad, kLoad>> ldlt(load_q_);
+  const Eigen::Matrix<double, kLoad, 1> change = ldlt.solve(load_s_);
+  load_statistic_ = ldlt.info() == Eigen::Success && change.allFinite() ? load_s_.dot(change) / ratio : 0.0;
+  // Its constant part as one weight at one point along the car: the
+  // residual it leaves, [w, -x w] (the constant columns are -1).
+  load_.weight_n = change[3] * -1.0;
+  load_.mass_change_kg = change[0];
+  const double weight = std::abs(load_.weight_n) > 1e-9 ? load_.weight_n : 1e-9;
+  load_.x_m = change[4] / weight;
+  const double load_score = load_statistic_ - kLoad * penalty;
+  const bool load_significant =
+      load_statistic_ > params_.threshold &&
+      (std::abs(load_.weight_n) > params_.min_load_n || std::abs(load_.mass_change_kg) > params_.min_load_kg);
+
+  best_statistic_ = best;
+  best_corner_ = best_h >= 0 ? best_h / kParityKinds : -1;
+  best_kind_ = best_h >= 0 ? static_cast<ParityKind>(best_h % kParityKinds) : ParityKind::kDeflectionOffset;
+  best_magnitude_ = best_h >= 0 ? s_[static_cast<std::size_t>(best_h)] / q_[static_cast<std::size_t>(best_h)] : 0.0;
+  if (load_significant && !settling_ && load_score - std::max(best_score, second_score) >= params_.isolation_margin) {
+    // A load (placed, moved or taken off) explains it better than any
+    // fault: the fault-free state changed. Learn it again once it has
+    // settled; faults keep their states.
+    ++relearns_;
+    start_learning();
+    learn_from_s_ = t_s_ + params_.load_settle_s;
+    return;
+  }
+  // While a static force still moves, nothing is decided, not even that
+  // something is wrong: a load being placed looks like a fault until it
+  // has settled.
+  symptom_ = any && !settling_;
+  candidate_ = best_h >= 0 && !settling_ && best_score - std::max(second_score, load_score) >= params_.isolation_margin;
+  if (!candidate_ || best_corner_ != candidate_corner_ || best_kind_ != candidate_kind_) {
+    candidate_since_s_ = candidate_ ? t_s_ : -1;
+    candidate_corner_ = candidate_ ? best_corner_ : -1;
+    candidate_kind_ = best_kind_;
+  }
+}
+
+bool VehicleParity::evaluate(double t_s) {
+  if (!params_.enabled) return false;
+  bool changed = fault_.update(symptom_, t_s);
+  if (fault_.phase() == diagnosis::FaultPhase::kNone || fault_.phase() == diagnosis::FaultPhase::kHealed) {
+    if (corner_ >= 0) changed = true;
+    corner_ = -1;
+    return changed;
+  }
+  const bool held = candidate_ && candidate_since_s_ >= 0 && t_s - candidate_since_s_ >= params_.confirm_time_s;
+  if (corner_ < 0 && held) {
+    corner_ = candidate_corner_;
+    kind_ = candidate_kind_;
+    isolated_fault_ = diagnosis::FaultState(fault_type(kind_), 0.0, params_.heal_time_s);
+    changed = true;
+  }
+  if (corner_ >= 0) changed = isolated_fault_.update(symptom_ || fault_.active(), t_s) || changed;
+  return changed;
+}
+
+int VehicleParity::faulty_sensor_corner() const {
+  if (corner_ < 0 || !isolated_fault_.active()) return -1;
+  return kind_ == ParityKind::kDeflectionOffset || kind_ == ParityKind::kDeflectionGain ? corner_ : -1;
+}
+
+void VehicleParity::append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const {
+  const auto phase = fault_.phase();
+  if (phase == diagnosis::FaultPhase::kNone || phase == diagnosis::FaultPhase::kHealed) return;
+  auto entry = [&](config::FaultType type, const diagnosis::FaultState& state) {
+    diagnosis::FaultEntry e;
+    e.type = type;
+    e.code = diagnosis::fault_code(corner_, type);
+    e.phase = state.phase();
+    e.severity = 1.0;
+    e.first_seen_s = state.suspected_at_s();
+    e.confirmed_s = state.active() ? state.confirmed_at_s() : 0.0;
+    e.last_change_s = state.active() ? state.confirmed_at_s() : e.first_seen_s;
+    return e;
+  };
+  out.emplace_back(corner_, entry(config::VEHICLE_PARITY, fault_));
+  if (corner_ >= 0) out.emplace_back(corner_, entry(fault_type(kind_), isolated_fault_));
+}
+
+}  // namespace suspension::supervisor

@@ -1,0 +1,297 @@
+#pragma once
+// The vehicle-level parity equations (section 6, analytic redundancy over
+// the whole body): with every corner's D, zB'' and the damping its valve
+// realises, the rigid body's three equations (heave, pitch, roll; as
+// common/dynamics/full_car.cpp integrates them)
+//   M zc''   = sum F_i + F0
+//   Iyy th'' = sum -x_i F_i + M h (-ax + g th) + M0_pitch
+//   Ixx ph'' = sum  y_i F_i + M h ( ay + g ph) + M0_roll
+//   F_i = c_i D_i + F_bar_i + s_i dB_i(t) Ddot_i + Fgl_i sign(Ddot_i)
+// hold up to sensor noise. A corner's quarter-car parity (6.3) cannot: its
+// body point also moves with the other corners' forces and the anti-roll
+// bar, about 1 m/s^2 RMS on class C (README, Diagnosis), fifty times the
+// accelerometer's noise. Here nothing is left out, so the residual is
+// small and a fault stands out in it with the pattern only that fault
+// makes.
+//
+// Identification (the fault-free state): theta = [M, Iyy, Ixx, F0, M0_pitch,
+// M0_roll, (s_i, Fgl_i) per corner] by least squares over the learning
+// period, the spring and bar rates known from configuration (as (4.1) takes
+// cB as known); then frozen. Residual e = (modelled force) - (what the body
+// says), per row.
+//
+// Detection and isolation in one step (generalised likelihood ratios):
+// each fault at each corner changes e along a regressor of its own,
+//   deflection offset d:  e = d g_i             (g_i: unit D through spring and bar)
+//   deflection gain  k:   e = k (spring, bar and damper force from D_i)
+//   damping scale    a:   e = -a (damper force of corner i)
+//   friction        dF:   e = -dF sign(Ddot_i) (levers of i)
+//   spring scale     b:   e = -b c_i D_i       (levers of i)
+// (Table 4's signatures, in the vehicle's equations). Over an exponential
+// memory each hypothesis' magnitude is fitted, S/Q, and its statistic is
+// T = S^2/Q, on decimated samples so that they are about independent. A
+// fault is the hypothesis whose statistic is over the threshold, whose
+// magnitude is physically relevant, and which explains clearly more than
+// any other. A load is a constant force pattern (three free constants)
+// whose equivalent point lies inside the wheels' footprint; a deflection
+// offset's pattern acts through the anti-roll bar as if outside the track,
+// so the two are told apart statically (a car without bars cannot tell a
+// load on a corner from an offset there). A load re-learns the references.
+// Body-accelerometer faults are the accelerometer check's
+// (accel_consistency.h): while it has a symptom the tests hold.
+// Bounded time, no allocation per sample.
+
+#include "diagnosis/fault_report.h"
+#include "diagnosis/fault_state.h"
+#include "dynamics/lag.h"
+#include "estimation/state_variable_filter.h"
+#include "estimation/vehicle_estimator.h"
+
+#include "suspension/faults.pb.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace suspension::supervisor {
+
+struct VehicleParityParams {
+  bool enabled = true;
+  // Geometry, spring and bar rates, centre-of-gravity height, sample time,
+  // filters and the minimum speed (the vehicle estimator's).
+  estimation::VehicleEstimatorParams model;
+  // The manoeuvre moments M h ax, M h ay (full_car.cpp: the body's nominal
+  // mass): known, not identified, since a learning period need not
+  // contain a manoeuvre.
+  double nominal_body_mass_kg = 1400;
+  // Each corner's valve: the demand is clamped, delayed and lagged as the
+  // damper realises it.
+  struct Valve {
+    double damping_min_nspm = 100, damping_max_nspm = 5000;
+    double time_constant_s = 0.008, dead_time_s = 0.002;
+    double initial_nspm = 1500;
+  };
+  std::vector<Valve> valves;
+  double learn_period_s = 30;
+  double memory_s = 4;         // of the fault tests
+  double decimation_s = 0.02;  // a test sample every this long (the 15 Hz filter's correlation)
+  double threshold = 60;       // on T (chi-square, one degree of freedom, of decimated samples)
+  double isolation_margin = 25;
+  // A fault must be at least this large to be one.
+  double min_offset_m = 0.002;
+  double min_gain = 0.08;
+  double min_damping_change = 0.12;
+  double min_friction_n = 40;
+  double min_spring_change = 0.05;
+  double max_offset_m = 0.05, max_gain = 1.0, max_damping_change = 0.9, max_friction_n = 1000, max_spring_change = 0.5;
+  // A deflection offset needs its step, of the same sign: a jump of the
+  // raw deflection's second difference by more than this (seven times its
+  // noise at 0.2 mm), at most jump_memory_s before.
+  double jump_threshold_m = 0.0035;
+  double jump_memory_s = 20;
+  // The heave residual's 0.5 s mean this far from its memory's mean: a
+  // static force still moving, decided once settled.
+  double settling_n = 25;
+  // A load is one when it moves the body's weight or mass by this much.
+  double min_load_n = 150;
+  double min_load_kg = 30;
+  // The road's grade and cross-slope turn the body in ways no sensor here
+  // sees (M g h th, M g h ph): the pitch and roll rows are read above this.
+  double angle_highpass_hz = 0.2;
+  double min_warp_spread_m = 0.0003;
+  double load_settle_s = 5;  // after a load, before learning again
+  // Hypotheses are compared by T minus this per parameter (a load has
+  // six): the simpler explanation wins unless the richer one explains
+  // clearly more.
+  double penalty_per_parameter = 8;
+  double noise_time_constant_s = 20;  // of the residual's level while nothing is suspected
+  double detect_confirm_s = 1.0;      // a symptom must hold this long (a load takes about that to tell)
+  double confirm_time_s = 1.0;        // the isolated hypothesis must hold this long
+  double heal_time_s = 5;
+};
+
+// Fault kinds the vehicle parity tells apart, per corner.
+enum class ParityKind : int { kDeflectionOffset, kDeflectionGain, kDamping, kFriction, kSpring };
+inline constexpr int kParityKinds = 5;
+config::FaultType fault_type(ParityKind kind);
+
+// Where a constant force pattern [F, M_pitch, M_roll] would act as one
+// weight: F = w, M_pitch = -x w, M_roll = y w.
+// The load hypothesis' estimate: its weight (N), where along the car it
+// acts, and the mass it added.
+struct LoadChange {
+  double weight_n = 0, x_m = 0;
+  double mass_change_kg = 0;
+};
+
+// The body's angle against gravity, for the gravity terms M g h th and
+// M g h ph: the angle relative to the wheels (from D) is right on average,
+// the doubly integrated angular acceleration is right above the crossover;
+// the complementary pair
+//   y = (tau^2 s^2 angle + (1 + 2 tau s) relative) / (1 + tau s)^2
+// takes each where it is right (a road's own pitch and roll, which the
+// deflections do not see, are up to 0.02 rad on class D).
+class ComplementaryAngle {
+ public:
+  ComplementaryAngle() = default;
+  ComplementaryAngle(double tau_s, double dt_s) : tau_(tau_s), dt_(dt_s) {}
+  double step(double angular_accel, double relative_angle) {
+    // (1 + tau s)^2 x = w, twice: x_a from w = tau^2 a + r, x_b from 2 tau r
+    // (read as its derivative).
+    const double w = tau_ * tau_ * angular_accel + relative_angle;
+    advance(a_, w);
+    advance(b_, 2.0 * tau_ * relative_angle);
+    return a_[0] + b_[1];
+  }
+
+ private:
+  void advance(double* x, double w) const {
+    const double acc = (w - x[0] - 2.0 * tau_ * x[1]) / (tau_ * tau_);
+    x[1] += dt_ * acc;
+    x[0] += dt_ * x[1];
+  }
+  double tau_ = 1.0, dt_ = 0.001;
+  double a_[2] = {0, 0}, b_[2] = {0, 0};
+};
+
+// First-order high-pass, x - (its low-pass), at the rate it is stepped.
+class HighPass {
+ public:
+  HighPass() = default;
+  HighPass(double corner_hz, double dt_s) : alpha_(1.0 - std::exp(-2.0 * 3.141592653589793 * corner_hz * dt_s)) {}
+  double step(double x) {
+    low_ += alpha_ * (x - low_);
+    return x - low_;
+  }
+
+ private:
+  double alpha_ = 1.0, low_ = 0.0;
+};
+
+class VehicleParity {
+ public:
+  explicit VehicleParity(const VehicleParityParams& params);
+
+  // One sample of every corner (configuration order): body accelerations,
+  // deflections, the damping each corner's valve was last told, and the
+  // manoeuvre (VehicleMotion). `hold`: the accelerometers are suspect (the
+  // vehicle check has a symptom): no learning, no test.
+  void observe(const double* body_accel_mps2, const double* deflection_m, const double* damping_demand_nspm,
+               double longitudinal_accel_mps2, double lateral_accel_mps2, double speed_mps, bool hold, double t_s);
+  // At a supervisor tick: the fault states. Returns true when anything changed.
+  bool evaluate(double t_s);
+
+  bool enabled() const { return params_.enabled; }
+  bool learned() const { return learned_; }
+  std::uint32_t relearns() const { return relearns_; }
+  // Residual of the last sample: heave (N), pitch and roll (N m).
+  const Eigen::Vector3d& residual() const { return residual_; }
+  // The body and damper parameters identified for the fault-free state.
+  const Eigen::VectorXd& reference() const { return theta_; }
+  // The strongest hypothesis now: corner, kind, statistic and magnitude.
+  int best_corner() const { return best_corner_; }
+  ParityKind best_kind() const { return best_kind_; }
+  double best_statistic() const { return best_statistic_; }
+  // The residual's noise now against the learned (>= 1): the statistics
+  // are divided by it.
+  double noise_ratio() const { return noise_ratio_; }
+  double best_magnitude() const { return best_magnitude_; }
+  double statistic(int corner, ParityKind kind) const;
+  double magnitude(int corner, ParityKind kind) const;
+  // The load hypothesis (the body's six parameters moved): statistic, and
+  // its weight (N), point and mass change.
+  double load_statistic() const { return load_statistic_; }
+  const LoadChange& load() const { return load_; }
+
+  const diagnosis::FaultState& fault() const { return fault_; }
+  // After isolation: the corner and what, else -1 / FAULT_NONE.
+  int corner() const { return corner_; }
+  config::FaultType kind() const { return corner_ >= 0 ? fault_type(kind_) : config::FAULT_NONE; }
+  // A corner whose deflection sensor is known faulty (fail-safe), else -1.
+  int faulty_sensor_corner() const;
+  // Entries for VehicleFaultState, appended to `out` (as accel_consistency.h).
+  void append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const;
+
+ private:
+  static constexpr int kBody = 6, kPerCorner = 2;
+  static constexpr int kLoad = 5;            // M, Iyy, Ixx, F0, M0_pitch
+  using Row4 = Eigen::Matrix<double, 4, 1>;  // heave, pitch, roll (high-passed), warp
+  int hypothesis(int corner, ParityKind kind) const { return corner * kParityKinds + static_cast<int>(kind); }
+  void rows(Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, Eigen::Vector3d& y) const;
+  void learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, const Eigen::Vector3d& y);
+  void test();
+  void start_learning();
+
+  VehicleParityParams params_;
+  int n_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> levers_;  // 3 x N: 1, -x_i, y_i
+  Eigen::Matrix<double, 3, Eigen::Dynamic> accel_fit_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> offset_pattern_;  // g_i per unit D
+  std::vector<dynamics::DeadTime> valve_delay_;
+  std::vector<dynamics::FirstOrderLag> valve_lag_;
+  std::vector<dynamics::DeadTime> align_;  // the realised damping, as old as the filtered Ddot
+  std::vector<estimation::StateVariableFilter> fast_deflection_, fast_accel_;
+  // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
+  std::vector<estimation::StateVariableFilter> filters_;
+  Eigen::VectorXd d_, damper_, sign_, accel_, spring_force_;
+  ComplementaryAngle pitch_, roll_;
+  double pitch_rad_ = 0, roll_rad_ = 0;
+  double ax_ = 0, ay_ = 0;
+  // Learning: normal equations over the three weighted rows.
+  Eigen::MatrixXd normal_;
+  Eigen::VectorXd rhs_;
+  Eigen::Vector3d row_weight_ = Eigen::Vector3d::Ones(), yy_ = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, Eigen::Dynamic, 3> rhs_rows_;
+  std::vector<Eigen::MatrixXd> normal_rows_;
+  Eigen::VectorXd theta_;
+  Row4 noise_var_ = Row4::Ones();
+  double learned_s_ = 0;
+  long learned_count_ = 0;
+  bool learned_ = false;
+  std::uint32_t relearns_ = 0;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> phi_;
+  Eigen::VectorXd row_;
+  Eigen::Vector3d y_ = Eigen::Vector3d::Zero(), residual_ = Eigen::Vector3d::Zero();
+  // Tests.
+  double next_test_s_ = 0, lambda_ = 1;
+  std::vector<double> s_, q_;  // per hypothesis
+  Eigen::Matrix<double, kLoad, 1> load_s_ = Eigen::Matrix<double, kLoad, 1>::Zero();
+  Eigen::Matrix<double, kLoad, kLoad> load_q_ = Eigen::Matrix<double, kLoad, kLoad>::Zero();
+  double load_statistic_ = 0;
+  LoadChange load_;
+  Row4 noise_now_ = Row4::Zero();
+  // The roll row's slow part removed, for the residual, each hypothesis and
+  // the load's columns; the deflections' warp (the combination no rigid
+  // body motion makes) and its learned mean and spread.
+  HighPass roll_residual_, pitch_residual_;
+  std::vector<HighPass> roll_pattern_, pitch_pattern_;
+  std::array<HighPass, kLoad> roll_load_, pitch_load_;
+  struct Jump {
+    double at_s = -1e9, size_m = 0;
+    double last_m = 0, last_step_m = 0;
+    bool have_last = false;
+  };
+  std::vector<Jump> jumps_;
+  double heave_fast_ = 0, heave_slow_ = 0, settle_fast_alpha_ = 0, settle_slow_alpha_ = 0;
+  bool settling_ = false;
+  Eigen::VectorXd warp_weights_;
+  double warp_ = 0, warp_mean_ = 0, warp_sum_ = 0, warp_sum_sq_ = 0;
+  double noise_alpha_ = 0, noise_ratio_ = 1;
+  double learn_from_s_ = 0;  // a load settles before the references are learned again
+  int best_corner_ = -1;
+  ParityKind best_kind_ = ParityKind::kDeflectionOffset;
+  double best_statistic_ = 0, best_magnitude_ = 0;
+  bool symptom_ = false, candidate_ = false;
+  int candidate_corner_ = -1;
+  ParityKind candidate_kind_ = ParityKind::kDeflectionOffset;
+  double candidate_since_s_ = -1;
+  // Fault states.
+  diagnosis::FaultState fault_, isolated_fault_;
+  int corner_ = -1;
+  ParityKind kind_ = ParityKind::kDeflectionOffset;
+  double t_s_ = 0;
+};
+
+}  // namespace suspension::supervisor

@@ -1,0 +1,216 @@
+// The vehicle-level force balance (services/supervisor/core/vehicle_parity.h)
+// on a rigid body whose motion is made exactly by its four corners' forces:
+// quiet without a fault, and each fault found at its corner as what it is.
+// (On the full car in the simulator: tests/system/diagnosis_quality_test.cpp
+// and tools/diagnosis-sweeps.)
+
+#include "supervisor/core/vehicle_parity.h"
+#include "estimation/vehicle_estimator.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace suspension::supervisor {
+namespace {
+
+constexpr double kDt = 0.001;
+constexpr double kPi = std::numbers::pi;
+
+VehicleParityParams sedan_params() {
+  VehicleParityParams p;
+  p.model.corners = {{1.2, 0.775, 20000}, {1.2, -0.775, 20000}, {-1.5, 0.775, 17000}, {-1.5, -0.775, 17000}};
+  p.model.bars = {{0, 1, 15000}, {2, 3, 8000}};
+  p.model.cog_height_m = 0.55;
+  p.model.dt_s = kDt;
+  p.model.min_speed_mps = 2;
+  p.valves.assign(4, VehicleParityParams::Valve{100, 5000, 0.008, 0.002, 1500});
+  p.nominal_body_mass_kg = 1400;
+  p.learn_period_s = 20;
+  return p;
+}
+
+// A body of 1400 kg (Iyy 2100, Ixx 500) moved only by its corners' spring,
+// bar and damper forces (full_car.cpp's equations, no manoeuvre, level
+// road). The deflections are chosen (sums of sines, 0.7-13 Hz, distinct per
+// corner) and the accelerations follow from them.
+struct RigidBody {
+  double damping_scale[4] = {1, 1, 1, 1};
+  double friction_n[4] = {0, 0, 0, 0};
+  double spring_scale[4] = {1, 1, 1, 1};
+  double deflection_offset_m[4] = {0, 0, 0, 0};
+  double deflection_gain[4] = {1, 1, 1, 1};
+  double damping_nspm = 1500;
+
+  void sample(double t, std::array<double, 4>& accel, std::array<double, 4>& measured) const {
+    const auto p = sedan_params();
+    std::array<double, 4> d{}, v{};
+    for (int i = 0; i < 4; ++i) {
+      d[static_cast<std::size_t>(i)] = 0;
+      v[static_cast<std::size_t>(i)] = 0;
+      for (int k = 0; k < 3; ++k) {
+        const double f = (0.7 + 1.9 * i + 4.1 * k) * (1.0 + 0.13 * k);
+        const double a = 0.01 / (1.0 + k);
+        const double phase = 0.7 * i + 1.3 * k;
+        d[static_cast<std::size_t>(i)] += a * std::sin(2 * kPi * f * t + phase);
+        v[static_cast<std::size_t>(i)] += a * 2 * kPi * f * std::cos(2 * kPi * f * t + phase);
+      }
+    }
+    std::array<double, 4> force{};
+    for (std::size_t i = 0; i < 4; ++i) {
+      force[i] = spring_scale[i] * p.model.corners[i].spring_stiffness_npm * d[i] +
+                 damping_scale[i] * damping_nspm * v[i] + friction_n[i] * std::tanh(v[i] / 1e-3);
+    }
+    for (const auto& bar : p.model.bars) {
+      const double f =
+          bar.stiffness_npm * (d[static_cast<std::size_t>(bar.left)] - d[static_cast<std::size_t>(bar.right)]);
+      force[static_cast<std::size_t>(bar.left)] += f;
+      force[static_cast<std::size_t>(bar.right)] -= f;
+    }
+    double heave = 0, pitch = 0, roll = 0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      heave += force[i];
+      pitch += -p.model.corners[i].x_m * force[i];
+      roll += p.model.corners[i].y_m * force[i];
+    }
+    const double zc = heave / 1400, th = pitch / 2100, ph = roll / 500;
+    for (std::size_t i = 0; i < 4; ++i) {
+      accel[i] = zc - p.model.corners[i].x_m * th + p.model.corners[i].y_m * ph;
+      measured[i] = deflection_gain[i] * d[i] + deflection_offset_m[i];
+    }
+  }
+};
+
+struct Outcome {
+  bool symptom_before = false;
+  int corner = -1;
+  config::FaultType kind = config::FAULT_NONE;
+  double confirmed_at_s = -1;
+};
+
+// 20 s learning, the fault at 30 s, 30 s more; the supervisor ticks at 100 Hz.
+template <typename Inject>
+Outcome run(Inject inject, VehicleParityParams params = sedan_params()) {
+  params.model.cog_height_m = 0.0;  // the rigid body here has no manoeuvre and no gravity moment
+  VehicleParity parity(params);
+  RigidBody body;
+  std::array<double, 4> accel{}, deflection{}, demand{};
+  demand.fill(1500);
+  Outcome out;
+  // The default sensors' noise (0.02 m/s^2, 0.2 mm), from a fixed seed.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> accel_noise(0.0, 0.02), deflection_noise(0.0, 0.0002);
+  for (int k = 0; k < 60000; ++k) {
+    const double t = k * kDt;
+    if (k == 30000) inject(body);
+    body.sample(t, accel, deflection);
+    for (std::size_t i = 0; i < 4; ++i) {
+      accel[i] += accel_noise(rng);
+      deflection[i] += deflection_noise(rng);
+    }
+    parity.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, t);
+    if (k % 10 == 0) {
+      parity.evaluate(t);
+      if (t < 30 && parity.fault().phase() != diagnosis::FaultPhase::kNone) out.symptom_before = true;
+      if (out.corner < 0 && parity.corner() >= 0) {
+        out.corner = parity.corner();
+        out.kind = parity.kind();
+        out.confirmed_at_s = t;
+      }
+    }
+  }
+  EXPECT_TRUE(parity.learned());
+  return out;
+}
+
+TEST(VehicleParity, IdentifiesTheBodyAndStaysQuietWithoutAFault) {
+  const auto out = run([](RigidBody&) {});
+  EXPECT_FALSE(out.symptom_before);
+  EXPECT_EQ(out.corner, -1) << config::FaultType_Name(out.kind);
+}
+
+TEST(VehicleParity, AWornDamperIsFoundAtItsCorner) {
+  const auto out = run([](RigidBody& b) { b.damping_scale[1] = 0.7; });
+  EXPECT_FALSE(out.symptom_before);
+  EXPECT_EQ(out.corner, 1);
+  EXPECT_EQ(out.kind, config::DAMPING_CHANGE);
+  EXPECT_LT(out.confirmed_at_s, 50.0);
+}
+
+TEST(VehicleParity, AWeakerSpringIsFoundAtItsCorner) {
+  const auto out = run([](RigidBody& b) { b.spring_scale[2] = 0.9; });
+  EXPECT_EQ(out.corner, 2);
+  EXPECT_EQ(out.kind, config::SPRING_STIFFNESS_CHANGE);
+}
+
+TEST(VehicleParity, MoreFrictionIsFoundAtItsCorner) {
+  const auto out = run([](RigidBody& b) { b.friction_n[3] = 100; });
+  EXPECT_EQ(out.corner, 3);
+  EXPECT_EQ(out.kind, config::FRICTION_INCREASE);
+}
+
+TEST(VehicleParity, ADeflectionGainIsFoundAtItsCorner) {
+  const auto out = run([](RigidBody& b) { b.deflection_gain[0] = 1.2; });
+  EXPECT_EQ(out.corner, 0);
+  EXPECT_EQ(out.kind, config::DEFLECTION_GAIN);
+}
+
+TEST(VehicleParity, ADeflectionOffsetNeedsItsStepAndIsFoundAtItsCorner) {
+  // The step at 30 s is there in the raw deflection: an offset, at FR.
+  const auto out = run([](RigidBody& b) { b.deflection_offset_m[1] = 0.005; });
+  EXPECT_EQ(out.corner, 1);
+  EXPECT_EQ(out.kind, config::DEFLECTION_OFFSET);
+  EXPECT_EQ(config::DEFLECTION_OFFSET, fault_type(ParityKind::kDeflectionOffset));
+}
+
+TEST(VehicleParity, TheOffsetPatternIsTheSpringAndTheBarOfThatCorner) {
+  // One metre of D at FL: its spring (20000) and the front bar (15000) on
+  // FL, the bar's reaction on FR: heave 20000, pitch -1.2 * 20000, roll
+  // 0.775 * (20000 + 2 * 15000).
+  const auto p = sedan_params();
+  Eigen::VectorXd unit = Eigen::VectorXd::Zero(4), force = Eigen::VectorXd::Zero(4);
+  unit[0] = 1;
+  estimation::spring_and_bar_forces(p.model, unit, force);
+  EXPECT_DOUBLE_EQ(force[0], 35000);
+  EXPECT_DOUBLE_EQ(force[1], -15000);
+}
+
+TEST(ComplementaryAngle, TakesTheRelativeAngleAtRestAndTheAccelerationsAbove) {
+  // Body angle 0.01 sin(2 pi t) over a road turning 0.02 slowly
+  // (0.01 Hz): the deflections see the body against the road, the
+  // accelerometers the body itself.
+  ComplementaryAngle angle(3.0, kDt);
+  double worst = 0;
+  for (int k = 0; k < 200000; ++k) {
+    const double t = k * kDt;
+    const double body = 0.01 * std::sin(2 * kPi * t) + 0.02 * std::sin(2 * kPi * 0.01 * t);
+    const double accel =
+        -0.01 * 4 * kPi * kPi * std::sin(2 * kPi * t) - 0.02 * 4 * kPi * kPi * 1e-4 * std::sin(2 * kPi * 0.01 * t);
+    const double road = 0.02 * std::sin(2 * kPi * 0.01 * t);
+    const double y = angle.step(accel, body - road);
+    if (t > 100) worst = std::max(worst, std::abs(y - 0.01 * std::sin(2 * kPi * t)));
+  }
+  // The 1 Hz motion comes out whole; of the slow turn only its share above
+  // the crossover (0.01 Hz against 1 / (2 pi 3 s): 3.5 %, 0.0007 rad).
+  EXPECT_LT(worst, 0.0015);
+}
+
+TEST(HighPass, RemovesAConstantAndPassesTheBodyModes) {
+  HighPass hp(0.2, 0.02);
+  double last = 0, peak = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * 0.02;
+    last = hp.step(3.0 + std::sin(2 * kPi * 2.0 * t));
+    if (t > 50) peak = std::max(peak, std::abs(last));
+  }
+  EXPECT_GT(peak, 0.95);
+  EXPECT_LT(peak, 1.1);
+}
+
+}  // namespace
+}  // namespace suspension::supervisor
