@@ -1,8 +1,10 @@
-// Accelerometer faults found by the vehicle-level check (the supervisor's
-// rigid-body redundancy over the four body accelerometers), on the full car
-// in the simulator with sensor noise, class C at 20 m/s, fault at FL at 40 s
-// (the learning period is 30 s); and nothing found on fault-free driving.
-// The whole table is tools/diagnosis-sweeps; this holds its accelerometer rows.
+// Faults found by the supervisor's vehicle-level checks, on the full car in
+// the simulator with sensor noise, class C at 20 m/s, fault at FL at 40 s
+// (the learning period is 30 s): accelerometer faults by the rigid-body
+// redundancy of the four body accelerometers, deflection-sensor and
+// mechanical faults by the force balance (vehicle_parity.h); and nothing
+// found on fault-free driving. The whole table (20 seeds, an hour) is
+// tools/diagnosis-sweeps; this holds its rows on fewer seeds.
 
 #include "config/scenario_config.h"
 #include "config/vehicle_config.h"
@@ -72,6 +74,67 @@ TEST(AccelerometerDiagnosis, QuietOnFaultFreeDrivingWithManoeuvresBoardsAndALoad
                                      "fault[0].ramp_s=2"});
   EXPECT_FALSE(accelerometer_alarm(r));
   for (const auto& e : r.diagnosis_events()) EXPECT_NE(e.corner(), "vehicle") << e.type() << " at " << e.at_s();
+}
+
+// A deflection-sensor or mechanical fault: detected by the force balance,
+// isolated as itself at its corner within `within_s`, nothing else said.
+void expect_isolated(const std::string& type, const std::string& magnitude, double within_s) {
+  double worst = 0;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const auto r = run("fault_body_accel_offset.pb.txt", {"fault[0].type=" + type, "fault[0].magnitude=" + magnitude,
+                                                          "seed=" + std::to_string(seed), "duration_s=62"});
+    ASSERT_EQ(r.faults_size(), 1);
+    const auto& f = r.faults(0);
+    ASSERT_TRUE(f.has_detected_at_s()) << type << " seed " << seed;
+    // The force balance's detection, or its isolation when both come at the same tick.
+    EXPECT_TRUE(f.detected_as() == "VEHICLE_PARITY" || f.detected_as() == type) << f.detected_as() << " seed " << seed;
+    EXPECT_EQ(f.isolated_as(), type) << type << " seed " << seed;
+    ASSERT_TRUE(f.has_isolated_at_s()) << type << " seed " << seed;
+    const double delay = f.isolated_at_s() - f.injected_at_s();
+    worst = std::max(worst, delay);
+    EXPECT_LE(delay, within_s) << type << " seed " << seed;
+    EXPECT_EQ(f.final_state(), "CONFIRMED") << type << " seed " << seed << ": the fault is still there at the end";
+    for (const auto& a : r.false_alarms())
+      ADD_FAILURE() << type << " seed " << seed << ": " << a.corner() << " " << a.type() << " at " << a.at_s();
+  }
+  std::printf("%s %s at FL: isolated within %.1f s in 3 of 3 seeds, nothing else said\n", type.c_str(),
+              magnitude.c_str(), worst);
+}
+
+TEST(ForceBalanceDiagnosis, WornDamperFrictionAndWeakSpringIsolatedWithin20s) {
+  expect_isolated("DAMPING_CHANGE", "0.7", 20.0);
+  expect_isolated("FRICTION_INCREASE", "100", 20.0);
+  expect_isolated("SPRING_STIFFNESS_CHANGE", "0.9", 20.0);
+}
+
+TEST(ForceBalanceDiagnosis, DeflectionOffsetAndGainIsolatedAtTheirCorner) {
+  // No time in the issue; they come within 8 s (the offset is decided once
+  // its static force has settled).
+  expect_isolated("DEFLECTION_OFFSET", "0.005", 20.0);
+  expect_isolated("DEFLECTION_GAIN", "1.2", 20.0);
+}
+
+TEST(ForceBalanceDiagnosis, QuietOverALoadManoeuvresAndRoadsOfEveryClass) {
+  // 100 kg placed at RR over 2 s (the force balance learns the loaded car
+  // again), a lane change and a braking on class C, then class D at 8 m/s
+  // with boards: no alarm of any kind.
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  for (const std::string& text :
+       {std::string("name: \"load\" duration_s: 200 seed: 300 speed_mps: 20 road { random { road_class: C } }\n"
+                    "fault { corner: \"RR\" type: BODY_MASS_CHANGE start_s: 60 magnitude: 100 ramp_s: 2 }\n"
+                    "manoeuvre { kind: LANE_CHANGE start_s: 120 duration_s: 3 peak_accel_mps2: 6 }\n"
+                    "manoeuvre { kind: BRAKING start_s: 160 duration_s: 2.5 peak_accel_mps2: 6 ramp_s: 0.3 }\n"),
+        std::string("name: \"rough\" duration_s: 200 seed: 301 speed_mps: 8 road { random { road_class: D } obstacle "
+                    "{ kind: BOARD position_m: 300 height_m: 0.02 length_m: 0.3 spacing_m: 40 count: 30 } }\n")}) {
+    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+    for (const auto& a : r.false_alarms())
+      ADD_FAILURE() << scenario.value.name() << ": " << a.corner() << " " << a.type() << " at " << a.at_s();
+    std::printf("%s: %.0f s fault-free, %d false alarms\n", scenario.value.name().c_str(), r.duration_s(),
+                r.false_alarms_size());
+  }
 }
 
 }  // namespace

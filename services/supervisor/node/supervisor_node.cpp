@@ -47,6 +47,9 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       faults_(participant, dds::Topic<CornerFault>::name,
               dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<CornerFault>::waking([this] { wake(faults_ready_); })),
+      dampers_(participant, dds::Topic<DamperCommand>::name,
+               dds::Topic<DamperCommand>::qos(node::topic_timing(vehicle, options_.clock)).with_depth(32),
+               dds::ReaderEvents<DamperCommand>::waking([this] { wake(dampers_ready_); })),
       body_(participant, dds::Topic<BodyMotion>::name,
             dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle, options_.clock))),
       health_(participant, dds::Topic<VehicleFaultState>::name,
@@ -62,6 +65,8 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   waiting_states_.resize(n);
   fault_reports_.resize(n);
   fed_.resize(n);
+  damping_.assign(n, {});
+  damping_scratch_.assign(n, std::nan(""));
   logged_alive_.assign(n, true);
   for (auto& flag : lost_flags_) flag.store(0);
   lost_reasons_logged_.assign(n, 0);
@@ -160,6 +165,19 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
     motions_.insert(motions_.begin(), in);
     if (motions_.size() > 4) motions_.pop_back();
   });
+  if (source == &dampers_ready_)
+    dampers_.take([&](const DamperCommand& c, const dds::SampleMeta&) {
+      const int i = corner_of(c.corner_id().to_string());
+      if (i < 0 || !std::isfinite(c.damping_demand_nspm()) || c.answers_sequence() == 0) {
+        if (node::worth_logging(++counters_.rejected_damper_commands)) {
+          spdlog::warn("supervisor: DamperCommand of '{}' for sample {} refused (unknown corner or no damping)",
+                       c.corner_id().to_string(), c.answers_sequence());
+        }
+        return;
+      }
+      damping_[static_cast<std::size_t>(i)][c.answers_sequence() % kDampingRing] = {c.answers_sequence(),
+                                                                                    c.damping_demand_nspm()};
+    });
   if (source == &samples_ready_) samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
     const int i = corner_of(s.corner_id().to_string());
     if (i < 0) {
@@ -261,6 +279,12 @@ bool SupervisorNode::row_ready(const Row& row) const {
     const std::int64_t motion_due = static_cast<std::int64_t>((k / motion_every_) * motion_every_) * period_ns_;
     if (motions_.empty() || motions_.front().sample_time_ns < motion_due) return false;
     if (k % supervisor_every_ == 0 && !reports_ready(k)) return false;
+    // Each valve's demand for the sample before, as the in-process run has it.
+    if (row.sequence > 1) {
+      for (const auto& ring : damping_) {
+        if (ring[(row.sequence - 1) % kDampingRing].answers != row.sequence - 1) return false;
+      }
+    }
   }
   return true;
 }
@@ -284,6 +308,18 @@ void SupervisorNode::process(Row& row) {
     }
   }
   const double t_s = static_cast<double>(row.time_ns) * 1e-9;
+  // The valves act on this sample with what answered the samples before
+  // it: each corner's newest demand answering at most row.sequence - 1.
+  for (std::size_t i = 0; i < damping_.size(); ++i) {
+    std::uint64_t newest = 0;
+    for (const auto& d : damping_[i]) {
+      if (d.answers < row.sequence && d.answers > newest) {
+        newest = d.answers;
+        damping_scratch_[i] = d.damping_nspm;
+      }
+    }
+  }
+  core_.observe_damping_demands(damping_scratch_.data());
   core_.observe_samples(row.accel.data(), row.deflection.data(), t_s);
   if (k % supervisor_every_ == 0) {
     core_.step(t_s);

@@ -46,7 +46,7 @@ struct SupervisorNodeOptions {
 
 struct SupervisorNodeCounters {
   std::uint64_t rows = 0, incomplete_rows = 0, ticks = 0, unknown_corner = 0, rejected_motion = 0,
-                motion_fields_dropped = 0;
+                motion_fields_dropped = 0, rejected_damper_commands = 0;
   std::uint64_t stale_samples = 0, lockstep_timeouts = 0, corners_lost = 0;
 };
 
@@ -98,7 +98,8 @@ class SupervisorNode {
   bool closing_ = false;
   bool started_ = false;  // set at the end of the constructor: readers deliver before that
   bool readers_confirmed_ = false;  // lockstep: the first tick waited for every reader
-  std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true};
+  std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true},
+      dampers_ready_{true};
   // Why a corner was taken for lost since the last look, set from the
   // middleware's threads (kLostBy* bits). Declared before the readers and
   // touched by their deadline callbacks without the lock, so it outlives
@@ -110,6 +111,9 @@ class SupervisorNode {
   dds::TopicReader<VehicleMotion> motion_;
   dds::TopicReader<CornerState> states_;
   dds::TopicReader<CornerFault> faults_;
+  // What each corner asked of its valve (the force balance models the
+  // valves as the actuators follow them), by the sample it answers.
+  dds::TopicReader<DamperCommand> dampers_;
   std::vector<std::unique_ptr<dds::TopicWriter<SupervisorCommand>>> commands_;  // per corner
   dds::TopicWriter<BodyMotion> body_;
   dds::TopicWriter<VehicleFaultState> health_;
@@ -122,6 +126,13 @@ class SupervisorNode {
   std::vector<std::vector<corner::CornerStateOut>> waiting_states_;
   std::vector<std::map<std::uint64_t, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<HeldState> fed_;
+  struct DampingDemand {
+    std::uint64_t answers = 0;
+    double damping_nspm = 0;
+  };
+  static constexpr std::size_t kDampingRing = 16;
+  std::vector<std::array<DampingDemand, kDampingRing>> damping_;  // per corner, by answers % ring
+  std::vector<double> damping_scratch_;
   // Every reason a corner was taken for lost in its current absence
   // (logged once each, cleared when it is heard again).
   std::vector<unsigned> lost_reasons_logged_;
