@@ -27,7 +27,8 @@ set(distributed_cases LockstepRunReproducesTheInProcessRun
                       CorruptOrMismatchedSnapshotIsReportedAndIgnored
                       StoppedVehicleReportsWhatRanAndLeavesCleanly
                       MultiEcuUnicastLockstepRunEqualsTheSingleHostRun
-                      MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun)
+                      MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun
+                      ForceBalanceOverDdsIsolatesAWornDamperAsInProcess)
 # The two whose checks are real-time deadlines (a lost corner within the
 # lease, corners back in normal control within seconds) assume a 1 kHz loop
 # the sanitized binaries cannot keep on two cores (measured: the corners fall

@@ -118,8 +118,11 @@ std::string stacks_of(ChildProcess& child, const std::string& path) {
 // Every service of the sedan as a process, logs in `dir`.
 class Services {
  public:
-  Services(std::string dir, std::string clock, std::string snapshot_dir = "")
-      : dir_(std::move(dir)), clock_(std::move(clock)), snapshot_dir_(std::move(snapshot_dir)) {}
+  Services(std::string dir, std::string clock, std::string snapshot_dir = "", std::vector<std::string> sets = {})
+      : dir_(std::move(dir)),
+        clock_(std::move(clock)),
+        snapshot_dir_(std::move(snapshot_dir)),
+        sets_(std::move(sets)) {}
 
   void start_all() {
     start_supervisor();
@@ -127,15 +130,14 @@ class Services {
   }
   void start_supervisor() {
     supervisor_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{supervisor_bin(), "--config", config_path(), "--clock", clock_},
-        dir_ + "/supervisor.log");
+        with_sets({supervisor_bin(), "--config", config_path(), "--clock", clock_}), dir_ + "/supervisor.log");
   }
   void start_corner(const std::string& id) {
     std::vector<std::string> argv{corner_bin(), "--corner", id, "--config", config_path(), "--clock", clock_};
     if (!snapshot_dir_.empty()) {
       argv.insert(argv.end(), {"--snapshot", snapshot_dir_ + "/" + id + ".snapshot", "--snapshot-period", "0.5"});
     }
-    corners_[index(id)] = std::make_unique<ChildProcess>(argv, dir_ + "/corner_" + id + ".log");
+    corners_[index(id)] = std::make_unique<ChildProcess>(with_sets(argv), dir_ + "/corner_" + id + ".log");
   }
   ChildProcess& corner(const std::string& id) { return *corners_[index(id)]; }
   ChildProcess& supervisor() { return *supervisor_; }
@@ -164,7 +166,12 @@ class Services {
     }
     throw std::invalid_argument(id);
   }
+  std::vector<std::string> with_sets(std::vector<std::string> argv) const {
+    for (const auto& set : sets_) argv.insert(argv.end(), {"--set", set});
+    return argv;
+  }
   std::string dir_, clock_, snapshot_dir_;
+  std::vector<std::string> sets_;
   std::unique_ptr<ChildProcess> supervisor_;
   std::array<std::unique_ptr<ChildProcess>, 4> corners_;
 };
@@ -258,8 +265,10 @@ void expect_close(double a, double b, const std::string& what) {
 
 // The in-process run of a scenario on the sedan: what every lockstep run
 // over DDS must reproduce.
-report::RunReport in_process_run(const std::string& scenario_path) {
-  const auto vehicle = load_vehicle();
+report::RunReport in_process_run(const std::string& scenario_path, const std::vector<std::string>& sets = {}) {
+  auto loaded = config::load_vehicle_config(config_path(), sets);
+  EXPECT_TRUE(loaded.ok());
+  const auto vehicle = loaded.value;
   const auto scenario = config::load_scenario(scenario_path, {}, &vehicle);
   EXPECT_TRUE(scenario.ok());
   sim::Simulation in_process(vehicle, scenario.value);
@@ -325,6 +334,43 @@ TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
       "fault detected at %.3f s both ways\n",
       static_cast<unsigned long long>(dds_report.samples()), dds_report.wall_time_s(), dds_report.real_time_factor(),
       dds_report.vehicle().comfort(), local.vehicle().comfort(), dds_report.faults(0).detected_at_s());
+}
+
+// The force balance over DDS: the supervisor models each valve from the
+// corners' DamperCommand as the in-process run does from their commands; a
+// worn damper at FR (learning shortened to 8 s) is found and isolated at
+// the same sample both ways.
+TEST(Distributed, ForceBalanceOverDdsIsolatesAWornDamperAsInProcess) {
+  const std::string dir = out_dir("force_balance");
+  const std::vector<std::string> sets{"diagnosis.learn_period_s=8"};
+  const std::string scenario_path = dir + "/worn_damper.pb.txt";
+  {
+    std::ofstream f(scenario_path);
+    f << "name: \"worn_damper\" duration_s: 24 seed: 5 speed_mps: 20 road { random { road_class: C } }\n"
+         "fault { corner: \"FR\" type: DAMPING_CHANGE start_s: 12 magnitude: 0.7 }\n";
+  }
+  Services services(dir, "lockstep", "", sets);
+  services.start_all();
+  std::vector<std::string> argv{sim_bin(), "--config", config_path(), "--scenario",      scenario_path, "--dds",
+                                "--clock", "lockstep", "--report",    dir + "/dds.json", "--quiet"};
+  for (const auto& set : sets) argv.insert(argv.end(), {"--set", set});
+  ChildProcess sim(argv, dir + "/sim.log");
+  ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+  report::RunReport dds_report;
+  sim::read_json(dir + "/dds.json", dds_report);
+  const report::RunReport local = in_process_run(scenario_path, sets);
+  ASSERT_EQ(local.faults_size(), 1);
+  ASSERT_EQ(dds_report.faults_size(), 1);
+  EXPECT_EQ(local.faults(0).isolated_as(), "DAMPING_CHANGE");
+  EXPECT_EQ(dds_report.faults(0).isolated_as(), "DAMPING_CHANGE");
+  ASSERT_TRUE(local.faults(0).has_isolated_at_s());
+  ASSERT_TRUE(dds_report.faults(0).has_isolated_at_s());
+  expect_close(dds_report.faults(0).isolated_at_s(), local.faults(0).isolated_at_s(), "isolation time");
+  EXPECT_EQ(dds_report.false_alarms_size(), 0);
+  EXPECT_EQ(local.false_alarms_size(), 0);
+  std::printf("worn damper at FR over DDS: isolated at %.3f s, in-process at %.3f s\n",
+              dds_report.faults(0).isolated_at_s(), local.faults(0).isolated_at_s());
 }
 
 // Every service on its own "ECU": a network namespace with its own address on
