@@ -1,13 +1,16 @@
 // Diagnosis cost per sample: the parity equation (6.3) with its evaluation
 // (mean and variance tests), one corner's whole diagnosis (signal checks,
 // parity, signature estimator, state machines), and the supervisor's
-// vehicle-level accelerometer check over four corners.
+// vehicle-level accelerometer check over four corners, and its force
+// balance (vehicle_parity.h) after learning: every sample's residual, every
+// 20th the 20 fault hypotheses and the load, every 10th the fault states.
 
 #include "config/vehicle_config.h"
 #include "diagnosis/corner_diagnosis.h"
 #include "diagnosis/parity_residual.h"
 #include "diagnosis/residual_evaluator.h"
 #include "supervisor/core/accel_consistency.h"
+#include "supervisor/core/vehicle_parity.h"
 
 #include <benchmark/benchmark.h>
 
@@ -78,6 +81,56 @@ void BM_AccelConsistencyObserve(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_AccelConsistencyObserve);
+
+void BM_VehicleParityObserve(benchmark::State& state) {
+  const auto vehicle = config::load_vehicle_config(SUSPENSION_DEPLOY_DIR "/config/sedan.pb.txt");
+  if (!vehicle.ok()) {
+    state.SkipWithError("sedan.pb.txt did not load");
+    return;
+  }
+  supervisor::VehicleParity parity(supervisor::vehicle_parity_params(vehicle.value));
+  // A rigid body moved by its corners' springs and dampers (so that the
+  // learning finds one): chosen deflections, the accelerations they make.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  double t = 0;
+  const std::array<double, 4> demand{1500, 1500, 1500, 1500};
+  auto sample = [&] {
+    t += 1e-3;
+    std::array<double, 4> d{}, force{}, accel{};
+    double heave = 0, pitch = 0, roll = 0;
+    for (int i = 0; i < 4; ++i) {
+      const auto& c = vehicle.value.corner(i);
+      const double f = 1.1 + 2.3 * i;
+      d[static_cast<std::size_t>(i)] = 0.01 * std::sin(2 * M_PI * f * t + i);
+      force[static_cast<std::size_t>(i)] = c.spring_stiffness_npm() * d[static_cast<std::size_t>(i)] +
+                                           1500 * 0.01 * 2 * M_PI * f * std::cos(2 * M_PI * f * t + i);
+      heave += force[static_cast<std::size_t>(i)];
+      pitch += -c.x_m() * force[static_cast<std::size_t>(i)];
+      roll += c.y_m() * force[static_cast<std::size_t>(i)];
+    }
+    for (int i = 0; i < 4; ++i) {
+      const auto& c = vehicle.value.corner(i);
+      accel[static_cast<std::size_t>(i)] =
+          heave / 1400 - c.x_m() * pitch / 2100 + c.y_m() * roll / 500 + 0.02 * noise(rng);
+      d[static_cast<std::size_t>(i)] += 0.0002 * noise(rng);
+    }
+    parity.observe(accel.data(), d.data(), demand.data(), 0.0, 0.0, 20.0, false, t);
+  };
+  while (!parity.learned() && t < 120) sample();  // the learning period, untimed
+  if (!parity.learned()) {
+    state.SkipWithError("did not learn");
+    return;
+  }
+  long k = 0;
+  for (auto _ : state) {
+    sample();
+    if (++k % 10 == 0) parity.evaluate(t);
+    benchmark::DoNotOptimize(parity);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_VehicleParityObserve);
 
 }  // namespace
 

@@ -73,7 +73,9 @@ AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) 
   return p;
 }
 
-VehicleParityParams parity_params(const config::VehicleConfig& vehicle) {
+}  // namespace
+
+VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle) {
   VehicleParityParams p;
   p.model = vehicle_estimator_params(vehicle);
   // The force balance models semi-active dampers and fixed springs; an
@@ -94,8 +96,6 @@ VehicleParityParams parity_params(const config::VehicleConfig& vehicle) {
   return p;
 }
 
-}  // namespace
-
 SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
     : config_(vehicle.supervisor()),
       period_s_(1.0 / vehicle.dds().supervisor_rate_hz()),
@@ -108,7 +108,7 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       actuator_modes_(positions(vehicle)),
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
       consistency_(consistency_params(vehicle), vehicle.corner_size()),
-      parity_(parity_params(vehicle)),
+      parity_(vehicle_parity_params(vehicle)),
       damping_demand_nspm_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       preview_(preview_params(vehicle)),
       demands_(static_cast<std::size_t>(vehicle.corner_size())),

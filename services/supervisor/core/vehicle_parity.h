@@ -48,6 +48,7 @@
 #include "estimation/vehicle_estimator.h"
 
 #include "suspension/faults.pb.h"
+#include "suspension/vehicle_config.pb.h"
 
 #include <Eigen/Core>
 
@@ -111,6 +112,11 @@ struct VehicleParityParams {
   double confirm_time_s = 1.0;        // the isolated hypothesis must hold this long
   double heal_time_s = 5;
 };
+
+// From the vehicle's configuration (supervisor_core.cpp): its geometry,
+// springs, bars and valves; off unless every corner has a semi-active
+// damper and a fixed spring (an active actuator's force it does not know).
+VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle);
 
 // Fault kinds the vehicle parity tells apart, per corner.
 enum class ParityKind : int { kDeflectionOffset, kDeflectionGain, kDamping, kFriction, kSpring };
