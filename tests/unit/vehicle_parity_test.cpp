@@ -15,6 +15,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <vector>
 
 namespace suspension::supervisor {
 namespace {
@@ -46,6 +47,7 @@ struct RigidBody {
   double deflection_offset_m[4] = {0, 0, 0, 0};
   double deflection_gain[4] = {1, 1, 1, 1};
   double damping_nspm = 1500;
+  double extra_heave_n = 0;  // an outside force no corner makes (3 Hz)
 
   void sample(double t, std::array<double, 4>& accel, std::array<double, 4>& measured) const {
     const auto p = sedan_params();
@@ -78,6 +80,7 @@ struct RigidBody {
       pitch += -p.model.corners[i].x_m * force[i];
       roll += p.model.corners[i].y_m * force[i];
     }
+    heave += extra_heave_n * std::sin(2 * kPi * 3.0 * t);
     const double zc = heave / 1400, th = pitch / 2100, ph = roll / 500;
     for (std::size_t i = 0; i < 4; ++i) {
       accel[i] = zc - p.model.corners[i].x_m * th + p.model.corners[i].y_m * ph;
@@ -88,6 +91,8 @@ struct RigidBody {
 
 struct Outcome {
   bool symptom_before = false;
+  bool detected = false;  // VEHICLE_PARITY confirmed after the fault
+  bool unknown = false;   // UNKNOWN_FAULT listed
   int corner = -1;
   config::FaultType kind = config::FAULT_NONE;
   double confirmed_at_s = -1;
@@ -102,6 +107,7 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params()) {
   std::array<double, 4> accel{}, deflection{}, demand{};
   demand.fill(1500);
   Outcome out;
+  std::vector<std::pair<int, diagnosis::FaultEntry>> entries;
   // The default sensors' noise (0.02 m/s^2, 0.2 mm), from a fixed seed.
   std::mt19937 rng(7);
   std::normal_distribution<double> accel_noise(0.0, 0.02), deflection_noise(0.0, 0.0002);
@@ -117,6 +123,13 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params()) {
     if (k % 10 == 0) {
       parity.evaluate(t);
       if (t < 30 && parity.fault().phase() != diagnosis::FaultPhase::kNone) out.symptom_before = true;
+      if (t >= 30 && parity.fault().active()) out.detected = true;
+      entries.clear();
+      parity.append_entries(entries);
+      for (const auto& [corner, e] : entries) {
+        if (e.type == config::UNKNOWN_FAULT && corner < 0 && e.phase == diagnosis::FaultPhase::kConfirmed)
+          out.unknown = true;
+      }
       if (out.corner < 0 && parity.corner() >= 0) {
         out.corner = parity.corner();
         out.kind = parity.kind();
@@ -140,6 +153,15 @@ TEST(VehicleParity, AWornDamperIsFoundAtItsCorner) {
   EXPECT_EQ(out.corner, 1);
   EXPECT_EQ(out.kind, config::DAMPING_CHANGE);
   EXPECT_LT(out.confirmed_at_s, 50.0);
+}
+
+TEST(VehicleParity, AForceNoCornerMakesIsDetectedAndUnknown) {
+  // 300 N at 3 Hz on the body from outside: no corner's fault and no load.
+  const auto out = run([](RigidBody& b) { b.extra_heave_n = 300; });
+  EXPECT_FALSE(out.symptom_before);
+  EXPECT_TRUE(out.detected);
+  EXPECT_EQ(out.corner, -1) << config::FaultType_Name(out.kind);
+  EXPECT_TRUE(out.unknown);
 }
 
 TEST(VehicleParity, AWeakerSpringIsFoundAtItsCorner) {

@@ -470,7 +470,8 @@ bool is_force_balance_fault(const std::string& type) {
 // of its kind wherever it is.
 bool vehicle_level_detection(config::FaultType detected, const std::string& injected) {
   return (detected == config::ACCEL_CONSISTENCY && is_accelerometer_fault(injected)) ||
-         (detected == config::VEHICLE_PARITY && is_force_balance_fault(injected));
+         ((detected == config::VEHICLE_PARITY || detected == config::UNKNOWN_FAULT) &&
+          is_force_balance_fault(injected));
 }
 
 // A load is no fault: nothing the diagnosis says is explained by it.

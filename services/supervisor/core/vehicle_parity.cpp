@@ -34,7 +34,8 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     : params_(params),
       n_(static_cast<int>(params.model.corners.size())),
       fault_(config::VEHICLE_PARITY, params.detect_confirm_s, params.heal_time_s),
-      isolated_fault_(config::VEHICLE_PARITY, 0.0, params.heal_time_s) {
+      isolated_fault_(config::VEHICLE_PARITY, 0.0, params.heal_time_s),
+      unknown_fault_(config::UNKNOWN_FAULT, 0.0, params.heal_time_s) {
   const auto& m = params_.model;
   const Eigen::Index n = n_;
   const Eigen::Index p = kBody + kPerCorner * n;
@@ -93,6 +94,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   s_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   q_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   lambda_ = std::exp(-params_.decimation_s / params_.memory_s);
+  lambda_energy_ = lambda_;
   pitch_ = roll_ = ComplementaryAngle(3, m.dt_s);
   roll_residual_ = pitch_residual_ = HighPass(params_.angle_highpass_hz, params_.decimation_s);
   roll_pattern_.assign(static_cast<std::size_t>(n * kParityKinds), roll_residual_);
@@ -100,7 +102,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   roll_load_.fill(roll_residual_);
   pitch_load_.fill(roll_residual_);
   jumps_.assign(static_cast<std::size_t>(n), Jump{});
-  settle_fast_alpha_ = 1.0 - std::exp(-params_.decimation_s / 0.5);
+  settle_fast_alpha_ = 1.0 - std::exp(-params_.decimation_s / 1.0);
   settle_slow_alpha_ = 1.0 - std::exp(-params_.decimation_s / params_.memory_s);
   noise_alpha_ = 1.0 - std::exp(-params_.decimation_s / params_.noise_time_constant_s);
 }
@@ -137,9 +139,12 @@ void VehicleParity::start_learning() {
   heave_fast_ = heave_slow_ = 0;
   settling_ = false;
   load_statistic_ = 0;
+  energy_.setZero();
+  energy_ratio_ = 0;
   best_statistic_ = best_magnitude_ = 0;
   best_corner_ = -1;
   symptom_ = candidate_ = false;
+  quiet_ = true;
   candidate_since_s_ = -1;
 }
 
@@ -299,11 +304,15 @@ void VehicleParity::test() {
   // errors grow with excitation, README): its level while nothing is
   // suspected, each sample clipped at three of its deviations (an onset
   // must not teach it), never below the learned level.
-  if (!symptom_) {
+  if (quiet_) {
     const Row4 clipped = e.cwiseAbs2().cwiseMin(9.0 * noise_now_);
     noise_now_ += noise_alpha_ * (clipped - noise_now_);
   }
   noise_ratio_ = std::max(1.0, noise_now_.head<3>().cwiseQuotient(noise_var_.head<3>()).maxCoeff());
+  // The parity residual's own power over the memory against its noise:
+  // what no hypothesis explains is still a symptom (then UNKNOWN_FAULT).
+  energy_ = lambda_energy_ * energy_ + (1.0 - lambda_energy_) * e.head<3>().cwiseAbs2();
+  energy_ratio_ = energy_.cwiseQuotient(noise_now_.head<3>().cwiseMax(noise_var_.head<3>())).maxCoeff();
   const double ratio = noise_ratio_;
   const Row4 w = noise_var_.cwiseInverse();
   const Row4 we = w.cwiseProduct(e);
@@ -346,7 +355,9 @@ void VehicleParity::test() {
       bool admissible = std::abs(magnitude) < maximum[k];
       if (k == static_cast<int>(ParityKind::kDeflectionOffset)) {
         const auto& jump = jumps_[static_cast<std::size_t>(i)];
-        admissible = admissible && t_s_ - jump.at_s <= params_.jump_memory_s && jump.size_m * magnitude > 0;
+        const bool isolated_here = corner_ == i && kind_ == ParityKind::kDeflectionOffset;
+        admissible =
+            admissible && (t_s_ - jump.at_s <= params_.jump_memory_s || isolated_here) && jump.size_m * magnitude > 0;
       }
       if (!admissible) continue;
       const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
@@ -384,9 +395,13 @@ void VehicleParity::test() {
   const double weight = std::abs(load_.weight_n) > 1e-9 ? load_.weight_n : 1e-9;
   load_.x_m = change[4] / weight;
   const double load_score = load_statistic_ - kLoad * penalty;
-  const bool load_significant =
-      load_statistic_ > params_.threshold &&
-      (std::abs(load_.weight_n) > params_.min_load_n || std::abs(load_.mass_change_kg) > params_.min_load_kg);
+  // A load has weight and mass alike: its static force and its inertia
+  // agree in sign and, loosely, in size (the mass is the less sure of the
+  // two over a few seconds).
+  const double weight_as_mass_kg = load_.weight_n / kGravity;
+  const bool load_significant = load_statistic_ > params_.threshold && std::abs(load_.weight_n) > params_.min_load_n &&
+                                load_.mass_change_kg * weight_as_mass_kg > 0 &&
+                                std::abs(load_.mass_change_kg) > params_.load_mass_share * std::abs(weight_as_mass_kg);
 
   best_statistic_ = best;
   best_corner_ = best_h >= 0 ? best_h / kParityKinds : -1;
@@ -404,7 +419,8 @@ void VehicleParity::test() {
   // While a static force still moves, nothing is decided, not even that
   // something is wrong: a load being placed looks like a fault until it
   // has settled.
-  symptom_ = any && !settling_;
+  symptom_ = (any || energy_ratio_ > params_.energy_ratio) && !settling_;
+  quiet_ = !any && energy_ratio_ <= params_.energy_ratio && !settling_;
   candidate_ = best_h >= 0 && !settling_ && best_score - std::max(second_score, load_score) >= params_.isolation_margin;
   if (!candidate_ || best_corner_ != candidate_corner_ || best_kind_ != candidate_kind_) {
     candidate_since_s_ = candidate_ ? t_s_ : -1;
@@ -429,6 +445,10 @@ bool VehicleParity::evaluate(double t_s) {
     changed = true;
   }
   if (corner_ >= 0) changed = isolated_fault_.update(symptom_ || fault_.active(), t_s) || changed;
+  // Detected, and no hypothesis has won for this long: unknown (a fault
+  // none of the patterns is, or two at once).
+  const bool unknown = corner_ < 0 && fault_.active() && t_s - fault_.confirmed_at_s() >= params_.unknown_after_s;
+  changed = unknown_fault_.update(unknown, t_s) || changed;
   return changed;
 }
 
@@ -453,6 +473,10 @@ void VehicleParity::append_entries(std::vector<std::pair<int, diagnosis::FaultEn
   };
   out.emplace_back(corner_, entry(config::VEHICLE_PARITY, fault_));
   if (corner_ >= 0) out.emplace_back(corner_, entry(fault_type(kind_), isolated_fault_));
+  const auto unknown = unknown_fault_.phase();
+  if (unknown != diagnosis::FaultPhase::kNone && unknown != diagnosis::FaultPhase::kHealed) {
+    out.emplace_back(-1, entry(config::UNKNOWN_FAULT, unknown_fault_));
+  }
 }
 
 }  // namespace suspension::supervisor

@@ -92,12 +92,13 @@ struct VehicleParityParams {
   // noise at 0.2 mm), at most jump_memory_s before.
   double jump_threshold_m = 0.0035;
   double jump_memory_s = 20;
-  // The heave residual's 0.5 s mean this far from its memory's mean: a
+  // The heave residual's 1 s mean this far from its memory's mean: a
   // static force still moving, decided once settled.
   double settling_n = 25;
-  // A load is one when it moves the body's weight or mass by this much.
+  // A load is one when it moves the body's weight by this much and its
+  // mass, with the same sign, by at least this share of that weight.
   double min_load_n = 150;
-  double min_load_kg = 30;
+  double load_mass_share = 0.25;
   // The road's grade and cross-slope turn the body in ways no sensor here
   // sees (M g h th, M g h ph): the pitch and roll rows are read above this.
   double angle_highpass_hz = 0.2;
@@ -111,6 +112,10 @@ struct VehicleParityParams {
   double detect_confirm_s = 1.0;      // a symptom must hold this long (a load takes about that to tell)
   double confirm_time_s = 1.0;        // the isolated hypothesis must hold this long
   double heal_time_s = 5;
+  double unknown_after_s = 10;  // detected and not isolated this long: UNKNOWN_FAULT
+  // The residual's power over the memory this many times its noise is a
+  // symptom of its own, whatever explains it.
+  double energy_ratio = 4;
 };
 
 // From the vehicle's configuration (supervisor_core.cpp): its geometry,
@@ -203,6 +208,9 @@ class VehicleParity {
   // The residual's noise now against the learned (>= 1): the statistics
   // are divided by it.
   double noise_ratio() const { return noise_ratio_; }
+  // The residual's power over the memory against its noise now (a row's
+  // largest).
+  double energy_ratio() const { return energy_ratio_; }
   double best_magnitude() const { return best_magnitude_; }
   double statistic(int corner, ParityKind kind) const;
   double magnitude(int corner, ParityKind kind) const;
@@ -285,16 +293,19 @@ class VehicleParity {
   Eigen::VectorXd warp_weights_;
   double warp_ = 0, warp_mean_ = 0, warp_sum_ = 0, warp_sum_sq_ = 0;
   double noise_alpha_ = 0, noise_ratio_ = 1;
+  Eigen::Vector3d energy_ = Eigen::Vector3d::Zero();
+  double energy_ratio_ = 0, lambda_energy_ = 1;
   double learn_from_s_ = 0;  // a load settles before the references are learned again
   int best_corner_ = -1;
   ParityKind best_kind_ = ParityKind::kDeflectionOffset;
   double best_statistic_ = 0, best_magnitude_ = 0;
   bool symptom_ = false, candidate_ = false;
+  bool quiet_ = true;  // the last test saw nothing: the noise level may learn
   int candidate_corner_ = -1;
   ParityKind candidate_kind_ = ParityKind::kDeflectionOffset;
   double candidate_since_s_ = -1;
   // Fault states.
-  diagnosis::FaultState fault_, isolated_fault_;
+  diagnosis::FaultState fault_, isolated_fault_, unknown_fault_;
   int corner_ = -1;
   ParityKind kind_ = ParityKind::kDeflectionOffset;
   double t_s_ = 0;
