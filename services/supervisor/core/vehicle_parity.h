@@ -31,14 +31,20 @@
 // memory each hypothesis' magnitude is fitted, S/Q, and its statistic is
 // T = S^2/Q, on decimated samples so that they are about independent. A
 // fault is the hypothesis whose statistic is over the threshold, whose
-// magnitude is physically relevant, and which explains clearly more than
-// any other. A load is a constant force pattern (three free constants)
-// whose equivalent point lies inside the wheels' footprint; a deflection
-// offset's pattern acts through the anti-roll bar as if outside the track,
-// so the two are told apart statically (a car without bars cannot tell a
-// load on a corner from an offset there). A load re-learns the references.
-// Body-accelerometer faults are the accelerometer check's
-// (accel_consistency.h): while it has a symptom the tests hold.
+// magnitude means something, and which explains clearly more than any
+// other and than a load (the body's own mass, inertias, weight and its
+// pitch moment moving, five parameters; compared by T minus a penalty per
+// parameter). Pitch and roll are read above angle_highpass_hz (the road's
+// grade and cross-slope turn the body unseen), so a static offset shows
+// only in heave and in the deflections' warp: an offset hypothesis needs
+// its corner's raw deflection to have jumped. Nothing is decided while the
+// heave residual's static part still moves (a load being placed), and a
+// load must have weight and mass alike; a load re-learns the references.
+// The residual's own power is a symptom too, and what stays unexplained
+// becomes UNKNOWN_FAULT. The statistics are read against the residual's
+// noise now (never below the learned). Body-accelerometer faults are the
+// accelerometer check's (accel_consistency.h): while it has a symptom the
+// force balance holds. README, Diagnosis, has the measurements behind each.
 // Bounded time, no allocation per sample.
 
 #include "diagnosis/fault_report.h"
