@@ -35,6 +35,20 @@ struct CornerFaultReport {
 
 double severity_value(Severity severity);
 
+// The entry of one fault state (not at rest) at a corner (-1: the
+// vehicle), for the fault topics.
+inline FaultEntry fault_entry(const FaultState& f, int corner_index, double severity) {
+  FaultEntry e;
+  e.type = f.type();
+  e.code = fault_code(corner_index, f.type());
+  e.phase = f.phase();
+  e.severity = severity;
+  e.first_seen_s = f.suspected_at_s();
+  e.confirmed_s = f.active() ? f.confirmed_at_s() : 0.0;
+  e.last_change_s = f.active() ? f.confirmed_at_s() : f.suspected_at_s();
+  return e;
+}
+
 // The report of a set of fault states at one corner: every fault not at
 // rest (none or healed), the corner's own health verdict (fail-safe if a
 // fault asks for it or the corner commands fail-safe, degraded with any
@@ -45,15 +59,7 @@ CornerFaultReport fault_report(const States& states, int corner_index, bool comm
   bool fail_safe = commanding_fail_safe, degraded = false;
   for (const FaultState& f : states) {
     if (f.phase() == FaultPhase::kNone || f.phase() == FaultPhase::kHealed) continue;
-    FaultEntry e;
-    e.type = f.type();
-    e.code = fault_code(corner_index, f.type());
-    e.phase = f.phase();
-    e.severity = severity_value(severity_of(f.type()));
-    e.first_seen_s = f.suspected_at_s();
-    e.confirmed_s = f.active() ? f.confirmed_at_s() : 0.0;
-    e.last_change_s = f.active() ? f.confirmed_at_s() : f.suspected_at_s();
-    report.faults.push_back(e);
+    report.faults.push_back(fault_entry(f, corner_index, severity_value(severity_of(f.type()))));
     if (f.active()) {
       degraded = true;
       if (reaction_of(f.type()) == Reaction::kFailSafe) fail_safe = true;

@@ -1,6 +1,7 @@
 #include "sim/simulation.h"
 
 #include "config/vehicle_config.h"
+#include "supervisor/core/vehicle_parity.h"
 
 #include <chrono>
 #include <algorithm>
@@ -460,10 +461,12 @@ bool is_accelerometer_fault(const std::string& type) {
   return type == "BODY_ACCEL_OFFSET" || type == "BODY_ACCEL_GAIN";
 }
 
-// What the vehicle-level force balance covers (vehicle_parity.h).
+// What the vehicle-level force balance covers (its kinds, vehicle_parity.h).
 bool is_force_balance_fault(const std::string& type) {
-  return type == "DEFLECTION_OFFSET" || type == "DEFLECTION_GAIN" || type == "DAMPING_CHANGE" ||
-         type == "FRICTION_INCREASE" || type == "SPRING_STIFFNESS_CHANGE";
+  for (int k = 0; k < supervisor::kParityKinds; ++k) {
+    if (type == config::FaultType_Name(supervisor::fault_type(static_cast<supervisor::ParityKind>(k)))) return true;
+  }
+  return false;
 }
 
 // A vehicle-level detection before it can say which corner: of any fault

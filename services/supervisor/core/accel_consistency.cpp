@@ -146,20 +146,9 @@ bool AccelConsistencyCheck::evaluate(double t_s, int hint) {
 void AccelConsistencyCheck::append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const {
   const auto phase = fault_.phase();
   if (phase == diagnosis::FaultPhase::kNone || phase == diagnosis::FaultPhase::kHealed) return;
-  auto entry = [&](config::FaultType type, const diagnosis::FaultState& state) {
-    diagnosis::FaultEntry e;
-    e.type = type;
-    e.code = diagnosis::fault_code(corner_, type);
-    e.phase = state.phase();
-    e.severity = 1.0;
-    e.first_seen_s = state.suspected_at_s();
-    e.confirmed_s = state.active() ? state.confirmed_at_s() : 0.0;
-    e.last_change_s = state.active() ? state.confirmed_at_s() : e.first_seen_s;
-    return e;
-  };
-  out.emplace_back(corner_, entry(config::ACCEL_CONSISTENCY, fault_));
+  out.emplace_back(corner_, diagnosis::fault_entry(fault_, corner_, 1.0));
   if (isolated()) {
-    out.emplace_back(corner_, entry(kind_, isolated_fault_));
+    out.emplace_back(corner_, diagnosis::fault_entry(isolated_fault_, corner_, 1.0));
   }
 }
 

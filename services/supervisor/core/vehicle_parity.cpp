@@ -67,9 +67,9 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     estimation::spring_and_bar_forces(m, unit, force);
     offset_pattern_.col(i) = levers_ * force;
   }
+  params_.valves.resize(static_cast<std::size_t>(n));  // a corner not given one has the default valve
   for (Eigen::Index i = 0; i < n; ++i) {
-    const auto& v = i < static_cast<Eigen::Index>(params_.valves.size()) ? params_.valves[static_cast<std::size_t>(i)]
-                                                                         : VehicleParityParams::Valve{};
+    const auto& v = params_.valves[static_cast<std::size_t>(i)];
     valve_delay_.emplace_back(v.dead_time_s, m.dt_s, v.initial_nspm);
     valve_lag_.emplace_back(v.time_constant_s, m.dt_s, v.initial_nspm);
     // Ddot comes from the state-variable filter, which delays it by its
@@ -80,13 +80,10 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     fast_deflection_.emplace_back(m.derivative_cutoff_hz, m.dt_s);
     fast_accel_.emplace_back(m.derivative_cutoff_hz, m.dt_s);
   }
-  if (params_.valves.size() < static_cast<std::size_t>(n)) params_.valves.resize(static_cast<std::size_t>(n));
   filters_.assign(static_cast<std::size_t>(kColumnsPerCorner * n + 2),
                   estimation::StateVariableFilter(m.filter_cutoff_hz, m.dt_s));
   d_ = damper_ = sign_ = accel_ = spring_force_ = Eigen::VectorXd::Zero(n);
   phi_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, p);
-  normal_ = Eigen::MatrixXd::Zero(p, p);
-  rhs_ = Eigen::VectorXd::Zero(p);
   rhs_rows_ = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(p, 3);
   normal_rows_.assign(3, Eigen::MatrixXd::Zero(p, p));
   theta_ = Eigen::VectorXd::Zero(p);
@@ -94,36 +91,20 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   s_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   q_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   lambda_ = std::exp(-params_.decimation_s / params_.memory_s);
-  lambda_energy_ = lambda_;
   pitch_ = roll_ = ComplementaryAngle(3, m.dt_s);
-  roll_residual_ = pitch_residual_ = HighPass(params_.angle_highpass_hz, params_.decimation_s);
-  roll_pattern_.assign(static_cast<std::size_t>(n * kParityKinds), roll_residual_);
-  pitch_pattern_ = roll_pattern_;
-  roll_load_.fill(roll_residual_);
-  pitch_load_.fill(roll_residual_);
+  roll_pattern_.resize(static_cast<std::size_t>(n * kParityKinds));
+  pitch_pattern_.resize(static_cast<std::size_t>(n * kParityKinds));
   jumps_.assign(static_cast<std::size_t>(n), Jump{});
   settle_fast_alpha_ = 1.0 - std::exp(-params_.decimation_s / 1.0);
   settle_slow_alpha_ = 1.0 - std::exp(-params_.decimation_s / params_.memory_s);
   noise_alpha_ = 1.0 - std::exp(-params_.decimation_s / params_.noise_time_constant_s);
-}
-
-double VehicleParity::statistic(int corner, ParityKind kind) const {
-  const auto h = static_cast<std::size_t>(hypothesis(corner, kind));
-  return q_[h] > 0 ? s_[h] * s_[h] / q_[h] / noise_ratio_ : 0.0;
-}
-
-double VehicleParity::magnitude(int corner, ParityKind kind) const {
-  const auto h = static_cast<std::size_t>(hypothesis(corner, kind));
-  return q_[h] > 0 ? s_[h] / q_[h] : 0.0;
+  start_learning();
 }
 
 void VehicleParity::start_learning() {
-  normal_.setZero();
-  rhs_.setZero();
   rhs_rows_.setZero();
   for (auto& a : normal_rows_) a.setZero();
   yy_.setZero();
-  learned_s_ = 0;
   learned_count_ = 0;
   learned_ = false;
   std::fill(s_.begin(), s_.end(), 0.0);
@@ -138,19 +119,15 @@ void VehicleParity::start_learning() {
   pitch_load_.fill(roll_residual_);
   heave_fast_ = heave_slow_ = 0;
   settling_ = false;
-  load_statistic_ = 0;
   energy_.setZero();
-  energy_ratio_ = 0;
-  best_statistic_ = best_magnitude_ = 0;
-  best_corner_ = -1;
   symptom_ = candidate_ = false;
   quiet_ = true;
   candidate_since_s_ = -1;
 }
 
-void VehicleParity::rows(Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, Eigen::Vector3d& y) const {
+void VehicleParity::rows(const Eigen::Vector3d& modal, Eigen::Matrix<double, 3, Eigen::Dynamic>& phi,
+                         Eigen::Vector3d& y) const {
   const double h = params_.model.cog_height_m;
-  const Eigen::Vector3d modal = accel_fit_ * accel_;
   // Known side: the springs and bars, and the manoeuvre moments (moved
   // over from the body's side of pitch and roll).
   const double mh = params_.nominal_body_mass_kg * h;
@@ -181,16 +158,16 @@ void VehicleParity::learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, c
   warp_sum_ += warp_;
   warp_sum_sq_ += warp_ * warp_;
   ++learned_count_;
-  learned_s_ += params_.model.dt_s;
-  if (learned_s_ < params_.learn_period_s) return;
-  normal_.setZero();
-  rhs_.setZero();
+  if (static_cast<double>(learned_count_) * params_.model.dt_s < params_.learn_period_s) return;
+  // Once, at the end of the learning period (this allocates, no sample does).
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(theta_.size(), theta_.size());
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(theta_.size());
   for (int r = 0; r < 3; ++r) {
-    normal_ += row_weight_[r] * normal_rows_[static_cast<std::size_t>(r)];
-    rhs_ += row_weight_[r] * rhs_rows_.col(r);
+    normal += row_weight_[r] * normal_rows_[static_cast<std::size_t>(r)];
+    rhs += row_weight_[r] * rhs_rows_.col(r);
   }
-  const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal_);
-  const Eigen::VectorXd theta = ldlt.solve(rhs_);
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
+  const Eigen::VectorXd theta = ldlt.solve(rhs);
   if (ldlt.info() != Eigen::Success || !theta.allFinite() || theta[0] <= 0 || theta[1] <= 0 || theta[2] <= 0) {
     start_learning();  // not identifiable from this stretch: learn on
     return;
@@ -262,24 +239,25 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   ay_ = filters_[m + 1].value();
   estimation::spring_and_bar_forces(params_.model, d_, spring_force_);
   warp_ = warp_weights_.dot(d_);
-  {
-    // The body's angles for the gravity terms: relative to the wheels
-    // (D = zW - zB) and from the angular accelerations.
-    const Eigen::Vector3d modal = accel_fit_ * accel_;
-    const Eigen::Vector3d relative = -(accel_fit_ * d_);
-    pitch_rad_ = pitch_.step(modal[1], relative[1]);
-    roll_rad_ = roll_.step(modal[2], relative[2]);
-  }
-  rows(phi_, y_);
+  // The body's angles for the gravity terms: relative to the wheels
+  // (D = zW - zB) and from the angular accelerations.
+  const Eigen::Vector3d modal = accel_fit_ * accel_;
+  const Eigen::Vector3d relative = -(accel_fit_ * d_);
+  pitch_rad_ = pitch_.step(modal[1], relative[1]);
+  roll_rad_ = roll_.step(modal[2], relative[2]);
+  // The equations themselves only where they are used: every sample while
+  // learning, every decimation_s after.
   const bool moving = !std::isfinite(speed_mps) || speed_mps >= params_.model.min_speed_mps;
   if (!learned_) {
-    residual_.setZero();
-    if (!hold && moving && t_s >= learn_from_s_) learn(phi_, y_);
+    if (hold || !moving || t_s < learn_from_s_) return;
+    rows(modal, phi_, y_);
+    learn(phi_, y_);
     return;
   }
-  residual_ = y_ - phi_ * theta_;
   if (hold || !moving || t_s < next_test_s_) return;
   next_test_s_ = t_s + params_.decimation_s;
+  rows(modal, phi_, y_);
+  residual_ = y_ - phi_ * theta_;
   test();
 }
 
@@ -308,15 +286,14 @@ void VehicleParity::test() {
     const Row4 clipped = e.cwiseAbs2().cwiseMin(9.0 * noise_now_);
     noise_now_ += noise_alpha_ * (clipped - noise_now_);
   }
-  noise_ratio_ = std::max(1.0, noise_now_.head<3>().cwiseQuotient(noise_var_.head<3>()).maxCoeff());
+  const double ratio = std::max(1.0, noise_now_.head<3>().cwiseQuotient(noise_var_.head<3>()).maxCoeff());
   // The parity residual's own power over the memory against its noise:
   // what no hypothesis explains is still a symptom (then UNKNOWN_FAULT).
-  energy_ = lambda_energy_ * energy_ + (1.0 - lambda_energy_) * e.head<3>().cwiseAbs2();
-  energy_ratio_ = energy_.cwiseQuotient(noise_now_.head<3>().cwiseMax(noise_var_.head<3>())).maxCoeff();
-  const double ratio = noise_ratio_;
+  energy_ = lambda_ * energy_ + (1.0 - lambda_) * e.head<3>().cwiseAbs2();
+  const double energy_ratio = energy_.cwiseQuotient(noise_now_.head<3>().cwiseMax(noise_var_.head<3>())).maxCoeff();
   const Row4 w = noise_var_.cwiseInverse();
   const Row4 we = w.cwiseProduct(e);
-  double best = 0, best_score = -1e300, second_score = -1e300;
+  double best_score = -1e300, second_score = -1e300;
   int best_h = -1;
   bool any = false;
   const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,
@@ -366,7 +343,6 @@ void VehicleParity::test() {
       if (significant && score > best_score) {
         second_score = std::max(second_score, best_score);
         best_score = score;
-        best = t;
         best_h = static_cast<int>(h);
       } else {
         second_score = std::max(second_score, score);
@@ -387,26 +363,19 @@ void VehicleParity::test() {
   load_q_ = lambda_ * load_q_ + body.transpose() * w.asDiagonal() * body;
   const Eigen::LDLT<Eigen::Matrix<double, kLoad, kLoad>> ldlt(load_q_);
   const Eigen::Matrix<double, kLoad, 1> change = ldlt.solve(load_s_);
-  load_statistic_ = ldlt.info() == Eigen::Success && change.allFinite() ? load_s_.dot(change) / ratio : 0.0;
-  // Its constant part as one weight at one point along the car: the
-  // residual it leaves, [w, -x w] (the constant columns are -1).
-  load_.weight_n = change[3] * -1.0;
-  load_.mass_change_kg = change[0];
-  const double weight = std::abs(load_.weight_n) > 1e-9 ? load_.weight_n : 1e-9;
-  load_.x_m = change[4] / weight;
-  const double load_score = load_statistic_ - kLoad * penalty;
-  // A load has weight and mass alike: its static force and its inertia
-  // agree in sign and, loosely, in size (the mass is the less sure of the
-  // two over a few seconds).
-  const double weight_as_mass_kg = load_.weight_n / kGravity;
-  const bool load_significant = load_statistic_ > params_.threshold && std::abs(load_.weight_n) > params_.min_load_n &&
-                                load_.mass_change_kg * weight_as_mass_kg > 0 &&
-                                std::abs(load_.mass_change_kg) > params_.load_mass_share * std::abs(weight_as_mass_kg);
-
-  best_statistic_ = best;
-  best_corner_ = best_h >= 0 ? best_h / kParityKinds : -1;
-  best_kind_ = best_h >= 0 ? static_cast<ParityKind>(best_h % kParityKinds) : ParityKind::kDeflectionOffset;
-  best_magnitude_ = best_h >= 0 ? s_[static_cast<std::size_t>(best_h)] / q_[static_cast<std::size_t>(best_h)] : 0.0;
+  const double load_statistic = ldlt.info() == Eigen::Success && change.allFinite() ? load_s_.dot(change) / ratio : 0.0;
+  const double load_score = load_statistic - kLoad * penalty;
+  // A load has weight and mass alike: its static force (the residual it
+  // leaves in heave; the constant column is -1) and its inertia agree in
+  // sign and, loosely, in size (the mass is the less sure of the two over
+  // a few seconds).
+  const double weight_n = -change[3], mass_change_kg = change[0];
+  const double weight_as_mass_kg = weight_n / kGravity;
+  const bool load_significant = load_statistic > params_.threshold && std::abs(weight_n) > params_.min_load_n &&
+                                mass_change_kg * weight_as_mass_kg > 0 &&
+                                std::abs(mass_change_kg) > params_.load_mass_share * std::abs(weight_as_mass_kg);
+  const int best_corner = best_h >= 0 ? best_h / kParityKinds : -1;
+  const auto best_kind = best_h >= 0 ? static_cast<ParityKind>(best_h % kParityKinds) : ParityKind::kDeflectionOffset;
   if (load_significant && !settling_ && load_score - std::max(best_score, second_score) >= params_.isolation_margin) {
     // A load (placed, moved or taken off) explains it better than any
     // fault: the fault-free state changed. Learn it again once it has
@@ -419,13 +388,13 @@ void VehicleParity::test() {
   // While a static force still moves, nothing is decided, not even that
   // something is wrong: a load being placed looks like a fault until it
   // has settled.
-  symptom_ = (any || energy_ratio_ > params_.energy_ratio) && !settling_;
-  quiet_ = !any && energy_ratio_ <= params_.energy_ratio && !settling_;
+  symptom_ = (any || energy_ratio > params_.energy_ratio) && !settling_;
+  quiet_ = !any && energy_ratio <= params_.energy_ratio && !settling_;
   candidate_ = best_h >= 0 && !settling_ && best_score - std::max(second_score, load_score) >= params_.isolation_margin;
-  if (!candidate_ || best_corner_ != candidate_corner_ || best_kind_ != candidate_kind_) {
+  if (!candidate_ || best_corner != candidate_corner_ || best_kind != candidate_kind_) {
     candidate_since_s_ = candidate_ ? t_s_ : -1;
-    candidate_corner_ = candidate_ ? best_corner_ : -1;
-    candidate_kind_ = best_kind_;
+    candidate_corner_ = candidate_ ? best_corner : -1;
+    candidate_kind_ = best_kind;
   }
 }
 
@@ -460,22 +429,15 @@ int VehicleParity::faulty_sensor_corner() const {
 void VehicleParity::append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const {
   const auto phase = fault_.phase();
   if (phase == diagnosis::FaultPhase::kNone || phase == diagnosis::FaultPhase::kHealed) return;
-  auto entry = [&](config::FaultType type, const diagnosis::FaultState& state) {
-    diagnosis::FaultEntry e;
-    e.type = type;
-    e.code = diagnosis::fault_code(corner_, type);
-    e.phase = state.phase();
-    e.severity = 1.0;
-    e.first_seen_s = state.suspected_at_s();
-    e.confirmed_s = state.active() ? state.confirmed_at_s() : 0.0;
-    e.last_change_s = state.active() ? state.confirmed_at_s() : e.first_seen_s;
-    return e;
+  // Severities as a corner gives them for the same types.
+  auto entry = [&](const diagnosis::FaultState& state, int corner) {
+    return diagnosis::fault_entry(state, corner, diagnosis::severity_value(diagnosis::severity_of(state.type())));
   };
-  out.emplace_back(corner_, entry(config::VEHICLE_PARITY, fault_));
-  if (corner_ >= 0) out.emplace_back(corner_, entry(fault_type(kind_), isolated_fault_));
+  out.emplace_back(corner_, entry(fault_, corner_));
+  if (corner_ >= 0) out.emplace_back(corner_, entry(isolated_fault_, corner_));
   const auto unknown = unknown_fault_.phase();
   if (unknown != diagnosis::FaultPhase::kNone && unknown != diagnosis::FaultPhase::kHealed) {
-    out.emplace_back(-1, entry(config::UNKNOWN_FAULT, unknown_fault_));
+    out.emplace_back(-1, entry(unknown_fault_, -1));
   }
 }
 

@@ -136,12 +136,6 @@ config::FaultType fault_type(ParityKind kind);
 
 // Where a constant force pattern [F, M_pitch, M_roll] would act as one
 // weight: F = w, M_pitch = -x w, M_roll = y w.
-// The load hypothesis' estimate: its weight (N), where along the car it
-// acts, and the mass it added.
-struct LoadChange {
-  double weight_n = 0, x_m = 0;
-  double mass_change_kg = 0;
-};
 
 // The body's angle against gravity, for the gravity terms M g h th and
 // M g h ph: the angle relative to the wheels (from D) is right on average,
@@ -203,27 +197,10 @@ class VehicleParity {
   bool enabled() const { return params_.enabled; }
   bool learned() const { return learned_; }
   std::uint32_t relearns() const { return relearns_; }
-  // Residual of the last sample: heave (N), pitch and roll (N m).
+  // Residual at the last test: heave (N), pitch and roll (N m).
   const Eigen::Vector3d& residual() const { return residual_; }
   // The body and damper parameters identified for the fault-free state.
   const Eigen::VectorXd& reference() const { return theta_; }
-  // The strongest hypothesis now: corner, kind, statistic and magnitude.
-  int best_corner() const { return best_corner_; }
-  ParityKind best_kind() const { return best_kind_; }
-  double best_statistic() const { return best_statistic_; }
-  // The residual's noise now against the learned (>= 1): the statistics
-  // are divided by it.
-  double noise_ratio() const { return noise_ratio_; }
-  // The residual's power over the memory against its noise now (a row's
-  // largest).
-  double energy_ratio() const { return energy_ratio_; }
-  double best_magnitude() const { return best_magnitude_; }
-  double statistic(int corner, ParityKind kind) const;
-  double magnitude(int corner, ParityKind kind) const;
-  // The load hypothesis (the body's six parameters moved): statistic, and
-  // its weight (N), point and mass change.
-  double load_statistic() const { return load_statistic_; }
-  const LoadChange& load() const { return load_; }
 
   const diagnosis::FaultState& fault() const { return fault_; }
   // After isolation: the corner and what, else -1 / FAULT_NONE.
@@ -239,7 +216,8 @@ class VehicleParity {
   static constexpr int kLoad = 5;            // M, Iyy, Ixx, F0, M0_pitch
   using Row4 = Eigen::Matrix<double, 4, 1>;  // heave, pitch, roll (high-passed), warp
   int hypothesis(int corner, ParityKind kind) const { return corner * kParityKinds + static_cast<int>(kind); }
-  void rows(Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, Eigen::Vector3d& y) const;
+  void rows(const Eigen::Vector3d& modal_accel, Eigen::Matrix<double, 3, Eigen::Dynamic>& phi,
+            Eigen::Vector3d& y) const;
   void learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, const Eigen::Vector3d& y);
   void test();
   void start_learning();
@@ -259,15 +237,12 @@ class VehicleParity {
   ComplementaryAngle pitch_, roll_;
   double pitch_rad_ = 0, roll_rad_ = 0;
   double ax_ = 0, ay_ = 0;
-  // Learning: normal equations over the three weighted rows.
-  Eigen::MatrixXd normal_;
-  Eigen::VectorXd rhs_;
+  // Learning: normal equations of each row, weighed together at the end.
   Eigen::Vector3d row_weight_ = Eigen::Vector3d::Ones(), yy_ = Eigen::Vector3d::Zero();
   Eigen::Matrix<double, Eigen::Dynamic, 3> rhs_rows_;
   std::vector<Eigen::MatrixXd> normal_rows_;
   Eigen::VectorXd theta_;
   Row4 noise_var_ = Row4::Ones();
-  double learned_s_ = 0;
   long learned_count_ = 0;
   bool learned_ = false;
   std::uint32_t relearns_ = 0;
@@ -279,8 +254,6 @@ class VehicleParity {
   std::vector<double> s_, q_;  // per hypothesis
   Eigen::Matrix<double, kLoad, 1> load_s_ = Eigen::Matrix<double, kLoad, 1>::Zero();
   Eigen::Matrix<double, kLoad, kLoad> load_q_ = Eigen::Matrix<double, kLoad, kLoad>::Zero();
-  double load_statistic_ = 0;
-  LoadChange load_;
   Row4 noise_now_ = Row4::Zero();
   // The roll row's slow part removed, for the residual, each hypothesis and
   // the load's columns; the deflections' warp (the combination no rigid
@@ -298,13 +271,9 @@ class VehicleParity {
   bool settling_ = false;
   Eigen::VectorXd warp_weights_;
   double warp_ = 0, warp_mean_ = 0, warp_sum_ = 0, warp_sum_sq_ = 0;
-  double noise_alpha_ = 0, noise_ratio_ = 1;
+  double noise_alpha_ = 0;
   Eigen::Vector3d energy_ = Eigen::Vector3d::Zero();
-  double energy_ratio_ = 0, lambda_energy_ = 1;
   double learn_from_s_ = 0;  // a load settles before the references are learned again
-  int best_corner_ = -1;
-  ParityKind best_kind_ = ParityKind::kDeflectionOffset;
-  double best_statistic_ = 0, best_magnitude_ = 0;
   bool symptom_ = false, candidate_ = false;
   bool quiet_ = true;  // the last test saw nothing: the noise level may learn
   int candidate_corner_ = -1;
