@@ -70,6 +70,8 @@ CornerController::CornerController(const CornerControllerParams& params)
     : params_(params),
       observer_(params.observer),
       damper_(params.damper, params.config.passive_damping_nspm()),
+      predictive_({params.config.realisation_horizon_s(), params.config.realisation_rate_weight_m2ps2(),
+                   params.valve_time_constant_s, params.valve_dead_time_s, params.dt_s}),
       spring_(params.spring),
       command_filter_(params.config.command_filter_time_constant_s(), params.dt_s,
                       params.config.passive_damping_nspm()),
@@ -149,10 +151,9 @@ void CornerController::adapt(const ControlInputs& in, double t_s) {
   }
 }
 
-double CornerController::feedback_force() const {
+double CornerController::feedback_force(const ObservedStates& s) const {
   using K = config::ControllerConfig;
   const auto& c = params_.config;
-  const auto& s = states_;
   const double sky = -c.skyhook_damping_nspm() * s.body_velocity_mps;
   const double ground = c.groundhook_damping_nspm() * s.wheel_velocity_mps;
   switch (c.kind()) {
@@ -214,7 +215,7 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
   // A PASSIVE corner holds its setting (diagnosis, tests, the passive
   // reference): only the supervisor's floor and fail-safe reach it.
   const double supervisor_force_n = params_.config.kind() == config::ControllerConfig::PASSIVE ? 0.0 : in.supervisor_force_n;
-  out.desired_force_n = feedback_force() + supervisor_force_n;
+  out.desired_force_n = feedback_force(states_) + supervisor_force_n;
   const double extra = out.desired_force_n - base * ddot;  // dFu
   if (params_.active_fitted) {
     out.active_force_n = clip_active_force(extra, params_.active_force_limit_n);
@@ -238,6 +239,15 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
     out.damping_nspm =
         damper_.damping(on ? params_.damper.damping_max_nspm : params_.damper.damping_min_nspm, out.fade);
     if (supervisor_force_n != 0) out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
+  } else if (predictive_.enabled() && params_.config.kind() != config::ControllerConfig::PASSIVE) {
+    // Over the valve's horizon, from the states now (the horizon is the
+    // prediction), in realised damping: the valve's nominal output times
+    // the fade it is compensated for.
+    const double fade = out.fade > 0 ? out.fade : 1.0;
+    const double wanted = predictive_.damping(
+        observer_.params(), now, fade * fade_.predicted_damping_nspm(), fade * damper_.last_damping_nspm(),
+        [&](const ObservedStates& s) { return feedback_force(s) + supervisor_force_n; });
+    out.damping_nspm = damper_.damping(wanted, out.fade);
   } else {
     out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
   }

@@ -26,10 +26,13 @@
 //   damper and spring:  the deflection part of -K x to the spring (5.3),
 //                       the rest to the damper (5.4);
 //   spring only:        dFu through (5.3);
-//   damper only:        F_des through (5.4).
+//   damper only:        F_des through (5.4) over the valve's horizon
+//                       (predictive_realisation.h; at one instant when
+//                       realisation_horizon_s is 0, and for on-off skyhook).
 // Bounded time, no allocation per sample (redesign included).
 
 #include "control/fade_estimator.h"
+#include "control/predictive_realisation.h"
 #include "control/quarter_car_design.h"
 #include "control/realisation.h"
 #include "control/suspension_observer.h"
@@ -105,7 +108,9 @@ class CornerController {
   void set_base_damping(double damping_nspm);
 
  private:
-  double feedback_force() const;
+  // The feedback law's desired force on states `s` (those predicted over
+  // the lag, or each state of the predictive realisation's horizon).
+  double feedback_force(const ObservedStates& s) const;
   void adapt(const ControlInputs& inputs, double t_s);
   bool redesign(double body_mass_kg, double damping_nspm, double t_s);
 
@@ -116,6 +121,7 @@ class CornerController {
   Eigen::Matrix<double, 1, 4> previous_gain_ = Eigen::Matrix<double, 1, 4>::Zero();
   Eigen::Matrix<double, 1, 4> current_gain_ = Eigen::Matrix<double, 1, 4>::Zero();
   SemiActiveRealisation damper_;
+  PredictiveRealisation predictive_;
   SpringRealisation spring_;
   dynamics::FirstOrderLag command_filter_;
   FadeEstimator fade_;

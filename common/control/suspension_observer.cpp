@@ -70,31 +70,30 @@ ObservedStates SuspensionObserver::states() const {
 
 namespace suspension::control {
 
+ObservedStates advance(const ObserverParams& p, const ObservedStates& s, double rest_force_n, double damping_nspm,
+                       double h_s) {
+  ObservedStates next = s;
+  const double force = rest_force_n + damping_nspm * s.deflection_velocity_mps;
+  const double ab = (p.spring_npm * s.deflection_m + force) / p.body_mass_kg;
+  const double aw = (-p.tyre_npm * s.tyre_deflection_m - p.spring_npm * s.deflection_m - force) / p.wheel_mass_kg;
+  next.body_velocity_mps += h_s * ab;  // semi-implicit Euler: velocities first
+  next.wheel_velocity_mps += h_s * aw;
+  next.deflection_velocity_mps = next.wheel_velocity_mps - next.body_velocity_mps;
+  next.deflection_m += h_s * next.deflection_velocity_mps;
+  next.tyre_deflection_m += h_s * next.wheel_velocity_mps;
+  next.suspension_force_n = rest_force_n + damping_nspm * next.deflection_velocity_mps;
+  return next;
+}
+
 ObservedStates SuspensionObserver::predicted_states(double horizon_s, double damping_nspm) const {
   ObservedStates s = states();
   if (horizon_s <= 0) return s;
-  const auto& p = params_;
-  const int steps = std::max(1, static_cast<int>(std::lround(horizon_s / p.dt_s)));
+  const int steps = std::max(1, static_cast<int>(std::lround(horizon_s / params_.dt_s)));
   const double h = horizon_s / steps;
   // The part of F that is not this damper's viscous force (friction, the
   // rest of the body, an active force) is held.
   const double rest_n = s.suspension_force_n - damping_nspm * s.deflection_velocity_mps;
-  double d = s.deflection_m, tyre = s.tyre_deflection_m, vb = s.body_velocity_mps, vw = s.wheel_velocity_mps;
-  for (int k = 0; k < steps; ++k) {
-    const double force = rest_n + damping_nspm * (vw - vb);
-    const double ab = (p.spring_npm * d + force) / p.body_mass_kg;
-    const double aw = (-p.tyre_npm * tyre - p.spring_npm * d - force) / p.wheel_mass_kg;
-    vb += h * ab;  // semi-implicit Euler: velocities first
-    vw += h * aw;
-    d += h * (vw - vb);
-    tyre += h * vw;
-  }
-  s.deflection_m = d;
-  s.tyre_deflection_m = tyre;
-  s.body_velocity_mps = vb;
-  s.wheel_velocity_mps = vw;
-  s.deflection_velocity_mps = vw - vb;
-  s.suspension_force_n = rest_n + damping_nspm * s.deflection_velocity_mps;
+  for (int k = 0; k < steps; ++k) s = advance(params_, s, rest_n, damping_nspm, h);
   return s;
 }
 

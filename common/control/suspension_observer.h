@@ -41,6 +41,13 @@ struct ObservedStates {
   double suspension_force_n = 0;       // F
 };
 
+// The quarter car of the observer one step h_s ahead (semi-implicit Euler),
+// with the force between body and wheel rest_force_n + damping_nspm Ddot
+// and the road velocity taken as zero: the prediction of the states over
+// the actuator's lag.
+ObservedStates advance(const ObserverParams& params, const ObservedStates& states, double rest_force_n,
+                       double damping_nspm, double h_s);
+
 class SuspensionObserver {
  public:
   using State = Eigen::Matrix<double, 5, 1>;
@@ -61,6 +68,7 @@ class SuspensionObserver {
   // realises meanwhile) on top of the rest of the observed force; the road
   // velocity ahead is unknown and taken as zero. No allocation.
   ObservedStates predicted_states(double horizon_s, double damping_nspm) const;
+  const ObserverParams& params() const { return params_; }
   const State& state() const { return z_; }
   // The LQ design state [zB - zW, zB', zW - r, zW'].
   Eigen::Matrix<double, 4, 1> design_state() const { return z_.head<4>(); }

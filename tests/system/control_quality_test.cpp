@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -88,6 +89,32 @@ TEST_F(ControlQuality, SemiActiveLqBeatsThePassiveCurveWithinItsLimits) {
     EXPECT_LE(c.control().damping_command_max_nspm(), 5000.0);
     EXPECT_EQ(c.control().lq_gain_size(), 4);
   }
+}
+
+double worst(const report::RunReport& r, double (report::CornerControl::*field)() const) {
+  double w = 0;
+  for (const auto& c : r.corners()) w = std::max(w, (c.control().*field)());
+  return w;
+}
+
+TEST_F(ControlQuality, PredictiveRealisationSmoothsTheCommandAndLosesNoComfort) {
+  // (5.4) at one instant divides by Ddot's noise at its zero crossings;
+  // over the valve's 10 ms horizon with the rate weight the command
+  // reverses a third as often (measured 56 against 190 a second) with
+  // half its variance above the valve's bandwidth (0.31 against 0.60).
+  const auto instant = against_passive(sedan({"controller.kind=LQ", "controller.realisation_horizon_s=0"}));
+  const auto horizon = against_passive(sedan({"controller.kind=LQ", "controller.realisation_horizon_s=0.01"}));
+  const auto rate = &report::CornerControl::damping_reversal_rate_hz;
+  const auto above = &report::CornerControl::command_power_above_bandwidth;
+  std::printf(
+      "LQ, (5.4) at one instant: %.0f reversals/s, %.2f above the bandwidth, %+.1f %%; over 10 ms: %.0f/s, "
+      "%.2f, %+.1f %%\n",
+      worst(instant, rate), worst(instant, above), 100 * instant.comfort_improvement_at_equal_safety(),
+      worst(horizon, rate), worst(horizon, above), 100 * horizon.comfort_improvement_at_equal_safety());
+  EXPECT_LT(worst(horizon, rate), 0.5 * worst(instant, rate));
+  EXPECT_LT(worst(horizon, above), 0.7 * worst(instant, above));
+  EXPECT_GE(horizon.comfort_improvement_at_equal_safety(), instant.comfort_improvement_at_equal_safety());
+  EXPECT_EQ(total_violations(horizon), 0.0);
 }
 
 TEST_F(ControlQuality, ComfortGainFallsWithTheSumTimeConstant) {

@@ -1,14 +1,17 @@
 // The control library: the Riccati solver against cases with known
 // solutions, the design model and its LQ, the observer on a quarter car,
 // the realisations (5.3)/(5.4) with their guards and the passivity limit,
+// the predictive realisation over the valve's lag,
 // and the adaptation level's bumpless redesign.
 
 #include "control/corner_controller.h"
 #include "control/matrix_exponential.h"
+#include "control/predictive_realisation.h"
 #include "control/quarter_car_design.h"
 #include "control/realisation.h"
 #include "control/riccati.h"
 #include "control/suspension_observer.h"
+#include "dynamics/lag.h"
 #include "estimation/state_variable_filter.h"
 
 #include <gtest/gtest.h>
@@ -182,6 +185,62 @@ TEST(SemiActiveRealisation, RealisesClipsHoldsAndStaysPassive) {
   EXPECT_DOUBLE_EQ(r.damping_for_force(300.0, 0.2), 1500.0);
   EXPECT_DOUBLE_EQ(r.damping_for_force(-50.0, 0.001), 1500.0);     // guard: last value held
   EXPECT_DOUBLE_EQ(r.damping_for_force(100.0, 0.1, 0.5), 2000.0);  // fade 0.5: command twice
+}
+
+// A quarter car in motion: the wheel rising into the body.
+ObservedStates moving_corner() {
+  ObservedStates s;
+  s.deflection_m = 0.01;
+  s.body_velocity_mps = 0.05;
+  s.wheel_velocity_mps = 0.35;
+  s.deflection_velocity_mps = 0.30;
+  s.tyre_deflection_m = -0.002;
+  s.suspension_force_n = 1500 * 0.30;  // a 1500 N s/m damper, nothing else
+  return s;
+}
+
+TEST(PredictiveRealisation, AskedForTheDampingItRealisesItHoldsIt) {
+  const PredictiveRealisation r({0.01, 0.5, 0.008, 0.002, 0.001});
+  ASSERT_TRUE(r.enabled());
+  const auto law = [](const ObservedStates& s) { return 1500 * s.deflection_velocity_mps; };
+  EXPECT_NEAR(r.damping(ObserverParams{}, moving_corner(), 1500, 1500, law), 1500, 1e-9);
+}
+
+TEST(PredictiveRealisation, LeadsTheValvesLagAndTheRateWeightHoldsItBack) {
+  // The valve realises 500 N s/m and was last asked for 500; the law now
+  // wants 3000. Without a rate weight the command overshoots 3000 so that
+  // the lagging valve's damping over the horizon averages to it, and the
+  // valve, driven by it, passes 3000 within the horizon.
+  const ObservedStates now = moving_corner();
+  const auto law = [](const ObservedStates& s) { return 3000 * s.deflection_velocity_mps; };
+  const double free =
+      PredictiveRealisation({0.01, 0.0, 0.008, 0.002, 0.001}).damping(ObserverParams{}, now, 500, 500, law);
+  EXPECT_GT(free, 3000);
+  dynamics::DeadTime dead(0.002, 0.001, 500);
+  dynamics::FirstOrderLag lag(0.008, 0.001, 500);
+  for (int j = 0; j < 10; ++j) lag.step(dead.step(free));
+  EXPECT_GT(lag.value(), 3000);
+  // The rate weight prices moving the valve: the heavier, the closer to
+  // the last command.
+  const double light =
+      PredictiveRealisation({0.01, 0.5, 0.008, 0.002, 0.001}).damping(ObserverParams{}, now, 500, 500, law);
+  const double heavy =
+      PredictiveRealisation({0.01, 50, 0.008, 0.002, 0.001}).damping(ObserverParams{}, now, 500, 500, law);
+  EXPECT_LT(light, free);
+  EXPECT_GT(light, 500);
+  EXPECT_LT(heavy - 500, 0.1 * (light - 500));
+}
+
+TEST(PredictiveRealisation, HoldsTheLastCommandWhileNothingMovesAndIsOffWithinTheDeadTime) {
+  const auto law = [](const ObservedStates&) { return 100.0; };
+  // Nothing moves: no velocity to divide by, the last command stands.
+  EXPECT_DOUBLE_EQ(PredictiveRealisation({0.01, 0.0, 0.008, 0.002, 0.001}).damping(ObserverParams{}, {}, 800, 900, law),
+                   900);
+  EXPECT_DOUBLE_EQ(PredictiveRealisation({0.01, 0.5, 0.008, 0.002, 0.001}).damping(ObserverParams{}, {}, 800, 900, law),
+                   900);
+  // A horizon inside the dead time sees no effect of the command: off.
+  EXPECT_FALSE(PredictiveRealisation({0.002, 0.5, 0.008, 0.002, 0.001}).enabled());
+  EXPECT_FALSE(PredictiveRealisation({0.0, 0.5, 0.008, 0.002, 0.001}).enabled());
 }
 
 TEST(SpringRealisation, RealisesClipsAndHolds) {
