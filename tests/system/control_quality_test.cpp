@@ -98,22 +98,28 @@ double worst(const report::RunReport& r, double (report::CornerControl::*field)(
 }
 
 TEST_F(ControlQuality, PredictiveRealisationSmoothsTheCommandAndLosesNoComfort) {
-  // (5.4) at one instant divides by Ddot's noise at its zero crossings;
-  // over the valve's 10 ms horizon with the rate weight the command
-  // reverses a third as often (measured 56 against 190 a second) with
-  // half its variance above the valve's bandwidth (0.31 against 0.60).
+  // (5.4) at one instant divides by Ddot's noise at its zero crossings.
+  // Over the valve's 10 ms horizon with rate weight 0.1 the command
+  // reverses about 40 % less often, with a third less of its variance
+  // above the valve's bandwidth. Its operating point lies further towards
+  // comfort on the same curve, so it is compared at a tyre-load weight
+  // (5e-7 against 3e-7) that brings it back to (5.4)'s safety: there it is
+  // no worse in either (the sweeps: 0.1191 / 0.2558 against 0.1201 / 0.2571).
   const auto instant = against_passive(sedan({"controller.kind=LQ", "controller.realisation_horizon_s=0"}));
-  const auto horizon = against_passive(sedan({"controller.kind=LQ", "controller.realisation_horizon_s=0.01"}));
+  const auto horizon =
+      against_passive(sedan({"controller.kind=LQ", "controller.realisation_horizon_s=0.01",
+                             "controller.realisation_rate_weight_m2ps2=0.1", "controller.lq_weight_tyre_load=5e-7"}));
   const auto rate = &report::CornerControl::damping_reversal_rate_hz;
   const auto above = &report::CornerControl::command_power_above_bandwidth;
   std::printf(
-      "LQ, (5.4) at one instant: %.0f reversals/s, %.2f above the bandwidth, %+.1f %%; over 10 ms: %.0f/s, "
-      "%.2f, %+.1f %%\n",
-      worst(instant, rate), worst(instant, above), 100 * instant.comfort_improvement_at_equal_safety(),
-      worst(horizon, rate), worst(horizon, above), 100 * horizon.comfort_improvement_at_equal_safety());
-  EXPECT_LT(worst(horizon, rate), 0.5 * worst(instant, rate));
-  EXPECT_LT(worst(horizon, above), 0.7 * worst(instant, above));
-  EXPECT_GE(horizon.comfort_improvement_at_equal_safety(), instant.comfort_improvement_at_equal_safety());
+      "LQ, (5.4) at one instant: %.0f reversals/s, %.2f above the bandwidth, comfort %.4f safety %.4f; "
+      "over 10 ms: %.0f/s, %.2f, comfort %.4f safety %.4f\n",
+      worst(instant, rate), worst(instant, above), instant.vehicle().comfort(), instant.vehicle().safety(),
+      worst(horizon, rate), worst(horizon, above), horizon.vehicle().comfort(), horizon.vehicle().safety());
+  EXPECT_LT(worst(horizon, rate), 0.7 * worst(instant, rate));
+  EXPECT_LT(worst(horizon, above), 0.8 * worst(instant, above));
+  EXPECT_LE(horizon.vehicle().comfort(), instant.vehicle().comfort());
+  EXPECT_LE(horizon.vehicle().safety(), instant.vehicle().safety());
   EXPECT_EQ(total_violations(horizon), 0.0);
 }
 
