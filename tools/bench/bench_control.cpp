@@ -41,6 +41,9 @@ Signals signals() {
 void BM_ControllerStep(benchmark::State& state) {
   control::CornerControllerParams p;
   p.config.set_kind(static_cast<config::ControllerConfig::Kind>(state.range(0)));
+  // range(1): the damping realised over the valve's 10 ms horizon
+  // (predictive_realisation.h) instead of (5.4) at one instant.
+  if (state.range(1) != 0) p.config.set_realisation_horizon_s(0.01);
   control::CornerController controller(p);
   const Signals s = signals();
   control::ControlInputs in;
@@ -54,10 +57,12 @@ void BM_ControllerStep(benchmark::State& state) {
     t += 1e-3;
     benchmark::DoNotOptimize(controller.step(in, t));
   }
-  state.SetLabel(config::ControllerConfig::Kind_Name(p.config.kind()));
+  state.SetLabel(config::ControllerConfig::Kind_Name(p.config.kind()) +
+                 (state.range(1) != 0 ? ", over the valve's horizon" : ""));
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_ControllerStep)->DenseRange(0, 6);
+BENCHMARK(BM_ControllerStep)->ArgsProduct({benchmark::CreateDenseRange(0, 6, 1), {0}});
+BENCHMARK(BM_ControllerStep)->ArgsProduct({{1, 3, 4, 5, 6}, {1}});
 
 void BM_LqDesign(benchmark::State& state) {
   control::QuarterCarDesignParams p;
