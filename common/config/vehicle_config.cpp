@@ -132,6 +132,23 @@ void check_estimator(Checker& checker, const Checker::Node& root, const VehicleC
   }
 }
 
+void check_controller(Checker& checker, const Checker::Node& root, const VehicleConfig& config) {
+  const auto node = checker.child(root, "controller");
+  const double horizon_s = config.controller().realisation_horizon_s();
+  if (horizon_s <= 0) return;
+  // The realisation over the horizon needs samples the command still
+  // reaches: past every valve's dead time (predictive_realisation.h).
+  for (int i = 0; i < config.corner_size(); ++i) {
+    const auto& valve = config.corner(i).damper_actuator();
+    if (valve.kind() == DamperActuator::SEMI_ACTIVE && horizon_s <= valve.dead_time_s()) {
+      checker.fail(node, "realisation_horizon_s",
+                   "must be 0 or longer than corner[" + std::to_string(i) + "]'s valve dead time (" +
+                       std::to_string(valve.dead_time_s()) + " s): within it no command takes effect");
+      return;
+    }
+  }
+}
+
 void check_dds(Checker& checker, const Checker::Node& root, VehicleConfig& config, const std::string& base_dir) {
   if (!config.dds().has_profile_file() || config.dds().profile_file().empty()) return;
   std::filesystem::path profile(config.dds().profile_file());
@@ -172,6 +189,7 @@ Loaded<VehicleConfig> parse_vehicle_config(const std::string& text, const std::s
       text, name, overrides, [&](Checker& checker, const Checker::Node& root, VehicleConfig& config) {
         check_corners(checker, root, config);
         check_estimator(checker, root, config);
+        check_controller(checker, root, config);
         check_dds(checker, root, config, base_dir);
       });
 }

@@ -195,6 +195,15 @@ TEST(VehicleConfig, SideWindowMustFitInTheLookAhead) {
   EXPECT_NE(loaded.errors[0].reason.find("excitation_lookahead_s"), std::string::npos);
 }
 
+TEST(VehicleConfig, RealisationHorizonMustReachPastTheValvesDeadTime) {
+  const auto loaded = parse(kMinimal, {"controller.realisation_horizon_s=0.002"});
+  ASSERT_EQ(loaded.errors.size(), 1u) << to_string(loaded.errors);
+  EXPECT_EQ(loaded.errors[0].field, "controller.realisation_horizon_s");
+  EXPECT_NE(loaded.errors[0].reason.find("dead time"), std::string::npos);
+  EXPECT_TRUE(parse(kMinimal, {"controller.realisation_horizon_s=0.01"}).ok());
+  EXPECT_TRUE(parse(kMinimal, {"controller.realisation_horizon_s=0"}).ok());
+}
+
 TEST(VehicleConfig, BadOverridesAreNamed) {
   struct Case {
     std::string assignment;
