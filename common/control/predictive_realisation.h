@@ -25,14 +25,13 @@
 
 #include "control/suspension_observer.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace suspension::control {
 
 struct PredictiveRealisationParams {
   double horizon_s = 0.01;         // 0: off, (5.4) at one instant
-  double rate_weight_m2ps2 = 0.5;  // rho
+  double rate_weight_m2ps2 = 0.1;  // rho, as the schema's default
   double valve_time_constant_s = 0.008;
   double valve_dead_time_s = 0.002;
   double dt_s = 0.001;
@@ -79,8 +78,6 @@ class PredictiveRealisation {
     if (!(denominator > 0)) return last_command_nspm;
     return last_command_nspm + numerator / denominator;
   }
-
-  const PredictiveRealisationParams& params() const { return params_; }
 
  private:
   PredictiveRealisationParams params_;
