@@ -13,23 +13,24 @@ std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::Estim
   // The look-ahead less what the centred side fit already holds back.
   const int delay = static_cast<int>(std::lround(c.excitation_lookahead_s() / dt_s)) -
                     static_cast<int>(std::lround(c.side_velocity_half_window_s() / dt_s));
+  const NoiseCompensationParams noise{c.noise_compensation(), c.derivative_cutoff_hz()};
   switch (c.damper_model()) {
     case config::EstimatorConfig::LINEAR: {
       LinearDamperModel m{spring_stiffness_npm};
-      if (dsfi) return std::make_unique<ModelEstimator<LinearDamperModel, true>>(m, p0, fc, dt_s, delay);
-      return std::make_unique<ModelEstimator<LinearDamperModel, false>>(m, p0, fc, dt_s, delay);
+      if (dsfi) return std::make_unique<ModelEstimator<LinearDamperModel, true>>(m, p0, fc, dt_s, delay, noise);
+      return std::make_unique<ModelEstimator<LinearDamperModel, false>>(m, p0, fc, dt_s, delay, noise);
     }
     case config::EstimatorConfig::NONLINEAR: {
       NonlinearDamperModel m{spring_stiffness_npm};
-      if (dsfi) return std::make_unique<ModelEstimator<NonlinearDamperModel, true>>(m, p0, fc, dt_s, delay);
-      return std::make_unique<ModelEstimator<NonlinearDamperModel, false>>(m, p0, fc, dt_s, delay);
+      if (dsfi) return std::make_unique<ModelEstimator<NonlinearDamperModel, true>>(m, p0, fc, dt_s, delay, noise);
+      return std::make_unique<ModelEstimator<NonlinearDamperModel, false>>(m, p0, fc, dt_s, delay, noise);
     }
     case config::EstimatorConfig::PIECEWISE_SIX:
     default: {
       PiecewiseDamperModel m{spring_stiffness_npm, c.breakpoint_v13_mps(), c.breakpoint_v35_mps(),
                              c.breakpoint_v24_mps(), c.breakpoint_v46_mps()};
-      if (dsfi) return std::make_unique<ModelEstimator<PiecewiseDamperModel, true>>(m, p0, fc, dt_s, delay);
-      return std::make_unique<ModelEstimator<PiecewiseDamperModel, false>>(m, p0, fc, dt_s, delay);
+      if (dsfi) return std::make_unique<ModelEstimator<PiecewiseDamperModel, true>>(m, p0, fc, dt_s, delay, noise);
+      return std::make_unique<ModelEstimator<PiecewiseDamperModel, false>>(m, p0, fc, dt_s, delay, noise);
     }
   }
 }
@@ -48,6 +49,8 @@ CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
       body_velocity_(params.config.body_velocity_time_constant_s(), params.dt_s),
       static_mass_(params.nominal_body_mass_kg, params.spring_stiffness_npm,
                    params.config.static_mass_time_constant_s(), params.dt_s),
+      deflection_noise_(params.config.noise_variance_time_constant_s(), params.dt_s),
+      accel_noise_(params.config.noise_variance_time_constant_s(), params.dt_s),
       damping_compression_(params.config.settle_band(), params.config.settle_time_s()),
       damping_rebound_(params.config.settle_band(), params.config.settle_time_s()),
       body_mass_(params.config.settle_band(), params.config.settle_time_s()),
@@ -82,6 +85,11 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   if (std::isfinite(wheel_accel_mps2)) wheel_filter_.step(wheel_accel_mps2);
   body_velocity_.update(body_accel_mps2);
   if (c.static_mass_estimate()) static_mass_.update(deflection_m);
+  if (c.noise_compensation()) {
+    deflection_noise_.update(deflection_m);
+    accel_noise_.update(c.use_wheel_accel() ? wheel_accel_mps2 : body_accel_mps2);
+    estimator_->set_noise_variances(deflection_noise_.variance(), accel_noise_.variance());
+  }
 
   RegressionSignals fast;
   fast.deflection_m = deflection_filter_.value();
@@ -90,6 +98,7 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   // (4.4): zB'' = zW'' - D'' when the wheel accelerometer is used instead.
   fast.body_accel_mps2 =
       c.use_wheel_accel() ? wheel_filter_.value() - fast.deflection_accel_mps2 : body_filter_.value();
+  fast.body_accel_per_deflection_accel = c.use_wheel_accel() ? -1.0 : 0.0;
 
   state_deflection_.step(deflection_m);
   state_body_.step(body_accel_mps2);

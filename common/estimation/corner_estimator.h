@@ -16,6 +16,7 @@
 #include "estimation/settle_tracker.h"
 #include "estimation/state_variable_filter.h"
 #include "estimation/static_mass.h"
+#include "estimation/white_noise_variance.h"
 
 #include "suspension/estimator_snapshot.pb.h"
 #include "suspension/vehicle_config.pb.h"
@@ -85,6 +86,9 @@ class CornerEstimator {
   ExcitationIndicator excitation_;
   BodyVelocityEstimator body_velocity_;
   StaticMassEstimator static_mass_;
+  // The sensors' white noise, for the errors-in-variables compensation:
+  // deflection, and the accelerometer zB'' comes from.
+  WhiteNoiseVariance deflection_noise_, accel_noise_;
   SettleTracker damping_compression_, damping_rebound_, body_mass_;
   // The fast signals of the last 2 m + 1 samples, for the centred slope of
   // D that decides the side of the sample m ago (side_velocity_half_window_s).

@@ -6,6 +6,7 @@
 
 #include "estimation/delay_line.h"
 #include "estimation/dsfi.h"
+#include "estimation/noise_compensation.h"
 #include "estimation/regressors.h"
 #include "estimation/rls.h"
 #include "estimation/state_variable_filter.h"
@@ -30,11 +31,16 @@ class ParameterEstimator {
   // estimator (the damper not sticking, nothing withheld); it travels with
   // the sample through the delay line.
   virtual void filter(const RegressionSignals& signals, bool usable) = 0;
+  // The sensors' white-noise variances for the samples filtered from now on
+  // (the errors-in-variables compensation, when enabled): deflection, m^2,
+  // and the accelerometer that gives zB'', (m/s^2)^2.
+  virtual void set_noise_variances(double deflection_m2, double accel_m2ps4) = 0;
   // One estimator update with the filtered psi and y of the delay line's
   // end (the latest sample when there is no delay).
   virtual void update(double forgetting) = 0;
   // Whether the sample update() would use was flagged usable.
   virtual bool usable() const = 0;
+  // From the compensated estimate when compensation is enabled and holds.
   virtual PhysicalEstimate physical() const = 0;
   // Damper force of the estimated characteristic at deflection velocity v.
   virtual double damper_force(double v) const = 0;
@@ -44,8 +50,18 @@ class ParameterEstimator {
   // the equation error.
   virtual double body_mass_std_kg(double error_variance) const = 0;
   virtual double last_error() const = 0;
+  // Whether the last estimate had the noise compensated (enabled, and the
+  // data informative enough for the correction to converge).
+  virtual bool noise_compensated() const = 0;
   virtual void save(EstimatorSnapshot& snapshot) const = 0;
   virtual bool restore(const EstimatorSnapshot& snapshot, std::string& why) = 0;
+};
+
+// The errors-in-variables compensation (noise_compensation.h).
+struct NoiseCompensationParams {
+  bool enabled = false;
+  // The fast state-variable filter the signals came through (D, D', D'').
+  double fast_cutoff_hz = 100;
 };
 
 template <typename Model, bool kSquareRoot>
@@ -60,19 +76,31 @@ class ModelEstimator final : public ParameterEstimator {
   // excitation indicator) has seen what followed it. The line is
   // allocated here, once.
   ModelEstimator(const Model& model, double initial_covariance, double filter_cutoff_hz = 0.0, double dt_s = 0.001,
-                 int delay_samples = 0)
+                 int delay_samples = 0, const NoiseCompensationParams& compensation = {})
       : model_(model),
         algorithm_(1.0, initial_covariance),
-        line_(static_cast<std::size_t>(std::max(delay_samples, 0))) {
+        line_(static_cast<std::size_t>(std::max(delay_samples, 0))),
+        compensate_(compensation.enabled) {
     if (filter_cutoff_hz > 0.0) {
       for (auto& f : psi_filters_) f = StateVariableFilter(filter_cutoff_hz, dt_s);
       y_filter_ = StateVariableFilter(filter_cutoff_hz, dt_s);
       filtered_ = true;
     }
+    if (compensate_) {
+      // No regression filter: each channel is its input, z = (u, 0, 0).
+      compensation_ = NoiseCompensation<Model>(model, compensation.fast_cutoff_hz, dt_s,
+                                               filtered_ ? y_filter_.phi() : Eigen::Matrix3d::Zero(),
+                                               filtered_ ? y_filter_.gamma() : Eigen::Vector3d::UnitX());
+    }
+  }
+
+  void set_noise_variances(double deflection_m2, double accel_m2ps4) override {
+    compensation_.set_variances(deflection_m2, accel_m2ps4);
   }
 
   void filter(const RegressionSignals& signals, bool usable) override {
-    Sample in{model_.regressor(signals), model_.output(signals), usable};
+    Sample in{model_.regressor(signals), model_.output(signals), usable, {}};
+    if (compensate_) in.noise = compensation_.sample(signals);
     if (filtered_) {
       for (int i = 0; i < N; ++i) {
         psi_filters_[static_cast<std::size_t>(i)].step(in.psi[i]);
@@ -86,10 +114,17 @@ class ModelEstimator final : public ParameterEstimator {
   void update(double forgetting) override {
     const Sample& s = line_.oldest();
     error_ = algorithm_.update(s.psi, s.y, forgetting);
+    if (compensate_) {
+      compensation_.accumulate(s.noise, forgetting);
+      compensate();
+    }
   }
   bool usable() const override { return line_.oldest().usable; }
-  PhysicalEstimate physical() const override { return model_.physical(algorithm_.estimate()); }
-  double damper_force(double v) const override { return model_.damper_force(algorithm_.estimate(), v); }
+  PhysicalEstimate physical() const override { return model_.physical(estimate()); }
+  double damper_force(double v) const override { return model_.damper_force(estimate(), v); }
+  bool noise_compensated() const override { return compensated_; }
+  // The least-squares estimate, before any compensation.
+  const typename Algorithm::Vector& least_squares_estimate() const { return algorithm_.estimate(); }
   double condition() const override { return algorithm_.condition(); }
   double min_information() const override {
     if constexpr (kSquareRoot) {
@@ -116,6 +151,14 @@ class ModelEstimator final : public ParameterEstimator {
     snapshot.clear_matrix();
     snapshot.clear_rhs();
     for (int i = 0; i < N; ++i) snapshot.add_theta(algorithm_.estimate()[i]);
+    snapshot.clear_noise_matrix();
+    snapshot.clear_noise_rhs();
+    if (compensate_) {
+      for (int r = 0; r < N; ++r) {
+        for (int c = 0; c < N; ++c) snapshot.add_noise_matrix(compensation_.information()(r, c));
+      }
+      for (int i = 0; i < N; ++i) snapshot.add_noise_rhs(compensation_.rhs()[i]);
+    }
     if constexpr (kSquareRoot) {
       for (int r = 0; r < N; ++r) {
         for (int c = 0; c < N; ++c) snapshot.add_matrix(algorithm_.root_information()(r, c));
@@ -148,6 +191,21 @@ class ModelEstimator final : public ParameterEstimator {
       why = "snapshot matrix is not finite";
       return false;
     }
+    // The noise moments belong with the information they were accumulated
+    // beside; a snapshot without them (compensation off when saved) gives
+    // none, and the compensation grows back with new data.
+    typename Algorithm::Matrix noise_m = Algorithm::Matrix::Zero();
+    typename Algorithm::Vector noise_v = Algorithm::Vector::Zero();
+    if (compensate_ && snapshot.noise_matrix_size() == N * N && snapshot.noise_rhs_size() == N) {
+      for (int r = 0; r < N; ++r) {
+        for (int c = 0; c < N; ++c) noise_m(r, c) = snapshot.noise_matrix(r * N + c);
+      }
+      for (int i = 0; i < N; ++i) noise_v[i] = snapshot.noise_rhs(i);
+      if (!noise_m.allFinite() || !noise_v.allFinite()) {
+        why = "snapshot noise moments are not finite";
+        return false;
+      }
+    }
     if constexpr (kSquareRoot) {
       for (int i = 0; i < N; ++i) v[i] = snapshot.rhs(i);
       algorithm_.set_state(m, v);
@@ -155,15 +213,37 @@ class ModelEstimator final : public ParameterEstimator {
       for (int i = 0; i < N; ++i) v[i] = snapshot.theta(i);
       algorithm_.set_state(v, m);
     }
+    compensation_.set_state(noise_m, noise_v);
+    if (compensate_) compensate();
     return true;
   }
 
  private:
+  using Vector = typename Algorithm::Vector;
+  using Matrix = typename Algorithm::Matrix;
   struct Sample {
-    typename Algorithm::Vector psi = Algorithm::Vector::Zero();
+    Vector psi = Vector::Zero();
     double y = 0;
     bool usable = false;  // a line not yet filled holds nothing to learn
+    typename NoiseCompensation<Model>::Moments noise;  // compensation only
   };
+
+  const Vector& estimate() const { return compensated_ ? compensated_estimate_ : algorithm_.estimate(); }
+
+  void compensate() {
+    compensated_ = compensation_.correct(
+        algorithm_.estimate(),
+        [&](const Vector& g) -> Vector {
+          if constexpr (kSquareRoot) {
+            const auto root = algorithm_.root_information().template triangularView<Eigen::Upper>();
+            return root.solve(root.transpose().solve(g));
+          } else {
+            return algorithm_.covariance() * g;
+          }
+        },
+        compensated_estimate_);
+  }
+
   Model model_;
   Algorithm algorithm_;
   std::array<StateVariableFilter, N> psi_filters_{};
@@ -171,6 +251,10 @@ class ModelEstimator final : public ParameterEstimator {
   bool filtered_ = false;
   DelayLine<Sample> line_;  // update() takes its oldest
   double error_ = 0;
+  bool compensate_ = false;
+  NoiseCompensation<Model> compensation_;
+  Vector compensated_estimate_ = Vector::Zero();
+  bool compensated_ = false;  // the last correction held
 };
 
 }  // namespace suspension::estimation

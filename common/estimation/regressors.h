@@ -31,6 +31,9 @@ struct RegressionSignals {
   // Fgl) when it is not Ddot itself: a less noisy, zero-lag estimate
   // (corner_estimator.h). NaN: Ddot decides.
   double side_velocity_mps = std::numeric_limits<double>::quiet_NaN();
+  // d zB'' / d D'': -1 when zB'' is rebuilt as zW'' - D'' for (4.4), so that
+  // the deflection noise is followed into it (regressor_noise.h).
+  double body_accel_per_deflection_accel = 0;
   double side_velocity() const { return std::isnan(side_velocity_mps) ? deflection_velocity_mps : side_velocity_mps; }
   bool compression() const { return side_velocity() >= 0; }
 };

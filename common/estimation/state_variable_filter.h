@@ -23,6 +23,10 @@ class StateVariableFilter {
   double derivative() const { return x_[1]; }
   double second_derivative() const { return x_[2]; }
   void reset(double value) { x_ = Eigen::Vector3d(value, 0.0, 0.0); }
+  // The discretisation, x(k) = phi x(k-1) + gamma u(k), for what follows
+  // signals through it (regressor_noise.h).
+  const Eigen::Matrix3d& phi() const { return phi_; }
+  const Eigen::Vector3d& gamma() const { return gamma_; }
 
  private:
   Eigen::Matrix3d phi_ = Eigen::Matrix3d::Identity();

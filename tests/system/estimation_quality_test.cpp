@@ -164,11 +164,13 @@ TEST(EstimationQuality, BoardsMediumDampingWithinFivePercentFromTwoPointFiveSeco
 
 TEST(EstimationQuality, BoardsSoftMediumStiffClearlyApart) {
   const auto soft = boards(600), medium = boards(1500), stiff = boards(3000);
-  // Each within 10 % of its setting, so the three do not overlap. (At
-  // 3000 N s/m the 5 % target is not met: the deflection sensor's noise
-  // biases the rear corners low, README.)
+  // Each within 10 % of its setting, so the three do not overlap, and at
+  // the end every corner of the stiff setting within 5 % (with the
+  // errors-in-variables compensation; 5.8 % without). From 2.5 s after the
+  // first board on the stiff one is not within 5 %: the rear corners read
+  // up to 10 % low until about 12 s (README).
   EXPECT_LT(medium.worst_error, 0.10);
-  EXPECT_LT(stiff.worst_error, 0.10);
+  EXPECT_LT(stiff.worst_error, 0.05);
   EXPECT_GT(medium.mean_estimate, 1.5 * soft.mean_estimate);
   EXPECT_GT(stiff.mean_estimate, 1.5 * medium.mean_estimate);
 }

@@ -330,6 +330,23 @@ TEST(Snapshot, RestoredEstimatorContinuesWhereItStopped) {
   EXPECT_DOUBLE_EQ(restored.estimates().parameters.body_mass_kg, trained.estimates().parameters.body_mass_kg);
   EXPECT_DOUBLE_EQ(restored.estimates().parameters.damping_rebound_nspm,
                    trained.estimates().parameters.damping_rebound_nspm);
+  // The noise moments travel with the information they were accumulated
+  // beside (the compensated estimate above depends on them).
+  EXPECT_EQ(snapshot.noise_matrix_size(), LinearDamperModel::kParams * LinearDamperModel::kParams);
+  EXPECT_EQ(snapshot.noise_rhs_size(), LinearDamperModel::kParams);
+  EXPECT_EQ(restored.estimator().noise_compensated(), trained.estimator().noise_compensated());
+  // Saved with compensation off, it restores into a compensating estimator
+  // with no moments yet: the least-squares estimate, compensated from there.
+  auto plain_params = params("FL");
+  plain_params.config.set_noise_compensation(false);
+  CornerEstimator plain(plain_params);
+  for (int k = 0; k < 5000; ++k) plain.step(2.0 * normal(rng), NAN, 0.01 * normal(rng), 10.0, k * 0.001);
+  const auto plain_snapshot = plain.snapshot(5.0);
+  EXPECT_EQ(plain_snapshot.noise_matrix_size(), 0);
+  CornerEstimator compensating(params("FL"));
+  ASSERT_TRUE(compensating.restore(plain_snapshot, why)) << why;
+  EXPECT_DOUBLE_EQ(compensating.estimates().parameters.damping_rebound_nspm,
+                   plain.estimates().parameters.damping_rebound_nspm);
 }
 
 TEST(Snapshot, MismatchedOrCorruptSnapshotsAreRefusedWithAReason) {
@@ -351,6 +368,11 @@ TEST(Snapshot, MismatchedOrCorruptSnapshotsAreRefusedWithAReason) {
   CornerEstimator target(params("FL"));
   EXPECT_FALSE(target.restore(corrupt, why));
   EXPECT_NE(why.find("not finite"), std::string::npos) << why;
+
+  auto corrupt_noise = snapshot;
+  corrupt_noise.set_noise_matrix(0, NAN);
+  EXPECT_FALSE(target.restore(corrupt_noise, why));
+  EXPECT_NE(why.find("noise moments are not finite"), std::string::npos) << why;
 
   auto truncated = snapshot;
   truncated.mutable_theta()->RemoveLast();
