@@ -47,6 +47,9 @@ void BM_CornerEstimatorStep(benchmark::State& state) {
     p.config.set_side_velocity_half_window_s(0);
     p.config.set_excitation_lookahead_s(0);
   }
+  // Third argument 0: without the errors-in-variables compensation (the
+  // noise moments propagated per sample, the correction per update).
+  p.config.set_noise_compensation(state.range(2) != 0);
   p.corner_id = "FL";
   CornerEstimator estimator(p);
   std::mt19937_64 rng(2);
@@ -61,9 +64,11 @@ void BM_CornerEstimatorStep(benchmark::State& state) {
   state.counters["update_share"] =
       static_cast<double>(estimator.estimates().updates) / static_cast<double>(state.iterations());
   state.SetLabel(suspension::config::EstimatorConfig::DamperModel_Name(p.config.damper_model()) +
-                 (state.range(1) ? "" : ", no side fit or look-ahead"));
+                 (state.range(1) ? "" : ", no side fit or look-ahead") +
+                 (state.range(2) ? "" : ", no noise compensation"));
 }
-BENCHMARK(BM_CornerEstimatorStep)->ArgsProduct({{0, 1, 2}, {1, 0}});
+BENCHMARK(BM_CornerEstimatorStep)->ArgsProduct({{0, 1, 2}, {1}, {1, 0}});
+BENCHMARK(BM_CornerEstimatorStep)->ArgsProduct({{0, 1, 2}, {0}, {0}});
 
 // The supervisor's vehicle-level step: 4 or 6 corners (18 or 24 parameters,
 // three DSFI rows per sample).
