@@ -75,6 +75,11 @@ class Dsfi {
     const Matrix s_inverse = s_.template triangularView<Eigen::Upper>().solve(Matrix::Identity(n_, n_));
     return s_inverse * s_inverse.transpose();
   }
+  // P g = S^-1 S^-T g, by two triangular solves (P is never formed).
+  Vector covariance_times(const Vector& g) const {
+    const auto s = s_.template triangularView<Eigen::Upper>();
+    return s.solve(s.transpose().solve(g));
+  }
   // Eigenvalues of the information matrix, ascending (the estimate's
   // quality: a small one is a direction the data did not excite).
   Vector information_eigenvalues() const {

@@ -123,8 +123,6 @@ class ModelEstimator final : public ParameterEstimator {
   PhysicalEstimate physical() const override { return model_.physical(estimate()); }
   double damper_force(double v) const override { return model_.damper_force(estimate(), v); }
   bool noise_compensated() const override { return compensated_; }
-  // The least-squares estimate, before any compensation.
-  const typename Algorithm::Vector& least_squares_estimate() const { return algorithm_.estimate(); }
   double condition() const override { return algorithm_.condition(); }
   double min_information() const override {
     if constexpr (kSquareRoot) {
@@ -232,16 +230,7 @@ class ModelEstimator final : public ParameterEstimator {
 
   void compensate() {
     compensated_ = compensation_.correct(
-        algorithm_.estimate(),
-        [&](const Vector& g) -> Vector {
-          if constexpr (kSquareRoot) {
-            const auto root = algorithm_.root_information().template triangularView<Eigen::Upper>();
-            return root.solve(root.transpose().solve(g));
-          } else {
-            return algorithm_.covariance() * g;
-          }
-        },
-        compensated_estimate_);
+        algorithm_.estimate(), [&](const Vector& g) { return algorithm_.covariance_times(g); }, compensated_estimate_);
   }
 
   Model model_;

@@ -43,6 +43,7 @@ class Rls {
   const Vector& estimate() const { return theta_; }
   const Matrix& covariance() const { return p_; }
   Matrix information() const { return p_.inverse(); }
+  Vector covariance_times(const Vector& g) const { return p_ * g; }
   // Eigenvalues of the (symmetrised) covariance, ascending.
   Vector covariance_eigenvalues() const {
     const Matrix symmetric = 0.5 * (p_ + p_.transpose());

@@ -138,17 +138,12 @@ CornerEstimatorParams stiff_params(bool compensation) {
   ep.config.set_damper_model(config::EstimatorConfig::LINEAR);
   ep.config.set_min_speed_mps(0);  // a rig
   ep.config.set_noise_compensation(compensation);
-  ep.spring_stiffness_npm = 20000;
-  ep.nominal_body_mass_kg = 350;
-  ep.corner_id = "Q";
+  ep.corner_id = "Q";  // cB 20000 N/m, mB 350 kg: the defaults, as the car's
   return ep;
 }
 
 StiffRun stiff_quarter_car(bool compensation) {
-  dynamics::QuarterCarParams p;
-  p.body_mass_kg = 350;
-  p.wheel_mass_kg = 40;
-  p.spring_stiffness_npm = 20000;
+  dynamics::QuarterCarParams p;  // the paper's quarter car: 350 / 40 kg, 20000 N/m
   p.damper.semi_active = false;
   p.damper.passive = dynamics::NonlinearDamper{3000, 3000, 0, 0, 40, 40};
   dynamics::QuarterCar car(p, kDt);
