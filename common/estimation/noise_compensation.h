@@ -57,6 +57,13 @@ class NoiseCompensation {
     Eigen::Matrix<double, 6, 1> input;
     input << fast.gamma(), regression_gamma * fast.gamma()[0];
     accel_noise_gain_ = stationary_covariance<6>(cascade, input)(3, 3);
+    // zB'' enters every model linearly, with the same coefficient on either
+    // side of the characteristic: its sensitivity is taken once.
+    RegressionSignals up, down;
+    constexpr double kAccelStep = 1e-4;
+    up.body_accel_mps2 = kAccelStep;
+    down.body_accel_mps2 = -kAccelStep;
+    accel_sensitivity_ = (channels(up) - channels(down)) / (2.0 * kAccelStep);
   }
 
   void set_variances(double deflection_m2, double accel_m2ps4) {
@@ -88,11 +95,7 @@ class NoiseCompensation {
     m.psi = deflection_variance_ * unit.template topLeftCorner<N, N>();
     m.cross = deflection_variance_ * unit.template topRightCorner<N, 1>();
 
-    RegressionSignals up = held, down = held;
-    constexpr double kAccelStep = 1e-4;
-    up.body_accel_mps2 += kAccelStep;
-    down.body_accel_mps2 -= kAccelStep;
-    const Eigen::Matrix<double, N + 1, 1> b = (channels(up) - channels(down)) / (2.0 * kAccelStep);
+    const auto& b = accel_sensitivity_;
     const double accel = accel_variance_ * accel_noise_gain_;
     m.psi += accel * b.template head<N>() * b.template head<N>().transpose();
     m.cross += accel * b.template head<N>() * b[N];
@@ -140,6 +143,7 @@ class NoiseCompensation {
   Model model_{};
   RegressorNoise<N> deflection_noise_;
   double accel_noise_gain_ = 0;  // variance through the filters per unit noise variance
+  Eigen::Matrix<double, N + 1, 1> accel_sensitivity_ = Eigen::Matrix<double, N + 1, 1>::Zero();  // d(psi, y) / d zB''
   double deflection_variance_ = 0, accel_variance_ = 0;
   Matrix information_ = Matrix::Zero();  // Q
   Vector rhs_ = Vector::Zero();          // q

@@ -80,7 +80,9 @@ class ModelEstimator final : public ParameterEstimator {
       : model_(model),
         algorithm_(1.0, initial_covariance),
         line_(static_cast<std::size_t>(std::max(delay_samples, 0))),
-        compensate_(compensation.enabled) {
+        compensate_(compensation.enabled),
+        // The moments travel with their samples, and exist only when used.
+        noise_line_(compensate_ ? static_cast<std::size_t>(std::max(delay_samples, 0)) : 0) {
     if (filter_cutoff_hz > 0.0) {
       for (auto& f : psi_filters_) f = StateVariableFilter(filter_cutoff_hz, dt_s);
       y_filter_ = StateVariableFilter(filter_cutoff_hz, dt_s);
@@ -99,8 +101,8 @@ class ModelEstimator final : public ParameterEstimator {
   }
 
   void filter(const RegressionSignals& signals, bool usable) override {
-    Sample in{model_.regressor(signals), model_.output(signals), usable, {}};
-    if (compensate_) in.noise = compensation_.sample(signals);
+    Sample in{model_.regressor(signals), model_.output(signals), usable};
+    if (compensate_) noise_line_.push(compensation_.sample(signals));
     if (filtered_) {
       for (int i = 0; i < N; ++i) {
         psi_filters_[static_cast<std::size_t>(i)].step(in.psi[i]);
@@ -115,7 +117,7 @@ class ModelEstimator final : public ParameterEstimator {
     const Sample& s = line_.oldest();
     error_ = algorithm_.update(s.psi, s.y, forgetting);
     if (compensate_) {
-      compensation_.accumulate(s.noise, forgetting);
+      compensation_.accumulate(noise_line_.oldest(), forgetting);
       compensate();
     }
   }
@@ -145,27 +147,19 @@ class ModelEstimator final : public ParameterEstimator {
   void save(EstimatorSnapshot& snapshot) const override {
     snapshot.set_parameter_count(N);
     snapshot.set_algorithm(kSquareRoot ? "DSFI" : "RLS");
-    snapshot.clear_theta();
-    snapshot.clear_matrix();
-    snapshot.clear_rhs();
-    for (int i = 0; i < N; ++i) snapshot.add_theta(algorithm_.estimate()[i]);
+    write_row_major(algorithm_.estimate(), *snapshot.mutable_theta());
     snapshot.clear_noise_matrix();
     snapshot.clear_noise_rhs();
     if (compensate_) {
-      for (int r = 0; r < N; ++r) {
-        for (int c = 0; c < N; ++c) snapshot.add_noise_matrix(compensation_.information()(r, c));
-      }
-      for (int i = 0; i < N; ++i) snapshot.add_noise_rhs(compensation_.rhs()[i]);
+      write_row_major(compensation_.information(), *snapshot.mutable_noise_matrix());
+      write_row_major(compensation_.rhs(), *snapshot.mutable_noise_rhs());
     }
     if constexpr (kSquareRoot) {
-      for (int r = 0; r < N; ++r) {
-        for (int c = 0; c < N; ++c) snapshot.add_matrix(algorithm_.root_information()(r, c));
-      }
-      for (int i = 0; i < N; ++i) snapshot.add_rhs(algorithm_.rhs()[i]);
+      write_row_major(algorithm_.root_information(), *snapshot.mutable_matrix());
+      write_row_major(algorithm_.rhs(), *snapshot.mutable_rhs());
     } else {
-      for (int r = 0; r < N; ++r) {
-        for (int c = 0; c < N; ++c) snapshot.add_matrix(algorithm_.covariance()(r, c));
-      }
+      write_row_major(algorithm_.covariance(), *snapshot.mutable_matrix());
+      snapshot.clear_rhs();
     }
   }
 
@@ -180,11 +174,8 @@ class ModelEstimator final : public ParameterEstimator {
       why = "snapshot has " + std::to_string(snapshot.theta_size()) + " parameters, estimator " + std::to_string(N);
       return false;
     }
-    typename Algorithm::Matrix m;
+    typename Algorithm::Matrix m = read_row_major<typename Algorithm::Matrix>(snapshot.matrix());
     typename Algorithm::Vector v;
-    for (int r = 0; r < N; ++r) {
-      for (int c = 0; c < N; ++c) m(r, c) = snapshot.matrix(r * N + c);
-    }
     if (!m.allFinite()) {
       why = "snapshot matrix is not finite";
       return false;
@@ -195,20 +186,18 @@ class ModelEstimator final : public ParameterEstimator {
     typename Algorithm::Matrix noise_m = Algorithm::Matrix::Zero();
     typename Algorithm::Vector noise_v = Algorithm::Vector::Zero();
     if (compensate_ && snapshot.noise_matrix_size() == N * N && snapshot.noise_rhs_size() == N) {
-      for (int r = 0; r < N; ++r) {
-        for (int c = 0; c < N; ++c) noise_m(r, c) = snapshot.noise_matrix(r * N + c);
-      }
-      for (int i = 0; i < N; ++i) noise_v[i] = snapshot.noise_rhs(i);
+      noise_m = read_row_major<typename Algorithm::Matrix>(snapshot.noise_matrix());
+      noise_v = read_row_major<typename Algorithm::Vector>(snapshot.noise_rhs());
       if (!noise_m.allFinite() || !noise_v.allFinite()) {
         why = "snapshot noise moments are not finite";
         return false;
       }
     }
     if constexpr (kSquareRoot) {
-      for (int i = 0; i < N; ++i) v[i] = snapshot.rhs(i);
+      v = read_row_major<typename Algorithm::Vector>(snapshot.rhs());
       algorithm_.set_state(m, v);
     } else {
-      for (int i = 0; i < N; ++i) v[i] = snapshot.theta(i);
+      v = read_row_major<typename Algorithm::Vector>(snapshot.theta());
       algorithm_.set_state(v, m);
     }
     compensation_.set_state(noise_m, noise_v);
@@ -223,8 +212,26 @@ class ModelEstimator final : public ParameterEstimator {
     Vector psi = Vector::Zero();
     double y = 0;
     bool usable = false;  // a line not yet filled holds nothing to learn
-    typename NoiseCompensation<Model>::Moments noise;  // compensation only
   };
+
+  // A matrix (or vector) in a snapshot's repeated field, row after row
+  // (reading: the caller checked the field's size).
+  template <typename Dense, typename Field>
+  static void write_row_major(const Dense& m, Field& field) {
+    field.Clear();
+    field.Reserve(static_cast<int>(m.size()));
+    for (int r = 0; r < m.rows(); ++r) {
+      for (int c = 0; c < m.cols(); ++c) field.Add(m(r, c));
+    }
+  }
+  template <typename Dense, typename Field>
+  static Dense read_row_major(const Field& field) {
+    Dense m;
+    for (int r = 0; r < m.rows(); ++r) {
+      for (int c = 0; c < m.cols(); ++c) m(r, c) = field.Get(r * static_cast<int>(m.cols()) + c);
+    }
+    return m;
+  }
 
   const Vector& estimate() const { return compensated_ ? compensated_estimate_ : algorithm_.estimate(); }
 
@@ -242,6 +249,7 @@ class ModelEstimator final : public ParameterEstimator {
   double error_ = 0;
   bool compensate_ = false;
   NoiseCompensation<Model> compensation_;
+  DelayLine<typename NoiseCompensation<Model>::Moments> noise_line_;  // beside line_
   Vector compensated_estimate_ = Vector::Zero();
   bool compensated_ = false;  // the last correction held
 };
