@@ -174,8 +174,7 @@ class ModelEstimator final : public ParameterEstimator {
       why = "snapshot has " + std::to_string(snapshot.theta_size()) + " parameters, estimator " + std::to_string(N);
       return false;
     }
-    typename Algorithm::Matrix m = read_row_major<typename Algorithm::Matrix>(snapshot.matrix());
-    typename Algorithm::Vector v;
+    const auto m = read_row_major<typename Algorithm::Matrix>(snapshot.matrix());
     if (!m.allFinite()) {
       why = "snapshot matrix is not finite";
       return false;
@@ -194,11 +193,9 @@ class ModelEstimator final : public ParameterEstimator {
       }
     }
     if constexpr (kSquareRoot) {
-      v = read_row_major<typename Algorithm::Vector>(snapshot.rhs());
-      algorithm_.set_state(m, v);
+      algorithm_.set_state(m, read_row_major<typename Algorithm::Vector>(snapshot.rhs()));
     } else {
-      v = read_row_major<typename Algorithm::Vector>(snapshot.theta());
-      algorithm_.set_state(v, m);
+      algorithm_.set_state(read_row_major<typename Algorithm::Vector>(snapshot.theta()), m);
     }
     compensation_.set_state(noise_m, noise_v);
     if (compensate_) compensate();
