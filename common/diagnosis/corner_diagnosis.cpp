@@ -22,6 +22,11 @@ constexpr double kStickVelocity = 0.02;
 // its 3 s mean; a load moving the static mass by this share re-learns.
 constexpr double kLoadShiftM = 0.003;
 constexpr double kRelearnMassChange = 0.05;
+// A stuck channel's witness must move by this many of the channel's
+// resolution steps, and by this many of its own noise's sigmas.
+constexpr double kResolvedSteps = 4;
+constexpr double kWitnessSigmas = 12;
+constexpr double kQuietDeflectionStuckS = 0.5;
 
 // The parity residual of a corner on a full car carries the other corners'
 // forces and the anti-roll bar (about 1 m/s^2 RMS on class C against
@@ -51,6 +56,31 @@ CornerDiagnosisParams corner_diagnosis_params(const config::VehicleConfig& vehic
   p.deflection.full_scale = s.deflection().full_scale_m();
   p.deflection.max_step = 3.0 * p.dt_s;
   p.deflection.stuck_samples = p.config.stuck_samples();
+  // A repeat of a channel whose noise does not dither its steps is stuck
+  // only if the other channel moved meanwhile (signal_checks.h): by more
+  // than a few of the repeating channel's steps, carried over through the
+  // spring (zB'' ~ cB D / mB, (4.1)), and by more than its own noise moves
+  // it over a long repeat (the extremes of a minute's filtered noise lie
+  // about 9 sigma apart). The deflection witnesses the accelerometer at
+  // once: this corner's force moves with it. The body's acceleration at a
+  // corner also carries the other corners' forces (a rear board pitches the
+  // front while its deflection holds at a turning point), so a repeating
+  // deflection must also hold for half a second, a body's half period.
+  const auto dithered = [](double noise, double step) { return noise > 0 && noise >= 0.5 * step; };
+  p.body_accel.dithered = dithered(s.body_accel().noise_std_mps2(), s.body_accel().resolution_mps2());
+  p.deflection.dithered = dithered(s.deflection().noise_std_m(), s.deflection().resolution_m());
+  p.body_accel.quiet_stuck_samples = p.config.stuck_samples();
+  p.deflection.quiet_stuck_samples =
+      std::max(static_cast<std::uint32_t>(std::lround(kQuietDeflectionStuckS / p.dt_s)), p.config.stuck_samples());
+  const double gain = MotionWitness::noise_gain(p.dt_s);
+  const auto white = [](double noise, double step) { return std::sqrt(noise * noise + step * step / 12.0); };
+  const double accel_per_deflection = p.spring_npm / body_mass_kg;
+  p.body_accel.stuck_witness_range =
+      std::max(kResolvedSteps * s.body_accel().resolution_mps2() / accel_per_deflection,
+               kWitnessSigmas * gain * white(s.deflection().noise_std_m(), s.deflection().resolution_m()));
+  p.deflection.stuck_witness_range =
+      std::max(kResolvedSteps * s.deflection().resolution_m() * accel_per_deflection,
+               kWitnessSigmas * gain * white(s.body_accel().noise_std_mps2(), s.body_accel().resolution_mps2()));
   return p;
 }
 
@@ -58,6 +88,8 @@ CornerDiagnosis::CornerDiagnosis(const CornerDiagnosisParams& p)
     : params_(p),
       accel_check_(p.body_accel),
       deflection_check_(p.deflection),
+      accel_witness_(p.body_accel.stuck_witness_range, p.dt_s),
+      deflection_witness_(p.deflection.stuck_witness_range, p.dt_s),
       parity_({p.body_mass_kg, p.spring_npm, p.dt_s, 15.0}),
       evaluator_(evaluator_params(p)),
       fast_deflection_(100.0, p.dt_s),
@@ -193,7 +225,12 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
   changed |= state(config::SIGNAL_NAN).update(a.non_finite || d.non_finite, t_s);
   changed |= state(config::SIGNAL_RANGE).update(a.out_of_range || d.out_of_range, t_s);
   changed |= state(config::SIGNAL_RATE).update(a.rate || d.rate, t_s);
-  changed |= state(config::SENSOR_STUCK).update(a.stuck || d.stuck, t_s);
+  // The deflection witnesses the accelerometer, and the other way round.
+  const bool moved_for_accel = accel_witness_.moved(in.deflection_m, in.deflection_valid, accel_check_.repeats() == 0);
+  const bool moved_for_deflection =
+      deflection_witness_.moved(in.body_accel_mps2, in.body_accel_valid, deflection_check_.repeats() == 0);
+  const bool stuck = accel_check_.stuck(moved_for_accel) || deflection_check_.stuck(moved_for_deflection);
+  changed |= state(config::SENSOR_STUCK).update(stuck, t_s);
   changed |= state(config::SAMPLE_GAP).update(in.sample_gap, t_s);
   const bool usable = !a.non_finite && !d.non_finite;
   if (usable) {

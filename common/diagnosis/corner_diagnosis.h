@@ -111,6 +111,7 @@ class CornerDiagnosis {
 
   CornerDiagnosisParams params_;
   ChannelCheck accel_check_, deflection_check_;
+  MotionWitness accel_witness_, deflection_witness_;  // each of the other channel
   ParityResidual parity_;
   ResidualEvaluator evaluator_;
   estimation::StateVariableFilter fast_deflection_, fast_accel_;

@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -74,6 +76,79 @@ TEST(AccelerometerDiagnosis, QuietOnFaultFreeDrivingWithManoeuvresBoardsAndALoad
                                      "fault[0].ramp_s=2"});
   EXPECT_FALSE(accelerometer_alarm(r));
   for (const auto& e : r.diagnosis_events()) EXPECT_NE(e.corner(), "vehicle") << e.type() << " at " << e.at_s();
+}
+
+// A sensor holding one value is stuck only while the corner moves
+// (signal_checks.h). Sensors whose noise lies below their step (the body
+// accelerometer's 0.001 m/s^2 under its 0.005, the deflection's 0.01 mm
+// under its 0.05) read one value for long stretches between boards: no
+// alarm, and the dampers keep their setting (fail-safe would be
+// 2000 N s/m). Stuck for real, on class C at 20 m/s, either is isolated
+// as stuck and stays confirmed: within 100 ms with the default (dithered)
+// sensors and for the quiet accelerometer, after the half-second hold for
+// the quiet deflection sensor.
+TEST(SignalDiagnosis, AQuietSensorIsNotStuckAndAStuckOneIsIsolatedWithin100ms) {
+  std::vector<std::string> quiet;
+  for (const char* c : {"FL", "FR", "RL", "RR"}) {
+    const std::string corner = std::string("corner[") + c + "].sensors.";
+    quiet.push_back(corner + "body_accel.noise_std_mps2=0.001");
+    quiet.push_back(corner + "deflection.noise_std_m=0.00001");
+  }
+  auto passive = quiet;
+  passive.insert(passive.end(), {"controller.kind=PASSIVE", "controller.passive_damping_nspm=3000"});
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt", passive);
+  ASSERT_TRUE(vehicle.ok()) << config::to_string(vehicle.errors);
+  auto scenario = config::load_scenario(kDeploy + "/scenarios/boards_30kmh.pb.txt", {}, &vehicle.value);
+  ASSERT_TRUE(scenario.ok());
+  sim::Simulation boards(vehicle.value, scenario.value);
+  // How long the quiet accelerometer held one value at a stretch: a repeat
+  // alone (stuck_samples, 50) would call it stuck.
+  int longest_repeat = 0, repeat = 0;
+  double last = NAN;
+  while (boards.step()) {
+    const double a = boards.readings()[0].body_accel_mps2;
+    repeat = a == last ? repeat + 1 : 0;
+    longest_repeat = std::max(longest_repeat, repeat + 1);
+    last = a;
+  }
+  const auto quiet_report = boards.report();
+  EXPECT_GT(longest_repeat, 100) << "the quiet accelerometer should hold one value well past stuck_samples (50)";
+  for (const auto& a : quiet_report.false_alarms())
+    ADD_FAILURE() << a.corner() << " " << a.type() << " at " << a.at_s();
+  for (const auto& c : quiet_report.corners()) {
+    EXPECT_DOUBLE_EQ(c.truth().damping_compression_nspm(), 3000) << c.id() << " went to fail-safe";
+  }
+  std::printf("quiet sensors over boards: the accelerometer held one value up to %d samples, %d alarms\n",
+              longest_repeat, quiet_report.false_alarms_size());
+
+  // Stuck for real on class C at 20 m/s.
+  for (const bool quiet_sensors : {false, true}) {
+    auto car = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt",
+                                           quiet_sensors ? quiet : std::vector<std::string>{});
+    ASSERT_TRUE(car.ok());
+    for (const std::string channel : {"CHANNEL_BODY_ACCEL", "CHANNEL_DEFLECTION"}) {
+      double worst = 0;
+      for (int seed = 1; seed <= 3; ++seed) {
+        auto stuck = config::load_scenario(kDeploy + "/scenarios/fault_body_accel_offset.pb.txt",
+                                           {"fault[0].type=SENSOR_STUCK", "fault[0].channel=" + channel,
+                                            "seed=" + std::to_string(seed), "duration_s=45"},
+                                           &car.value);
+        ASSERT_TRUE(stuck.ok()) << config::to_string(stuck.errors);
+        const auto r = sim::Simulation(car.value, stuck.value).run();
+        ASSERT_EQ(r.faults_size(), 1);
+        const auto& f = r.faults(0);
+        // The four accelerometers' rigid-body check may see a stuck one first.
+        ASSERT_TRUE(f.has_isolated_at_s()) << channel << " seed " << seed;
+        EXPECT_EQ(f.isolated_as(), "SENSOR_STUCK") << channel << " seed " << seed;
+        worst = std::max(worst, f.isolated_at_s() - f.injected_at_s());
+        EXPECT_EQ(f.final_state(), "CONFIRMED") << channel << " seed " << seed;
+        for (const auto& a : r.false_alarms()) ADD_FAILURE() << channel << " seed " << seed << ": " << a.type();
+      }
+      EXPECT_LE(worst, quiet_sensors && channel == "CHANNEL_DEFLECTION" ? 0.6 : 0.1) << channel;
+      std::printf("%s stuck at FL, %s sensors: isolated within %.0f ms in 3 of 3 seeds\n", channel.c_str(),
+                  quiet_sensors ? "quiet" : "default", 1e3 * worst);
+    }
+  }
 }
 
 // A deflection-sensor or mechanical fault: detected by the force balance,

@@ -46,15 +46,59 @@ TEST(SignalChecks, NanRangeRateStuckAndOrder) {
   EXPECT_TRUE(c.check(1.0, false).non_finite);
   EXPECT_TRUE(c.check(19.95, true).out_of_range);
   EXPECT_TRUE(c.check(1.0, true).rate);  // 18.95 in one sample
-  bool stuck = false;
-  for (int k = 0; k < 6; ++k) stuck = c.check(2.0, true).stuck;
-  EXPECT_TRUE(stuck);
+  bool repeating = false;
+  for (int k = 0; k < 6; ++k) repeating = c.check(2.0, true).repeating;
+  EXPECT_TRUE(repeating);
+  EXPECT_EQ(c.repeats(), 5u);
+  EXPECT_TRUE(c.stuck(false)) << "a dithered channel that repeats is stuck, witness or not";
+  c.check(2.5, true);
+  EXPECT_EQ(c.repeats(), 0u);
+  EXPECT_FALSE(c.stuck(true));
+  // Noise below half a step: stuck only after the longer hold, witnessed.
+  ChannelLimits quiet{20.0, 5.0, 5};
+  quiet.dithered = false;
+  quiet.quiet_stuck_samples = 20;
+  ChannelCheck q(quiet);
+  for (int k = 0; k < 10; ++k) q.check(1.0, true);
+  EXPECT_FALSE(q.stuck(true)) << "10 samples held";
+  for (int k = 0; k < 10; ++k) q.check(1.0, true);
+  EXPECT_FALSE(q.stuck(false)) << "20 held, no witness";
+  EXPECT_TRUE(q.stuck(true)) << "20 held while the corner moved";
   SampleTimingCheck order;
   EXPECT_EQ(order.check(10), SampleOrder::kFirst);
   EXPECT_EQ(order.check(11), SampleOrder::kNext);
   EXPECT_EQ(order.check(11), SampleOrder::kRepeated);
   EXPECT_EQ(order.check(9), SampleOrder::kOld);
   EXPECT_EQ(order.check(15), SampleOrder::kGap);
+}
+
+// The witness of a repeat: its own noise over a minute, a load creeping in
+// and a fast step inside the band's slow mean move it less than the
+// threshold; the body's 1.2 Hz mode at a tenth of the threshold's amplitude
+// moves it past, and a restart forgets what it saw.
+TEST(SignalChecks, MotionWitnessSeesTheCornerMoveNotItsNoiseNorACreepingLoad) {
+  const double dt = 0.001, sigma = 0.0002;
+  const double threshold = 12 * MotionWitness::noise_gain(dt) * sigma;
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, sigma);
+  MotionWitness quiet(threshold, dt);
+  bool moved = false;
+  for (int k = 0; k < 60000; ++k) moved |= quiet.moved(0.01 + noise(rng), true, k == 0);
+  EXPECT_FALSE(moved) << "a minute of noise";
+  // 5 mm of load over 10 s: the body does not accelerate, nor may the band.
+  MotionWitness creep(threshold, dt);
+  for (int k = 0; k < 10000; ++k) moved |= creep.moved(0.005 * k / 10000.0, true, k == 0);
+  EXPECT_FALSE(moved) << "a creeping load";
+  MotionWitness body(threshold, dt);
+  const double amplitude = 10 * threshold;
+  int first_moved = -1;
+  for (int k = 0; k < 1000 && first_moved < 0; ++k) {
+    if (body.moved(amplitude * std::sin(2 * M_PI * 1.2 * k * dt) + noise(rng), true, k == 0)) first_moved = k;
+  }
+  EXPECT_GT(first_moved, 0);
+  EXPECT_LT(first_moved, 100) << "the 1.2 Hz mode moves it within 0.1 s";
+  EXPECT_FALSE(body.moved(0.0, true, true)) << "restarted";
+  EXPECT_FALSE(body.moved(1.0, false, false)) << "an invalid witness witnesses nothing";
 }
 
 // The quarter-car body equation (4.1) with a linear damper, integrated
