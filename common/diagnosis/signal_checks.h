@@ -116,9 +116,9 @@ class MotionWitness {
     high_ = std::max(high_, band);
     return high_ - low_ > threshold_;
   }
-  // The low-pass's share of white noise's standard deviation (an upper
-  // bound for the band), to set a threshold above what the witness's own
-  // noise moves it.
+  // The low-pass's share of white noise's standard deviation (the band's
+  // is a little less: the slow mean takes out its share), to set a
+  // threshold above what the witness's own noise moves it.
   static double noise_gain(double dt_s) {
     const double a = 1.0 - std::exp(-2.0 * kPi * kCutoffHz * dt_s);
     return std::sqrt(a / (2.0 - a));
