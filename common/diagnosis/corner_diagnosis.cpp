@@ -225,9 +225,12 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
   changed |= state(config::SIGNAL_NAN).update(a.non_finite || d.non_finite, t_s);
   changed |= state(config::SIGNAL_RANGE).update(a.out_of_range || d.out_of_range, t_s);
   changed |= state(config::SIGNAL_RATE).update(a.rate || d.rate, t_s);
-  // The deflection witnesses the accelerometer, and the other way round.
-  const bool moved_for_accel = accel_witness_.moved(in.deflection_m, in.deflection_valid, accel_check_.repeats() == 0);
+  // The deflection witnesses the accelerometer, and the other way round;
+  // only a channel quieter than its step needs a witness.
+  const bool moved_for_accel = accel_check_.needs_witness() &&
+                               accel_witness_.moved(in.deflection_m, in.deflection_valid, accel_check_.repeats() == 0);
   const bool moved_for_deflection =
+      deflection_check_.needs_witness() &&
       deflection_witness_.moved(in.body_accel_mps2, in.body_accel_valid, deflection_check_.repeats() == 0);
   const bool stuck = accel_check_.stuck(moved_for_accel) || deflection_check_.stuck(moved_for_deflection);
   changed |= state(config::SENSOR_STUCK).update(stuck, t_s);

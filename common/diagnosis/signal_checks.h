@@ -68,6 +68,8 @@ class ChannelCheck {
   }
   // Samples the current value has been repeated (0: it just changed).
   std::uint32_t repeats() const { return repeats_; }
+  // Whether a repeat needs the other channel as witness at all.
+  bool needs_witness() const { return !limits_.dithered; }
   // Whether the repeat so far is a stuck sensor, given whether the other
   // channel moved since it began.
   bool stuck(bool witness_moved) const {
@@ -95,7 +97,7 @@ class MotionWitness {
   MotionWitness() = default;
   MotionWitness(double range_threshold, double dt_s)
       : threshold_(range_threshold),
-        fast_alpha_(1.0 - std::exp(-2.0 * kPi * kCutoffHz * dt_s)),
+        fast_alpha_(fast_alpha(dt_s)),
         slow_alpha_(1.0 - std::exp(-dt_s / kSlowTimeConstantS)) {}
 
   // One sample of the witness; `restart` when the watched channel took a
@@ -120,12 +122,13 @@ class MotionWitness {
   // is a little less: the slow mean takes out its share), to set a
   // threshold above what the witness's own noise moves it.
   static double noise_gain(double dt_s) {
-    const double a = 1.0 - std::exp(-2.0 * kPi * kCutoffHz * dt_s);
+    const double a = fast_alpha(dt_s);
     return std::sqrt(a / (2.0 - a));
   }
 
  private:
   static constexpr double kPi = 3.14159265358979323846;
+  static double fast_alpha(double dt_s) { return 1.0 - std::exp(-2.0 * kPi * kCutoffHz * dt_s); }
   double threshold_ = 0, fast_alpha_ = 1, slow_alpha_ = 1;
   double fast_ = 0, slow_ = 0, low_ = 0, high_ = 0;
   bool have_ = false;

@@ -72,10 +72,10 @@ TEST(SignalChecks, NanRangeRateStuckAndOrder) {
   EXPECT_EQ(order.check(15), SampleOrder::kGap);
 }
 
-// The witness of a repeat: its own noise over a minute, a load creeping in
-// and a fast step inside the band's slow mean move it less than the
-// threshold; the body's 1.2 Hz mode at a tenth of the threshold's amplitude
-// moves it past, and a restart forgets what it saw.
+// The witness of a repeat: its own noise over a minute and a load creeping
+// in move it less than the threshold; the body's 1.2 Hz mode at ten times
+// the threshold's amplitude moves it past within 0.1 s, and a restart
+// forgets what it saw.
 TEST(SignalChecks, MotionWitnessSeesTheCornerMoveNotItsNoiseNorACreepingLoad) {
   const double dt = 0.001, sigma = 0.0002;
   const double threshold = 12 * MotionWitness::noise_gain(dt) * sigma;
