@@ -86,15 +86,20 @@ double numeric_value(const Message& message, const FieldDescriptor* fd, int inde
   const Reflection* r = message.GetReflection();
   const bool rep = index >= 0;
   switch (fd->cpp_type()) {
-    case FieldDescriptor::CPPTYPE_DOUBLE: return rep ? r->GetRepeatedDouble(message, fd, index) : r->GetDouble(message, fd);
-    case FieldDescriptor::CPPTYPE_FLOAT: return rep ? r->GetRepeatedFloat(message, fd, index) : r->GetFloat(message, fd);
-    case FieldDescriptor::CPPTYPE_INT32: return rep ? r->GetRepeatedInt32(message, fd, index) : r->GetInt32(message, fd);
+    case FieldDescriptor::CPPTYPE_DOUBLE:
+      return rep ? r->GetRepeatedDouble(message, fd, index) : r->GetDouble(message, fd);
+    case FieldDescriptor::CPPTYPE_FLOAT:
+      return rep ? r->GetRepeatedFloat(message, fd, index) : r->GetFloat(message, fd);
+    case FieldDescriptor::CPPTYPE_INT32:
+      return rep ? r->GetRepeatedInt32(message, fd, index) : r->GetInt32(message, fd);
     case FieldDescriptor::CPPTYPE_INT64:
       return static_cast<double>(rep ? r->GetRepeatedInt64(message, fd, index) : r->GetInt64(message, fd));
-    case FieldDescriptor::CPPTYPE_UINT32: return rep ? r->GetRepeatedUInt32(message, fd, index) : r->GetUInt32(message, fd);
+    case FieldDescriptor::CPPTYPE_UINT32:
+      return rep ? r->GetRepeatedUInt32(message, fd, index) : r->GetUInt32(message, fd);
     case FieldDescriptor::CPPTYPE_UINT64:
       return static_cast<double>(rep ? r->GetRepeatedUInt64(message, fd, index) : r->GetUInt64(message, fd));
-    default: return 0.0;
+    default:
+      return 0.0;
   }
 }
 
@@ -105,8 +110,10 @@ bool is_numeric(const FieldDescriptor* fd) {
     case FieldDescriptor::CPPTYPE_INT32:
     case FieldDescriptor::CPPTYPE_INT64:
     case FieldDescriptor::CPPTYPE_UINT32:
-    case FieldDescriptor::CPPTYPE_UINT64: return true;
-    default: return false;
+    case FieldDescriptor::CPPTYPE_UINT64:
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -132,7 +139,8 @@ void Checker::check_limits(const Node& node) {
       continue;
     }
 
-    const int count = fd->is_repeated() ? reflection->FieldSize(message, fd) : (reflection->HasField(message, fd) ? 1 : 0);
+    const int count =
+        fd->is_repeated() ? reflection->FieldSize(message, fd) : (reflection->HasField(message, fd) ? 1 : 0);
     if (count == 0) {
       if (bounds.required()) fail(node, name, "required field is missing");
       continue;

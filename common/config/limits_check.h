@@ -20,8 +20,8 @@ class Checker {
   struct Node {
     const google::protobuf::Message* message = nullptr;
     const google::protobuf::TextFormat::ParseInfoTree* tree = nullptr;  // null: not in the file
-    std::string path;  // "" for the root, "corner[1].damper" below it
-    int line = 0;      // where the message itself starts (1-based; 0 unknown)
+    std::string path;                                                   // "" for the root, "corner[1].damper" below it
+    int line = 0;  // where the message itself starts (1-based; 0 unknown)
     int column = 0;
   };
 

@@ -98,7 +98,8 @@ bool apply_one(const std::string& assignment, Message& root, std::set<std::strin
     if (fd->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
       if (last) return reject(join_path(canonical, segment.name), "is a message: set one of its fields");
       if (fd->is_repeated()) {
-        if (!segment.selector) return reject(join_path(canonical, segment.name), "repeated: select an element with [index] or [id]");
+        if (!segment.selector)
+          return reject(join_path(canonical, segment.name), "repeated: select an element with [index] or [id]");
         std::optional<int> index = as_index(*segment.selector);
         if (!index) index = find_by_id(*message, fd, *segment.selector);
         if (!index || *index >= reflection->FieldSize(*message, fd)) {

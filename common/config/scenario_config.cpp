@@ -81,7 +81,9 @@ void check_rules(Checker& checker, const Checker::Node& root, const Scenario& sc
 
 }  // namespace
 
-bool is_injectable(FaultType type) { return type != FAULT_NONE && static_cast<int>(type) < 40; }
+bool is_injectable(FaultType type) {
+  return type != FAULT_NONE && static_cast<int>(type) < 40;
+}
 
 Loaded<Scenario> parse_scenario(const std::string& text, const std::string& name,
                                 const std::vector<std::string>& overrides, const VehicleConfig* vehicle) {

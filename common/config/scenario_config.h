@@ -16,8 +16,7 @@ namespace suspension::config {
 Loaded<Scenario> load_scenario(const std::string& path, const std::vector<std::string>& overrides = {},
                                const VehicleConfig* vehicle = nullptr);
 Loaded<Scenario> parse_scenario(const std::string& text, const std::string& name,
-                                const std::vector<std::string>& overrides = {},
-                                const VehicleConfig* vehicle = nullptr);
+                                const std::vector<std::string>& overrides = {}, const VehicleConfig* vehicle = nullptr);
 
 // Whether a fault type can be injected by a scenario (the others are
 // conclusions of the diagnosis only).

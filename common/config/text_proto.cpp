@@ -21,8 +21,8 @@ std::string field_before(const std::string& line_text, int column) {
   std::size_t end = colon;
   while (end > 0 && std::isspace(static_cast<unsigned char>(line_text[end - 1])) != 0) --end;
   std::size_t begin = end;
-  while (begin > 0 && (std::isalnum(static_cast<unsigned char>(line_text[begin - 1])) != 0 ||
-                       line_text[begin - 1] == '_')) {
+  while (begin > 0 &&
+         (std::isalnum(static_cast<unsigned char>(line_text[begin - 1])) != 0 || line_text[begin - 1] == '_')) {
     --begin;
   }
   return line_text.substr(begin, end - begin);
@@ -30,8 +30,7 @@ std::string field_before(const std::string& line_text, int column) {
 
 class Collector final : public google::protobuf::io::ErrorCollector {
  public:
-  Collector(const std::string& name, const std::string& text, ConfigErrors& errors)
-      : name_(name), errors_(errors) {
+  Collector(const std::string& name, const std::string& text, ConfigErrors& errors) : name_(name), errors_(errors) {
     std::istringstream stream(text);
     for (std::string line; std::getline(stream, line);) lines_.push_back(line);
   }
@@ -63,8 +62,8 @@ class Collector final : public google::protobuf::io::ErrorCollector {
 
 }  // namespace
 
-bool parse_text(const std::string& text, const std::string& name, google::protobuf::Message& message,
-                SourceMap& source, ConfigErrors& errors) {
+bool parse_text(const std::string& text, const std::string& name, google::protobuf::Message& message, SourceMap& source,
+                ConfigErrors& errors) {
   const std::size_t before = errors.size();
   message.Clear();
   source.file = name;

@@ -25,11 +25,11 @@ bool read_text_file(const std::string& path, std::string& text, ConfigErrors& er
 // Parses `path` into `message` (cleared first). Unknown fields, type errors
 // and syntax errors are reported with file, line, column and, where it can be
 // told, the field. Returns false if anything was reported.
-bool parse_text_file(const std::string& path, google::protobuf::Message& message,
-                     SourceMap& source, ConfigErrors& errors);
+bool parse_text_file(const std::string& path, google::protobuf::Message& message, SourceMap& source,
+                     ConfigErrors& errors);
 
 // The same for text held in memory (`name` is used in the messages).
-bool parse_text(const std::string& text, const std::string& name, google::protobuf::Message& message,
-                SourceMap& source, ConfigErrors& errors);
+bool parse_text(const std::string& text, const std::string& name, google::protobuf::Message& message, SourceMap& source,
+                ConfigErrors& errors);
 
 }  // namespace suspension::config

@@ -21,8 +21,8 @@ bool valid_corner_id(const std::string& id) {
 
 void check_actuator(Checker& checker, const Checker::Node& node, const DamperActuator& actuator) {
   if (actuator.damping_min_nspm() >= actuator.damping_max_nspm()) {
-    checker.fail(node, "damping_min_nspm", "must be below damping_max_nspm (" +
-                                               std::to_string(actuator.damping_max_nspm()) + ")");
+    checker.fail(node, "damping_min_nspm",
+                 "must be below damping_max_nspm (" + std::to_string(actuator.damping_max_nspm()) + ")");
   }
   const double fail_safe = actuator.fail_safe_damping_nspm();
   if (fail_safe < actuator.damping_min_nspm() || fail_safe > actuator.damping_max_nspm()) {
@@ -59,8 +59,8 @@ void check_corners(Checker& checker, const Checker::Node& root, const VehicleCon
       if (!valid_corner_id(corner.id())) {
         checker.fail(node, "id", "'" + corner.id() + "' is not a corner id (1-15 of A-Z a-z 0-9 _)");
       } else if (auto [it, inserted] = seen.emplace(corner.id(), i); !inserted) {
-        checker.fail(node, "id", "duplicate corner id '" + corner.id() + "' (also corner[" +
-                                     std::to_string(it->second) + "])");
+        checker.fail(node, "id",
+                     "duplicate corner id '" + corner.id() + "' (also corner[" + std::to_string(it->second) + "])");
       }
     }
     left = left || corner.y_m() > 0.0;
@@ -100,8 +100,8 @@ void check_corners(Checker& checker, const Checker::Node& root, const VehicleCon
       }
       for (const auto& id : {bar.left_corner(), bar.right_corner()}) {
         if (auto [it, inserted] = in_bar.emplace(id, b); !inserted) {
-          checker.fail(node, "left_corner", "corner '" + id + "' already has anti_roll_bar[" +
-                                                std::to_string(it->second) + "]");
+          checker.fail(node, "left_corner",
+                       "corner '" + id + "' already has anti_roll_bar[" + std::to_string(it->second) + "]");
         }
       }
     }
@@ -185,13 +185,13 @@ std::optional<int> corner_index(const VehicleConfig& config, std::string_view id
 
 Loaded<VehicleConfig> parse_vehicle_config(const std::string& text, const std::string& name,
                                            const std::vector<std::string>& overrides, const std::string& base_dir) {
-  return parse_checked<VehicleConfig>(
-      text, name, overrides, [&](Checker& checker, const Checker::Node& root, VehicleConfig& config) {
-        check_corners(checker, root, config);
-        check_estimator(checker, root, config);
-        check_controller(checker, root, config);
-        check_dds(checker, root, config, base_dir);
-      });
+  return parse_checked<VehicleConfig>(text, name, overrides,
+                                      [&](Checker& checker, const Checker::Node& root, VehicleConfig& config) {
+                                        check_corners(checker, root, config);
+                                        check_estimator(checker, root, config);
+                                        check_controller(checker, root, config);
+                                        check_dds(checker, root, config, base_dir);
+                                      });
 }
 
 Loaded<VehicleConfig> load_vehicle_config(const std::string& path, const std::vector<std::string>& overrides) {

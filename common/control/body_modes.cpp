@@ -27,8 +27,8 @@ bool BodyModes::set_usable(const std::vector<bool>& usable) {
   // than three corners (or collinear ones) leave a mode undetermined.
   const Eigen::CompleteOrthogonalDecomposition<Eigen::MatrixXd> cod(b_);
   rank_ = static_cast<int>(cod.rank());
-  pinv_ = cod.pseudoInverse();          // 3 x N
-  allocation_ = pinv_.transpose();      // B (B^T B)^+ = (B^+)^T
+  pinv_ = cod.pseudoInverse();      // 3 x N
+  allocation_ = pinv_.transpose();  // B (B^T B)^+ = (B^+)^T
   // Left null space over the usable rows: the redundant combinations.
   const int redundant = used - rank_;
   null_basis_.resize(n, std::max(0, redundant));

@@ -214,7 +214,8 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
 
   // A PASSIVE corner holds its setting (diagnosis, tests, the passive
   // reference): only the supervisor's floor and fail-safe reach it.
-  const double supervisor_force_n = params_.config.kind() == config::ControllerConfig::PASSIVE ? 0.0 : in.supervisor_force_n;
+  const double supervisor_force_n =
+      params_.config.kind() == config::ControllerConfig::PASSIVE ? 0.0 : in.supervisor_force_n;
   out.desired_force_n = feedback_force(states_) + supervisor_force_n;
   const double extra = out.desired_force_n - base * ddot;  // dFu
   if (params_.active_fitted) {

@@ -16,7 +16,8 @@ namespace fdds = eprosima::fastdds::dds;
 class Participant::DiscoveryListener final : public fdds::DomainParticipantListener {
  public:
   explicit DiscoveryListener(std::function<void(const std::string&, bool)> callback) : callback_(std::move(callback)) {}
-  void on_participant_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const std::string name = info.info.m_participantName.to_string();
     switch (info.status) {
@@ -39,8 +40,9 @@ class Participant::DiscoveryListener final : public fdds::DomainParticipantListe
 Participant::Participant(const ParticipantOptions& options) : options_(options) {
   if (options_.profile_file.empty()) options_.profile_file = default_profile_file();
   if (options_.profile_file.empty()) {
-    throw DdsError("no DDS profile file: none given and no deploy/dds/local.xml found "
-                   "(set SUSPENSION_DDS_PROFILE or --dds-profile)");
+    throw DdsError(
+        "no DDS profile file: none given and no deploy/dds/local.xml found "
+        "(set SUSPENSION_DDS_PROFILE or --dds-profile)");
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   std::ifstream in(options_.profile_file);
@@ -66,8 +68,8 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     participant_ = factory->create_participant(options_.domain_id, qos);
   }
   if (participant_ == nullptr) {
-    throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id) +
-                   " with profile '" + options_.profile_name + "'");
+    throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id) + " with profile '" +
+                   options_.profile_name + "'");
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

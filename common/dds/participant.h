@@ -30,10 +30,10 @@ class DdsError : public std::runtime_error {
 };
 
 struct ParticipantOptions {
-  std::string profile_file{};   // XML profiles; empty: default_profile_file()
+  std::string profile_file{};  // XML profiles; empty: default_profile_file()
   std::string profile_name = "suspension";
   std::uint32_t domain_id = 0;
-  std::string name{};           // participant name seen by other tools
+  std::string name{};  // participant name seen by other tools
   // Another participant appeared (true) or went away (false: removed, or
   // its lease expired), by its name. Runs on a Fast DDS thread.
   std::function<void(const std::string& name, bool alive)> on_participant{};

@@ -8,7 +8,8 @@ namespace suspension::dds {
 std::string default_profile_file() {
   std::error_code ec;
   auto exists = [&ec](const std::filesystem::path& p) { return std::filesystem::is_regular_file(p, ec); };
-  if (const char* explicit_file = std::getenv("SUSPENSION_DDS_PROFILE"); explicit_file != nullptr && *explicit_file != '\0') {
+  if (const char* explicit_file = std::getenv("SUSPENSION_DDS_PROFILE");
+      explicit_file != nullptr && *explicit_file != '\0') {
     return explicit_file;
   }
   if (const char* deploy = std::getenv("SUSPENSION_DEPLOY_DIR"); deploy != nullptr && *deploy != '\0') {

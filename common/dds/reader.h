@@ -28,25 +28,25 @@ namespace suspension::dds {
 
 // What the middleware says about one sample.
 struct SampleMeta {
-  std::int64_t source_timestamp_ns = 0;   // writer's clock when written
+  std::int64_t source_timestamp_ns = 0;  // writer's clock when written
   std::int64_t reception_timestamp_ns = 0;
   eprosima::fastrtps::rtps::GUID_t writer;  // which writer sent it
 };
 
 struct LivelinessChange {
-  int alive_count = 0;          // writers alive now
-  int not_alive_count = 0;      // writers matched but not alive now
+  int alive_count = 0;      // writers alive now
+  int not_alive_count = 0;  // writers matched but not alive now
   int alive_count_change = 0;
   int not_alive_count_change = 0;
 };
 
 template <typename T>
 struct ReaderEvents {
-  std::function<void(const T&, const SampleMeta&)> on_data;       // absent: use take()
+  std::function<void(const T&, const SampleMeta&)> on_data;  // absent: use take()
   // Without on_data: told that samples wait for take() (wake your thread;
   // do not take here).
   std::function<void()> on_available;
-  std::function<void(int current_count)> on_matched;               // writers matched now
+  std::function<void(int current_count)> on_matched;  // writers matched now
   // The instance (only its key fields are meaningful) whose deadline passed.
   std::function<void(const T& key, std::uint32_t total_count)> on_deadline_missed;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
@@ -102,8 +102,8 @@ class Reader {
       : listener_(std::move(events)) {
     auto* topic = participant.template topic<PubSubType>(topic_name);
     subscriber_ = &participant.subscriber(partition);
-    reader_ = subscriber_->create_datareader(topic, qos.reader_qos(), &listener_,
-                                             eprosima::fastdds::dds::StatusMask::all());
+    reader_ =
+        subscriber_->create_datareader(topic, qos.reader_qos(), &listener_, eprosima::fastdds::dds::StatusMask::all());
     if (reader_ == nullptr) throw DdsError("cannot create a reader on topic '" + topic_name + "'");
   }
   ~Reader() {

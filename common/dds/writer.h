@@ -16,7 +16,7 @@
 namespace suspension::dds {
 
 struct WriterEvents {
-  std::function<void(int current_count)> on_matched;      // readers matched now
+  std::function<void(int current_count)> on_matched;                  // readers matched now
   std::function<void(std::uint32_t total_count)> on_deadline_missed;  // we wrote too late
 };
 
@@ -29,8 +29,8 @@ class Writer {
       : listener_(std::move(events)) {
     auto* topic = participant.template topic<PubSubType>(topic_name);
     publisher_ = &participant.publisher(partition);
-    writer_ = publisher_->create_datawriter(topic, qos.writer_qos(), &listener_,
-                                            eprosima::fastdds::dds::StatusMask::all());
+    writer_ =
+        publisher_->create_datawriter(topic, qos.writer_qos(), &listener_, eprosima::fastdds::dds::StatusMask::all());
     if (writer_ == nullptr) throw DdsError("cannot create a writer on topic '" + topic_name + "'");
   }
   ~Writer() {

@@ -20,11 +20,11 @@ const char* health_name(Health health);
 
 struct FaultEntry {
   config::FaultType type = config::FAULT_NONE;
-  std::uint32_t code = 0;          // fault_code(corner, type)
+  std::uint32_t code = 0;  // fault_code(corner, type)
   FaultPhase phase = FaultPhase::kNone;
-  double severity = 0;             // 0..1: info 0.3, warning 0.6, critical 1
-  double first_seen_s = 0;         // suspected
-  double confirmed_s = 0;          // 0 if not (yet) confirmed
+  double severity = 0;      // 0..1: info 0.3, warning 0.6, critical 1
+  double first_seen_s = 0;  // suspected
+  double confirmed_s = 0;   // 0 if not (yet) confirmed
   double last_change_s = 0;
 };
 

@@ -14,7 +14,9 @@ SemiActiveDamper::SemiActiveDamper(const SemiActiveDamperParams& params, double 
       demand_nspm_(params.initial_damping_nspm),
       realised_nspm_(std::clamp(params.initial_damping_nspm, params.damping_min_nspm, params.damping_max_nspm)) {}
 
-void SemiActiveDamper::scale_time_constant(double factor) { lag_.set(params_.time_constant_s * factor, dt_s_); }
+void SemiActiveDamper::scale_time_constant(double factor) {
+  lag_.set(params_.time_constant_s * factor, dt_s_);
+}
 
 void SemiActiveDamper::step() {
   const double delayed = dead_time_.step(demand_nspm_);
@@ -41,8 +43,7 @@ void ActiveActuator::step() {
   force_n_ = std::clamp(lag_.step(std::clamp(demand_n_, -limit_n_, limit_n_)), -limit_n_, limit_n_);
 }
 
-VariableSpring::VariableSpring(double nominal_npm, double min_npm, double max_npm, double time_constant_s,
-                               double dt_s)
+VariableSpring::VariableSpring(double nominal_npm, double min_npm, double max_npm, double time_constant_s, double dt_s)
     : fitted_(true),
       min_npm_(min_npm),
       max_npm_(max_npm),

@@ -15,8 +15,8 @@
 namespace suspension::dynamics {
 
 struct SemiActiveDamperParams {
-  bool semi_active = true;           // false: the fixed characteristic (3.3)
-  NonlinearDamper passive;           // used when !semi_active
+  bool semi_active = true;  // false: the fixed characteristic (3.3)
+  NonlinearDamper passive;  // used when !semi_active
   double damping_min_nspm = 100;
   double damping_max_nspm = 5000;
   double time_constant_s = 0.008;

@@ -11,7 +11,9 @@ namespace suspension::dynamics {
 // integrator does not meet a discontinuity at Ddot = 0 (tanh(Ddot/v)).
 inline constexpr double kFrictionSmoothingMps = 1e-3;
 
-inline double smooth_sign(double ddot_mps) { return std::tanh(ddot_mps / kFrictionSmoothingMps); }
+inline double smooth_sign(double ddot_mps) {
+  return std::tanh(ddot_mps / kFrictionSmoothingMps);
+}
 
 // (3.3): FD = dBl*Ddot + dBnl*|Ddot|^(1/2)*sign(Ddot) + F0*sign(Ddot), with
 // its own coefficients for compression and rebound (n = 1.5, so the
@@ -19,8 +21,8 @@ inline double smooth_sign(double ddot_mps) { return std::tanh(ddot_mps / kFricti
 struct NonlinearDamper {
   double linear_compression_nspm = 0;
   double linear_rebound_nspm = 0;
-  double sqrt_compression = 0;  // N/(m/s)^0.5
-  double sqrt_rebound = 0;      // N/(m/s)^0.5
+  double sqrt_compression = 0;        // N/(m/s)^0.5
+  double sqrt_rebound = 0;            // N/(m/s)^0.5
   double friction_compression_n = 0;  // F0 magnitude
   double friction_rebound_n = 0;
 

@@ -37,7 +37,7 @@ struct DriveState {
   double speed_mps = 0;
   double longitudinal_accel_mps2 = 0;
   double lateral_accel_mps2 = 0;
-  double yaw_rate_radps = 0;     // ay / v (steady state)
+  double yaw_rate_radps = 0;  // ay / v (steady state)
   // What the driver asks for, ahead of the car's answer: the road-wheel
   // angle for the lateral acceleration the manoeuvre wants (neutral steer:
   // wheelbase * ay / v^2) and the brake pressure for its deceleration.

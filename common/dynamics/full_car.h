@@ -42,7 +42,7 @@ struct FullCarCornerParams {
 };
 
 struct AntiRollBarParams {
-  int left = 0, right = 0;  // corner indices
+  int left = 0, right = 0;   // corner indices
   double stiffness_npm = 0;  // on the difference of the two deflections
 };
 
@@ -74,7 +74,7 @@ struct CornerTruth {
   double suspension_force_n = 0;  // F_i on the body
   double active_force_n = 0;
   double active_power_w = 0;
-  double damping_nspm = 0;        // realised damping of the valve
+  double damping_nspm = 0;  // realised damping of the valve
   double spring_stiffness_npm = 0;
 };
 
@@ -157,7 +157,7 @@ class FullCar {
   std::vector<ActiveActuator> actives_;
   std::vector<VariableSpring> springs_;
   std::vector<double> spring_scale_;
-  std::vector<double> extra_force_n_;  // weights of added loads, per corner
+  std::vector<double> extra_force_n_;         // weights of added loads, per corner
   std::vector<double> static_load_n_;         // at the initial equilibrium (coordinates' origin)
   std::vector<double> loaded_static_load_n_;  // with the loads added since
   std::vector<RoadInput> road_;

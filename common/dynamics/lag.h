@@ -3,9 +3,9 @@
 // paper's "sum time constant" (REFERENCE.md section 2). Fixed storage: no
 // allocation per step.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
-#include <algorithm>
 #include <cstddef>
 
 namespace suspension::dynamics {

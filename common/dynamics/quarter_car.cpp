@@ -19,9 +19,9 @@ void QuarterCar::derivative(const Eigen::VectorXd& x, const RoadInput& road, Eig
   const auto tyre = params_.tyre.force(road, x[2], x[3], static_load_n_);
   const double suspension = params_.spring_stiffness_npm * d + fd + active_n_;
   dx[0] = x[1];
-  dx[1] = (suspension - load_n_) / params_.body_mass_kg;                // (3.1)
+  dx[1] = (suspension - load_n_) / params_.body_mass_kg;  // (3.1)
   dx[2] = x[3];
-  dx[3] = (tyre.dynamic_n - suspension) / params_.wheel_mass_kg;       // (3.2)
+  dx[3] = (tyre.dynamic_n - suspension) / params_.wheel_mass_kg;  // (3.2)
 }
 
 void QuarterCar::update_outputs(const RoadInput& road) {

@@ -48,9 +48,8 @@ class QuarterCar {
     active_n_ = active_force_n;
     const double h = dt_s_ / substeps_;
     for (int s = 0; s < substeps_; ++s) {
-      rk4_.step(t_ + s * h, h, x_, [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
-        derivative(x, road(t), dx);
-      });
+      rk4_.step(t_ + s * h, h, x_,
+                [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { derivative(x, road(t), dx); });
     }
     t_ += dt_s_;
     update_outputs(road(t_));

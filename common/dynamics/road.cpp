@@ -125,9 +125,10 @@ double sum_obstacles(const std::vector<ObstacleParams>& obstacles, Track track, 
 // Feedback taps of maximal-length Fibonacci LFSRs, register lengths 3-31.
 std::uint32_t lfsr_taps(int bits) {
   static constexpr std::uint32_t kTaps[32] = {
-      0, 0, 0, 0x6, 0xC, 0x14, 0x30, 0x60, 0xB8, 0x110, 0x240, 0x500, 0x829, 0x100D, 0x2015, 0x6000, 0xD008,
-      0x12000, 0x20400, 0x40023, 0x90000, 0x140000, 0x300000, 0x420000, 0xE10000, 0x1200000, 0x2000023,
-      0x4000013, 0x9000000, 0x14000000, 0x20000029, 0x48000000};
+      0,        0,         0,         0x6,       0xC,       0x14,       0x30,       0x60,
+      0xB8,     0x110,     0x240,     0x500,     0x829,     0x100D,     0x2015,     0x6000,
+      0xD008,   0x12000,   0x20400,   0x40023,   0x90000,   0x140000,   0x300000,   0x420000,
+      0xE10000, 0x1200000, 0x2000023, 0x4000013, 0x9000000, 0x14000000, 0x20000029, 0x48000000};
   return kTaps[std::clamp(bits, 3, 31)];
 }
 
@@ -152,9 +153,8 @@ RandomRoad::RandomRoad(const Iso8608Params& params, double length_m, std::uint64
   const double c0 = std::clamp(params.left_right_coherence, 0.0, 1.0);
   for (std::size_t j = 1; j < count / 2; ++j) {
     const double n = static_cast<double>(j) * dn;
-    const double gamma = params.coherence_cycles_per_m > 0
-                             ? c0 + (1.0 - c0) * std::exp(-n / params.coherence_cycles_per_m)
-                             : c0;
+    const double gamma =
+        params.coherence_cycles_per_m > 0 ? c0 + (1.0 - c0) * std::exp(-n / params.coherence_cycles_per_m) : c0;
     right[j] = gamma * left[j] + std::sqrt(1.0 - gamma * gamma) * independent[j];
   }
   left_ = to_track(left);

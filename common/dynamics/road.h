@@ -12,9 +12,9 @@ namespace suspension::dynamics {
 enum class Track { kLeft = 0, kRight = 1 };
 
 struct Iso8608Params {
-  int road_class = 2;              // 0 = A ... 7 = H
-  double waviness = 2.0;           // w
-  double left_right_coherence = 0;     // c0: coherence at short waves
+  int road_class = 2;                    // 0 = A ... 7 = H
+  double waviness = 2.0;                 // w
+  double left_right_coherence = 0;       // c0: coherence at short waves
   double coherence_cycles_per_m = 0.15;  // n_c: gamma(n) = c0 + (1 - c0) exp(-n / n_c)
   double min_cycles_per_m = 0.01;
   double max_cycles_per_m = 10.0;
@@ -100,7 +100,7 @@ class RigExcitation {
   std::uint32_t taps_;
   long bit_index_ = -1;
   double bit_start_s_ = 0;
-  double level_ = 0;          // PRBS value of the current bit
+  double level_ = 0;            // PRBS value of the current bit
   double height_at_start_ = 0;  // filtered height at the bit's start
 };
 

@@ -17,7 +17,8 @@ struct Tyre {
   };
 
   Force force(const RoadInput& road, double wheel_m, double wheel_velocity_mps, double static_load_n) const {
-    const double dynamic = stiffness_npm * (road.height_m - wheel_m) + damping_nspm * (road.rate_mps - wheel_velocity_mps);
+    const double dynamic =
+        stiffness_npm * (road.height_m - wheel_m) + damping_nspm * (road.rate_mps - wheel_velocity_mps);
     if (static_load_n + dynamic < 0.0) return {-static_load_n, true};
     return {dynamic, false};
   }

@@ -23,18 +23,19 @@ FullCarParams full_car_params(const config::VehicleConfig& vehicle) {
     const auto& d = c.damper();
     const auto& a = c.damper_actuator();
     cp.damper.semi_active = a.kind() == config::DamperActuator::SEMI_ACTIVE;
-    cp.damper.passive = NonlinearDamper{d.linear_compression_nspm(), d.linear_rebound_nspm(),
-                                                  d.sqrt_compression_n_per_sqrt_mps(), d.sqrt_rebound_n_per_sqrt_mps(),
-                                                  d.friction_compression_n(), d.friction_rebound_n()};
+    cp.damper.passive = NonlinearDamper{d.linear_compression_nspm(),         d.linear_rebound_nspm(),
+                                        d.sqrt_compression_n_per_sqrt_mps(), d.sqrt_rebound_n_per_sqrt_mps(),
+                                        d.friction_compression_n(),          d.friction_rebound_n()};
     cp.damper.damping_min_nspm = a.damping_min_nspm();
     cp.damper.damping_max_nspm = a.damping_max_nspm();
     cp.damper.time_constant_s = a.time_constant_s();
     cp.damper.dead_time_s = a.dead_time_s();
     cp.damper.friction_compression_n = d.friction_compression_n();
     cp.damper.friction_rebound_n = d.friction_rebound_n();
-    cp.damper.initial_damping_nspm = std::clamp(vehicle.controller().passive_damping_nspm(), a.damping_min_nspm(),
-                                                a.damping_max_nspm());
-    for (const auto& point : a.current_map()) cp.damper.current_map.push_back({point.current_a(), point.damping_nspm()});
+    cp.damper.initial_damping_nspm =
+        std::clamp(vehicle.controller().passive_damping_nspm(), a.damping_min_nspm(), a.damping_max_nspm());
+    for (const auto& point : a.current_map())
+      cp.damper.current_map.push_back({point.current_a(), point.damping_nspm()});
     cp.active_fitted = c.active_actuator().fitted();
     cp.active_force_limit_n = c.active_actuator().force_limit_n();
     cp.active_bandwidth_hz = c.active_actuator().bandwidth_hz();

@@ -120,8 +120,7 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   // (excitation_lookahead_s ago).
   if (out_.excitation == Excitation::kOk && estimator_->usable()) {
     // Wind-up guard: forget only while every direction keeps information.
-    const double forgetting =
-        estimator_->min_information() < c.min_information() ? 1.0 : c.forgetting_factor();
+    const double forgetting = estimator_->min_information() < c.min_information() ? 1.0 : c.forgetting_factor();
     estimator_->update(forgetting);
     ++out_.updates;
     const double e = estimator_->last_error();

@@ -27,7 +27,7 @@
 namespace suspension::estimation {
 
 struct CornerEstimatorParams {
-  config::EstimatorConfig config;      // algorithm, model, forgetting, filters, gates
+  config::EstimatorConfig config;  // algorithm, model, forgetting, filters, gates
   double dt_s = 0.001;
   double spring_stiffness_npm = 20000;  // cB, known in (4.1)
   double nominal_body_mass_kg = 350;    // static share, for the static source
@@ -35,7 +35,7 @@ struct CornerEstimatorParams {
 };
 
 struct CornerEstimates {
-  PhysicalEstimate parameters;     // from the dynamic estimator
+  PhysicalEstimate parameters;  // from the dynamic estimator
   double body_mass_fused_kg = kUnknown;
   double body_mass_static_kg = kUnknown;
   double body_mass_std_kg = kUnknown;
@@ -50,8 +50,8 @@ struct CornerEstimates {
   double body_mass_settled_at_s = kUnknown;
   // filtered states
   double deflection_m = 0, deflection_velocity_mps = 0, deflection_accel_mps2 = 0;
-  double body_accel_mps2 = 0;      // filtered
-  double body_velocity_mps = 0;    // drift-free integral of the raw zB''
+  double body_accel_mps2 = 0;    // filtered
+  double body_velocity_mps = 0;  // drift-free integral of the raw zB''
 };
 
 class CornerEstimator {
@@ -82,7 +82,7 @@ class CornerEstimator {
   CornerEstimatorParams params_;
   std::unique_ptr<ParameterEstimator> estimator_;
   StateVariableFilter deflection_filter_, body_filter_, wheel_filter_;  // fast: regressor signals
-  StateVariableFilter state_deflection_, state_body_;                    // regression bandwidth: states, gating
+  StateVariableFilter state_deflection_, state_body_;                   // regression bandwidth: states, gating
   ExcitationIndicator excitation_;
   BodyVelocityEstimator body_velocity_;
   StaticMassEstimator static_mass_;

@@ -10,7 +10,7 @@
 namespace suspension::estimation {
 
 struct ExcitationParams {
-  double min_speed_mps = 2.0;        // NaN speed (unknown) is not gated
+  double min_speed_mps = 2.0;  // NaN speed (unknown) is not gated
   double window_s = 1.0;
   double min_body_accel_std_mps2 = 0.1;
   double min_deflection_std_m = 0.001;
@@ -33,8 +33,8 @@ class ExcitationIndicator {
     accel_.add(body_accel_mps2, alpha_);
     deflection_.add(deflection_m, alpha_);
     const bool slow = std::isfinite(speed_mps) && speed_mps < params_.min_speed_mps;
-    excited_ = !slow && accel_.std() >= params_.min_body_accel_std_mps2 &&
-               deflection_.std() >= params_.min_deflection_std_m;
+    excited_ =
+        !slow && accel_.std() >= params_.min_body_accel_std_mps2 && deflection_.std() >= params_.min_deflection_std_m;
     if (blocked || slow) {
       state_ = Excitation::kBlocked;
     } else if (accel_.std() >= params_.min_body_accel_std_mps2 && deflection_.std() >= params_.min_deflection_std_m) {

@@ -20,10 +20,10 @@ namespace suspension::estimation {
 
 // Filtered signals of one sample (state_variable_filter.h), SI units.
 struct RegressionSignals {
-  double deflection_m = 0;            // D
-  double deflection_velocity_mps = 0; // Ddot, > 0 compression
-  double deflection_accel_mps2 = 0;   // D''
-  double body_accel_mps2 = 0;         // zB'' (or zW'' - D'' for (4.4))
+  double deflection_m = 0;             // D
+  double deflection_velocity_mps = 0;  // Ddot, > 0 compression
+  double deflection_accel_mps2 = 0;    // D''
+  double body_accel_mps2 = 0;          // zB'' (or zW'' - D'' for (4.4))
   // Commanded damping over the nominal one (the diagnosis form under a
   // semi-active controller; 1 for a fixed damper).
   double damping_ratio = 1;
@@ -45,11 +45,11 @@ struct PhysicalEstimate {
   double spring_stiffness_npm = kUnknown;
   double damping_compression_nspm = kUnknown;  // the first segment or the linear term
   double damping_rebound_nspm = kUnknown;
-  double friction_compression_n = kUnknown;    // |Fgl1|
-  double friction_rebound_n = kUnknown;        // |Fgl2|
+  double friction_compression_n = kUnknown;  // |Fgl1|
+  double friction_rebound_n = kUnknown;      // |Fgl2|
   std::array<double, 6> segment_damping_nspm{kUnknown, kUnknown, kUnknown, kUnknown, kUnknown, kUnknown};
-  double sqrt_compression = kUnknown;          // dBnl1, N/(m/s)^0.5
-  double sqrt_rebound = kUnknown;              // dBnl2
+  double sqrt_compression = kUnknown;  // dBnl1, N/(m/s)^0.5
+  double sqrt_rebound = kUnknown;      // dBnl2
 };
 
 // (4.1) with one linear segment per side: theta = (1/cB) [dB1 dB2 Fgl1 Fgl2 mB].

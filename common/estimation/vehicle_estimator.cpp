@@ -87,8 +87,7 @@ void VehicleEstimator::step(const double* body_accel_mps2, const double* deflect
 
   const bool slow = std::isfinite(speed_mps) && speed_mps < params_.min_speed_mps;
   if (!slow && t_s - last_stick_s_ >= params_.stick_hold_s) {
-    const double forgetting =
-        dsfi_.min_information_diagonal() < params_.min_information ? 1.0 : params_.forgetting;
+    const double forgetting = dsfi_.min_information_diagonal() < params_.min_information ? 1.0 : params_.forgetting;
     for (int r = 0; r < 3; ++r) {
       row_scratch_ = rows_.row(r).transpose();
       dsfi_.update(row_scratch_, outputs_[r], r == 0 ? forgetting : 1.0);

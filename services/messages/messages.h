@@ -8,6 +8,7 @@
 #include "diagnosis/fault_report.h"
 #include "supervisor/core/supervisor_io.h"
 
+#include "suspension_dds/BodyMotion.h"
 #include "suspension_dds/CornerFault.h"
 #include "suspension_dds/CornerState.h"
 #include "suspension_dds/DamperCommand.h"
@@ -15,7 +16,6 @@
 #include "suspension_dds/SupervisorCommand.h"
 #include "suspension_dds/VehicleFaultState.h"
 #include "suspension_dds/VehicleMotion.h"
-#include "suspension_dds/BodyMotion.h"
 
 #include <string>
 #include <vector>

@@ -12,7 +12,9 @@
 namespace suspension::test {
 namespace {
 volatile std::sig_atomic_t stop_requested = 0;
-void on_signal(int) { stop_requested = 1; }
+void on_signal(int) {
+  stop_requested = 1;
+}
 }  // namespace
 
 int run_peer(const std::string& corner) {
@@ -54,4 +56,6 @@ int run_peer(const std::string& corner) {
 
 }  // namespace suspension::test
 
-int main(int argc, char** argv) { return suspension::test::run_peer(argc > 1 ? argv[1] : "FL"); }
+int main(int argc, char** argv) {
+  return suspension::test::run_peer(argc > 1 ? argv[1] : "FL");
+}

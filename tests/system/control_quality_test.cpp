@@ -237,11 +237,12 @@ TEST(Coordination, HoldsRollInALaneChangeAndPitchUnderBrakingWithoutCostingComfo
   const double roll_max = cut(lane_on.vehicle().roll_max_rad(), lane_off.vehicle().roll_max_rad());
   const double pitch_rms = cut(brake_on.vehicle().pitch_rms_rad(), brake_off.vehicle().pitch_rms_rad());
   const double pitch_max = cut(brake_on.vehicle().pitch_max_rad(), brake_off.vehicle().pitch_max_rad());
-  std::printf("active corners: lane change roll rms %.2f -> %.2f deg (-%.0f %%), peak %.2f -> %.2f deg (-%.0f %%); "
-              "braking pitch rms -%.0f %%, peak -%.0f %%; class C comfort %.4f -> %.4f\n",
-              lane_off.vehicle().roll_rms_rad() * 57.3, lane_on.vehicle().roll_rms_rad() * 57.3, 100 * roll_rms,
-              lane_off.vehicle().roll_max_rad() * 57.3, lane_on.vehicle().roll_max_rad() * 57.3, 100 * roll_max,
-              100 * pitch_rms, 100 * pitch_max, road_off.vehicle().comfort(), road_on.vehicle().comfort());
+  std::printf(
+      "active corners: lane change roll rms %.2f -> %.2f deg (-%.0f %%), peak %.2f -> %.2f deg (-%.0f %%); "
+      "braking pitch rms -%.0f %%, peak -%.0f %%; class C comfort %.4f -> %.4f\n",
+      lane_off.vehicle().roll_rms_rad() * 57.3, lane_on.vehicle().roll_rms_rad() * 57.3, 100 * roll_rms,
+      lane_off.vehicle().roll_max_rad() * 57.3, lane_on.vehicle().roll_max_rad() * 57.3, 100 * roll_max,
+      100 * pitch_rms, 100 * pitch_max, road_off.vehicle().comfort(), road_on.vehicle().comfort());
   EXPECT_GE(roll_rms, 0.30);
   EXPECT_GE(roll_max, 0.30);
   EXPECT_GE(pitch_rms, 0.30);

@@ -176,8 +176,9 @@ TEST(EstimationQuality, BoardsSoftMediumStiffClearlyApart) {
 }
 
 TEST(EstimationQuality, NoWindUpStandingAMinuteAfterConvergence) {
-  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt",
-                                             {"estimator.damper_model=LINEAR", "controller.kind=PASSIVE", "controller.passive_damping_nspm=1500"});
+  auto vehicle = config::load_vehicle_config(
+      kDeploy + "/config/sedan.pb.txt",
+      {"estimator.damper_model=LINEAR", "controller.kind=PASSIVE", "controller.passive_damping_nspm=1500"});
   ASSERT_TRUE(vehicle.ok());
   // 20 s of boards at 30 km/h, then the car stops and stands for 60 s on a
   // smooth road.

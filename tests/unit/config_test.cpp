@@ -124,10 +124,11 @@ TEST(VehicleConfig, MissingRequiredFieldIsNamed) {
 }
 
 TEST(VehicleConfig, DampingMinMustBeBelowMax) {
-  const auto loaded = parse(std::string(kMinimal) +
-                            "corner { id: \"M\" x_m: 0 y_m: 0.8\n"
-                            "  damper_actuator { damping_min_nspm: 3000 damping_max_nspm: 2000 fail_safe_damping_nspm: 2500 }\n"
-                            "}\n");
+  const auto loaded =
+      parse(std::string(kMinimal) +
+            "corner { id: \"M\" x_m: 0 y_m: 0.8\n"
+            "  damper_actuator { damping_min_nspm: 3000 damping_max_nspm: 2000 fail_safe_damping_nspm: 2500 }\n"
+            "}\n");
   ASSERT_FALSE(loaded.ok());
   bool found = false;
   for (const auto& error : loaded.errors) {
@@ -140,17 +141,19 @@ TEST(VehicleConfig, DampingMinMustBeBelowMax) {
 }
 
 TEST(VehicleConfig, CornersOnBothSidesAndTwoAxles) {
-  const auto one_side = parse("name: \"x\"\ncorner { id: \"A\" x_m: 1 y_m: 0.8 }\ncorner { id: \"B\" x_m: -1 y_m: 0.8 }\n");
+  const auto one_side =
+      parse("name: \"x\"\ncorner { id: \"A\" x_m: 1 y_m: 0.8 }\ncorner { id: \"B\" x_m: -1 y_m: 0.8 }\n");
   ASSERT_FALSE(one_side.ok());
   EXPECT_NE(to_string(one_side.errors).find("no corner on the right side"), std::string::npos);
-  const auto one_axle = parse("name: \"x\"\ncorner { id: \"A\" x_m: 1 y_m: 0.8 }\ncorner { id: \"B\" x_m: 1 y_m: -0.8 }\n");
+  const auto one_axle =
+      parse("name: \"x\"\ncorner { id: \"A\" x_m: 1 y_m: 0.8 }\ncorner { id: \"B\" x_m: 1 y_m: -0.8 }\n");
   ASSERT_FALSE(one_axle.ok());
   EXPECT_NE(to_string(one_axle.errors).find("two axles"), std::string::npos);
 }
 
 TEST(VehicleConfig, AntiRollBarMustNameKnownCorners) {
-  const auto loaded = parse(std::string(kMinimal) +
-                            "anti_roll_bar { left_corner: \"FL\" right_corner: \"XX\" stiffness_npm: 1000 }\n");
+  const auto loaded =
+      parse(std::string(kMinimal) + "anti_roll_bar { left_corner: \"FL\" right_corner: \"XX\" stiffness_npm: 1000 }\n");
   expect_single_error(loaded, 6, "anti_roll_bar[0].right_corner", "unknown corner 'XX'");
 }
 
@@ -240,7 +243,8 @@ TEST(Scenario, ScenarioErrorsNameTheirField) {
   ASSERT_EQ(loaded.errors.size(), 3u) << to_string(loaded.errors);
   const std::string all = to_string(loaded.errors);
   EXPECT_NE(all.find("s.pb.txt:3:9: fault[0].corner: unknown corner 'XX'"), std::string::npos) << all;
-  EXPECT_NE(all.find("s.pb.txt:4:1: fault[1].channel: SENSOR_STUCK needs the sensor channel"), std::string::npos) << all;
+  EXPECT_NE(all.find("s.pb.txt:4:1: fault[1].channel: SENSOR_STUCK needs the sensor channel"), std::string::npos)
+      << all;
   EXPECT_NE(all.find("fault[2].type: CORNER_LOST cannot be injected"), std::string::npos) << all;
 }
 

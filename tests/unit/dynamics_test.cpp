@@ -4,8 +4,8 @@
 
 #include "config/vehicle_config.h"
 #include "dynamics/current_map.h"
-#include "dynamics/drive_profile.h"
 #include "dynamics/damper.h"
+#include "dynamics/drive_profile.h"
 #include "dynamics/full_car.h"
 #include "dynamics/lag.h"
 #include "dynamics/quarter_car.h"
@@ -18,8 +18,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <complex>
+#include <cstdio>
 #include <numbers>
 #include <set>
 
@@ -128,7 +128,7 @@ TEST(Actuator, VariableSpringFollowsSlowlyWithinItsRange) {
   spring.demand_stiffness(30000);
   for (int k = 0; k < 300; ++k) spring.step();
   EXPECT_NEAR(spring.stiffness_npm(), 20000 + 10000 * (1 - std::exp(-1.0)), 1.0);  // one time constant
-  spring.demand_stiffness(90000);  // beyond the range
+  spring.demand_stiffness(90000);                                                  // beyond the range
   double highest = 0;
   for (int k = 0; k < 5000; ++k) {
     spring.step();
@@ -324,8 +324,8 @@ TEST(Road, Iso8608PsdFollowsTheClassLineWithinFifteenPercentPerOctave) {
         ASSERT_GT(bins, 0);
         ratio /= bins;
         worst = std::max(worst, std::abs(ratio - 1.0));
-        EXPECT_NEAR(ratio, 1.0, 0.15) << "class " << road_class << " track " << static_cast<int>(track)
-                                      << " band " << lo << "-" << 2 * lo << " cycles/m";
+        EXPECT_NEAR(ratio, 1.0, 0.15) << "class " << road_class << " track " << static_cast<int>(track) << " band "
+                                      << lo << "-" << 2 * lo << " cycles/m";
       }
     }
   }
@@ -385,8 +385,7 @@ TEST(QuarterCar, SineResponseMatchesAnalyticTransferFunctionsWithinOnePercent) {
     const std::complex<double> s(0.0, 2 * kPi * f);
     const std::complex<double> k = p.spring_stiffness_npm + 1500.0 * s;
     const double cw = p.tyre.stiffness_npm;
-    const std::complex<double> det =
-        (p.body_mass_kg * s * s + k) * (p.wheel_mass_kg * s * s + cw + k) - k * k;
+    const std::complex<double> det = (p.body_mass_kg * s * s + k) * (p.wheel_mass_kg * s * s + cw + k) - k * k;
     const std::complex<double> zb = k * cw / det;
     const std::complex<double> zw = cw * (p.body_mass_kg * s * s + k) / det;
     const double body_accel = std::abs(s * s * zb) * amplitude;
@@ -446,7 +445,9 @@ config::VehicleConfig sedan_without_friction() {
 }
 
 // Effective stiffness of a suspension spring in series with the tyre.
-double series(double a, double b) { return a * b / (a + b); }
+double series(double a, double b) {
+  return a * b / (a + b);
+}
 
 TEST(FullCar, SteadyCorneringGivesTheAnalyticRollAngleWithinTwoPercent) {
   const auto vehicle = sedan_without_friction();

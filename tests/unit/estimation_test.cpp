@@ -12,16 +12,16 @@
 #include "estimation/snapshot_file.h"
 #include "estimation/state_variable_filter.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
+#include <unistd.h>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <cstdio>
 #include <numbers>
 #include <random>
-#include <unistd.h>
 #include <vector>
 
 namespace suspension::estimation {
@@ -103,10 +103,11 @@ TEST(Algorithms, OnIllConditionedDataWithForgettingDsfiStaysDefiniteWhereRlsDegr
     dsfi_min_eigenvalue = std::min(dsfi_min_eigenvalue, dsfi.information_eigenvalues()[0]);
   }
   const double dsfi_error = (dsfi.estimate() - truth).norm() / truth.norm();
-  std::printf("ill-conditioned, forgetting 0.95: RLS covariance indefinite from sample %d, final estimate %s; "
-              "DSFI relative error %.2e, smallest information eigenvalue %.2e, condition %.2e\n",
-              rls_lost_definiteness_at, rls.estimate().allFinite() ? "finite" : "not finite", dsfi_error,
-              dsfi_min_eigenvalue, dsfi.condition());
+  std::printf(
+      "ill-conditioned, forgetting 0.95: RLS covariance indefinite from sample %d, final estimate %s; "
+      "DSFI relative error %.2e, smallest information eigenvalue %.2e, condition %.2e\n",
+      rls_lost_definiteness_at, rls.estimate().allFinite() ? "finite" : "not finite", dsfi_error, dsfi_min_eigenvalue,
+      dsfi.condition());
   EXPECT_GE(rls_lost_definiteness_at, 0) << "plain RLS was expected to lose definiteness here";
   EXPECT_FALSE(rls.estimate().allFinite() && (rls.estimate() - truth).norm() < 1e-3);
   EXPECT_GT(dsfi_min_eigenvalue, 0.0);
@@ -385,7 +386,8 @@ TEST(Snapshot, FileRoundTripAndBadFilesAreReportedNotThrown) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "FL.snapshot").string();
   CornerEstimator trained(params("FL"));
-  for (int k = 0; k < 2000; ++k) trained.step(std::sin(0.01 * k) * 2.0, NAN, 0.01 * std::cos(0.03 * k), 10.0, k * 0.001);
+  for (int k = 0; k < 2000; ++k)
+    trained.step(std::sin(0.01 * k) * 2.0, NAN, 0.01 * std::cos(0.03 * k), 10.0, k * 0.001);
   std::string why;
   ASSERT_TRUE(save_snapshot(trained.snapshot(2.0), path, why)) << why;
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));

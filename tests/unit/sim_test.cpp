@@ -111,7 +111,8 @@ TEST(Simulator, RearWheelsFollowTheFrontWithTheWheelbaseDelay) {
   double best_error = 1e9;
   for (int lag = 100; lag <= 170; ++lag) {
     double error = 0;
-    for (std::size_t k = 200; k < front.size(); ++k) error += std::abs(rear[k] - front[k - static_cast<std::size_t>(lag)]);
+    for (std::size_t k = 200; k < front.size(); ++k)
+      error += std::abs(rear[k] - front[k - static_cast<std::size_t>(lag)]);
     if (error < best_error) {
       best_error = error;
       best = lag;
@@ -147,10 +148,10 @@ TEST(Simulator, ReportJsonUsesTheSchemaNames) {
   auto r = Simulation(v, scenario_file("fault_body_accel_offset", {"duration_s=41"})).run();
   r.set_config("sedan.pb.txt");
   const std::string json = to_json(r);
-  for (const char* key : {"\"scenario\"", "\"config\"", "\"seed\"", "\"corners\"", "\"id\"", "\"comfort\"",
-                          "\"safety\"", "\"travel_rms_m\"", "\"travel_max_m\"", "\"lift_off_s\"", "\"vehicle\"",
-                          "\"roll_rms_rad\"", "\"pitch_rms_rad\"", "\"actuator_energy_j\"", "\"faults\"",
-                          "\"injected_at_s\"", "\"BODY_ACCEL_OFFSET\""}) {
+  for (const char* key :
+       {"\"scenario\"", "\"config\"", "\"seed\"", "\"corners\"", "\"id\"", "\"comfort\"", "\"safety\"",
+        "\"travel_rms_m\"", "\"travel_max_m\"", "\"lift_off_s\"", "\"vehicle\"", "\"roll_rms_rad\"",
+        "\"pitch_rms_rad\"", "\"actuator_energy_j\"", "\"faults\"", "\"injected_at_s\"", "\"BODY_ACCEL_OFFSET\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
 }
@@ -165,8 +166,8 @@ void compare_runs(const std::string& fault_text, Check check, const std::string&
   // the diagnosis' reaction (a corner told to fail-safe) would move the car.
   auto v = vehicle();
   v.mutable_diagnosis()->set_enabled(false);
-  const std::string base = "name: \"f\" duration_s: 6 seed: 3 speed_mps: 20 road { random { road_class: C } }\n" +
-                           corner_overrides;
+  const std::string base =
+      "name: \"f\" duration_s: 6 seed: 3 speed_mps: 20 road { random { road_class: C } }\n" + corner_overrides;
   Simulation clean(v, scenario_text(base));
   Simulation faulty(v, scenario_text(base + fault_text));
   while (clean.step() && faulty.step()) check(clean.time_s() - 0.001, clean, faulty);
@@ -247,61 +248,64 @@ TEST(FaultInjection, NoiseIncreaseRaisesTheNoiseByItsFactor) {
 }
 
 TEST(FaultInjection, DropoutGivesNaNWithValidityClearedOrNoSampleAtAll) {
-  compare_runs("fault { corner: \"FL\" type: SENSOR_DROPOUT channel: CHANNEL_BODY_ACCEL start_s: 3 magnitude: 0 }\n"
-               "fault { corner: \"RR\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 3 magnitude: 1 }",
-               [&](double t, const Simulation&, const Simulation& b) {
-                 const bool on = t >= kStart - 1e-9;
-                 const auto& fl = b.readings()[0];
-                 ASSERT_EQ(std::isnan(fl.body_accel_mps2), on) << t;
-                 ASSERT_EQ((fl.validity & corner::kBodyAccelValid) == 0, on) << t;
-                 ASSERT_TRUE(std::isfinite(fl.deflection_m));
-                 ASSERT_EQ(b.published(3), !on) << t;
-                 ASSERT_TRUE(b.published(0));
-                 // The corner counts what it rejects and commands fail-safe damping.
-                 if (on) {
-                   ASSERT_GT(b.corner_core(0).invalid_samples(), 0u);
-                   ASSERT_EQ(b.commands()[0].mode, corner::ActuatorMode::kFailSafe);
-                 } else {
-                   ASSERT_EQ(b.corner_core(0).invalid_samples(), 0u);
-                 }
-               });
+  compare_runs(
+      "fault { corner: \"FL\" type: SENSOR_DROPOUT channel: CHANNEL_BODY_ACCEL start_s: 3 magnitude: 0 }\n"
+      "fault { corner: \"RR\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 3 magnitude: 1 }",
+      [&](double t, const Simulation&, const Simulation& b) {
+        const bool on = t >= kStart - 1e-9;
+        const auto& fl = b.readings()[0];
+        ASSERT_EQ(std::isnan(fl.body_accel_mps2), on) << t;
+        ASSERT_EQ((fl.validity & corner::kBodyAccelValid) == 0, on) << t;
+        ASSERT_TRUE(std::isfinite(fl.deflection_m));
+        ASSERT_EQ(b.published(3), !on) << t;
+        ASSERT_TRUE(b.published(0));
+        // The corner counts what it rejects and commands fail-safe damping.
+        if (on) {
+          ASSERT_GT(b.corner_core(0).invalid_samples(), 0u);
+          ASSERT_EQ(b.commands()[0].mode, corner::ActuatorMode::kFailSafe);
+        } else {
+          ASSERT_EQ(b.corner_core(0).invalid_samples(), 0u);
+        }
+      });
 }
 
 TEST(FaultInjection, WornDamperAndFrictionChangeTheDamperForce) {
-  compare_runs("fault { corner: \"FL\" type: DAMPING_CHANGE start_s: 3 magnitude: 0.7 }\n"
-               "fault { corner: \"FR\" type: FRICTION_INCREASE start_s: 3 magnitude: 100 }",
-               [&](double t, const Simulation&, const Simulation& b) {
-                 const double scale = t >= kStart - 1e-9 ? 0.7 : 1.0;
-                 const double extra = t >= kStart - 1e-9 ? 100.0 : 0.0;
-                 const auto& fl = b.car().corner(0);
-                 const auto& fr = b.car().corner(1);
-                 const double friction = 40.0;  // schema default
-                 ASSERT_NEAR(fl.damper_force_n,
-                             scale * fl.damping_nspm * fl.deflection_velocity_mps +
-                                 friction * std::tanh(fl.deflection_velocity_mps / 1e-3),
-                             1e-9);
-                 ASSERT_NEAR(fr.damper_force_n,
-                             fr.damping_nspm * fr.deflection_velocity_mps +
-                                 (friction + extra) * std::tanh(fr.deflection_velocity_mps / 1e-3),
-                             1e-9);
-               });
+  compare_runs(
+      "fault { corner: \"FL\" type: DAMPING_CHANGE start_s: 3 magnitude: 0.7 }\n"
+      "fault { corner: \"FR\" type: FRICTION_INCREASE start_s: 3 magnitude: 100 }",
+      [&](double t, const Simulation&, const Simulation& b) {
+        const double scale = t >= kStart - 1e-9 ? 0.7 : 1.0;
+        const double extra = t >= kStart - 1e-9 ? 100.0 : 0.0;
+        const auto& fl = b.car().corner(0);
+        const auto& fr = b.car().corner(1);
+        const double friction = 40.0;  // schema default
+        ASSERT_NEAR(fl.damper_force_n,
+                    scale * fl.damping_nspm * fl.deflection_velocity_mps +
+                        friction * std::tanh(fl.deflection_velocity_mps / 1e-3),
+                    1e-9);
+        ASSERT_NEAR(fr.damper_force_n,
+                    fr.damping_nspm * fr.deflection_velocity_mps +
+                        (friction + extra) * std::tanh(fr.deflection_velocity_mps / 1e-3),
+                    1e-9);
+      });
 }
 
 TEST(FaultInjection, SpringChangeAndLoadChangeActOnThePlant) {
   double deflection_clean = 0, deflection_faulty = 0;
   int n = 0;
-  compare_runs("fault { corner: \"RL\" type: SPRING_STIFFNESS_CHANGE start_s: 3 magnitude: 0.9 }\n"
-               "fault { corner: \"RR\" type: BODY_MASS_CHANGE start_s: 3 magnitude: 100 }",
-               [&](double t, const Simulation& a, const Simulation& b) {
-                 const bool on = t >= kStart - 1e-9;
-                 ASSERT_DOUBLE_EQ(b.car().corner(2).spring_stiffness_npm, (on ? 0.9 : 1.0) * 17000.0) << t;
-                 ASSERT_DOUBLE_EQ(b.car().total_mass_kg(), 1400.0 + (on ? 100.0 : 0.0)) << t;
-                 if (t > 4.5) {
-                   deflection_clean += a.car().corner(3).deflection_m;
-                   deflection_faulty += b.car().corner(3).deflection_m;
-                   ++n;
-                 }
-               });
+  compare_runs(
+      "fault { corner: \"RL\" type: SPRING_STIFFNESS_CHANGE start_s: 3 magnitude: 0.9 }\n"
+      "fault { corner: \"RR\" type: BODY_MASS_CHANGE start_s: 3 magnitude: 100 }",
+      [&](double t, const Simulation& a, const Simulation& b) {
+        const bool on = t >= kStart - 1e-9;
+        ASSERT_DOUBLE_EQ(b.car().corner(2).spring_stiffness_npm, (on ? 0.9 : 1.0) * 17000.0) << t;
+        ASSERT_DOUBLE_EQ(b.car().total_mass_kg(), 1400.0 + (on ? 100.0 : 0.0)) << t;
+        if (t > 4.5) {
+          deflection_clean += a.car().corner(3).deflection_m;
+          deflection_faulty += b.car().corner(3).deflection_m;
+          ++n;
+        }
+      });
   // 100 kg at RR: the body sinks there (D grows), by millimetres.
   const double sink_m = (deflection_faulty - deflection_clean) / n;
   EXPECT_GT(sink_m, 0.005);
@@ -315,10 +319,11 @@ TEST(FaultInjection, StuckAndSlowActuator) {
   const std::string dropout =
       "fault { corner: \"FL\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 3 magnitude: 0 }\n";
   double healthy_at = -1, slow_at = -1;
-  compare_runs(dropout + "fault { corner: \"FR\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 3 }\n"
-                         "fault { corner: \"FR\" type: ACTUATOR_STUCK start_s: 3 }\n"
-                         "fault { corner: \"RL\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 3 }\n"
-                         "fault { corner: \"RL\" type: ACTUATOR_SLOW start_s: 3 magnitude: 4 }",
+  compare_runs(dropout +
+                   "fault { corner: \"FR\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 3 }\n"
+                   "fault { corner: \"FR\" type: ACTUATOR_STUCK start_s: 3 }\n"
+                   "fault { corner: \"RL\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 3 }\n"
+                   "fault { corner: \"RL\" type: ACTUATOR_SLOW start_s: 3 magnitude: 4 }",
                [&](double t, const Simulation&, const Simulation& b) {
                  if (t < kStart) return;
                  ASSERT_EQ(b.commands()[1].damping_demand_nspm, 2000.0);

@@ -284,7 +284,8 @@ TEST(SupervisorCore, ALostCornerLeavesTheAllocationItsPartnerHoldsTheFailSafeFlo
   EXPECT_EQ(health.health, diagnosis::Health::kDegraded);
   EXPECT_EQ(d[1].force_demand_n, 0.0);
   EXPECT_FALSE(std::isfinite(d[2].damping_demand_nspm));
-  EXPECT_EQ(d[0].damping_demand_nspm, h.vehicle.corner(1).damper_actuator().fail_safe_damping_nspm());  // FL, FR's partner
+  EXPECT_EQ(d[0].damping_demand_nspm,
+            h.vehicle.corner(1).damper_actuator().fail_safe_damping_nspm());  // FL, FR's partner
   double roll = 0;
   for (int i = 0; i < 4; ++i) roll += h.vehicle.corner(i).y_m() * d[static_cast<std::size_t>(i)].force_demand_n;
   EXPECT_NEAR(roll, -1400 * 0.55 * 4, 1e-6);  // the other three still hold it

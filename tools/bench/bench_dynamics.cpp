@@ -33,8 +33,11 @@ void BM_FullCarStep(benchmark::State& state) {
   dynamics::FullCar car(sim::full_car_params(vehicle), 0.001);
   double t0 = 0;
   for (auto _ : state) {
-    car.step([&](double t, int i) { return dynamics::RoadInput{0.01 * std::sin(10.0 * t + i), 0.0}; },
-             dynamics::BodyLoads{-1.0, 2.0});
+    car.step(
+        [&](double t, int i) {
+          return dynamics::RoadInput{0.01 * std::sin(10.0 * t + i), 0.0};
+        },
+        dynamics::BodyLoads{-1.0, 2.0});
     t0 += 0.001;
     benchmark::DoNotOptimize(car.body());
   }

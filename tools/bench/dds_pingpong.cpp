@@ -26,7 +26,9 @@ using suspension::DamperCommand;
 using suspension::SensorSample;
 using Clock = std::chrono::steady_clock;
 std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_signal(int) {
+  g_stop.store(true);
+}
 
 int peer() {
   std::signal(SIGTERM, on_signal);
@@ -93,8 +95,10 @@ int ping(int n, double rate_hz) {
       });
       if (!answered) wakeup.wait_until(timeout);
     }
-    if (answered) rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
-    else ++lost;
+    if (answered)
+      rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - sent).count());
+    else
+      ++lost;
   }
   std::sort(rtt_us.begin(), rtt_us.end());
   auto at = [&](double p) { return rtt_us.empty() ? 0.0 : rtt_us[static_cast<std::size_t>(p * (rtt_us.size() - 1))]; };

@@ -35,30 +35,42 @@ constexpr const char* kUsage =
 
 const char* health_name(Health h) {
   switch (h) {
-    case HEALTH_OK: return "OK";
-    case HEALTH_DEGRADED: return "DEGRADED";
-    case HEALTH_FAIL_SAFE: return "FAIL_SAFE";
-    case HEALTH_LOST: return "LOST";
+    case HEALTH_OK:
+      return "OK";
+    case HEALTH_DEGRADED:
+      return "DEGRADED";
+    case HEALTH_FAIL_SAFE:
+      return "FAIL_SAFE";
+    case HEALTH_LOST:
+      return "LOST";
   }
   return "?";
 }
 
 const char* status_name(FaultStatus s) {
   switch (s) {
-    case FAULT_SUSPECTED: return "SUSPECTED";
-    case FAULT_CONFIRMED: return "CONFIRMED";
-    case FAULT_LATCHED: return "LATCHED";
-    case FAULT_HEALED: return "HEALED";
+    case FAULT_SUSPECTED:
+      return "SUSPECTED";
+    case FAULT_CONFIRMED:
+      return "CONFIRMED";
+    case FAULT_LATCHED:
+      return "LATCHED";
+    case FAULT_HEALED:
+      return "HEALED";
   }
   return "?";
 }
 
 const char* mode_name(ControllerMode m) {
   switch (m) {
-    case CONTROLLER_PASSIVE: return "passive";
-    case CONTROLLER_NORMAL: return "normal";
-    case CONTROLLER_LOCAL: return "local";
-    case CONTROLLER_FAIL_SAFE: return "fail-safe";
+    case CONTROLLER_PASSIVE:
+      return "passive";
+    case CONTROLLER_NORMAL:
+      return "normal";
+    case CONTROLLER_LOCAL:
+      return "local";
+    case CONTROLLER_FAIL_SAFE:
+      return "fail-safe";
   }
   return "?";
 }
@@ -73,8 +85,8 @@ std::string json_number(double v) {
 std::string fault_json(const ActiveFault& f) {
   return "{\"corner\":\"" + f.corner_id().to_string() + "\",\"code\":" + std::to_string(f.code()) + ",\"type\":\"" +
          f.fault_name().to_string() + "\",\"status\":\"" + status_name(f.status()) +
-         "\",\"severity\":" + json_number(f.severity()) + ",\"first_seen_s\":" +
-         json_number(static_cast<double>(f.first_seen_ns()) * 1e-9) + "}";
+         "\",\"severity\":" + json_number(f.severity()) +
+         ",\"first_seen_s\":" + json_number(static_cast<double>(f.first_seen_ns()) * 1e-9) + "}";
 }
 
 struct View {
@@ -85,9 +97,9 @@ struct View {
   bool json = false;
 
   void print_json_health(const VehicleFaultState& s) {
-    std::string out = "{\"event\":\"vehicle_fault_state\",\"t_s\":" +
-                      json_number(static_cast<double>(s.sample_time_ns()) * 1e-9) + ",\"health\":\"" +
-                      health_name(s.health()) + "\",\"corners\":[";
+    std::string out =
+        "{\"event\":\"vehicle_fault_state\",\"t_s\":" + json_number(static_cast<double>(s.sample_time_ns()) * 1e-9) +
+        ",\"health\":\"" + health_name(s.health()) + "\",\"corners\":[";
     for (std::size_t i = 0; i < s.corners().size(); ++i) {
       const auto& c = s.corners()[i];
       out += (i ? "," : "") + std::string("{\"id\":\"") + c.corner_id().to_string() + "\",\"health\":\"" +
@@ -108,14 +120,14 @@ struct View {
   }
   void print_json_states() {
     for (const auto& [id, s] : states) {
-      std::printf("{\"event\":\"corner_state\",\"corner\":\"%s\",\"t_s\":%s,\"mode\":\"%s\",\"body_mass_kg\":%s,"
-                  "\"damping_compression_nspm\":%s,\"damping_command_nspm\":%s,\"parity_normalised\":%s,"
-                  "\"rejected_samples\":%u}\n",
-                  id.c_str(), json_number(static_cast<double>(s.sample_time_ns()) * 1e-9).c_str(),
-                  mode_name(s.controller_mode()), json_number(s.body_mass_kg().value()).c_str(),
-                  json_number(s.damping_compression_nspm().value()).c_str(),
-                  json_number(s.damping_command_nspm()).c_str(), json_number(s.parity_residual_normalised()).c_str(),
-                  s.rejected_samples());
+      std::printf(
+          "{\"event\":\"corner_state\",\"corner\":\"%s\",\"t_s\":%s,\"mode\":\"%s\",\"body_mass_kg\":%s,"
+          "\"damping_compression_nspm\":%s,\"damping_command_nspm\":%s,\"parity_normalised\":%s,"
+          "\"rejected_samples\":%u}\n",
+          id.c_str(), json_number(static_cast<double>(s.sample_time_ns()) * 1e-9).c_str(),
+          mode_name(s.controller_mode()), json_number(s.body_mass_kg().value()).c_str(),
+          json_number(s.damping_compression_nspm().value()).c_str(), json_number(s.damping_command_nspm()).c_str(),
+          json_number(s.parity_residual_normalised()).c_str(), s.rejected_samples());
     }
     std::fflush(stdout);
   }
@@ -177,8 +189,10 @@ int main(int argc, char** argv) {
   const auto common = node::parse_common(
       argc, argv, "suspension-monitor", kUsage,
       [&](const std::string& flag, const std::string& value) {
-        if (flag == "--once") once = true;
-        else if (flag == "--json") json = true;
+        if (flag == "--once")
+          once = true;
+        else if (flag == "--json")
+          json = true;
         else if (flag == "--timeout") {
           try {
             timeout_s = std::stod(value);
@@ -224,11 +238,11 @@ int main(int argc, char** argv) {
       view.states[s.corner_id().to_string()] = s;
     };
     suspension::dds::TopicReader<VehicleFaultState> health(participant, suspension::dds::Topic<VehicleFaultState>::name,
-                                               suspension::dds::Topic<VehicleFaultState>::qos(timing), he);
+                                                           suspension::dds::Topic<VehicleFaultState>::qos(timing), he);
     suspension::dds::TopicReader<CornerFault> faults(participant, suspension::dds::Topic<CornerFault>::name,
-                                         suspension::dds::Topic<CornerFault>::qos(timing), fe);
+                                                     suspension::dds::Topic<CornerFault>::qos(timing), fe);
     suspension::dds::TopicReader<CornerState> states(participant, suspension::dds::Topic<CornerState>::name,
-                                         suspension::dds::Topic<CornerState>::qos(timing), se);
+                                                     suspension::dds::Topic<CornerState>::qos(timing), se);
     const auto give_up = Clock::now() + std::chrono::duration<double>(timeout_s);
     auto found = [&] {
       std::lock_guard lock(view.mutex);
@@ -241,7 +255,8 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "suspension-monitor: no suspension found on domain %u within %.1f s (profile %s '%s'): "
                    "is suspension-supervisor running with the same domain and profile?\n",
-                   options.domain_id, timeout_s, options.profile_file.empty() ? "(default)" : options.profile_file.c_str(),
+                   options.domain_id, timeout_s,
+                   options.profile_file.empty() ? "(default)" : options.profile_file.c_str(),
                    options.profile_name.c_str());
       return 3;
     }

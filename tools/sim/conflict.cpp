@@ -61,8 +61,8 @@ std::vector<report::RunReport> run_all(const config::VehicleConfig& vehicle, con
       runs[k] = simulation.run();
     }
   };
-  const unsigned threads = threads_wanted > 0 ? static_cast<unsigned>(threads_wanted)
-                                              : std::max(1u, std::thread::hardware_concurrency());
+  const unsigned threads =
+      threads_wanted > 0 ? static_cast<unsigned>(threads_wanted) : std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < std::min<unsigned>(threads, static_cast<unsigned>(damping.size())); ++t) {
     pool.emplace_back(worker);
@@ -90,16 +90,14 @@ PassiveComparison compare_with_passive(const std::vector<report::PassivePoint>& 
   if (curve.empty()) return out;
   if (!best_within(curve, safety, true, out.passive_comfort_at_safety)) {
     out.safety_beyond_curve = true;
-    const auto safest = std::min_element(curve.begin(), curve.end(), [](const auto& a, const auto& b) {
-      return a.safety() < b.safety();
-    });
+    const auto safest = std::min_element(curve.begin(), curve.end(),
+                                         [](const auto& a, const auto& b) { return a.safety() < b.safety(); });
     out.passive_comfort_at_safety = safest->comfort();
   }
   if (!best_within(curve, comfort, false, out.passive_safety_at_comfort)) {
     out.comfort_beyond_curve = true;
-    const auto softest = std::min_element(curve.begin(), curve.end(), [](const auto& a, const auto& b) {
-      return a.comfort() < b.comfort();
-    });
+    const auto softest = std::min_element(curve.begin(), curve.end(),
+                                          [](const auto& a, const auto& b) { return a.comfort() < b.comfort(); });
     out.passive_safety_at_comfort = softest->safety();
   }
   out.comfort_improvement = 1.0 - comfort / out.passive_comfort_at_safety;

@@ -13,8 +13,8 @@
 namespace suspension::sim {
 
 struct ConflictOptions {
-  int points = 14;   // log-spaced over [damping_min, damping_max]
-  int threads = 0;   // 0: one per core
+  int points = 14;  // log-spaced over [damping_min, damping_max]
+  int threads = 0;  // 0: one per core
 };
 
 // Damping settings of the sweep.
@@ -32,8 +32,8 @@ report::RunReport passive_conflict_curve(const config::VehicleConfig& vehicle, c
 struct PassiveComparison {
   double passive_comfort_at_safety = 0;
   double passive_safety_at_comfort = 0;
-  double comfort_improvement = 0;  // 1 - comfort / passive_comfort_at_safety
-  double safety_improvement = 0;   // 1 - safety / passive_safety_at_comfort
+  double comfort_improvement = 0;     // 1 - comfort / passive_comfort_at_safety
+  double safety_improvement = 0;      // 1 - safety / passive_safety_at_comfort
   bool safety_beyond_curve = false;   // no passive setting is this safe
   bool comfort_beyond_curve = false;  // no passive setting is this comfortable
 };

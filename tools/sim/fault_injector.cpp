@@ -9,9 +9,12 @@ namespace {
 
 dynamics::Sensor& channel_sensor(CornerSensors& s, config::SensorChannel channel) {
   switch (channel) {
-    case config::CHANNEL_WHEEL_ACCEL: return s.wheel_accel;
-    case config::CHANNEL_DEFLECTION: return s.deflection;
-    default: return s.body_accel;
+    case config::CHANNEL_WHEEL_ACCEL:
+      return s.wheel_accel;
+    case config::CHANNEL_DEFLECTION:
+      return s.deflection;
+    default:
+      return s.body_accel;
   }
 }
 
@@ -51,21 +54,36 @@ void FaultInjector::update(double t_s, dynamics::FullCar& car, std::vector<Corne
   }
 }
 
-void FaultInjector::apply(Injection& injection, bool on, dynamics::FullCar& car,
-                          std::vector<CornerSensors>& sensors) {
+void FaultInjector::apply(Injection& injection, bool on, dynamics::FullCar& car, std::vector<CornerSensors>& sensors) {
   const auto& f = injection.fault;
   const int i = injection.corner;
   CornerSensors& s = sensors[static_cast<std::size_t>(i)];
   const double m = f.magnitude();
   switch (f.type()) {
-    case config::BODY_ACCEL_OFFSET: s.body_accel.set_offset(on ? m : 0.0); break;
-    case config::BODY_ACCEL_GAIN: s.body_accel.set_gain(on ? m : 1.0); break;
-    case config::DEFLECTION_OFFSET: s.deflection.set_offset(on ? m : 0.0); break;
-    case config::DEFLECTION_GAIN: s.deflection.set_gain(on ? m : 1.0); break;
-    case config::WHEEL_ACCEL_OFFSET: s.wheel_accel.set_offset(on ? m : 0.0); break;
-    case config::WHEEL_ACCEL_GAIN: s.wheel_accel.set_gain(on ? m : 1.0); break;
-    case config::SENSOR_STUCK: channel_sensor(s, f.channel()).set_stuck(on); break;
-    case config::SENSOR_NOISE: channel_sensor(s, f.channel()).set_noise_factor(on ? m : 1.0); break;
+    case config::BODY_ACCEL_OFFSET:
+      s.body_accel.set_offset(on ? m : 0.0);
+      break;
+    case config::BODY_ACCEL_GAIN:
+      s.body_accel.set_gain(on ? m : 1.0);
+      break;
+    case config::DEFLECTION_OFFSET:
+      s.deflection.set_offset(on ? m : 0.0);
+      break;
+    case config::DEFLECTION_GAIN:
+      s.deflection.set_gain(on ? m : 1.0);
+      break;
+    case config::WHEEL_ACCEL_OFFSET:
+      s.wheel_accel.set_offset(on ? m : 0.0);
+      break;
+    case config::WHEEL_ACCEL_GAIN:
+      s.wheel_accel.set_gain(on ? m : 1.0);
+      break;
+    case config::SENSOR_STUCK:
+      channel_sensor(s, f.channel()).set_stuck(on);
+      break;
+    case config::SENSOR_NOISE:
+      channel_sensor(s, f.channel()).set_noise_factor(on ? m : 1.0);
+      break;
     case config::SENSOR_DROPOUT:
       if (m == 1.0) {
         s.drop_samples = on;
@@ -73,17 +91,28 @@ void FaultInjector::apply(Injection& injection, bool on, dynamics::FullCar& car,
         channel_sensor(s, f.channel()).set_dropout(on);
       }
       break;
-    case config::DAMPING_CHANGE: car.damper(i).scale_damping(on ? m : 1.0); break;
-    case config::FRICTION_INCREASE: car.damper(i).add_friction(on ? m : 0.0); break;
-    case config::SPRING_STIFFNESS_CHANGE: car.scale_spring(i, on ? m : 1.0); break;
+    case config::DAMPING_CHANGE:
+      car.damper(i).scale_damping(on ? m : 1.0);
+      break;
+    case config::FRICTION_INCREASE:
+      car.damper(i).add_friction(on ? m : 0.0);
+      break;
+    case config::SPRING_STIFFNESS_CHANGE:
+      car.scale_spring(i, on ? m : 1.0);
+      break;
     case config::BODY_MASS_CHANGE:
       if (on && f.ramp_s() > 0) break;  // placed gradually by update()
       car.add_mass(i, on ? m - injection.applied_mass_kg : -injection.applied_mass_kg);
       injection.applied_mass_kg = on ? m : 0.0;
       break;
-    case config::ACTUATOR_STUCK: car.damper(i).set_stuck(on); break;
-    case config::ACTUATOR_SLOW: car.damper(i).scale_time_constant(on ? m : 1.0); break;
-    default: break;  // not injectable; rejected by config validation
+    case config::ACTUATOR_STUCK:
+      car.damper(i).set_stuck(on);
+      break;
+    case config::ACTUATOR_SLOW:
+      car.damper(i).scale_time_constant(on ? m : 1.0);
+      break;
+    default:
+      break;  // not injectable; rejected by config validation
   }
 }
 

@@ -13,10 +13,18 @@ dynamics::DriveProfile drive_profile(const config::Scenario& scenario, const con
   for (const auto& m : scenario.manoeuvre()) {
     dynamics::ManoeuvreParams mp;
     switch (m.kind()) {
-      case config::Manoeuvre::LANE_CHANGE: mp.kind = dynamics::ManoeuvreParams::Kind::kLaneChange; break;
-      case config::Manoeuvre::STEADY_CORNERING: mp.kind = dynamics::ManoeuvreParams::Kind::kSteadyCornering; break;
-      case config::Manoeuvre::BRAKING: mp.kind = dynamics::ManoeuvreParams::Kind::kBraking; break;
-      case config::Manoeuvre::ACCELERATION: mp.kind = dynamics::ManoeuvreParams::Kind::kAcceleration; break;
+      case config::Manoeuvre::LANE_CHANGE:
+        mp.kind = dynamics::ManoeuvreParams::Kind::kLaneChange;
+        break;
+      case config::Manoeuvre::STEADY_CORNERING:
+        mp.kind = dynamics::ManoeuvreParams::Kind::kSteadyCornering;
+        break;
+      case config::Manoeuvre::BRAKING:
+        mp.kind = dynamics::ManoeuvreParams::Kind::kBraking;
+        break;
+      case config::Manoeuvre::ACCELERATION:
+        mp.kind = dynamics::ManoeuvreParams::Kind::kAcceleration;
+        break;
     }
     mp.start_s = m.start_s();
     mp.duration_s = m.duration_s();
@@ -40,15 +48,29 @@ std::vector<dynamics::ObstacleParams> obstacles_of(const config::Scenario& scena
   for (const auto& o : scenario.road().obstacle()) {
     dynamics::ObstacleParams p;
     switch (o.kind()) {
-      case config::Obstacle::BOARD: p.kind = dynamics::ObstacleParams::Kind::kBoard; break;
-      case config::Obstacle::BUMP: p.kind = dynamics::ObstacleParams::Kind::kBump; break;
-      case config::Obstacle::POTHOLE: p.kind = dynamics::ObstacleParams::Kind::kPothole; break;
-      case config::Obstacle::STEP: p.kind = dynamics::ObstacleParams::Kind::kStep; break;
+      case config::Obstacle::BOARD:
+        p.kind = dynamics::ObstacleParams::Kind::kBoard;
+        break;
+      case config::Obstacle::BUMP:
+        p.kind = dynamics::ObstacleParams::Kind::kBump;
+        break;
+      case config::Obstacle::POTHOLE:
+        p.kind = dynamics::ObstacleParams::Kind::kPothole;
+        break;
+      case config::Obstacle::STEP:
+        p.kind = dynamics::ObstacleParams::Kind::kStep;
+        break;
     }
     switch (o.track()) {
-      case config::Obstacle::BOTH: p.track = dynamics::ObstacleParams::Where::kBoth; break;
-      case config::Obstacle::LEFT: p.track = dynamics::ObstacleParams::Where::kLeft; break;
-      case config::Obstacle::RIGHT: p.track = dynamics::ObstacleParams::Where::kRight; break;
+      case config::Obstacle::BOTH:
+        p.track = dynamics::ObstacleParams::Where::kBoth;
+        break;
+      case config::Obstacle::LEFT:
+        p.track = dynamics::ObstacleParams::Where::kLeft;
+        break;
+      case config::Obstacle::RIGHT:
+        p.track = dynamics::ObstacleParams::Where::kRight;
+        break;
     }
     p.position_m = o.position_m();
     p.height_m = o.height_m();

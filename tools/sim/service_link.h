@@ -21,7 +21,7 @@ struct SampleExchange {
   std::uint64_t sample = 0;  // index from 0; the sequence number is sample + 1
   std::int64_t time_ns = 0;
   const std::vector<corner::SensorReading>* readings = nullptr;
-  const std::vector<bool>* published = nullptr;      // false: the sample is not sent (dropout)
+  const std::vector<bool>* published = nullptr;         // false: the sample is not sent (dropout)
   const supervisor::VehicleMotionIn* motion = nullptr;  // set on VehicleMotion ticks
 };
 

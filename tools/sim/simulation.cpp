@@ -3,8 +3,8 @@
 #include "config/vehicle_config.h"
 #include "supervisor/core/vehicle_parity.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 
@@ -33,12 +33,14 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
       period_ns_(static_cast<std::int64_t>(std::llround(1e9 / vehicle_in.sample_rate_hz()))),
       total_samples_(static_cast<std::uint64_t>(std::llround(scenario.duration_s() * vehicle_in.sample_rate_hz()))),
       warmup_samples_(static_cast<std::uint64_t>(std::llround(scenario.warmup_s() * vehicle_in.sample_rate_hz()))),
-      car_(full_car_params(vehicle_), 1.0 / vehicle_.sample_rate_hz(), static_cast<int>(scenario.integrator_substeps())),
+      car_(full_car_params(vehicle_), 1.0 / vehicle_.sample_rate_hz(),
+           static_cast<int>(scenario.integrator_substeps())),
       road_(scenario, vehicle_),
       drive_(drive_profile(scenario, vehicle_)),
       faults_(scenario, vehicle_),
       link_(std::move(link)),
-      motion_every_(config::samples_per_period(vehicle_in.sample_rate_hz(), vehicle_in.dds().vehicle_motion_rate_hz())) {
+      motion_every_(
+          config::samples_per_period(vehicle_in.sample_rate_hz(), vehicle_in.dds().vehicle_motion_rate_hz())) {
   if (!link_) {
     auto in_process = std::make_unique<InProcessLink>(vehicle_);
     in_process_ = in_process.get();
@@ -50,10 +52,10 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
     tracks_.push_back(c.y_m() >= 0 ? dynamics::Track::kLeft : dynamics::Track::kRight);
     const auto sp = sensor_params(c);
     const auto base = static_cast<std::uint64_t>(i) * 3;
-    sensors_.push_back(CornerSensors{dynamics::Sensor(sp.body_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base)),
-                                     dynamics::Sensor(sp.wheel_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base + 1)),
-                                     dynamics::Sensor(sp.deflection, dt_s_, dynamics::mix_seed(scenario.seed(), base + 2)),
-                                     false});
+    sensors_.push_back(
+        CornerSensors{dynamics::Sensor(sp.body_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base)),
+                      dynamics::Sensor(sp.wheel_accel, dt_s_, dynamics::mix_seed(scenario.seed(), base + 1)),
+                      dynamics::Sensor(sp.deflection, dt_s_, dynamics::mix_seed(scenario.seed(), base + 2)), false});
     car_.damper(i).demand_damping(vehicle_.controller().passive_damping_nspm());
   }
   readings_.assign(n, corner::SensorReading{});
@@ -315,8 +317,8 @@ void Simulation::accumulate_metrics() {
   double power = 0;
   for (std::size_t i = 0; i < corner_metrics_.size(); ++i) {
     const auto& c = car_.corner(static_cast<int>(i));
-    corner_metrics_[i].add(c.body_accel_mps2, c.tyre_dynamic_n, car_.static_load_n(static_cast<int>(i)),
-                           c.deflection_m, c.lifted, dt_s_);
+    corner_metrics_[i].add(c.body_accel_mps2, c.tyre_dynamic_n, car_.static_load_n(static_cast<int>(i)), c.deflection_m,
+                           c.lifted, dt_s_);
     const auto& cc = vehicle_.corner(static_cast<int>(i));
     command_stats_[i].add(commands_[i].damping_demand_nspm, commands_[i].active_force_n,
                           commands_[i].spring_stiffness_demand_npm, c.damper_force_n * c.deflection_velocity_mps,
@@ -419,9 +421,8 @@ report::RunReport Simulation::report() const {
       v->set_body_mass_kg(supervisor.corner_body_mass_kg(static_cast<int>(i)));
     }
     fill_control(core->controller(), command_stats_[i], *c->mutable_control());
-    c->set_estimator_updates_share(sample_ > 0 ? static_cast<double>(core->estimator().estimates().updates) /
-                                                     static_cast<double>(sample_)
-                                               : 0.0);
+    c->set_estimator_updates_share(
+        sample_ > 0 ? static_cast<double>(core->estimator().estimates().updates) / static_cast<double>(sample_) : 0.0);
   }
   auto* v = r.mutable_vehicle();
   const double n = std::max<double>(1.0, static_cast<double>(count));
@@ -579,14 +580,37 @@ void Simulation::write_trace_header() {
   out << "t_s,speed_mps,ax_mps2,ay_mps2,heave_m,pitch_rad,roll_rad";
   for (const auto& c : vehicle_.corner()) {
     const std::string& id = c.id();
-    for (const char* name : {"road_m", "body_m", "wheel_m", "deflection_m", "body_accel_mps2", "wheel_accel_mps2",
-                             "tyre_dynamic_n", "damper_force_n", "damping_nspm", "lifted", "meas_body_accel_mps2",
-                             "meas_wheel_accel_mps2", "meas_deflection_m", "cmd_damping_nspm",
-                             "est_damping_compression_nspm", "est_damping_rebound_nspm", "est_body_mass_kg",
-                             "est_excitation", "body_velocity_mps", "obs_body_velocity_mps",
-                             "obs_deflection_velocity_mps", "obs_tyre_deflection_m", "obs_suspension_force_n",
-                             "cmd_active_force_n", "cmd_spring_stiffness_npm", "ctl_fade", "diag_residual_mps2",
-                             "diag_mean_score", "diag_variance_score", "diag_isolated", "diag_score_normalised"}) {
+    for (const char* name : {"road_m",
+                             "body_m",
+                             "wheel_m",
+                             "deflection_m",
+                             "body_accel_mps2",
+                             "wheel_accel_mps2",
+                             "tyre_dynamic_n",
+                             "damper_force_n",
+                             "damping_nspm",
+                             "lifted",
+                             "meas_body_accel_mps2",
+                             "meas_wheel_accel_mps2",
+                             "meas_deflection_m",
+                             "cmd_damping_nspm",
+                             "est_damping_compression_nspm",
+                             "est_damping_rebound_nspm",
+                             "est_body_mass_kg",
+                             "est_excitation",
+                             "body_velocity_mps",
+                             "obs_body_velocity_mps",
+                             "obs_deflection_velocity_mps",
+                             "obs_tyre_deflection_m",
+                             "obs_suspension_force_n",
+                             "cmd_active_force_n",
+                             "cmd_spring_stiffness_npm",
+                             "ctl_fade",
+                             "diag_residual_mps2",
+                             "diag_mean_score",
+                             "diag_variance_score",
+                             "diag_isolated",
+                             "diag_score_normalised"}) {
       out << ',' << id << '_' << name;
     }
   }
@@ -602,10 +626,10 @@ void Simulation::write_trace_row() {
   for (std::size_t i = 0; i < readings_.size(); ++i) {
     const auto& c = car_.corner(static_cast<int>(i));
     const auto& r = readings_[i];
-    out << ',' << c.road_m << ',' << c.body_m << ',' << c.wheel_m << ',' << c.deflection_m << ','
-        << c.body_accel_mps2 << ',' << c.wheel_accel_mps2 << ',' << c.tyre_dynamic_n << ',' << c.damper_force_n << ','
-        << c.damping_nspm << ',' << (c.lifted ? 1 : 0) << ',' << r.body_accel_mps2 << ',' << r.wheel_accel_mps2 << ','
-        << r.deflection_m << ',' << commands_[i].damping_demand_nspm;
+    out << ',' << c.road_m << ',' << c.body_m << ',' << c.wheel_m << ',' << c.deflection_m << ',' << c.body_accel_mps2
+        << ',' << c.wheel_accel_mps2 << ',' << c.tyre_dynamic_n << ',' << c.damper_force_n << ',' << c.damping_nspm
+        << ',' << (c.lifted ? 1 : 0) << ',' << r.body_accel_mps2 << ',' << r.wheel_accel_mps2 << ',' << r.deflection_m
+        << ',' << commands_[i].damping_demand_nspm;
     if (in_process_ == nullptr) {
       // Over DDS the simulator sees the corner's states (the newest, at
       // corner_state_rate_hz), not its insides.

@@ -4,14 +4,14 @@
 // the sample rate; metrics from truth. The same cores run as DDS services.
 
 #include "corner/core/corner_core.h"
-#include "sim/in_process_link.h"
-#include "sim/service_link.h"
 #include "dynamics/drive_profile.h"
 #include "dynamics/full_car.h"
 #include "dynamics/ride_metrics.h"
 #include "sim/command_stats.h"
 #include "sim/fault_injector.h"
+#include "sim/in_process_link.h"
 #include "sim/plant_builder.h"
+#include "sim/service_link.h"
 #include "supervisor/core/supervisor_core.h"
 
 #include "suspension/report.pb.h"

@@ -122,7 +122,7 @@ ActuatorCommand CornerCore::decide(const SensorReading& reading, const Superviso
   const bool valid = signals_valid(reading);
   if (valid) {
     const double wheel = (reading.validity & kWheelAccelValid) != 0 ? reading.wheel_accel_mps2
-                                                                     : std::numeric_limits<double>::quiet_NaN();
+                                                                    : std::numeric_limits<double>::quiet_NaN();
     // (4.1) holds for a fixed damper: while the controller moves the valve
     // the dynamic estimator would fit an average, so it waits, and the body
     // mass comes from the static source alone (the controller's
@@ -153,9 +153,11 @@ ActuatorCommand CornerCore::decide(const SensorReading& reading, const Superviso
   in.fail_safe_damping_nspm = params_.fail_safe_damping_nspm;
   const control::ControlOutputs out = controller_.step(in, static_cast<double>(reading.sample_time_ns) * 1e-9);
   const bool passive = controller_.kind() == config::ControllerConfig::PASSIVE;
-  ActuatorCommand command =
-      damping_command(reading, in.fail_safe ? ActuatorMode::kFailSafe : passive ? ActuatorMode::kPassive : ActuatorMode::kNormal,
-                      out.damping_nspm);
+  ActuatorCommand command = damping_command(reading,
+                                            in.fail_safe ? ActuatorMode::kFailSafe
+                                            : passive    ? ActuatorMode::kPassive
+                                                         : ActuatorMode::kNormal,
+                                            out.damping_nspm);
   if (params_.active_fitted) command.active_force_n = out.active_force_n;
   command.spring_stiffness_demand_npm = out.spring_stiffness_npm;
   return command;

@@ -19,16 +19,16 @@ enum SensorValidity : std::uint16_t {
 struct SensorReading {
   std::uint64_t sequence_number = 0;
   std::int64_t sample_time_ns = 0;
-  double body_accel_mps2 = 0;   // zB''
+  double body_accel_mps2 = 0;                                          // zB''
   double wheel_accel_mps2 = std::numeric_limits<double>::quiet_NaN();  // zW'' if fitted
-  double deflection_m = 0;      // D = zW - zB
-  std::uint16_t validity = 0;   // SensorValidity bits
+  double deflection_m = 0;                                             // D = zW - zB
+  std::uint16_t validity = 0;                                          // SensorValidity bits
 };
 
 // The supervisor's latest demand for this corner (roll/pitch coordination).
 struct SupervisorDemand {
-  bool valid = false;            // false: none received, or too old
-  double force_demand_n = 0;     // extra body force at this corner, up positive
+  bool valid = false;         // false: none received, or too old
+  double force_demand_n = 0;  // extra body force at this corner, up positive
   double damping_demand_nspm = std::numeric_limits<double>::quiet_NaN();
   bool fail_safe = false;
 };
@@ -58,7 +58,7 @@ struct ActuatorCommand {
 // The corner's state at its lower rate (the CornerState topic). NaN where
 // an estimate does not exist yet.
 struct CornerStateOut {
-  std::uint64_t sequence = 0;       // sample it reflects
+  std::uint64_t sequence = 0;  // sample it reflects
   std::int64_t sample_time_ns = 0;
   double deflection_m = 0, deflection_velocity_mps = 0, body_velocity_mps = 0, body_accel_mps2 = 0;
   double body_mass_kg = 0, body_mass_std_kg = 0;
@@ -68,15 +68,15 @@ struct CornerStateOut {
   bool damping_settled = false;
   double friction_compression_n = 0, friction_rebound_n = 0;
   double information_condition = 0;
-  int excitation = 0;               // estimation::Excitation
-  double parity_residual_mps2 = 0;  // (6.3) divided by b1
-  double parity_residual_normalised = 0;  // largest of the mean and variance scores / threshold
+  int excitation = 0;                          // estimation::Excitation
+  double parity_residual_mps2 = 0;             // (6.3) divided by b1
+  double parity_residual_normalised = 0;       // largest of the mean and variance scores / threshold
   ActuatorMode mode = ActuatorMode::kPassive;  // as commanded (fail-safe also when ordered)
-  bool supervisor_lost = false;     // running on local feedback alone
+  bool supervisor_lost = false;                // running on local feedback alone
   double damping_command_nspm = 0;
   std::uint64_t rejected_samples = 0, invalid_samples = 0;
   std::uint64_t rejected_commands = 0;  // counted by the node (supervisor commands refused)
-  std::uint64_t fault_counter = 0;  // the CornerFault report this state refers to
+  std::uint64_t fault_counter = 0;      // the CornerFault report this state refers to
 };
 
 }  // namespace suspension::corner

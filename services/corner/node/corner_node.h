@@ -33,8 +33,8 @@ namespace suspension::corner {
 
 struct CornerNodeOptions {
   node::Clock clock = node::Clock::kRealtime;
-  std::string snapshot_path;       // empty: no persistence
-  double snapshot_period_s = 10;   // wall clock
+  std::string snapshot_path;      // empty: no persistence
+  double snapshot_period_s = 10;  // wall clock
   // Lockstep: how long to wait for an input before going on without it.
   std::chrono::milliseconds lockstep_timeout{2000};
   // Lockstep: how long the first answer waits for its writers' readers.

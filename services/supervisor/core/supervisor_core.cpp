@@ -16,8 +16,8 @@ estimation::VehicleEstimatorParams vehicle_estimator_params(const config::Vehicl
   estimation::VehicleEstimatorParams p;
   for (const auto& c : vehicle.corner()) p.corners.push_back({c.x_m(), c.y_m(), c.spring_stiffness_npm()});
   for (const auto& bar : vehicle.anti_roll_bar()) {
-    p.bars.push_back({*config::corner_index(vehicle, bar.left_corner()), *config::corner_index(vehicle, bar.right_corner()),
-                      bar.stiffness_npm()});
+    p.bars.push_back({*config::corner_index(vehicle, bar.left_corner()),
+                      *config::corner_index(vehicle, bar.right_corner()), bar.stiffness_npm()});
   }
   const auto& e = vehicle.estimator();
   p.cog_height_m = vehicle.body().cog_height_m();
@@ -253,7 +253,7 @@ void SupervisorCore::update_health(double t_s) {
     if (!status.alive) {
       status.health = Health::kLost;
     } else {
-      status.health = !slot.reported                ? Health::kOk
+      status.health = !slot.reported           ? Health::kOk
                       : slot.applied.fail_safe ? Health::kFailSafe
                                                : slot.applied.faults.health;
       for (const auto& f : slot.applied.faults.faults) {
@@ -326,9 +326,11 @@ void SupervisorCore::coordinate() {
   const double ay = manoeuvre.lateral_mps2;
   Eigen::Vector3d wrench;
   wrench[0] = -config_.heave_skyhook_nspm() * body_.heave_velocity_mps;
-  wrench[1] = -config_.pitch_skyhook_nmsprad() * body_.pitch_rate_radps - config_.pitch_stiffness_nmprad() * body_.pitch_rad +
+  wrench[1] = -config_.pitch_skyhook_nmsprad() * body_.pitch_rate_radps -
+              config_.pitch_stiffness_nmprad() * body_.pitch_rad +
               config_.pitch_feedforward_gain() * mass * cog_height_m_ * ax;
-  wrench[2] = -config_.roll_skyhook_nmsprad() * body_.roll_rate_radps - config_.roll_stiffness_nmprad() * body_.roll_rad -
+  wrench[2] = -config_.roll_skyhook_nmsprad() * body_.roll_rate_radps -
+              config_.roll_stiffness_nmprad() * body_.roll_rad -
               config_.roll_feedforward_gain() * mass * cog_height_m_ * ay;
   actuator_modes_.allocate(wrench, scratch_forces_.data());
   // Within each corner's limit, by scaling the whole demand (the wrench's

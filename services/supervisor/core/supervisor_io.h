@@ -49,7 +49,7 @@ struct BodyMotionOut {
   double heave_accel_mps2 = 0;
   double pitch_rad = 0;  // nose down positive
   double pitch_rate_radps = 0;
-  double roll_rad = 0;   // left side up positive
+  double roll_rad = 0;  // left side up positive
   double roll_rate_radps = 0;
   double accel_consistency_residual_mps2 = 0;  // filtered redundant combination of the body accelerometers
 };

@@ -152,19 +152,21 @@ void SupervisorNode::pump(const std::atomic<bool>* source) {
 
 void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
   // Only the reader whose thread this is (corner_node.cpp says why).
-  if (source == &motion_ready_) motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
-    VehicleMotionIn in;
-    std::string why;
-    if (!messages::from_wire(m, in, why)) {
-      if (node::worth_logging(++counters_.rejected_motion)) spdlog::warn("supervisor: VehicleMotion refused: {}", why);
-      return;
-    }
-    if (!why.empty() && node::worth_logging(++counters_.motion_fields_dropped)) {
-      spdlog::warn("supervisor: VehicleMotion: {}; dropped, the accelerations taken", why);
-    }
-    motions_.insert(motions_.begin(), in);
-    if (motions_.size() > 4) motions_.pop_back();
-  });
+  if (source == &motion_ready_)
+    motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
+      VehicleMotionIn in;
+      std::string why;
+      if (!messages::from_wire(m, in, why)) {
+        if (node::worth_logging(++counters_.rejected_motion))
+          spdlog::warn("supervisor: VehicleMotion refused: {}", why);
+        return;
+      }
+      if (!why.empty() && node::worth_logging(++counters_.motion_fields_dropped)) {
+        spdlog::warn("supervisor: VehicleMotion: {}; dropped, the accelerations taken", why);
+      }
+      motions_.insert(motions_.begin(), in);
+      if (motions_.size() > 4) motions_.pop_back();
+    });
   if (source == &dampers_ready_)
     dampers_.take([&](const DamperCommand& c, const dds::SampleMeta&) {
       const int i = corner_of(c.corner_id().to_string());
@@ -178,58 +180,61 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
       damping_[static_cast<std::size_t>(i)][c.answers_sequence() % kDampingRing] = {c.answers_sequence(),
                                                                                     c.damping_demand_nspm()};
     });
-  if (source == &samples_ready_) samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
-    const int i = corner_of(s.corner_id().to_string());
-    if (i < 0) {
-      if (node::worth_logging(++counters_.unknown_corner)) {
-        spdlog::warn("supervisor: SensorSample for unknown corner '{}' refused", s.corner_id().to_string());
+  if (source == &samples_ready_)
+    samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
+      const int i = corner_of(s.corner_id().to_string());
+      if (i < 0) {
+        if (node::worth_logging(++counters_.unknown_corner)) {
+          spdlog::warn("supervisor: SensorSample for unknown corner '{}' refused", s.corner_id().to_string());
+        }
+        return;
       }
-      return;
-    }
-    const std::uint64_t seq = s.sequence_number();
-    if (seq < next_sequence_) {
-      ++counters_.stale_samples;  // processed already (late, repeated or old)
-      return;
-    }
-    if (seq >= next_sequence_ + kRing) {
-      // Far ahead: joined a running vehicle, or the vehicle restarted its
-      // numbering; start over at this sample.
-      spdlog::info("supervisor: joining the sample stream at sequence {}", seq);
-      for (auto& r : rows_) r.sequence = 0;
-      next_sequence_ = seq;
-    }
-    Row& row = rows_[seq % kRing];
-    if (row.sequence != seq) {
-      row.sequence = seq;
-      row.time_ns = s.sample_time_ns();
-      std::fill(row.accel.begin(), row.accel.end(), std::nan(""));
-      std::fill(row.deflection.begin(), row.deflection.end(), std::nan(""));
-      std::fill(row.have.begin(), row.have.end(), false);
-      row.count = 0;
-      row.first_seen = std::chrono::steady_clock::now();
-    }
-    const auto k = static_cast<std::size_t>(i);
-    if (row.have[k]) return;  // repeated
-    row.have[k] = true;
-    ++row.count;
-    const bool valid = (s.validity() & 1) != 0 && (s.validity() & 4) != 0;
-    row.accel[k] = valid ? s.body_accel_mps2() : std::nan("");
-    row.deflection[k] = valid ? s.deflection_m() : std::nan("");
-  });
-  if (source == &states_ready_) states_.take([&](const CornerState& s, const dds::SampleMeta&) {
-    const int i = corner_of(s.corner_id().to_string());
-    if (i < 0) return;
-    auto& waiting = waiting_states_[static_cast<std::size_t>(i)];
-    waiting.push_back(messages::from_wire(s));
-    if (waiting.size() > 8) waiting.erase(waiting.begin());
-  });
-  if (source == &faults_ready_) faults_.take([&](const CornerFault& f, const dds::SampleMeta&) {
-    const int i = corner_of(f.corner_id().to_string());
-    if (i < 0) return;
-    auto& reports = fault_reports_[static_cast<std::size_t>(i)];
-    reports[f.counter()] = messages::from_wire(f);
-    while (reports.size() > 8) reports.erase(reports.begin());
-  });
+      const std::uint64_t seq = s.sequence_number();
+      if (seq < next_sequence_) {
+        ++counters_.stale_samples;  // processed already (late, repeated or old)
+        return;
+      }
+      if (seq >= next_sequence_ + kRing) {
+        // Far ahead: joined a running vehicle, or the vehicle restarted its
+        // numbering; start over at this sample.
+        spdlog::info("supervisor: joining the sample stream at sequence {}", seq);
+        for (auto& r : rows_) r.sequence = 0;
+        next_sequence_ = seq;
+      }
+      Row& row = rows_[seq % kRing];
+      if (row.sequence != seq) {
+        row.sequence = seq;
+        row.time_ns = s.sample_time_ns();
+        std::fill(row.accel.begin(), row.accel.end(), std::nan(""));
+        std::fill(row.deflection.begin(), row.deflection.end(), std::nan(""));
+        std::fill(row.have.begin(), row.have.end(), false);
+        row.count = 0;
+        row.first_seen = std::chrono::steady_clock::now();
+      }
+      const auto k = static_cast<std::size_t>(i);
+      if (row.have[k]) return;  // repeated
+      row.have[k] = true;
+      ++row.count;
+      const bool valid = (s.validity() & 1) != 0 && (s.validity() & 4) != 0;
+      row.accel[k] = valid ? s.body_accel_mps2() : std::nan("");
+      row.deflection[k] = valid ? s.deflection_m() : std::nan("");
+    });
+  if (source == &states_ready_)
+    states_.take([&](const CornerState& s, const dds::SampleMeta&) {
+      const int i = corner_of(s.corner_id().to_string());
+      if (i < 0) return;
+      auto& waiting = waiting_states_[static_cast<std::size_t>(i)];
+      waiting.push_back(messages::from_wire(s));
+      if (waiting.size() > 8) waiting.erase(waiting.begin());
+    });
+  if (source == &faults_ready_)
+    faults_.take([&](const CornerFault& f, const dds::SampleMeta&) {
+      const int i = corner_of(f.corner_id().to_string());
+      if (i < 0) return;
+      auto& reports = fault_reports_[static_cast<std::size_t>(i)];
+      reports[f.counter()] = messages::from_wire(f);
+      while (reports.size() > 8) reports.erase(reports.begin());
+    });
 }
 
 void SupervisorNode::feed_reports() {

@@ -18,10 +18,10 @@
 // writer liveliness is not used, Fast DDS 2.9 does not report one lost
 // writer among several (FASTDDS-NOTES.md).
 
+#include "corner/core/corner_io.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
 #include "node_support/node_options.h"
-#include "corner/core/corner_io.h"
 #include "supervisor/core/supervisor_core.h"
 
 #include "suspension/vehicle_config.pb.h"
@@ -96,7 +96,7 @@ class SupervisorNode {
 
   std::mutex mutex_;  // everything below; taken by whichever thread delivers
   bool closing_ = false;
-  bool started_ = false;  // set at the end of the constructor: readers deliver before that
+  bool started_ = false;            // set at the end of the constructor: readers deliver before that
   bool readers_confirmed_ = false;  // lockstep: the first tick waited for every reader
   std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true},
       dampers_ready_{true};
@@ -118,8 +118,8 @@ class SupervisorNode {
   dds::TopicWriter<BodyMotion> body_;
   dds::TopicWriter<VehicleFaultState> health_;
 
-  std::vector<Row> rows_;              // a ring, by sequence number
-  std::uint64_t next_sequence_ = 1;    // the row to process next
+  std::vector<Row> rows_;                             // a ring, by sequence number
+  std::uint64_t next_sequence_ = 1;                   // the row to process next
   std::vector<supervisor::VehicleMotionIn> motions_;  // newest first, a few
   // Per corner: states waiting for their fault report, the fault reports
   // by counter (a few), and the newest state fed to the core.
