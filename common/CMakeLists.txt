@@ -1,6 +1,8 @@
+add_subdirectory(files)
 add_subdirectory(log)
 add_subdirectory(config)
 add_subdirectory(dds)
+add_subdirectory(bus)
 add_subdirectory(dynamics)
 add_subdirectory(estimation)
 add_subdirectory(control)

@@ -57,3 +57,7 @@ suspension_unit_test(messages_test
 suspension_unit_test(vehicle_parity_test
   SOURCES vehicle_parity_test.cpp
   LIBS suspension::supervisor_core suspension::estimation)
+
+suspension_unit_test(bus_test
+  SOURCES bus_test.cpp
+  LIBS suspension::bus)

@@ -1,0 +1,86 @@
+#pragma once
+// Which writer of one stream (one topic, one corner) a receiver follows.
+//
+// Several writers may publish the same instance: a restarted service, a
+// standby, or a participant of another domain that has it wrong. Racing
+// them sample by sample let a second DamperCommand writer drive a valve
+// (issue 22). The rule here is "the first writer heard, until it has been
+// silent for `silence_ns`": a second writer is refused (and counted) while
+// the followed one speaks; once it has gone quiet for longer than the
+// service's own loss detection, the next writer heard is followed (a
+// restarted corner re-joins within that silence).
+//
+// No DDS here: a writer is a 16-byte id (the RTPS GUID's bytes), so the
+// rule is tested and fuzzed without a participant.
+
+#include <array>
+#include <cstdint>
+
+namespace suspension::bus {
+
+using WriterId = std::array<std::uint8_t, 16>;
+
+// The participant part of a writer id (the RTPS GUID prefix, 12 bytes):
+// writers of one process share it.
+inline bool same_participant(const WriterId& a, const WriterId& b) {
+  for (std::size_t i = 0; i < 12; ++i) {
+    if (a[i] != b[i]) return false;
+  }
+  return true;
+}
+
+enum class Follow : std::uint8_t {
+  kFollowed,   // the writer followed
+  kFirst,      // the first writer heard: followed from now on
+  kTakenOver,  // the followed writer was silent long enough: this one is followed now
+  kRefused     // another writer while the followed one speaks
+};
+
+class WriterFollower {
+ public:
+  explicit WriterFollower(std::int64_t silence_ns) : silence_ns_(silence_ns) {}
+
+  // A sample from `writer` at receiver time `now_ns` (monotonic).
+  Follow admit(const WriterId& writer, std::int64_t now_ns) {
+    if (!following_) {
+      follow(writer, now_ns);
+      return Follow::kFirst;
+    }
+    if (writer == followed_) {
+      last_heard_ns_ = now_ns;
+      return Follow::kFollowed;
+    }
+    if (now_ns - last_heard_ns_ > silence_ns_) {
+      follow(writer, now_ns);
+      ++takeovers_;
+      return Follow::kTakenOver;
+    }
+    ++refused_;
+    return Follow::kRefused;
+  }
+
+  // The followed writer is known to be gone (unmatched, lease expired):
+  // the next writer heard is followed at once.
+  void release() { following_ = false; }
+
+  bool following() const { return following_; }
+  const WriterId& followed() const { return followed_; }
+  std::uint64_t refused() const { return refused_; }
+  std::uint64_t takeovers() const { return takeovers_; }
+
+ private:
+  void follow(const WriterId& writer, std::int64_t now_ns) {
+    followed_ = writer;
+    following_ = true;
+    last_heard_ns_ = now_ns;
+  }
+
+  std::int64_t silence_ns_;
+  WriterId followed_{};
+  bool following_ = false;
+  std::int64_t last_heard_ns_ = 0;
+  std::uint64_t refused_ = 0;
+  std::uint64_t takeovers_ = 0;
+};
+
+}  // namespace suspension::bus
