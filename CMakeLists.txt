@@ -32,6 +32,7 @@ find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 

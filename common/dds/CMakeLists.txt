@@ -12,7 +12,7 @@ add_library(suspension::topics ALIAS suspension_topics)
 # Participants from profiles, typed readers and writers.
 add_library(suspension_dds participant.cpp profile.cpp profile_text.cpp)
 target_include_directories(suspension_dds PUBLIC "${PROJECT_SOURCE_DIR}/common")
-target_link_libraries(suspension_dds PUBLIC suspension::topics suspension::dds_types fastrtps fastcdr)
+target_link_libraries(suspension_dds PUBLIC suspension::topics suspension::dds_types suspension::bus fastrtps fastcdr)
 target_compile_definitions(suspension_dds PRIVATE
   SUSPENSION_SOURCE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   SUSPENSION_INSTALL_DEPLOY_DIR="${CMAKE_INSTALL_FULL_DATADIR}/suspension")

@@ -12,6 +12,8 @@
 #include "dds/participant.h"
 #include "dds/qos.h"
 
+#include "bus/writer_follower.h"
+
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -32,6 +34,30 @@ struct SampleMeta {
   std::int64_t reception_timestamp_ns = 0;
   eprosima::fastrtps::rtps::GUID_t writer;  // which writer sent it
 };
+
+// A writer's GUID as the bus rules see it (common/bus): prefix, then entity.
+inline bus::WriterId writer_id(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  bus::WriterId id{};
+  for (std::size_t i = 0; i < 12; ++i) id[i] = guid.guidPrefix.value[i];
+  for (std::size_t i = 0; i < 4; ++i) id[12 + i] = guid.entityId.value[i];
+  return id;
+}
+
+// The GUID as Fast DDS prints it, for a log line naming a refused writer.
+inline std::string writer_name(const bus::WriterId& id) {
+  static constexpr char kHex[] = "0123456789abcdef";
+  std::string out;
+  for (std::size_t i = 0; i < id.size(); ++i) {
+    if (i == 12) {
+      out += '|';
+    } else if (i > 0) {
+      out += '.';
+    }
+    out += kHex[id[i] >> 4];
+    out += kHex[id[i] & 15];
+  }
+  return out;
+}
 
 struct LivelinessChange {
   int alive_count = 0;      // writers alive now

@@ -4,7 +4,9 @@
 #include "log/logging.h"
 #include "node_support/realtime.h"
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -108,6 +110,30 @@ dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle, Clock clock)
   t.supervisor_period = nanoseconds(std::llround(1e9 / vehicle.dds().supervisor_rate_hz()));
   t.lossless_streams = clock == Clock::kLockstep;
   return t;
+}
+
+bus::StreamGateParams stream_gate(const config::VehicleConfig& vehicle, std::int64_t period_ns) {
+  bus::StreamGateParams p;
+  p.period_ns = period_ns;
+  p.max_gap = vehicle.dds().max_sample_gap();
+  // The writers stamp vehicle time as sequence * period exactly; a quarter
+  // period leaves room for a rate that does not divide a second.
+  p.time_tolerance_ns = std::max<std::int64_t>(1, period_ns / 4);
+  p.resync_count = static_cast<int>(vehicle.dds().resync_samples());
+  return p;
+}
+
+std::int64_t writer_takeover_ns(const config::VehicleConfig& vehicle) {
+  return std::llround(vehicle.dds().writer_takeover_ms() * 1e6);
+}
+
+bus::FollowedStream followed_stream(const config::VehicleConfig& vehicle, std::int64_t period_ns) {
+  return bus::FollowedStream(writer_takeover_ns(vehicle), stream_gate(vehicle, period_ns));
+}
+
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
 
 dds::ParticipantOptions participant_options(const CommonOptions& options, const config::VehicleConfig& vehicle,

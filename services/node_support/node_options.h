@@ -4,6 +4,7 @@
 //   --clock realtime|lockstep  --rt-priority N  (and the process's own options)
 // SIGINT and SIGTERM ask for a clean shutdown (stop_requested()).
 
+#include "bus/followed_stream.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
 
@@ -49,6 +50,17 @@ std::string profile_file(const CommonOptions& options, const config::VehicleConf
 // The topics' timing (deadlines, lease) from the configuration; with the
 // lockstep clock the per-sample streams are lossless.
 dds::TopicTiming topic_timing(const config::VehicleConfig& vehicle, Clock clock);
+
+// How a receiver takes a periodic stream of `period_ns` (common/bus): the
+// writer it follows and how far the stream may jump, from dds.* of the
+// config. Sequence steps are samples for SensorSample, ticks of the
+// supervisor for SupervisorCommand.
+bus::StreamGateParams stream_gate(const config::VehicleConfig& vehicle, std::int64_t period_ns);
+std::int64_t writer_takeover_ns(const config::VehicleConfig& vehicle);
+bus::FollowedStream followed_stream(const config::VehicleConfig& vehicle, std::int64_t period_ns);
+
+// Monotonic now, in ns: the receivers' clock for writer silence.
+std::int64_t monotonic_ns();
 
 // The participant of a process: profile file and name from the options and
 // the config, domain from --domain or the config, `name` as others see it.

@@ -50,3 +50,20 @@ foreach(case IN LISTS distributed_cases)
   # Real-time runs: nothing else on the two cores meanwhile.
   set_tests_properties(Distributed.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()
+
+# A participant that has it wrong (issue 22): its own program from the IDL's
+# types and plain Fast DDS, none of the project's DDS code.
+add_executable(hostile_peer hostile_peer.cpp)
+target_link_libraries(hostile_peer PRIVATE suspension::dds_types fastrtps fastcdr)
+suspension_warnings(hostile_peer)
+
+add_executable(hostile_bus_test hostile_bus_test.cpp process.cpp)
+target_link_libraries(hostile_bus_test PRIVATE suspension::sim GTest::gtest nlohmann_json::nlohmann_json)
+suspension_warnings(hostile_bus_test)
+add_dependencies(hostile_bus_test hostile_peer suspension-corner suspension-supervisor suspension-sim
+                 suspension-monitor)
+suspension_dds_test(HostileBus
+  COMMAND $<TARGET_FILE:hostile_bus_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
+          --peer $<TARGET_FILE:hostile_peer> --out ${CMAKE_CURRENT_BINARY_DIR}/hostile_bus
+  TIMEOUT 400)
+set_tests_properties(HostileBus PROPERTIES RUN_SERIAL TRUE)

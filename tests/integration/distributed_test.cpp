@@ -758,10 +758,13 @@ TEST(Distributed, BadInputOnTheWireIsRefusedCountedAndBecomesAFault) {
   good(300);
   std::this_thread::sleep_for(200ms);
   const auto end = *fl();
-  // 20 repeated or old; of the burst every fifth sample is half a period
-  // after the last one taken, so 80 are refused.
-  EXPECT_EQ(end.rejected_samples() - start.rejected_samples(), 20u + 80u)
-      << "repeated, old and burst samples must be refused and counted";
+  // 20 repeated or old; the whole burst, whose time moves 0.1 ms a step
+  // where its numbering says 1 ms (common/bus/stream_gate.h: implausible);
+  // and the good samples after it until the stream is re-joined: the
+  // burst's last item and the next seven agree as a stream would (8 items),
+  // so 6 good ones are refused before the 7th re-joins.
+  EXPECT_EQ(end.rejected_samples() - start.rejected_samples(), 20u + 100u + 6u)
+      << "repeated, old, burst samples and a stream out of step must be refused and counted";
   // Non-finite values (odd samples: NaN acceleration; every sixth: NaN
   // deflection); the 1e6 m/s^2 ones are finite and go to the range check.
   EXPECT_EQ(end.invalid_samples() - start.invalid_samples(), 250u + 84u);
@@ -949,7 +952,11 @@ TEST(Distributed, BadDamperCommandsAreRefusedCountedByTheVehicle) {
   EXPECT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
   report::RunReport r;
   sim::read_json(report_path, r);
-  EXPECT_EQ(r.loop().rejected_commands(), static_cast<std::uint64_t>(sent));
+  // Each refused once: a corner nobody has by its content; the rest (for
+  // FL, whose own service is followed) as from a second writer, before
+  // their content is looked at (messages_test covers each content check).
+  EXPECT_EQ(r.loop().rejected_commands(), static_cast<std::uint64_t>(sent / 6));
+  EXPECT_EQ(r.loop().foreign_commands(), static_cast<std::uint64_t>(sent - sent / 6));
   // The real corners kept driving the vehicle (real time on two cores:
   // most, not all, in their period).
   EXPECT_GT(static_cast<double>(r.loop().commands()), 0.9 * static_cast<double>(r.loop().samples()));
@@ -957,10 +964,12 @@ TEST(Distributed, BadDamperCommandsAreRefusedCountedByTheVehicle) {
   EXPECT_TRUE(services.stop());
   const std::string log = read_file(dir + "/sim.log");
   EXPECT_NE(log.find("unknown corner 'XX'"), std::string::npos) << log;
-  std::printf("forged damper commands: %d sent, %llu refused; %llu of %llu samples answered\n", sent,
-              static_cast<unsigned long long>(r.loop().rejected_commands()),
-              static_cast<unsigned long long>(r.loop().commands()),
-              static_cast<unsigned long long>(r.loop().samples()));
+  EXPECT_NE(log.find("DamperCommand of FL from a second writer"), std::string::npos) << log;
+  std::printf(
+      "forged damper commands: %d sent, %llu refused, %llu from a second writer; %llu of %llu samples answered\n", sent,
+      static_cast<unsigned long long>(r.loop().rejected_commands()),
+      static_cast<unsigned long long>(r.loop().foreign_commands()),
+      static_cast<unsigned long long>(r.loop().commands()), static_cast<unsigned long long>(r.loop().samples()));
 }
 
 // A corner's snapshot that is not one, or is another corner's: reported,

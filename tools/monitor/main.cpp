@@ -13,7 +13,10 @@
 #include "log/logging.h"
 #include "node_support/node_options.h"
 
+#include "suspension/faults.pb.h"
+
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <cmath>
@@ -28,6 +31,8 @@ namespace {
 
 using namespace suspension;
 using Clock = std::chrono::steady_clock;
+// Keys in the order written: readers (and tests) see the fields as listed.
+using Json = nlohmann::ordered_json;
 
 constexpr const char* kUsage =
     "usage: suspension-monitor --config FILE [--dds-profile FILE] [--domain N] [--once] [--json]\n"
@@ -75,18 +80,41 @@ const char* mode_name(ControllerMode m) {
   return "?";
 }
 
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
+// A fault's name from its code, never from the wire's text: a peer sent
+// `FORGED","status":"HEALED` as a name and the JSON carried it (issue 22).
+std::string fault_name(const ActiveFault& f) {
+  if (config::FaultType_IsValid(f.fault_type())) {
+    return config::FaultType_Name(static_cast<config::FaultType>(f.fault_type()));
+  }
+  return "UNKNOWN_TYPE_" + std::to_string(f.fault_type());
 }
 
-std::string fault_json(const ActiveFault& f) {
-  return "{\"corner\":\"" + f.corner_id().to_string() + "\",\"code\":" + std::to_string(f.code()) + ",\"type\":\"" +
-         f.fault_name().to_string() + "\",\"status\":\"" + status_name(f.status()) +
-         "\",\"severity\":" + json_number(f.severity()) +
-         ",\"first_seen_s\":" + json_number(static_cast<double>(f.first_seen_ns()) * 1e-9) + "}";
+// What the text view prints of a string from the wire: printable ASCII only.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char c : text) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  return out;
+}
+
+Json json_number(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return v;
+}
+
+Json fault_json(const ActiveFault& f) {
+  return {{"corner", f.corner_id().to_string()},
+          {"code", f.code()},
+          {"type", fault_name(f)},
+          {"status", status_name(f.status())},
+          {"severity", json_number(f.severity())},
+          {"first_seen_s", json_number(static_cast<double>(f.first_seen_ns()) * 1e-9)}};
+}
+
+// One JSON object a line; the library escapes every string, and bytes that
+// are not UTF-8 are replaced rather than passed on.
+void print_json(const Json& j) {
+  std::printf("%s\n", j.dump(-1, ' ', false, Json::error_handler_t::replace).c_str());
+  std::fflush(stdout);
 }
 
 struct View {
@@ -97,39 +125,42 @@ struct View {
   bool json = false;
 
   void print_json_health(const VehicleFaultState& s) {
-    std::string out =
-        "{\"event\":\"vehicle_fault_state\",\"t_s\":" + json_number(static_cast<double>(s.sample_time_ns()) * 1e-9) +
-        ",\"health\":\"" + health_name(s.health()) + "\",\"corners\":[";
-    for (std::size_t i = 0; i < s.corners().size(); ++i) {
-      const auto& c = s.corners()[i];
-      out += (i ? "," : "") + std::string("{\"id\":\"") + c.corner_id().to_string() + "\",\"health\":\"" +
-             health_name(c.health()) + "\",\"alive\":" + (c.alive() ? "true" : "false") +
-             ",\"active_faults\":" + std::to_string(c.active_faults()) + "}";
+    Json corners = Json::array();
+    for (const auto& c : s.corners()) {
+      corners.push_back({{"id", c.corner_id().to_string()},
+                         {"health", health_name(c.health())},
+                         {"alive", c.alive()},
+                         {"active_faults", c.active_faults()}});
     }
-    out += "],\"faults\":[";
-    for (std::size_t i = 0; i < s.faults().size(); ++i) out += (i ? "," : "") + fault_json(s.faults()[i]);
-    std::printf("%s]}\n", out.c_str());
-    std::fflush(stdout);
+    Json faults_out = Json::array();
+    for (const auto& f : s.faults()) faults_out.push_back(fault_json(f));
+    print_json({{"event", "vehicle_fault_state"},
+                {"t_s", json_number(static_cast<double>(s.sample_time_ns()) * 1e-9)},
+                {"health", health_name(s.health())},
+                {"corners", corners},
+                {"faults", faults_out}});
   }
   void print_json_fault(const CornerFault& f) {
-    std::string out = "{\"event\":\"corner_fault\",\"corner\":\"" + f.corner_id().to_string() + "\",\"health\":\"" +
-                      health_name(f.health()) + "\",\"faults\":[";
-    for (std::size_t i = 0; i < f.faults().size(); ++i) out += (i ? "," : "") + fault_json(f.faults()[i]);
-    std::printf("%s]}\n", out.c_str());
-    std::fflush(stdout);
+    Json faults_out = Json::array();
+    for (const auto& a : f.faults()) faults_out.push_back(fault_json(a));
+    print_json({{"event", "corner_fault"},
+                {"corner", f.corner_id().to_string()},
+                {"t_s", json_number(static_cast<double>(f.sample_time_ns()) * 1e-9)},
+                {"health", health_name(f.health())},
+                {"faults", faults_out}});
   }
   void print_json_states() {
     for (const auto& [id, s] : states) {
-      std::printf(
-          "{\"event\":\"corner_state\",\"corner\":\"%s\",\"t_s\":%s,\"mode\":\"%s\",\"body_mass_kg\":%s,"
-          "\"damping_compression_nspm\":%s,\"damping_command_nspm\":%s,\"parity_normalised\":%s,"
-          "\"rejected_samples\":%u}\n",
-          id.c_str(), json_number(static_cast<double>(s.sample_time_ns()) * 1e-9).c_str(),
-          mode_name(s.controller_mode()), json_number(s.body_mass_kg().value()).c_str(),
-          json_number(s.damping_compression_nspm().value()).c_str(), json_number(s.damping_command_nspm()).c_str(),
-          json_number(s.parity_residual_normalised()).c_str(), s.rejected_samples());
+      print_json({{"event", "corner_state"},
+                  {"corner", id},
+                  {"t_s", json_number(static_cast<double>(s.sample_time_ns()) * 1e-9)},
+                  {"mode", mode_name(s.controller_mode())},
+                  {"body_mass_kg", json_number(s.body_mass_kg().value())},
+                  {"damping_compression_nspm", json_number(s.damping_compression_nspm().value())},
+                  {"damping_command_nspm", json_number(s.damping_command_nspm())},
+                  {"parity_normalised", json_number(s.parity_residual_normalised())},
+                  {"rejected_samples", s.rejected_samples()}});
     }
-    std::fflush(stdout);
   }
 
   // The text view: what the supervisor says, then each corner's state.
@@ -158,9 +189,10 @@ struct View {
       const double damping = s.damping_compression_nspm().value();
       char damping_text[24] = "     - Ns/m";  // not estimated (yet)
       if (std::isfinite(damping)) std::snprintf(damping_text, sizeof damping_text, "%6.0f Ns/m", damping);
-      std::snprintf(line, sizeof line, "%-7s %-11s %-6s %-7s %-10s %7.1f kg %s %6.0f Ns/m %6.2f %8u\n", id.c_str(),
-                    h.c_str(), alive.c_str(), count.c_str(), mode_name(s.controller_mode()), s.body_mass_kg().value(),
-                    damping_text, s.damping_command_nspm(), s.parity_residual_normalised(), s.rejected_samples());
+      std::snprintf(line, sizeof line, "%-7s %-11s %-6s %-7s %-10s %7.1f kg %s %6.0f Ns/m %6.2f %8u\n",
+                    printable(id).c_str(), h.c_str(), alive.c_str(), count.c_str(), mode_name(s.controller_mode()),
+                    s.body_mass_kg().value(), damping_text, s.damping_command_nspm(), s.parity_residual_normalised(),
+                    s.rejected_samples());
       out += line;
     }
     out += "\nactive faults\n";
@@ -170,8 +202,9 @@ struct View {
       for (const auto& f : health->faults()) {
         any = true;
         std::snprintf(line, sizeof line, "  %-5s %5u %-24s %-10s age %6.2f s  severity %.1f\n",
-                      f.corner_id().size() == 0 ? "(veh)" : f.corner_id().c_str(), f.code(), f.fault_name().c_str(),
-                      status_name(f.status()), now - static_cast<double>(f.first_seen_ns()) * 1e-9, f.severity());
+                      f.corner_id().size() == 0 ? "(veh)" : printable(f.corner_id().to_string()).c_str(), f.code(),
+                      fault_name(f).c_str(), status_name(f.status()),
+                      now - static_cast<double>(f.first_seen_ns()) * 1e-9, f.severity());
         out += line;
       }
     }
@@ -220,22 +253,55 @@ int main(int argc, char** argv) {
     const auto timing = node::topic_timing(*vehicle, node::Clock::kRealtime);
     View view;
     view.json = json && !once;
+    // Whose word the view takes (common/bus): the first supervisor heard,
+    // until quiet for three of its 1 s publications; per corner the
+    // CornerState writer followed, and CornerFault only from that writer's
+    // participant (the corner's own service).
+    bus::WriterFollower health_writer(3 * std::int64_t{1'000'000'000});
+    std::map<std::string, bus::WriterFollower> state_writers;
+    std::uint64_t refused = 0;
+    auto refuse = [&](const char* what, const std::string& corner, const bus::WriterId& writer) {
+      if (node::worth_logging(++refused)) {
+        spdlog::warn("monitor: {} of '{}' from writer {} refused: not the writer followed ({} so far)", what,
+                     printable(corner), suspension::dds::writer_name(writer), refused);
+      }
+    };
     suspension::dds::ReaderEvents<VehicleFaultState> he;
-    he.on_data = [&](const VehicleFaultState& s, const suspension::dds::SampleMeta&) {
+    he.on_data = [&](const VehicleFaultState& s, const suspension::dds::SampleMeta& meta) {
       std::lock_guard lock(view.mutex);
+      const auto writer = suspension::dds::writer_id(meta.writer);
+      if (health_writer.admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
+        refuse("VehicleFaultState", "", writer);
+        return;
+      }
       view.health = s;
       if (view.json) view.print_json_health(s);
     };
     suspension::dds::ReaderEvents<CornerFault> fe;
-    fe.on_data = [&](const CornerFault& f, const suspension::dds::SampleMeta&) {
+    fe.on_data = [&](const CornerFault& f, const suspension::dds::SampleMeta& meta) {
       std::lock_guard lock(view.mutex);
-      view.faults[f.corner_id().to_string()] = f;
+      const std::string id = f.corner_id().to_string();
+      const auto writer = suspension::dds::writer_id(meta.writer);
+      const auto owner = state_writers.find(id);
+      if (owner != state_writers.end() && owner->second.following() &&
+          !bus::same_participant(owner->second.followed(), writer)) {
+        refuse("CornerFault", id, writer);
+        return;
+      }
+      view.faults[id] = f;
       if (view.json) view.print_json_fault(f);
     };
     suspension::dds::ReaderEvents<CornerState> se;
-    se.on_data = [&](const CornerState& s, const suspension::dds::SampleMeta&) {
+    se.on_data = [&](const CornerState& s, const suspension::dds::SampleMeta& meta) {
       std::lock_guard lock(view.mutex);
-      view.states[s.corner_id().to_string()] = s;
+      const std::string id = s.corner_id().to_string();
+      const auto writer = suspension::dds::writer_id(meta.writer);
+      auto follower = state_writers.try_emplace(id, node::writer_takeover_ns(*vehicle)).first;
+      if (follower->second.admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
+        refuse("CornerState", id, writer);
+        return;
+      }
+      view.states[id] = s;
     };
     suspension::dds::TopicReader<VehicleFaultState> health(participant, suspension::dds::Topic<VehicleFaultState>::name,
                                                            suspension::dds::Topic<VehicleFaultState>::qos(timing), he);

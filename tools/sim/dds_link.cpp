@@ -25,13 +25,6 @@ std::int64_t system_ns(clock::time_point t) {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(at.time_since_epoch()).count();
 }
 
-double percentile(std::vector<double> values, double p) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const auto i = static_cast<std::size_t>(std::llround(p * static_cast<double>(values.size() - 1)));
-  return values[std::min(i, values.size() - 1)];
-}
-
 }  // namespace
 
 DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
@@ -44,8 +37,8 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   states_.assign(n, std::nullopt);
   last_fault_counter_.assign(n, 0);
   last_command_counter_.assign(n, 0);
-  command_writers_.assign(n, eprosima::fastrtps::rtps::GUID_t::unknown());
-  latencies_us_.reserve(1u << 18);
+  command_writers_.assign(n, bus::WriterFollower(node::writer_takeover_ns(vehicle)));
+  fault_writers_.assign(n, bus::WriterId{});
   auto participant_options = options_.participant;
   if (participant_options.name.empty()) participant_options.name = "suspension-sim";
   participant_options.on_participant = [this](const std::string& name, bool alive) {
@@ -183,10 +176,27 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
       if (i >= 0) states_[static_cast<std::size_t>(i)] = messages::from_wire(s);
     });
   if (faults_ready_.exchange(false))
-    faults_reader_->take([&](const CornerFault& f, const dds::SampleMeta&) {
+    faults_reader_->take([&](const CornerFault& f, const dds::SampleMeta& meta) {
       const int i = corner_of(f.corner_id().to_string());
       if (i < 0) return;
-      auto& last = last_fault_counter_[static_cast<std::size_t>(i)];
+      const auto k = static_cast<std::size_t>(i);
+      // A corner's faults come from its own service: the participant whose
+      // DamperCommands are followed. Counters are that writer's own (a
+      // forged high counter once hid every real report behind it).
+      const bus::WriterId writer = dds::writer_id(meta.writer);
+      const auto& owner = command_writers_[k];
+      if (owner.following() && !bus::same_participant(owner.followed(), writer)) {
+        if (node::worth_logging(++foreign_faults_)) {
+          spdlog::warn("sim: CornerFault of {} from writer {}, not the corner's own service: refused", corner_ids_[k],
+                       dds::writer_name(writer));
+        }
+        return;
+      }
+      auto& last = last_fault_counter_[k];
+      if (writer != fault_writers_[k]) {
+        fault_writers_[k] = writer;
+        last = 0;
+      }
       if (f.counter() < last) return;
       last = f.counter();
       fault_reports_.emplace_back(i, messages::from_wire(f));
@@ -216,10 +226,23 @@ void DdsLink::accept_command(const ArrivedCommand& arrived, std::uint64_t sequen
   const int i = corner_of(c.corner_id().to_string());
   corner::ActuatorCommand command;
   std::string why;
-  if (i >= 0 && meta.writer != command_writers_[static_cast<std::size_t>(i)]) {
-    // A (re)started corner service: its own counter.
-    command_writers_[static_cast<std::size_t>(i)] = meta.writer;
-    last_command_counter_[static_cast<std::size_t>(i)] = 0;
+  if (i >= 0) {
+    // One writer per corner is followed: a second one (issue 22: a peer
+    // answering every sample drove FL's valve) is refused and named; a
+    // restarted corner service is followed once the old one has gone
+    // quiet, with its own counter.
+    const bus::WriterId writer = dds::writer_id(meta.writer);
+    const std::int64_t heard_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(arrived.taken_at.time_since_epoch()).count();
+    const bus::Follow follow = command_writers_[static_cast<std::size_t>(i)].admit(writer, heard_ns);
+    if (follow == bus::Follow::kRefused) {
+      if (node::worth_logging(++foreign_commands_)) {
+        spdlog::warn("sim: DamperCommand of {} from a second writer {} refused ({} so far)",
+                     corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer), foreign_commands_);
+      }
+      return;
+    }
+    if (follow != bus::Follow::kFollowed) last_command_counter_[static_cast<std::size_t>(i)] = 0;
   }
   if (i < 0) {
     why = "unknown corner '" + c.corner_id().to_string() + "'";
@@ -249,7 +272,7 @@ void DdsLink::accept_command(const ArrivedCommand& arrived, std::uint64_t sequen
   const double latency_us = meta.reception_timestamp_ns > published_ns
                                 ? static_cast<double>(meta.reception_timestamp_ns - published_ns) * 1e-3
                                 : std::chrono::duration<double, std::micro>(arrived.taken_at - published_at).count();
-  latencies_us_.push_back(latency_us);
+  latencies_us_.add(latency_us);
   const bool in_time = latency_us * 1e3 <= static_cast<double>(period_.count());
   if (in_time) ++within_period_;
   if (!in_time && options_.clock == node::Clock::kRealtime) {
@@ -381,9 +404,9 @@ report::LoopReport DdsLink::loop_report() const {
   r.set_samples(published_);
   r.set_commands(answered_);
   if (published_ > 0) r.set_within_period_share(static_cast<double>(within_period_) / static_cast<double>(published_));
-  r.set_latency_p50_us(percentile(latencies_us_, 0.5));
-  r.set_latency_p99_us(percentile(latencies_us_, 0.99));
-  r.set_latency_max_us(latencies_us_.empty() ? 0 : *std::max_element(latencies_us_.begin(), latencies_us_.end()));
+  r.set_latency_p50_us(latencies_us_.percentile(0.5));
+  r.set_latency_p99_us(latencies_us_.percentile(0.99));
+  r.set_latency_max_us(latencies_us_.max());
   r.set_late_commands(late_);
   r.set_stale_commands(stale_);
   r.set_rejected_commands(rejected_);
@@ -391,6 +414,8 @@ report::LoopReport DdsLink::loop_report() const {
   r.set_clock_slips(clock_slips_);
   r.set_clock_slip_ms(std::chrono::duration<double, std::milli>(clock_slip_).count());
   r.set_lockstep_waits_timed_out(static_cast<double>(lockstep_timeouts_));
+  r.set_foreign_commands(foreign_commands_);
+  r.set_foreign_fault_reports(foreign_faults_);
   return r;
 }
 

@@ -21,6 +21,7 @@
 #include "dds/topics.h"
 #include "dds/wakeup.h"
 #include "node_support/node_options.h"
+#include "sim/latency_histogram.h"
 #include "sim/service_link.h"
 
 #include "suspension/report.pb.h"
@@ -128,7 +129,12 @@ class DdsLink final : public ServiceLink {
   std::vector<std::uint64_t> last_fault_counter_;
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<std::uint64_t> last_command_counter_;
-  std::vector<eprosima::fastrtps::rtps::GUID_t> command_writers_;
+  // Per corner: the DamperCommand writer followed (the corner's service;
+  // a second writer is refused), and the participant of the CornerFault
+  // writer whose counters last_fault_counter_ holds.
+  std::vector<bus::WriterFollower> command_writers_;
+  std::vector<bus::WriterId> fault_writers_;
+  std::uint64_t foreign_commands_ = 0, foreign_faults_ = 0;
   int supervisor_answers_ = 0;  // commands of the current tick
   std::int64_t supervisor_tick_ns_ = -1;
   std::uint64_t motion_counter_ = 0;
@@ -137,7 +143,7 @@ class DdsLink final : public ServiceLink {
 
   // Real time.
   std::chrono::steady_clock::time_point start_{};
-  std::vector<double> latencies_us_;
+  LatencyHistogram latencies_us_;
   std::uint64_t published_ = 0, answered_ = 0, within_period_ = 0, late_ = 0, stale_ = 0, rejected_ = 0;
   std::uint64_t overruns_ = 0, lockstep_timeouts_ = 0, clock_slips_ = 0;
   std::chrono::nanoseconds clock_slip_{0};

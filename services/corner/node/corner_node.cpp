@@ -44,7 +44,9 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
       states_(participant, dds::Topic<CornerState>::name,
               dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock))),
       faults_(participant, dds::Topic<CornerFault>::name,
-              dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock))) {
+              dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock))),
+      sample_stream_(node::followed_stream(vehicle, period_ns_)),
+      supervisor_stream_(node::followed_stream(vehicle, supervisor_period_ns_)) {
   restore_snapshot();
   last_snapshot_ = std::chrono::steady_clock::now();
   // The state a late subscriber finds before the first sample.
@@ -154,13 +156,42 @@ void CornerNode::drain_supervisor() {
       }
       return;
     }
+    // A command answers a sample the vehicle has sent: one far ahead of the
+    // newest sample here (vehicle time 0 before the first) is no
+    // supervisor's, and must not move the stream (a command "computed for
+    // 2^62 ns" silenced the corner's supervisor input before).
+    const std::int64_t max_ahead_ns = 2 * supervisor_period_ns_ + 16 * period_ns_;
+    const std::int64_t newest_ns =
+        last_sample_time_ns_ == std::numeric_limits<std::int64_t>::min() ? 0 : last_sample_time_ns_;
+    const bus::WriterId writer = dds::writer_id(meta.writer);
+    std::int64_t ahead_ns = 0;
+    if (__builtin_sub_overflow(c.sample_time_ns(), newest_ns, &ahead_ns) || ahead_ns > max_ahead_ns) {
+      if (node::worth_logging(++counters_.rejected_commands)) {
+        spdlog::warn(
+            "corner {}: SupervisorCommand refused: computed for {} ns, ahead of the newest sample at {} ns (writer "
+            "{}; {} refused so far)",
+            corner_id_, c.sample_time_ns(), newest_ns, dds::writer_name(writer), counters_.rejected_commands);
+      }
+      return;
+    }
+    // One supervisor is followed; its ticks move forward at its rate.
+    const auto ticks =
+        static_cast<std::uint64_t>(std::max<std::int64_t>(0, c.sample_time_ns()) / supervisor_period_ns_);
+    const bus::Admit admit = supervisor_stream_.admit(writer, node::monotonic_ns(), ticks, c.sample_time_ns());
+    if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
+      if (node::worth_logging(++counters_.rejected_commands)) {
+        spdlog::warn("corner {}: SupervisorCommand refused: {} (writer {}, computed for {} ns; {} refused so far)",
+                     corner_id_, bus::admit_name(admit), dds::writer_name(writer), c.sample_time_ns(),
+                     counters_.rejected_commands);
+      }
+      return;
+    }
     // Counters are per writer: a restarted (or standby) supervisor starts
     // its own. Vehicle time must still move forward.
-    if (meta.writer != supervisor_writer_) {
-      if (supervisor_writer_ != eprosima::fastrtps::rtps::GUID_t::unknown()) {
-        spdlog::info("corner {}: supervisor commands from a new writer", corner_id_);
+    if (admit == bus::Admit::kNewWriter) {
+      if (last_supervisor_counter_ != 0) {
+        spdlog::info("corner {}: supervisor commands from a new writer {}", corner_id_, dds::writer_name(writer));
       }
-      supervisor_writer_ = meta.writer;
       last_supervisor_counter_ = 0;
     }
     if (c.counter() <= last_supervisor_counter_) {
@@ -183,8 +214,24 @@ void CornerNode::drain_supervisor() {
 }
 
 void CornerNode::drain_samples() {
-  samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
+  samples_.take([&](const SensorSample& s, const dds::SampleMeta& meta) {
     if (s.corner_id() != corner_id_) return;  // another corner's (the supervisor counts unknown ones)
+    // One vehicle is followed, and its numbering moves only as far as the
+    // rate allows: one sample numbered 2^62 silenced the corner before.
+    const bus::WriterId writer = dds::writer_id(meta.writer);
+    const bus::Admit admit =
+        sample_stream_.admit(writer, node::monotonic_ns(), s.sequence_number(), s.sample_time_ns());
+    if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
+      auto& count = admit == bus::Admit::kForeignWriter ? counters_.foreign_samples : counters_.implausible_samples;
+      if (node::worth_logging(++count)) {
+        spdlog::warn("corner {}: SensorSample {} refused: {} (writer {}; {} so far)", corner_id_, s.sequence_number(),
+                     bus::admit_name(admit), dds::writer_name(writer), count);
+      }
+      return;
+    }
+    if (admit == bus::Admit::kNewWriter && sample_stream_.counters().new_writers > 1) {
+      spdlog::info("corner {}: samples from a new vehicle writer {}", corner_id_, dds::writer_name(writer));
+    }
     if (pending_count_ == pending_.size()) {
       // Nobody waits this long in real time; drop the oldest.
       pending_head_ = (pending_head_ + 1) % pending_.size();
@@ -262,7 +309,7 @@ void CornerNode::process(const SensorReading& reading) {
   if (core_.state_due(reading.sequence_number)) {
     auto state = core_.state();
     state.rejected_commands = counters_.rejected_commands;
-    state.rejected_samples += counters_.too_early;
+    state.rejected_samples += counters_.too_early + counters_.foreign_samples + counters_.implausible_samples;
     states_.write(messages::to_wire(corner_id_, ++state_counter_, state, core_.fault_report().health));
     ++counters_.states;
   }
@@ -297,8 +344,11 @@ void CornerNode::run(const std::atomic<bool>& stop) {
   }
   std::lock_guard lock(mutex_);
   save_snapshot(last_t_s_);
-  spdlog::info("corner {}: stopped after {} samples ({} commands, {} too early, {} commands refused)", corner_id_,
-               counters_.samples, counters_.commands, counters_.too_early, counters_.rejected_commands);
+  spdlog::info(
+      "corner {}: stopped after {} samples ({} commands, {} too early, {} from a second writer, {} implausible, {} "
+      "commands refused)",
+      corner_id_, counters_.samples, counters_.commands, counters_.too_early, counters_.foreign_samples,
+      counters_.implausible_samples, counters_.rejected_commands);
 }
 
 }  // namespace suspension::corner

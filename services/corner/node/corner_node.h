@@ -44,6 +44,9 @@ struct CornerNodeOptions {
 struct CornerNodeCounters {
   std::uint64_t samples = 0, commands = 0, states = 0, fault_reports = 0;
   std::uint64_t too_early = 0, rejected_commands = 0, rejected_motion = 0;
+  // Samples refused before the core: from a second writer, or a sequence
+  // or time the stream cannot have (common/bus).
+  std::uint64_t foreign_samples = 0, implausible_samples = 0;
   std::uint64_t lockstep_timeouts = 0, write_failures = 0;
 };
 
@@ -111,7 +114,10 @@ class CornerNode {
   std::array<HeldDemand, 4> demands_{};
   std::array<HeldMotion, 4> motions_{};
   std::uint64_t last_supervisor_counter_ = 0;
-  eprosima::fastrtps::rtps::GUID_t supervisor_writer_ = eprosima::fastrtps::rtps::GUID_t::unknown();
+  // The vehicle's sample writer and the supervisor's command writer this
+  // corner follows, and how far each stream may move (common/bus).
+  bus::FollowedStream sample_stream_;
+  bus::FollowedStream supervisor_stream_;
   // Samples waiting (lockstep) in arrival order.
   std::array<SensorReading, 64> pending_{};
   std::size_t pending_head_ = 0, pending_count_ = 0;

@@ -64,6 +64,11 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   }
   waiting_states_.resize(n);
   fault_reports_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    sample_streams_.push_back(node::followed_stream(vehicle, period_ns_));
+    state_writers_.emplace_back(node::writer_takeover_ns(vehicle));
+    damper_writers_.emplace_back(node::writer_takeover_ns(vehicle));
+  }
   fed_.resize(n);
   damping_.assign(n, {});
   damping_scratch_.assign(n, std::nan(""));
@@ -168,8 +173,19 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
       if (motions_.size() > 4) motions_.pop_back();
     });
   if (source == &dampers_ready_)
-    dampers_.take([&](const DamperCommand& c, const dds::SampleMeta&) {
+    dampers_.take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
       const int i = corner_of(c.corner_id().to_string());
+      if (i >= 0) {
+        const bus::WriterId writer = dds::writer_id(meta.writer);
+        if (damper_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
+          if (node::worth_logging(++counters_.foreign_damper_commands)) {
+            spdlog::warn("supervisor: DamperCommand of {} from a second writer {} refused ({} so far)",
+                         corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer),
+                         counters_.foreign_damper_commands);
+          }
+          return;
+        }
+      }
       if (i < 0 || !std::isfinite(c.damping_demand_nspm()) || c.answers_sequence() == 0) {
         if (node::worth_logging(++counters_.rejected_damper_commands)) {
           spdlog::warn("supervisor: DamperCommand of '{}' for sample {} refused (unknown corner or no damping)",
@@ -181,11 +197,26 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
                                                                                     c.damping_demand_nspm()};
     });
   if (source == &samples_ready_)
-    samples_.take([&](const SensorSample& s, const dds::SampleMeta&) {
+    samples_.take([&](const SensorSample& s, const dds::SampleMeta& meta) {
       const int i = corner_of(s.corner_id().to_string());
       if (i < 0) {
         if (node::worth_logging(++counters_.unknown_corner)) {
           spdlog::warn("supervisor: SensorSample for unknown corner '{}' refused", s.corner_id().to_string());
+        }
+        return;
+      }
+      // Each corner's samples from the vehicle's writer followed for it,
+      // moving only as the rate allows: one sample numbered 2^62 made the
+      // supervisor start over there and report nothing again before.
+      const bus::WriterId writer = dds::writer_id(meta.writer);
+      const bus::Admit admit = sample_streams_[static_cast<std::size_t>(i)].admit(
+          writer, node::monotonic_ns(), s.sequence_number(), s.sample_time_ns());
+      if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
+        auto& count = admit == bus::Admit::kForeignWriter ? counters_.foreign_samples : counters_.implausible_samples;
+        if (node::worth_logging(++count)) {
+          spdlog::warn("supervisor: SensorSample {} of {} refused: {} (writer {}; {} so far)", s.sequence_number(),
+                       corner_ids_[static_cast<std::size_t>(i)], bus::admit_name(admit), dds::writer_name(writer),
+                       count);
         }
         return;
       }
@@ -220,27 +251,68 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
       row.deflection[k] = valid ? s.deflection_m() : std::nan("");
     });
   if (source == &states_ready_)
-    states_.take([&](const CornerState& s, const dds::SampleMeta&) {
+    states_.take([&](const CornerState& s, const dds::SampleMeta& meta) {
       const int i = corner_of(s.corner_id().to_string());
       if (i < 0) return;
+      const bus::WriterId writer = dds::writer_id(meta.writer);
+      if (state_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
+        if (node::worth_logging(++counters_.foreign_states)) {
+          spdlog::warn("supervisor: CornerState of {} from a second writer {} refused ({} so far)",
+                       corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer), counters_.foreign_states);
+        }
+        return;
+      }
       auto& waiting = waiting_states_[static_cast<std::size_t>(i)];
       waiting.push_back(messages::from_wire(s));
       if (waiting.size() > 8) waiting.erase(waiting.begin());
     });
   if (source == &faults_ready_)
-    faults_.take([&](const CornerFault& f, const dds::SampleMeta&) {
+    faults_.take([&](const CornerFault& f, const dds::SampleMeta& meta) {
       const int i = corner_of(f.corner_id().to_string());
       if (i < 0) return;
-      auto& reports = fault_reports_[static_cast<std::size_t>(i)];
-      reports[f.counter()] = messages::from_wire(f);
-      while (reports.size() > 8) reports.erase(reports.begin());
+      const auto k = static_cast<std::size_t>(i);
+      const bus::WriterId writer = dds::writer_id(meta.writer);
+      // Only the corner's own service reports its faults: the participant
+      // whose CornerState is followed (before the first state, any writer
+      // is kept apart until one is).
+      const auto& owner = state_writers_[k];
+      if (owner.following() && !bus::same_participant(owner.followed(), writer)) {
+        if (node::worth_logging(++counters_.foreign_faults)) {
+          spdlog::warn(
+              "supervisor: CornerFault of {} from writer {}, not the corner's own service: refused ({} so far)",
+              corner_ids_[k], dds::writer_name(writer), counters_.foreign_faults);
+        }
+        return;
+      }
+      auto& writers = fault_reports_[k];
+      auto it =
+          std::find_if(writers.begin(), writers.end(), [&](const WriterReports& w) { return w.writer == writer; });
+      if (it == writers.end()) {
+        // A handful of writers per corner (restarts); the oldest goes.
+        if (writers.size() >= 4) writers.erase(writers.begin());
+        writers.push_back({writer, {}});
+        it = writers.end() - 1;
+      }
+      it->by_counter[f.counter()] = messages::from_wire(f);
+      while (it->by_counter.size() > 8) it->by_counter.erase(it->by_counter.begin());
     });
 }
 
+const std::map<std::uint64_t, diagnosis::CornerFaultReport>* SupervisorNode::owner_reports(std::size_t corner) const {
+  const auto& owner = state_writers_[corner];
+  if (!owner.following()) return nullptr;
+  for (const auto& w : fault_reports_[corner]) {
+    if (bus::same_participant(w.writer, owner.followed())) return &w.by_counter;
+  }
+  return nullptr;
+}
+
 void SupervisorNode::feed_reports() {
+  static const std::map<std::uint64_t, diagnosis::CornerFaultReport> kNone;
   for (std::size_t i = 0; i < waiting_states_.size(); ++i) {
     auto& waiting = waiting_states_[i];
-    auto& reports = fault_reports_[i];
+    const auto* owned = owner_reports(i);
+    const auto& reports = owned != nullptr ? *owned : kNone;
     while (!waiting.empty()) {
       const auto& state = waiting.front();
       auto it = reports.find(state.fault_counter);

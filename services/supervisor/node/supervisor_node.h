@@ -48,6 +48,10 @@ struct SupervisorNodeCounters {
   std::uint64_t rows = 0, incomplete_rows = 0, ticks = 0, unknown_corner = 0, rejected_motion = 0,
                 motion_fields_dropped = 0, rejected_damper_commands = 0;
   std::uint64_t stale_samples = 0, lockstep_timeouts = 0, corners_lost = 0;
+  // Refused by the bus rules (common/bus): from a writer that is not the
+  // one followed for that corner, or a sample the stream cannot have.
+  std::uint64_t foreign_samples = 0, implausible_samples = 0, foreign_damper_commands = 0, foreign_states = 0,
+                foreign_faults = 0;
 };
 
 class SupervisorNode {
@@ -124,7 +128,18 @@ class SupervisorNode {
   // Per corner: states waiting for their fault report, the fault reports
   // by counter (a few), and the newest state fed to the core.
   std::vector<std::vector<corner::CornerStateOut>> waiting_states_;
-  std::vector<std::map<std::uint64_t, diagnosis::CornerFaultReport>> fault_reports_;
+  // Fault reports are kept per writer: a CornerFault counts only from the
+  // participant whose CornerState is followed (the corner's own service),
+  // and a forged high counter cannot push the real reports out.
+  struct WriterReports {
+    bus::WriterId writer{};
+    std::map<std::uint64_t, diagnosis::CornerFaultReport> by_counter;
+  };
+  std::vector<std::vector<WriterReports>> fault_reports_;
+  std::vector<bus::FollowedStream> sample_streams_;  // per corner: the vehicle's writer
+  std::vector<bus::WriterFollower> state_writers_;   // per corner: the corner's CornerState writer
+  std::vector<bus::WriterFollower> damper_writers_;  // per corner: the corner's DamperCommand writer
+  const std::map<std::uint64_t, diagnosis::CornerFaultReport>* owner_reports(std::size_t corner) const;
   std::vector<HeldState> fed_;
   struct DampingDemand {
     std::uint64_t answers = 0;

@@ -1,0 +1,258 @@
+// A participant that has it wrong, or is hostile: built from the IDL's
+// generated types and plain Fast DDS alone (none of the project's DDS glue,
+// nodes or catalog), as another domain's buggy program would be. It joins a
+// running vehicle, waits for FL's samples, and then does one thing wrong.
+//   hostile_peer MODE PROFILE_XML [SECONDS]
+// MODE:
+//   sample-seq       one SensorSample for FL numbered 2^62
+//   supervisor-time  one SupervisorCommand to FL computed for 2^62 ns
+//   damper-writer    a second DamperCommand writer for FL answering every sample with 100 N s/m
+//   forged-fault     a CornerFault for FL named `FORGED","status":"HEALED`, health FAIL_SAFE
+//   flood            plausible FL samples, a step ahead of the real ones, about 22 kHz
+//   wrong-partition  FL's samples (a step ahead, a stuck deflection) published in partition RR
+// Prints what it sent on stdout ("sent N"); exits 0 after SECONDS (default 4)
+// of attacking, 1 if the vehicle was never heard.
+
+#include "suspension_dds/CornerFaultPubSubTypes.h"
+#include "suspension_dds/DamperCommandPubSubTypes.h"
+#include "suspension_dds/SensorSamplePubSubTypes.h"
+#include "suspension_dds/SupervisorCommandPubSubTypes.h"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using Clock = std::chrono::steady_clock;
+
+// The catalog's names, typed in again: this program knows the IDL and the
+// documented topic names, nothing of the project's code.
+constexpr const char* kSamples = "suspension/sensor_sample";
+constexpr const char* kCommands = "suspension/damper_command";
+constexpr const char* kFaults = "suspension/corner_fault";
+constexpr const char* kSupervisor = "suspension/supervisor_command";
+
+fdds::DataWriterQos stream_writer_qos() {
+  auto qos = fdds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 4;
+  qos.deadline().period = eprosima::fastrtps::Duration_t(0, 1'000'000);  // offers at least the readers' deadline
+  qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+  qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(0, 500'000'000);
+  qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 150'000'000);
+  qos.data_sharing().off();
+  return qos;
+}
+
+struct Peer {
+  fdds::DomainParticipant* participant = nullptr;
+  fdds::Publisher* publisher_default = nullptr;
+
+  explicit Peer(const std::string& profile_xml) {
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    if (factory->load_XML_profiles_file(profile_xml) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("cannot load " + profile_xml);
+    }
+    participant = factory->create_participant_with_profile(0, "suspension");
+    if (participant == nullptr) throw std::runtime_error("no participant");
+  }
+  ~Peer() {
+    participant->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
+  }
+
+  template <typename PubSub>
+  fdds::Topic* topic(const char* name) {
+    fdds::TypeSupport type(new PubSub());
+    type.register_type(participant);
+    return participant->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  }
+  fdds::Publisher* publisher(const std::string& partition) {
+    auto qos = fdds::PUBLISHER_QOS_DEFAULT;
+    if (!partition.empty()) qos.partition().push_back(partition.c_str());
+    return participant->create_publisher(qos);
+  }
+  fdds::DataReader* sample_reader(fdds::Topic* t) {
+    auto sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    sub_qos.partition().push_back("FL");
+    auto* sub = participant->create_subscriber(sub_qos);
+    auto qos = fdds::DATAREADER_QOS_DEFAULT;
+    qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+    qos.history().depth = 16;
+    return sub->create_datareader(t, qos);
+  }
+};
+
+// The newest FL sample the vehicle sent, taken from `reader`.
+bool newest(fdds::DataReader* reader, suspension::SensorSample& out) {
+  suspension::SensorSample s;
+  fdds::SampleInfo info;
+  bool any = false;
+  while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+    if (info.valid_data && s.corner_id() == "FL") {
+      out = s;
+      any = true;
+    }
+  }
+  return any;
+}
+
+int run(const std::string& mode, const std::string& profile, double seconds) {
+  Peer peer(profile);
+  auto* samples_topic = peer.topic<suspension::SensorSamplePubSubType>(kSamples);
+  auto* reader = peer.sample_reader(samples_topic);
+  // Wait for the vehicle, then for it to run a while (the services settled).
+  suspension::SensorSample last;
+  const auto give_up = Clock::now() + std::chrono::seconds(30);
+  bool heard = false;
+  while (Clock::now() < give_up && !heard) {
+    heard = newest(reader, last);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (!heard) {
+    std::fprintf(stderr, "hostile_peer: no FL sample within 30 s\n");
+    return 1;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  std::uint64_t sent = 0;
+  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+
+  if (mode == "sample-seq" || mode == "flood" || mode == "wrong-partition") {
+    auto* writer = peer.publisher(mode == "wrong-partition" ? "RR" : "FL")
+                       ->create_datawriter(samples_topic, stream_writer_qos());
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));  // matched
+    if (mode == "sample-seq") {
+      newest(reader, last);
+      suspension::SensorSample s = last;
+      s.sequence_number(std::uint64_t{1} << 62);
+      writer->write(&s);
+      ++sent;
+      std::this_thread::sleep_until(until);
+    } else {
+      // A step ahead of the vehicle: had the corner adopted these, each
+      // real sample would have been old. ~22 per millisecond.
+      while (Clock::now() < until) {
+        newest(reader, last);
+        for (int k = 0; k < 22; ++k) {
+          suspension::SensorSample s = last;
+          s.sequence_number(last.sequence_number() + 1);
+          s.sample_time_ns(last.sample_time_ns() + 1'000'000);
+          s.deflection_m(0.03);  // a corner pushed in
+          writer->write(&s);
+          ++sent;
+        }
+        std::this_thread::sleep_for(std::chrono::microseconds(1000));
+      }
+    }
+  } else if (mode == "supervisor-time") {
+    auto* t = peer.topic<suspension::SupervisorCommandPubSubType>(kSupervisor);
+    auto* writer = peer.publisher("FL")->create_datawriter(t, stream_writer_qos());
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    suspension::SupervisorCommand c;
+    c.corner_id("FL");
+    c.counter(1);
+    c.sample_time_ns(std::int64_t{1} << 62);
+    c.force_demand_n(0);
+    c.damping_demand_nspm(std::numeric_limits<double>::quiet_NaN());
+    c.vehicle_health(suspension::HEALTH_OK);
+    c.fail_safe(false);
+    writer->write(&c);
+    ++sent;
+    std::this_thread::sleep_until(until);
+  } else if (mode == "damper-writer") {
+    auto* t = peer.topic<suspension::DamperCommandPubSubType>(kCommands);
+    auto* writer = peer.publisher("")->create_datawriter(t, stream_writer_qos());
+    std::uint64_t counter = 0, answered = 0;
+    while (Clock::now() < until) {
+      if (newest(reader, last) && last.sequence_number() != answered) {
+        answered = last.sequence_number();
+        suspension::DamperCommand c;
+        c.corner_id("FL");
+        c.counter(++counter);
+        c.answers_sequence(last.sequence_number());
+        c.answers_sample_time_ns(last.sample_time_ns());
+        c.mode(suspension::ACTUATOR_NORMAL);
+        c.damping_demand_nspm(100);
+        c.valve_current_a(0);
+        c.active_force_n(0);
+        c.spring_stiffness_demand_npm(0);
+        writer->write(&c);
+        ++sent;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+    }
+  } else if (mode == "forged-fault") {
+    auto* t = peer.topic<suspension::CornerFaultPubSubType>(kFaults);
+    auto qos = fdds::DATAWRITER_QOS_DEFAULT;
+    qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+    qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    qos.history().depth = 1;
+    qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(0, 500'000'000);
+    qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 150'000'000);
+    auto* writer = peer.publisher("")->create_datawriter(t, qos);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    // Counters far above the real ones, each a "change".
+    for (std::uint64_t k = 0; k < 10 && Clock::now() < until; ++k) {
+      newest(reader, last);
+      suspension::CornerFault f;
+      f.corner_id("FL");
+      f.counter((std::uint64_t{1} << 40) + k);
+      f.sample_time_ns(last.sample_time_ns());
+      f.health(suspension::HEALTH_FAIL_SAFE);
+      suspension::ActiveFault a;
+      a.corner_id("FL");
+      a.code(120);
+      a.fault_type(20);  // DAMPING_CHANGE
+      a.fault_name(R"(FORGED","status":"HEALED)");
+      a.status(suspension::FAULT_CONFIRMED);
+      a.severity(1);
+      a.first_seen_ns(last.sample_time_ns());
+      a.confirmed_ns(last.sample_time_ns());
+      a.last_change_ns(last.sample_time_ns());
+      f.faults().push_back(a);
+      writer->write(&f);
+      ++sent;
+      std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    }
+    std::this_thread::sleep_until(until);
+  } else {
+    std::fprintf(stderr, "hostile_peer: unknown mode '%s'\n", mode.c_str());
+    return 2;
+  }
+  std::printf("sent %llu\n", static_cast<unsigned long long>(sent));
+  std::fflush(stdout);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: hostile_peer MODE PROFILE_XML [SECONDS]\n");
+    return 2;
+  }
+  try {
+    return run(argv[1], argv[2], argc > 3 ? std::stod(argv[3]) : 4.0);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hostile_peer: %s\n", e.what());
+    return 1;
+  }
+}
