@@ -1,5 +1,7 @@
 #include "config/text_proto.h"
 
+#include "files/regular_file.h"
+
 #include <google/protobuf/io/tokenizer.h>
 
 #include <cctype>
@@ -82,6 +84,14 @@ bool parse_text(const std::string& text, const std::string& name, google::protob
 }
 
 bool read_text_file(const std::string& path, std::string& text, ConfigErrors& errors) {
+  // Only a regular file, and a bounded one: /dev/zero or a FIFO would be
+  // read until killed (issue 22), a directory "opens" and reads nothing.
+  std::string why;
+  bool missing = false;
+  if (!files::readable_input(path, kMaxTextFileBytes, why, &missing)) {
+    errors.push_back({path, 0, 0, "", missing ? "cannot open file" : why});
+    return false;
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     errors.push_back({path, 0, 0, "", "cannot open file"});

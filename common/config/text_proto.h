@@ -7,6 +7,7 @@
 #include <google/protobuf/message.h>
 #include <google/protobuf/text_format.h>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -19,7 +20,12 @@ struct SourceMap {
       std::make_unique<google::protobuf::TextFormat::ParseInfoTree>();
 };
 
-// Reads a whole file; reports "cannot open file" for `path` if it cannot.
+// The most a configuration or scenario file may hold: the shipped ones are
+// a few kB; the limit only stops a wrong path from being read forever.
+inline constexpr std::uintmax_t kMaxTextFileBytes = 4u << 20;
+
+// Reads a whole regular file of at most kMaxTextFileBytes; reports why not
+// (missing, not a regular file, too large) for `path` otherwise.
 bool read_text_file(const std::string& path, std::string& text, ConfigErrors& errors);
 
 // Parses `path` into `message` (cleared first). Unknown fields, type errors

@@ -1,5 +1,7 @@
 #include "estimation/snapshot_file.h"
 
+#include "files/regular_file.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 #include <cerrno>
@@ -15,6 +17,7 @@ bool save_snapshot(const EstimatorSnapshot& snapshot, const std::string& path, s
     why = "cannot serialise the snapshot";
     return false;
   }
+  if (!files::writable_output(path, why)) return false;
   const std::string temporary = path + ".tmp";
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) {
@@ -43,6 +46,13 @@ bool save_snapshot(const EstimatorSnapshot& snapshot, const std::string& path, s
 
 bool load_snapshot(const std::string& path, EstimatorSnapshot& snapshot, std::string& why) {
   snapshot.Clear();
+  // A snapshot is a few kB; a FIFO or device here would hang the start.
+  constexpr std::uintmax_t kMaxSnapshotBytes = 16u << 20;
+  bool missing = false;
+  if (!files::readable_input(path, kMaxSnapshotBytes, why, &missing)) {
+    if (missing) why = "no snapshot at '" + path + "'";
+    return false;
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     why = "no snapshot at '" + path + "'";

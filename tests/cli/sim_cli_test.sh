@@ -82,4 +82,52 @@ if "$sim" --config "$deploy/config/sedan.pb.txt" --scenario x --log-level loud 2
   fail "an unknown log level was accepted"
 fi
 grep -q "unknown log level 'loud'" "$out/err.txt" || fail "log level error: $(cat "$out/err.txt")"
+# Issue 22's file table: numbers outside their physical range are refused
+# with a located error (exit 2, no report); a plant that turns non-finite
+# stops naming the corner, the value and the time (exit 1, no report);
+# outputs and inputs are regular files.
+expect_refused() {  # expected-exit expected-text command...
+  local want=$1 text=$2
+  shift 2
+  rm -f "$out/refused.json"
+  set +e
+  "$@" 2> "$out/err.txt"
+  local code=$?
+  set -e
+  [ $code -eq "$want" ] || fail "exit $code (want $want) for: $* : $(cat "$out/err.txt")"
+  grep -qF -- "$text" "$out/err.txt" || fail "no '$text' for: $* : $(cat "$out/err.txt")"
+  [ ! -e "$out/refused.json" ] || fail "a report was written for: $*"
+}
+base=(--config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 1 --quiet
+      --report "$out/refused.json")
+for m in 1e308 -1e308; do
+  printf 'name: "x"\nduration_s: 10\nfault { corner: "FL" type: DAMPING_CHANGE start_s: 1 magnitude: %s }\n' "$m" \
+    > "$out/huge.pb.txt"
+  expect_refused 2 "huge.pb.txt:3:" "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$out/huge.pb.txt" \
+    --report "$out/refused.json"
+done
+printf 'name: "x"\nduration_s: 10\nfault { corner: "RR" type: BODY_MASS_CHANGE start_s: 1 magnitude: -900 ramp_s: 2 }\n' \
+  > "$out/ramp.pb.txt"
+expect_refused 2 "fault[0].magnitude: value -900 kg takes more than half of corner RR's share" \
+  "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$out/ramp.pb.txt" --report "$out/refused.json"
+expect_refused 2 "controller.lq_weight_body_accel: value 1e+300 out of range" "$sim" "${base[@]}" \
+  --set controller.lq_weight_body_accel=1e300
+expect_refused 2 "controller.lq_weight_force: value 1e-300 out of range" "$sim" "${base[@]}" \
+  --set controller.lq_weight_force=1e-300
+expect_refused 2 "duration_s: value 86401 out of range" "$sim" "${base[@]}" --duration 86401
+# A wheel of 10 g on a 5 MN/m tyre rings at 3.5 kHz, above what 1 kHz can
+# integrate: the run stops at the first non-finite value, naming it.
+stiff=()
+for c in 0 1 2 3; do stiff+=(--set "corner[$c].unsprung_mass_kg=0.01" --set "corner[$c].tyre.stiffness_npm=5e6"); done
+expect_refused 1 "corner FL: body_velocity_mps became" "$sim" "${base[@]}" "${stiff[@]}"
+# Outputs only to regular files: /dev/full stays a device.
+expect_refused 2 "cannot write '/dev/full': it is a character device" "$sim" "${base[@]}" --report /dev/full
+[ -c /dev/full ] || fail "/dev/full was replaced"
+expect_refused 2 "is a directory" "$sim" "${base[@]}" --trace "$out"
+# Inputs only from regular files of bounded size: /dev/zero and a FIFO fail at once.
+expect_refused 2 "'/dev/zero' is a character device" timeout 10 "$sim" --config /dev/zero \
+  --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --report "$out/refused.json"
+mkfifo "$out/fifo"
+expect_refused 2 "is a FIFO" timeout 10 "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$out/fifo" \
+  --report "$out/refused.json"
 echo "sim CLI: ok"

@@ -4,11 +4,17 @@
 #include "config/scenario_config.h"
 #include "config/vehicle_config.h"
 
+#include "suspension/limits.pb.h"
+
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 namespace suspension::config {
 namespace {
@@ -266,6 +272,115 @@ TEST(Scenario, ShippedScenariosLoadOnTheSedan) {
     ++count;
   }
   EXPECT_GT(count, 0);
+}
+
+// Every number a configuration or scenario takes has a physical range, so
+// that no value of a file (1e308, 1e-300) reaches a model unchecked
+// (issue 22). Walked over the schema, so a new field cannot forget it.
+void expect_every_number_bounded(const google::protobuf::Descriptor* d, const std::string& path,
+                                 std::set<const google::protobuf::Descriptor*>& seen,
+                                 std::vector<std::string>& missing) {
+  using google::protobuf::FieldDescriptor;
+  if (!seen.insert(d).second) return;
+  for (int i = 0; i < d->field_count(); ++i) {
+    const FieldDescriptor* fd = d->field(i);
+    const std::string name = path + "." + fd->name();
+    if (fd->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE) {
+      expect_every_number_bounded(fd->message_type(), name, seen, missing);
+      continue;
+    }
+    const bool numeric =
+        fd->cpp_type() == FieldDescriptor::CPPTYPE_DOUBLE || fd->cpp_type() == FieldDescriptor::CPPTYPE_FLOAT ||
+        fd->cpp_type() == FieldDescriptor::CPPTYPE_INT32 || fd->cpp_type() == FieldDescriptor::CPPTYPE_INT64 ||
+        fd->cpp_type() == FieldDescriptor::CPPTYPE_UINT32 || fd->cpp_type() == FieldDescriptor::CPPTYPE_UINT64;
+    if (!numeric) continue;
+    if (name == "Scenario.seed") continue;  // any seed is a seed
+    const auto& bounds = fd->options().GetExtension(limits);
+    if (!bounds.has_min() || !bounds.has_max()) missing.push_back(name);
+  }
+}
+
+TEST(Schema, EveryNumberOfAConfigAndAScenarioHasARange) {
+  std::set<const google::protobuf::Descriptor*> seen;
+  std::vector<std::string> missing;
+  expect_every_number_bounded(VehicleConfig::descriptor(), "VehicleConfig", seen, missing);
+  expect_every_number_bounded(Scenario::descriptor(), "Scenario", seen, missing);
+  std::string all;
+  for (const auto& m : missing) all += "  " + m + "\n";
+  EXPECT_TRUE(missing.empty()) << "numbers without a min and max in (limits):\n" << all;
+  EXPECT_GT(seen.size(), 10u);
+}
+
+TEST(Scenario, AFaultMagnitudeOutsideItsTypesRangeIsNamed) {
+  const auto vehicle = parse(kMinimal);
+  ASSERT_TRUE(vehicle.ok());
+  struct Case {
+    const char* fault;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {R"(type: DAMPING_CHANGE magnitude: 1e308)", "value 1e+308 out of range"},
+      {R"(type: DAMPING_CHANGE magnitude: -1e308)", "value -1e+308 out of range"},
+      {R"(type: DAMPING_CHANGE magnitude: 11)", "out of range for DAMPING_CHANGE: must be in [0, 10]"},
+      {R"(type: DAMPING_CHANGE magnitude: -0.1)", "out of range for DAMPING_CHANGE"},
+      {R"(type: BODY_ACCEL_GAIN magnitude: 1e6)", "out of range for BODY_ACCEL_GAIN"},
+      {R"(type: DEFLECTION_OFFSET magnitude: 2)", "out of range for DEFLECTION_OFFSET: must be in [-0.5, 0.5] m"},
+      {R"(type: FRICTION_INCREASE magnitude: -5)", "out of range for FRICTION_INCREASE"},
+      {R"(type: ACTUATOR_SLOW magnitude: 0)", "out of range for ACTUATOR_SLOW"},
+      {R"(type: SENSOR_NOISE channel: CHANNEL_BODY_ACCEL magnitude: 1e9)", "out of range"},
+      {R"(type: BODY_MASS_CHANGE magnitude: -300)", "takes more than half of corner FL's share"},
+  };
+  for (const auto& c : cases) {
+    const std::string text =
+        std::string("name: \"s\"\nduration_s: 10\nfault { corner: \"FL\" start_s: 2 ") + c.fault + " }\n";
+    const auto loaded = parse_scenario(text, "s.pb.txt", {}, &vehicle.value);
+    ASSERT_FALSE(loaded.ok()) << c.fault;
+    const std::string all = to_string(loaded.errors);
+    EXPECT_NE(all.find("s.pb.txt:3:"), std::string::npos) << all;
+    EXPECT_NE(all.find("fault[0].magnitude"), std::string::npos) << all;
+    EXPECT_NE(all.find(c.expect), std::string::npos) << c.fault << ": " << all;
+  }
+  // In range, each is taken.
+  for (const char* fault : {"type: DAMPING_CHANGE magnitude: 0.65", "type: BODY_MASS_CHANGE magnitude: 100",
+                            "type: DEFLECTION_OFFSET magnitude: -0.01", "type: ACTUATOR_SLOW magnitude: 4"}) {
+    const std::string text =
+        std::string("name: \"s\"\nduration_s: 10\nfault { corner: \"FL\" start_s: 2 ") + fault + " }\n";
+    const auto loaded = parse_scenario(text, "s.pb.txt", {}, &vehicle.value);
+    EXPECT_TRUE(loaded.ok()) << fault << ": " << to_string(loaded.errors);
+  }
+}
+
+TEST(VehicleConfig, AbsurdWeightsAndConstantsAreRefused) {
+  for (const char* set : {"controller.lq_weight_body_accel=1e300", "controller.lq_weight_force=1e-300",
+                          "controller.observer_force_intensity_n2ps=1e-300", "body.roll_inertia_kgm2=1e300"}) {
+    const auto loaded = parse(kMinimal, {set});
+    ASSERT_FALSE(loaded.ok()) << set;
+    EXPECT_NE(to_string(loaded.errors).find("out of range"), std::string::npos) << to_string(loaded.errors);
+  }
+}
+
+TEST(VehicleConfig, OnlyARegularFileOfBoundedSizeIsRead) {
+  for (const char* path : {"/dev/zero", "/dev/null", "/tmp"}) {
+    const auto loaded = load_vehicle_config(path);
+    ASSERT_EQ(loaded.errors.size(), 1u) << path;
+    EXPECT_NE(loaded.errors[0].reason.find("not a regular file"), std::string::npos) << loaded.errors[0].to_string();
+  }
+  const auto dir = std::filesystem::temp_directory_path() / ("config_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto from_fifo = load_vehicle_config(fifo.string());  // would block forever if opened
+  ASSERT_EQ(from_fifo.errors.size(), 1u);
+  EXPECT_NE(from_fifo.errors[0].reason.find("a FIFO"), std::string::npos) << from_fifo.errors[0].to_string();
+  const auto big = dir / "big.pb.txt";
+  {
+    std::ofstream out(big);
+    out << std::string(5u << 20, ' ');
+  }
+  const auto from_big = load_vehicle_config(big.string());
+  ASSERT_EQ(from_big.errors.size(), 1u);
+  EXPECT_NE(from_big.errors[0].reason.find("more than the"), std::string::npos) << from_big.errors[0].to_string();
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "estimation/state_variable_filter.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <Eigen/Dense>
 
 #include <unistd.h>
@@ -405,6 +406,19 @@ TEST(Snapshot, FileRoundTripAndBadFilesAreReportedNotThrown) {
   EXPECT_NE(why.find("not an estimator snapshot"), std::string::npos) << why;
   EXPECT_FALSE(save_snapshot(trained.snapshot(2.0), (dir / "no/such/dir/x").string(), why));
   EXPECT_NE(why.find("cannot write"), std::string::npos) << why;
+  // Issue 22: --snapshot /dev/null replaced the device with a file; a FIFO
+  // hung the corner at start. Both are refused, saying what they are.
+  EXPECT_FALSE(save_snapshot(trained.snapshot(2.0), "/dev/null", why));
+  EXPECT_NE(why.find("a character device"), std::string::npos) << why;
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
+  const auto fifo = dir / "fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_FALSE(load_snapshot(fifo.string(), loaded, why));  // returns: never opened
+  EXPECT_NE(why.find("a FIFO"), std::string::npos) << why;
+  EXPECT_FALSE(save_snapshot(trained.snapshot(2.0), fifo.string(), why));
+  EXPECT_NE(why.find("a FIFO"), std::string::npos) << why;
+  EXPECT_FALSE(load_snapshot(dir.string(), loaded, why));
+  EXPECT_NE(why.find("a directory"), std::string::npos) << why;
   std::filesystem::remove_all(dir);
 }
 

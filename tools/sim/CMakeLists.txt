@@ -5,12 +5,12 @@ add_library(suspension_sim
 target_include_directories(suspension_sim PUBLIC "${PROJECT_SOURCE_DIR}/tools")
 target_link_libraries(suspension_sim PUBLIC
   suspension::dynamics suspension::vehicle_params suspension::config suspension::corner_core suspension::supervisor_core
-  Threads::Threads)
+  Threads::Threads PRIVATE suspension::files)
 suspension_warnings(suspension_sim)
 add_library(suspension::sim ALIAS suspension_sim)
 
 add_executable(suspension-sim main.cpp)
-target_link_libraries(suspension-sim PRIVATE suspension::sim suspension_sim_dds suspension::log)
+target_link_libraries(suspension-sim PRIVATE suspension::sim suspension_sim_dds suspension::log suspension::files)
 suspension_warnings(suspension-sim)
 install(TARGETS suspension-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

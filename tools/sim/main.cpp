@@ -9,6 +9,7 @@
 
 #include "config/scenario_config.h"
 #include "config/vehicle_config.h"
+#include "files/regular_file.h"
 #include "log/logging.h"
 #include "node_support/realtime.h"
 #include "sim/conflict.h"
@@ -187,6 +188,13 @@ int run(const Args& args) {
   if (!scenario.ok()) {
     for (const auto& error : scenario.errors) logger->error("{}", error.to_string());
     return 2;
+  }
+  for (const auto* output : {&args.report, &args.trace}) {
+    std::string why;
+    if (!output->empty() && !files::writable_output(*output, why)) {
+      logger->error("{}", why);
+      return 2;
+    }
   }
   logger->info("{} {} on {} ({} corners), {:.1f} s, seed {}", args.command, scenario.value.name(), vehicle.value.name(),
                vehicle.value.corner_size(), scenario.value.duration_s(), scenario.value.seed());

@@ -1,5 +1,7 @@
 #include "sim/report_json.h"
 
+#include "files/regular_file.h"
+
 #include <google/protobuf/util/json_util.h>
 
 #include <cstdio>
@@ -21,6 +23,8 @@ std::string to_json(const google::protobuf::Message& message) {
 
 void write_json(const std::string& path, const google::protobuf::Message& message) {
   const std::string json = to_json(message);
+  std::string why;
+  if (!files::writable_output(path, why)) throw std::runtime_error(why);
   const std::string temporary = path + ".tmp";
   {
     std::ofstream out(temporary, std::ios::trunc);

@@ -1,6 +1,7 @@
 #include "sim/simulation.h"
 
 #include "config/vehicle_config.h"
+#include "files/regular_file.h"
 #include "supervisor/core/vehicle_parity.h"
 
 #include <algorithm>
@@ -74,6 +75,8 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
     command_stats_.emplace_back(d.damping_min_nspm(), d.damping_max_nspm(), t, dt_s_);
   }
   if (!options_.trace_path.empty()) {
+    std::string why;
+    if (!files::writable_output(options_.trace_path, why)) throw std::runtime_error("trace: " + why);
     trace_ = std::make_unique<std::ofstream>(options_.trace_path);
     if (!*trace_) throw std::runtime_error("cannot write trace '" + options_.trace_path + "'");
     write_trace_header();
@@ -353,11 +356,48 @@ bool Simulation::step() {
       },
       loads);
   drive_.step(dt_s_);
+  check_finite();
   ++sample_;
   if (options_.progress && sample_ % static_cast<std::uint64_t>(vehicle_.sample_rate_hz()) == 0) {
     options_.progress(*this);
   }
   return true;
+}
+
+void Simulation::check_finite() const {
+  // A plant that turned non-finite is no car any more: stop here, naming
+  // where, rather than fill a report with NaN (issue 22). The corners'
+  // truths cover every state of a corner; the body's angles cover the rest.
+  const double t_next = static_cast<double>(sample_ + 1) * dt_s_;
+  for (int i = 0; i < car_.corner_count(); ++i) {
+    const auto& c = car_.corner(i);
+    const std::pair<const char*, double> values[] = {
+        {"body_m", c.body_m},
+        {"body_velocity_mps", c.body_velocity_mps},
+        {"body_accel_mps2", c.body_accel_mps2},
+        {"wheel_m", c.wheel_m},
+        {"wheel_velocity_mps", c.wheel_velocity_mps},
+        {"deflection_m", c.deflection_m},
+        {"tyre_dynamic_n", c.tyre_dynamic_n},
+        {"damper_force_n", c.damper_force_n},
+        {"active_force_n", c.active_force_n},
+    };
+    for (const auto& [name, value] : values) {
+      if (!std::isfinite(value)) {
+        throw NonFiniteState("corner " + vehicle_.corner(i).id() + ": " + name + " became " + std::to_string(value) +
+                             " at " + std::to_string(t_next) + " s (sample " + std::to_string(sample_ + 1) + ")");
+      }
+    }
+  }
+  const auto& b = car_.body();
+  for (const auto& [name, value] : {std::pair<const char*, double>{"roll_rad", b.roll_rad},
+                                    {"pitch_rad", b.pitch_rad},
+                                    {"heave_accel_mps2", b.heave_accel_mps2}}) {
+    if (!std::isfinite(value)) {
+      throw NonFiniteState(std::string("body: ") + name + " became " + std::to_string(value) + " at " +
+                           std::to_string(t_next) + " s (sample " + std::to_string(sample_ + 1) + ")");
+    }
+  }
 }
 
 report::RunReport Simulation::run() {

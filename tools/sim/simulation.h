@@ -24,6 +24,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,13 @@ struct SimOptions {
   const std::atomic<bool>* stop = nullptr;
 };
 
+// The plant's state became non-finite: what (corner or body, the value's
+// name), when (vehicle time, sample). No report of such a run is written.
+class NonFiniteState : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Simulation {
  public:
   // With the services in-process (no link given) or over a link (DDS).
@@ -53,6 +61,7 @@ class Simulation {
   report::RunReport run();
 
   // One sample; false once the scenario's duration is reached.
+  // Throws NonFiniteState when the plant's state is no longer finite.
   bool step();
   report::RunReport report() const;
 
@@ -74,6 +83,7 @@ class Simulation {
   bool published(int corner) const { return published_[static_cast<std::size_t>(corner)]; }
 
  private:
+  void check_finite() const;
   void sample_sensors(std::int64_t time_ns);
   void exchange(std::int64_t time_ns);
   void accumulate_metrics();
