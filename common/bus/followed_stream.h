@@ -20,7 +20,9 @@ enum class Admit : std::uint8_t {
   kImplausible,    // refused: too far ahead, or a time that disagrees with its sequence
 };
 
-inline bool accepted(Admit a) { return a == Admit::kAccepted || a == Admit::kNewWriter; }
+inline bool accepted(Admit a) {
+  return a == Admit::kAccepted || a == Admit::kNewWriter;
+}
 
 inline const char* admit_name(Admit a) {
   switch (a) {

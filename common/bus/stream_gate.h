@@ -21,10 +21,10 @@
 namespace suspension::bus {
 
 struct StreamGateParams {
-  std::int64_t period_ns = 1'000'000;          // nominal interval of one sequence step
-  std::uint64_t max_gap = 1000;                // steps an item may be ahead of the last accepted
-  std::int64_t time_tolerance_ns = 250'000;    // how far time may stray from sequence * period
-  int resync_count = 8;                        // consecutive consistent items that re-join elsewhere
+  std::int64_t period_ns = 1'000'000;        // nominal interval of one sequence step
+  std::uint64_t max_gap = 1000;              // steps an item may be ahead of the last accepted
+  std::int64_t time_tolerance_ns = 250'000;  // how far time may stray from sequence * period
+  int resync_count = 8;                      // consecutive consistent items that re-join elsewhere
 };
 
 enum class Gate : std::uint8_t {
@@ -36,7 +36,9 @@ enum class Gate : std::uint8_t {
   kResynced      // the last `resync_count` implausible items agreed: the stream is re-joined here
 };
 
-inline bool accepted(Gate g) { return g == Gate::kFirst || g == Gate::kNext || g == Gate::kResynced; }
+inline bool accepted(Gate g) {
+  return g == Gate::kFirst || g == Gate::kNext || g == Gate::kResynced;
+}
 
 class StreamGate {
  public:

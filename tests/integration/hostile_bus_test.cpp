@@ -58,10 +58,10 @@ VehicleRun run_vehicle(const std::string& name, const std::string& mode) {
   std::filesystem::create_directories(run.dir);
   const std::string config = g_deploy + "/config/sedan.pb.txt";
   std::vector<std::unique_ptr<ChildProcess>> services;
-  services.push_back(std::make_unique<ChildProcess>(
-      std::vector<std::string>{g_bin + "/services/supervisor/suspension-supervisor", "--config", config, "--clock",
-                               "realtime"},
-      run.dir + "/supervisor.log"));
+  services.push_back(
+      std::make_unique<ChildProcess>(std::vector<std::string>{g_bin + "/services/supervisor/suspension-supervisor",
+                                                              "--config", config, "--clock", "realtime"},
+                                     run.dir + "/supervisor.log"));
   for (const auto& c : kCorners) {
     services.push_back(std::make_unique<ChildProcess>(
         std::vector<std::string>{g_bin + "/services/corner/suspension-corner", "--corner", c, "--config", config,
@@ -75,10 +75,10 @@ VehicleRun run_vehicle(const std::string& name, const std::string& mode) {
     peer = std::make_unique<ChildProcess>(std::vector<std::string>{g_peer, mode, g_deploy + "/dds/local.xml", "4"},
                                           run.dir + "/peer.log");
   }
-  ChildProcess sim({g_bin + "/tools/sim/suspension-sim", "--config", config, "--scenario",
-                    g_deploy + "/scenarios/demo_short.pb.txt", "--dds", "--clock", "realtime", "--report",
-                    run.dir + "/report.json", "--quiet"},
-                   run.dir + "/sim.log");
+  ChildProcess sim(
+      {g_bin + "/tools/sim/suspension-sim", "--config", config, "--scenario", g_deploy + "/scenarios/demo_short.pb.txt",
+       "--dds", "--clock", "realtime", "--report", run.dir + "/report.json", "--quiet"},
+      run.dir + "/sim.log");
   EXPECT_EQ(sim.wait(), 0) << read_file(run.dir + "/sim.log");
   if (peer) {
     EXPECT_EQ(peer->wait(), 0) << read_file(run.dir + "/peer.log");
@@ -91,12 +91,12 @@ VehicleRun run_vehicle(const std::string& name, const std::string& mode) {
   }
   sim::read_json(run.dir + "/report.json", run.report);
   const auto& l = run.report.loop();
-  std::printf("%-16s %llu of %llu commands in period, %llu from a second writer, %llu forged fault reports, "
-              "comfort %.4f safety %.4f\n",
-              name.c_str(), static_cast<unsigned long long>(l.commands()),
-              static_cast<unsigned long long>(l.samples()), static_cast<unsigned long long>(l.foreign_commands()),
-              static_cast<unsigned long long>(l.foreign_fault_reports()), run.report.vehicle().comfort(),
-              run.report.vehicle().safety());
+  std::printf(
+      "%-16s %llu of %llu commands in period, %llu from a second writer, %llu forged fault reports, "
+      "comfort %.4f safety %.4f\n",
+      name.c_str(), static_cast<unsigned long long>(l.commands()), static_cast<unsigned long long>(l.samples()),
+      static_cast<unsigned long long>(l.foreign_commands()), static_cast<unsigned long long>(l.foreign_fault_reports()),
+      run.report.vehicle().comfort(), run.report.vehicle().safety());
   return run;
 }
 
@@ -163,8 +163,7 @@ TEST_F(HostileBus, OneSampleNumbered2To62IsRefusedAndFlGoesOn) {
   expect_vehicle_unharmed(run, *baseline_);
   EXPECT_NE(run.log("corner_FL").find("refused: from a second writer"), std::string::npos) << run.log("corner_FL");
   EXPECT_NE(run.log("supervisor").find("refused: from a second writer"), std::string::npos);
-  EXPECT_EQ(run.log("supervisor").find("joining the sample stream at sequence 4611686018427387904"),
-            std::string::npos);
+  EXPECT_EQ(run.log("supervisor").find("joining the sample stream at sequence 4611686018427387904"), std::string::npos);
 }
 
 TEST_F(HostileBus, ASupervisorCommandFor2To62NsIsRefusedAndTheRealOnesAct) {

@@ -135,8 +135,8 @@ int run(const std::string& mode, const std::string& profile, double seconds) {
   const auto until = Clock::now() + std::chrono::duration<double>(seconds);
 
   if (mode == "sample-seq" || mode == "flood" || mode == "wrong-partition") {
-    auto* writer = peer.publisher(mode == "wrong-partition" ? "RR" : "FL")
-                       ->create_datawriter(samples_topic, stream_writer_qos());
+    auto* writer =
+        peer.publisher(mode == "wrong-partition" ? "RR" : "FL")->create_datawriter(samples_topic, stream_writer_qos());
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // matched
     if (mode == "sample-seq") {
       newest(reader, last);
