@@ -13,6 +13,7 @@ option(SUSPENSION_WERROR "Treat warnings in project code as errors (CI)" OFF)
 option(SUSPENSION_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SUSPENSION_BUILD_TESTS "Build the test suite" ON)
 option(SUSPENSION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SUSPENSION_FUZZ "Build the libFuzzer targets (clang; preset fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(ProjectWarnings)
@@ -23,6 +24,13 @@ if(SUSPENSION_SANITIZE)
   # whole process to be worth running.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SUSPENSION_FUZZ)
+  # Coverage and sanitizers for everything a fuzz target reaches; the
+  # targets themselves link libFuzzer's main (tests/fuzz).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -53,6 +61,9 @@ add_subdirectory(services)
 add_subdirectory(tools)
 if(SUSPENSION_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(SUSPENSION_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 # Deployment material next to the binaries (each program installs itself):
