@@ -51,7 +51,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     // Wrapping arithmetic: the harness itself must have no overflow.
     std::uint64_t step = 0;
     if (in_step) {
-      step = seq_step * static_cast<std::uint64_t>(kMs) + static_cast<std::uint64_t>(static_cast<std::int64_t>(dtime % 400'000));
+      step = seq_step * static_cast<std::uint64_t>(kMs) +
+             static_cast<std::uint64_t>(static_cast<std::int64_t>(dtime % 400'000));
     } else {
       step = absurd ? static_cast<std::uint64_t>(static_cast<std::int64_t>(dtime)) << 30
                     : static_cast<std::uint64_t>(static_cast<std::int64_t>(dtime) * 1000);

@@ -72,5 +72,84 @@ TEST(VehicleMotionWire, AnAccelerationNoCarHasRefusesTheMessage) {
   EXPECT_NE(why.find("acceleration"), std::string::npos) << why;
 }
 
+// Each content check of a DamperCommand: over DDS the vehicle refuses a
+// second writer before it reads the content (common/bus), so the checks a
+// corner's own bad command meets are tested here, one refusal at a time.
+DamperCommand good_damper_command() {
+  DamperCommand c;
+  c.corner_id("FL");
+  c.counter(7);
+  c.answers_sequence(42);
+  c.answers_sample_time_ns(41'000'000);
+  c.mode(ACTUATOR_NORMAL);
+  c.damping_demand_nspm(1500);
+  c.valve_current_a(std::nan(""));
+  c.active_force_n(std::nan(""));
+  c.spring_stiffness_demand_npm(std::nan(""));
+  return c;
+}
+
+TEST(DamperCommandWire, AGoodCommandIsTaken) {
+  corner::ActuatorCommand out;
+  std::string why;
+  ASSERT_TRUE(messages::from_wire(good_damper_command(), out, why)) << why;
+  EXPECT_EQ(out.answers_sequence, 42u);
+  EXPECT_EQ(out.damping_demand_nspm, 1500);
+}
+
+TEST(DamperCommandWire, EachBadFieldIsRefusedAndNamed) {
+  struct Case {
+    void (*spoil)(DamperCommand&);
+    const char* why;
+  };
+  const Case cases[] = {
+      {[](DamperCommand& c) { c.damping_demand_nspm(std::nan("")); }, "is not a damping"},
+      {[](DamperCommand& c) { c.damping_demand_nspm(-100); }, "is not a damping"},
+      {[](DamperCommand& c) { c.damping_demand_nspm(std::numeric_limits<double>::infinity()); }, "is not a damping"},
+      {[](DamperCommand& c) { c.valve_current_a(std::numeric_limits<double>::infinity()); }, "valve current"},
+      {[](DamperCommand& c) { c.active_force_n(-std::numeric_limits<double>::infinity()); }, "active force"},
+      {[](DamperCommand& c) { c.spring_stiffness_demand_npm(-2e4); }, "is not a stiffness"},
+      {[](DamperCommand& c) { c.spring_stiffness_demand_npm(std::numeric_limits<double>::infinity()); },
+       "is not a stiffness"},
+  };
+  for (const auto& c : cases) {
+    DamperCommand m = good_damper_command();
+    c.spoil(m);
+    corner::ActuatorCommand out;
+    std::string why;
+    EXPECT_FALSE(messages::from_wire(m, out, why)) << c.why;
+    EXPECT_NE(why.find(c.why), std::string::npos) << why;
+  }
+}
+
+TEST(SupervisorCommandWire, ANonFiniteForceOrABadFloorIsRefused) {
+  SupervisorCommand c;
+  c.corner_id("FL");
+  c.force_demand_n(100);
+  c.damping_demand_nspm(std::nan(""));  // unused floor
+  corner::SupervisorDemand out;
+  std::string why;
+  ASSERT_TRUE(messages::from_wire(c, out, why)) << why;
+  c.force_demand_n(std::numeric_limits<double>::infinity());
+  EXPECT_FALSE(messages::from_wire(c, out, why));
+  EXPECT_NE(why.find("force demand is not finite"), std::string::npos) << why;
+  c.force_demand_n(0);
+  c.damping_demand_nspm(-1);
+  EXPECT_FALSE(messages::from_wire(c, out, why));
+  EXPECT_NE(why.find("damping floor"), std::string::npos) << why;
+}
+
+TEST(CornerFaultWire, AnUnknownFaultTypeBecomesUnknownFaultNotItsName) {
+  CornerFault f;
+  f.corner_id("FL");
+  ActiveFault a;
+  a.fault_type(9999);
+  a.fault_name(R"(FORGED","status":"HEALED)");
+  f.faults().push_back(a);
+  const auto report = messages::from_wire(f);
+  ASSERT_EQ(report.faults.size(), 1u);
+  EXPECT_EQ(report.faults[0].type, config::UNKNOWN_FAULT);
+}
+
 }  // namespace
 }  // namespace suspension
