@@ -5,6 +5,8 @@ namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 
+constexpr std::chrono::milliseconds kLosslessHeartbeat{2};
+
 eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds value) {
   const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(value);
   const auto nanos = value - seconds;
@@ -82,9 +84,13 @@ eprosima::fastdds::dds::DataWriterQos TopicQos::writer_qos() const {
     // exchange for up to half a second (FASTDDS-NOTES.md).
     qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(100));
   } else if (lossless) {
-    // A lockstep loop waits for the lost sample: repair within 50 ms (a
-    // writer writing every sample piggybacks heartbeats anyway).
-    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(50));
+    // Lockstep: every sample waits for its answers, so a datagram lost on
+    // the wire stalls the loop until the writer's next heartbeat draws the
+    // reader's NACK. At 50 ms a run under 20 % loss moved 0.43 s of vehicle
+    // time in a minute; a heartbeat a few sample periods apart and an
+    // immediate answer to a NACK repair within milliseconds.
+    qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(kLosslessHeartbeat);
+    qos.reliable_writer_qos().times.nackResponseDelay = to_duration(std::chrono::nanoseconds(0));
   }
   return qos;
 }
@@ -92,6 +98,10 @@ eprosima::fastdds::dds::DataWriterQos TopicQos::writer_qos() const {
 eprosima::fastdds::dds::DataReaderQos TopicQos::reader_qos() const {
   auto qos = fdds::DATAREADER_QOS_DEFAULT;
   apply(*this, qos);
+  if (kind == Kind::kStream && lossless) {
+    // Answer a heartbeat that shows a gap at once (default 5 ms).
+    qos.reliable_reader_qos().times.heartbeatResponseDelay = to_duration(std::chrono::nanoseconds(0));
+  }
   return qos;
 }
 
