@@ -322,6 +322,17 @@ void SupervisorNode::feed_reports() {
         it = reports.upper_bound(state.fault_counter);
         if (it != reports.begin()) --it;
       }
+      if (it == reports.end() && options_.clock == node::Clock::kRealtime && state.fault_counter == 0) {
+        // No fault change since the corner started: its report is the
+        // empty one it published at start. Under loss that reliable sample
+        // may still be on its way; waiting for it made a live corner count
+        // as lost (10 % loss: FL lost from 0.21 to 0.47 s).
+        static const diagnosis::CornerFaultReport kNoFaults{};
+        core_.observe_corner_report(static_cast<int>(i), to_report(state, kNoFaults));
+        fed_[i] = {true, state.sequence, state.sample_time_ns, state.fault_counter};
+        waiting.erase(waiting.begin());
+        continue;
+      }
       if (it == reports.end()) break;  // lockstep: wait for it
       core_.observe_corner_report(static_cast<int>(i), to_report(state, it->second));
       fed_[i] = {true, state.sequence, state.sample_time_ns, state.fault_counter};
