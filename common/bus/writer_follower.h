@@ -83,4 +83,12 @@ class WriterFollower {
   std::uint64_t takeovers_ = 0;
 };
 
+// Whether `writer` may speak for the service `owner` follows: a writer of
+// the same participant (a corner's CornerFault writer beside its followed
+// CornerState or DamperCommand writer), or anyone while nobody is followed
+// yet (a late joiner's transient-local report may come first).
+inline bool of_followed_participant(const WriterFollower& owner, const WriterId& writer) {
+  return !owner.following() || same_participant(owner.followed(), writer);
+}
+
 }  // namespace suspension::bus

@@ -57,6 +57,10 @@ add_executable(hostile_peer hostile_peer.cpp)
 target_link_libraries(hostile_peer PRIVATE suspension::dds_types fastrtps fastcdr)
 suspension_warnings(hostile_peer)
 
+# Real time in every run (commands in period against a baseline): not under
+# the sanitizers, which cannot keep a 1 kHz loop on two cores (as the kill
+# tests above).
+if(NOT SUSPENSION_SANITIZE)
 add_executable(hostile_bus_test hostile_bus_test.cpp process.cpp)
 target_link_libraries(hostile_bus_test PRIVATE suspension::sim GTest::gtest nlohmann_json::nlohmann_json)
 suspension_warnings(hostile_bus_test)
@@ -67,3 +71,4 @@ suspension_dds_test(HostileBus
           --peer $<TARGET_FILE:hostile_peer> --out ${CMAKE_CURRENT_BINARY_DIR}/hostile_bus
   TIMEOUT 400)
 set_tests_properties(HostileBus PROPERTIES RUN_SERIAL TRUE)
+endif()

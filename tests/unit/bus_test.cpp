@@ -64,6 +64,15 @@ TEST(WriterFollower, WritersOfOneParticipantShareItsPrefix) {
   EXPECT_FALSE(same_participant(writer(1, 1), writer(2, 1)));
 }
 
+TEST(WriterFollower, OnlyTheFollowedParticipantSpeaksForTheService) {
+  WriterFollower states(250 * kMs);
+  // Before any state, a late joiner's report may come first.
+  EXPECT_TRUE(of_followed_participant(states, writer(9, 3)));
+  states.admit(writer(1, 1), 0);
+  EXPECT_TRUE(of_followed_participant(states, writer(1, 3)));   // the corner's CornerFault writer
+  EXPECT_FALSE(of_followed_participant(states, writer(9, 3)));  // a forged CornerFault
+}
+
 TEST(StreamGate, OneAbsurdSequenceIsRefusedAndTheStreamGoesOn) {
   StreamGate g(one_khz());
   EXPECT_EQ(g.admit(1, 0), Gate::kFirst);

@@ -283,8 +283,7 @@ int main(int argc, char** argv) {
       const std::string id = f.corner_id().to_string();
       const auto writer = suspension::dds::writer_id(meta.writer);
       const auto owner = state_writers.find(id);
-      if (owner != state_writers.end() && owner->second.following() &&
-          !bus::same_participant(owner->second.followed(), writer)) {
+      if (owner != state_writers.end() && !bus::of_followed_participant(owner->second, writer)) {
         refuse("CornerFault", id, writer);
         return;
       }

@@ -184,8 +184,7 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
       // DamperCommands are followed. Counters are that writer's own (a
       // forged high counter once hid every real report behind it).
       const bus::WriterId writer = dds::writer_id(meta.writer);
-      const auto& owner = command_writers_[k];
-      if (owner.following() && !bus::same_participant(owner.followed(), writer)) {
+      if (!bus::of_followed_participant(command_writers_[k], writer)) {
         if (node::worth_logging(++foreign_faults_)) {
           spdlog::warn("sim: CornerFault of {} from writer {}, not the corner's own service: refused", corner_ids_[k],
                        dds::writer_name(writer));

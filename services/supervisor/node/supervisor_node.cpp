@@ -275,8 +275,7 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
       // Only the corner's own service reports its faults: the participant
       // whose CornerState is followed (before the first state, any writer
       // is kept apart until one is).
-      const auto& owner = state_writers_[k];
-      if (owner.following() && !bus::same_participant(owner.followed(), writer)) {
+      if (!bus::of_followed_participant(state_writers_[k], writer)) {
         if (node::worth_logging(++counters_.foreign_faults)) {
           spdlog::warn(
               "supervisor: CornerFault of {} from writer {}, not the corner's own service: refused ({} so far)",
