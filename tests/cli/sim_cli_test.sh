@@ -130,4 +130,13 @@ expect_refused 2 "'/dev/zero' is a character device" timeout 10 "$sim" --config 
 mkfifo "$out/fifo"
 expect_refused 2 "is a FIFO" timeout 10 "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$out/fifo" \
   --report "$out/refused.json"
+# --duration cuts the run: what starts after the end is left out and said
+# so (the demo's 30 s scenario has its fault at 15 s); a duration that is
+# no number is a usage error naming the flag.
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/demo.pb.txt" --duration 5 --quiet \
+  --report "$out/short.json" 2> "$out/log.txt" || fail "--duration 5 on the demo: $(cat "$out/log.txt")"
+grep -qF -- "--duration 5: left out SENSOR_STUCK at FR from 15 s (after the end)" "$out/log.txt" \
+  || fail "the left-out fault is not said: $(cat "$out/log.txt")"
+grep -qF '"duration_s": 5' "$out/short.json" || fail "the cut run is not 5 s"
+expect_refused 2 "--duration needs seconds > 0, got 'abc'" "$sim" "${base[@]}" --duration abc
 echo "sim CLI: ok"

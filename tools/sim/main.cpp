@@ -17,7 +17,10 @@
 #include "sim/report_json.h"
 #include "sim/simulation.h"
 
+#include <google/protobuf/text_format.h>
+
 #include <unistd.h>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -47,6 +50,9 @@ struct Args {
   std::string dds_profile;
   std::optional<std::uint32_t> domain;
   int discovery_timeout_s = 30;
+  // --duration: the run is cut to this many seconds; what the scenario
+  // has after it is left out (and said so), not an error.
+  std::optional<double> duration_s;
   int rt_priority = 0;  // --dds only: SCHED_FIFO for the vehicle's clock (node_support/realtime.h)
 };
 
@@ -74,6 +80,47 @@ int to_int(const std::string& flag, const std::string& value) {
   } catch (const std::exception&) {
   }
   usage_error(flag + " needs a positive whole number, got '" + value + "'");
+}
+
+double to_seconds(const std::string& flag, const std::string& value) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(value, &used);
+    if (used == value.size() && v > 0 && std::isfinite(v)) return v;
+  } catch (const std::exception&) {
+  }
+  usage_error(flag + " needs seconds > 0, got '" + value + "'");
+}
+
+// The scenario cut to `duration_s`: faults and manoeuvres that start at or
+// after the end are left out, each said in the log; one that runs past the
+// end is cut with the run. The result is checked like a file (the range
+// of duration_s among it).
+config::Loaded<config::Scenario> cut_to(const config::Scenario& scenario, double duration_s,
+                                        const config::VehicleConfig& vehicle, spdlog::logger& logger) {
+  config::Scenario cut = scenario;
+  cut.set_duration_s(duration_s);
+  cut.clear_fault();
+  for (const auto& f : scenario.fault()) {
+    if (f.start_s() >= duration_s) {
+      logger.info("--duration {:g}: left out {} at {} from {:g} s (after the end)", duration_s,
+                  config::FaultType_Name(f.type()), f.corner(), f.start_s());
+      continue;
+    }
+    *cut.add_fault() = f;
+  }
+  cut.clear_manoeuvre();
+  for (const auto& m : scenario.manoeuvre()) {
+    if (m.start_s() >= duration_s) {
+      logger.info("--duration {:g}: left out {} from {:g} s (after the end)", duration_s,
+                  config::Manoeuvre::Kind_Name(m.kind()), m.start_s());
+      continue;
+    }
+    *cut.add_manoeuvre() = m;
+  }
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(cut, &text);
+  return config::parse_scenario(text, "--duration " + std::to_string(duration_s), {}, &vehicle);
 }
 
 Args parse(int argc, char** argv) {
@@ -118,7 +165,7 @@ Args parse(int argc, char** argv) {
     else if (flag == "--scenario-set")
       args.scenario_sets.push_back(value);
     else if (flag == "--duration")
-      args.scenario_sets.push_back("duration_s=" + value);
+      args.duration_s = to_seconds(flag, value);
     else if (flag == "--seed")
       args.scenario_sets.push_back("seed=" + value);
     else if (flag == "--log-level")
@@ -184,7 +231,8 @@ int run(const Args& args) {
     for (const auto& error : vehicle.errors) logger->error("{}", error.to_string());
     return 2;
   }
-  const auto scenario = config::load_scenario(args.scenario, args.scenario_sets, &vehicle.value);
+  auto scenario = config::load_scenario(args.scenario, args.scenario_sets, &vehicle.value);
+  if (scenario.ok() && args.duration_s) scenario = cut_to(scenario.value, *args.duration_s, vehicle.value, *logger);
   if (!scenario.ok()) {
     for (const auto& error : scenario.errors) logger->error("{}", error.to_string());
     return 2;
