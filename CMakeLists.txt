@@ -75,7 +75,7 @@ install(FILES deploy/systemd/suspension-corner@.service deploy/systemd/suspensio
         DESTINATION lib/systemd/system)
 install(FILES deploy/systemd/suspension.default DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/systemd)
 install(DIRECTORY idl/dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/idl FILES_MATCHING PATTERN "*.idl")
-install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # The topic types and catalog as a CMake package, for another vehicle
 # domain's code: find_package(SuspensionTopics) gives suspension::topic_types
