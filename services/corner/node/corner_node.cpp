@@ -222,8 +222,10 @@ void CornerNode::drain_samples() {
     const bus::Admit admit =
         sample_stream_.admit(writer, node::monotonic_ns(), s.sequence_number(), s.sample_time_ns());
     if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
-      auto& count = admit == bus::Admit::kForeignWriter ? counters_.foreign_samples : counters_.implausible_samples;
-      if (node::worth_logging(++count)) {
+      // Counted by the stream (sample_stream_.counters()).
+      const auto& counted = sample_stream_.counters();
+      const std::uint64_t count = admit == bus::Admit::kForeignWriter ? counted.foreign_writer : counted.implausible;
+      if (node::worth_logging(count)) {
         spdlog::warn("corner {}: SensorSample {} refused: {} (writer {}; {} so far)", corner_id_, s.sequence_number(),
                      bus::admit_name(admit), dds::writer_name(writer), count);
       }
@@ -309,7 +311,8 @@ void CornerNode::process(const SensorReading& reading) {
   if (core_.state_due(reading.sequence_number)) {
     auto state = core_.state();
     state.rejected_commands = counters_.rejected_commands;
-    state.rejected_samples += counters_.too_early + counters_.foreign_samples + counters_.implausible_samples;
+    state.rejected_samples +=
+        counters_.too_early + sample_stream_.counters().foreign_writer + sample_stream_.counters().implausible;
     states_.write(messages::to_wire(corner_id_, ++state_counter_, state, core_.fault_report().health));
     ++counters_.states;
   }
@@ -347,8 +350,8 @@ void CornerNode::run(const std::atomic<bool>& stop) {
   spdlog::info(
       "corner {}: stopped after {} samples ({} commands, {} too early, {} from a second writer, {} implausible, {} "
       "commands refused)",
-      corner_id_, counters_.samples, counters_.commands, counters_.too_early, counters_.foreign_samples,
-      counters_.implausible_samples, counters_.rejected_commands);
+      corner_id_, counters_.samples, counters_.commands, counters_.too_early, sample_stream_.counters().foreign_writer,
+      sample_stream_.counters().implausible, counters_.rejected_commands);
 }
 
 }  // namespace suspension::corner

@@ -44,9 +44,6 @@ struct CornerNodeOptions {
 struct CornerNodeCounters {
   std::uint64_t samples = 0, commands = 0, states = 0, fault_reports = 0;
   std::uint64_t too_early = 0, rejected_commands = 0, rejected_motion = 0;
-  // Samples refused before the core: from a second writer, or a sequence
-  // or time the stream cannot have (common/bus).
-  std::uint64_t foreign_samples = 0, implausible_samples = 0;
   std::uint64_t lockstep_timeouts = 0, write_failures = 0;
 };
 
