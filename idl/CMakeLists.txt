@@ -1,7 +1,7 @@
 # --- DDS topic types: fastddsgen at build time, into the build tree --------
 set(SUSPENSION_IDL_FILES
   Common SensorSample DamperCommand CornerState CornerFault
-  SupervisorCommand VehicleMotion BodyMotion VehicleFaultState)
+  SupervisorCommand VehicleMotion BodyMotion VehicleFaultState FaultClear)
 
 set(dds_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen/suspension_dds")
 file(MAKE_DIRECTORY "${dds_gen_dir}")
@@ -32,7 +32,7 @@ install(DIRECTORY "${dds_gen_dir}/" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/susp
 add_library(suspension::dds_types ALIAS suspension_dds_types)
 
 # --- Protobuf schemas: configuration, scenarios, reports, snapshots --------
-set(SUSPENSION_PROTO_FILES limits faults vehicle_config scenario report estimator_snapshot)
+set(SUSPENSION_PROTO_FILES limits faults vehicle_config scenario report estimator_snapshot fault_memory)
 set(proto_root "${CMAKE_CURRENT_SOURCE_DIR}/proto")
 set(proto_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(proto_sources)

@@ -77,6 +77,12 @@ struct ReaderEvents {
   std::function<void(const T& key, std::uint32_t total_count)> on_deadline_missed;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
 
+  // Every sample handed to `on_data` on the middleware's thread.
+  static ReaderEvents delivering(std::function<void(const T&, const SampleMeta&)> on_data) {
+    ReaderEvents e;
+    e.on_data = std::move(on_data);
+    return e;
+  }
   // Events that only wake the owner's thread (it takes the samples), and
   // optionally report missed deadlines.
   static ReaderEvents waking(std::function<void()> wake,

@@ -10,6 +10,7 @@
 #include "suspension_dds/CornerFaultPubSubTypes.h"
 #include "suspension_dds/CornerStatePubSubTypes.h"
 #include "suspension_dds/DamperCommandPubSubTypes.h"
+#include "suspension_dds/FaultClearPubSubTypes.h"
 #include "suspension_dds/SensorSamplePubSubTypes.h"
 #include "suspension_dds/SupervisorCommandPubSubTypes.h"
 #include "suspension_dds/VehicleFaultStatePubSubTypes.h"
@@ -122,6 +123,23 @@ struct Topic<suspension::VehicleFaultState> {
   using PubSub = suspension::VehicleFaultStatePubSubType;
   static constexpr const char* name = "suspension/vehicle_fault_state";
   static TopicQos qos(const TopicTiming& t) { return TopicQos::latched(1).with_lease(t.liveliness_lease); }
+};
+
+// Clearing fault memories: reliable and volatile both ways, so a service
+// that starts later never acts on an old request, and bounded (a flood of
+// requests cannot grow a reader's history).
+template <>
+struct Topic<suspension::FaultClearRequest> {
+  using PubSub = suspension::FaultClearRequestPubSubType;
+  static constexpr const char* name = "suspension/fault_clear_request";
+  static TopicQos qos(const TopicTiming& t) { return TopicQos::reliable(8).with_lease(t.liveliness_lease); }
+};
+
+template <>
+struct Topic<suspension::FaultClearReply> {
+  using PubSub = suspension::FaultClearReplyPubSubType;
+  static constexpr const char* name = "suspension/fault_clear_reply";
+  static TopicQos qos(const TopicTiming& t) { return TopicQos::reliable(32).with_lease(t.liveliness_lease); }
 };
 
 }  // namespace suspension::dds

@@ -132,6 +132,22 @@ const FaultState& CornerDiagnosis::fault(config::FaultType type) const {
   return faults_.back();
 }
 
+bool CornerDiagnosis::tested(config::FaultType type) const {
+  switch (type) {
+    case config::SIGNAL_NAN:
+    case config::SIGNAL_RANGE:
+    case config::SIGNAL_RATE:
+    case config::SENSOR_STUCK:
+    case config::SAMPLE_GAP:
+      return true;
+    case config::PARITY_RESIDUAL:
+    case config::UNKNOWN_FAULT:
+      return parity_tested_;
+    default:
+      return signature_tested_;
+  }
+}
+
 bool CornerDiagnosis::fail_safe() const {
   for (const auto& f : faults_) {
     if (f.active() && reaction_of(f.type()) == Reaction::kFailSafe) return true;
@@ -236,6 +252,7 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
   changed |= state(config::SENSOR_STUCK).update(stuck, t_s);
   changed |= state(config::SAMPLE_GAP).update(in.sample_gap, t_s);
   const bool usable = !a.non_finite && !d.non_finite;
+  parity_tested_ = signature_tested_ = false;
   if (usable) {
     // Loads and manoeuvres move the deflection's mean: the equations work
     // on the deflection about its slow mean, and hold while it settles.
@@ -266,6 +283,8 @@ bool CornerDiagnosis::update(const DiagnosisInputs& in, double t_s) {
     }
     signature_.accel_mean_mps2 = accel_mean_ - accel_mean_ref_;
     update_signature(in, deflection_m, t_s);
+    parity_tested_ = evaluator_.learned() && in.excited && !load_settling_;
+    signature_tested_ = parity_tested_ && learned();
   }
   const bool parity_symptom = !load_settling_ && (evaluator_.mean_alarm() || evaluator_.variance_alarm());
   changed |= state(config::PARITY_RESIDUAL).update(parity_symptom, t_s);

@@ -102,6 +102,10 @@ class CornerDiagnosis {
   const Signature& signature() const { return signature_; }
   // The type the signature points at now (FAULT_NONE: nothing).
   config::FaultType isolated() const { return isolated_; }
+  // Whether the test for `type` ran in the last sample (the fault memory's
+  // "test completed"): the signal checks on every sample, the parity and
+  // the signatures once learned, excited and with no load settling.
+  bool tested(config::FaultType type) const;
 
  private:
   void update_signature(const DiagnosisInputs& in, double deflection_m, double t_s);
@@ -117,6 +121,7 @@ class CornerDiagnosis {
   estimation::StateVariableFilter fast_deflection_, fast_accel_;
   estimation::ModelEstimator<estimation::DiagnosisModel, true> signature_estimator_;
   std::array<FaultState, kTypes.size()> faults_;
+  bool parity_tested_ = false, signature_tested_ = false;
   double residual_ = 0;
   double excitation_sq_ = 0, excitation_alpha_ = 0;
   double accel_mean_ = 0, accel_alpha_ = 0;

@@ -4,6 +4,7 @@
 // corner's fault states, read by the supervisor's aggregation and by the
 // simulator's report. No DDS here; the nodes convert.
 
+#include "diagnosis/fault_memory.h"
 #include "diagnosis/fault_state.h"
 
 #include "suspension/faults.pb.h"
@@ -31,7 +32,19 @@ struct FaultEntry {
 struct CornerFaultReport {
   Health health = Health::kOk;
   std::vector<FaultEntry> faults;  // every fault suspected, confirmed or latched
+  // The fault memory: its operation cycle and every stored record.
+  std::uint32_t operation_cycle = 0;
+  std::vector<DtcRecord> memory;
 };
+
+// The stored records of a memory, for the fault topics.
+inline std::vector<DtcRecord> stored_records(const FaultMemory& memory) {
+  std::vector<DtcRecord> out;
+  for (const auto& r : memory.records()) {
+    if (r.stored()) out.push_back(r);
+  }
+  return out;
+}
 
 double severity_value(Severity severity);
 

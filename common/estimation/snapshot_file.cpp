@@ -1,13 +1,6 @@
 #include "estimation/snapshot_file.h"
 
-#include "files/regular_file.h"
-
-#include <fcntl.h>
-#include <unistd.h>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
+#include "files/atomic_file.h"
 
 namespace suspension::estimation {
 
@@ -17,31 +10,7 @@ bool save_snapshot(const EstimatorSnapshot& snapshot, const std::string& path, s
     why = "cannot serialise the snapshot";
     return false;
   }
-  if (!files::writable_output(path, why)) return false;
-  const std::string temporary = path + ".tmp";
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    why = "cannot write '" + temporary + "': " + std::strerror(errno);
-    return false;
-  }
-  std::size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      why = "cannot write '" + temporary + "': " + std::strerror(errno);
-      ::close(fd);
-      return false;
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  const bool synced = ::fsync(fd) == 0;
-  ::close(fd);
-  if (!synced || std::rename(temporary.c_str(), path.c_str()) != 0) {
-    why = "cannot replace '" + path + "': " + std::strerror(errno);
-    return false;
-  }
-  return true;
+  return files::replace_file(path, bytes, why);
 }
 
 bool load_snapshot(const std::string& path, EstimatorSnapshot& snapshot, std::string& why) {
@@ -49,18 +18,12 @@ bool load_snapshot(const std::string& path, EstimatorSnapshot& snapshot, std::st
   // A snapshot is a few kB; a FIFO or device here would hang the start.
   constexpr std::uintmax_t kMaxSnapshotBytes = 16u << 20;
   bool missing = false;
-  if (!files::readable_input(path, kMaxSnapshotBytes, why, &missing)) {
+  std::string bytes;
+  if (!files::read_small_file(path, kMaxSnapshotBytes, bytes, why, &missing)) {
     if (missing) why = "no snapshot at '" + path + "'";
     return false;
   }
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    why = "no snapshot at '" + path + "'";
-    return false;
-  }
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
-  if (!snapshot.ParseFromString(bytes.str()) || !snapshot.has_format_version()) {
+  if (!snapshot.ParseFromString(bytes) || !snapshot.has_format_version()) {
     snapshot.Clear();
     why = "'" + path + "' is not an estimator snapshot";
     return false;

@@ -1,7 +1,8 @@
 // suspension-corner: the corner service of one corner, over DDS.
 //   suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]
 //       [--log-level LEVEL] [--clock realtime|lockstep] [--rt-priority N] [--snapshot FILE]
-//       [--snapshot-period S] [--set path=value]...
+//       [--snapshot-period S] [--fault-memory FILE] [--set path=value]...
+// The fault memory's file defaults to the snapshot's path + ".faults".
 // Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
 
 #include "corner/node/corner_node.h"
@@ -16,7 +17,8 @@ namespace {
 constexpr const char* kUsage =
     "usage: suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]\n"
     "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep] [--rt-priority N]\n"
-    "         [--snapshot FILE] [--snapshot-period S] [--set path=value]...\n";
+    "         [--snapshot FILE] [--snapshot-period S] [--fault-memory FILE] [--set path=value]...\n"
+    "  --fault-memory FILE  where the fault memory persists (default: the snapshot's path + \".faults\")\n";
 
 }  // namespace
 
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
           corner_id = value;
         else if (flag == "--snapshot")
           options.snapshot_path = value;
+        else if (flag == "--fault-memory")
+          options.fault_memory_path = value;
         else if (flag == "--snapshot-period") {
           try {
             options.snapshot_period_s = std::stod(value);
@@ -64,6 +68,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   options.clock = common.clock;
+  if (options.fault_memory_path.empty() && !options.snapshot_path.empty()) {
+    options.fault_memory_path = options.snapshot_path + ".faults";
+  }
   node::install_stop_handlers();
   node::enter_realtime(common.rt_priority, "suspension-corner");
   try {

@@ -336,7 +336,114 @@ CornerFault to_wire(const std::string& corner_id, std::uint64_t counter, std::in
     if (out.faults().size() >= 32) break;  // the topic's bound; 14 types per corner fit
     out.faults().push_back(to_fault(corner_id, f));
   }
+  out.operation_cycle(report.operation_cycle);
+  for (const auto& r : report.memory) {
+    if (out.memory().size() >= 32) break;
+    out.memory().push_back(to_wire(r));
+  }
   return out;
+}
+
+StoredFault to_wire(const diagnosis::DtcRecord& r) {
+  StoredFault out;
+  out.code(r.code);
+  out.fault_type(static_cast<std::uint16_t>(r.type));
+  out.fault_name(config::FaultType_Name(r.type));
+  out.status(r.status);
+  out.occurrences(r.occurrences);
+  out.first_cycle(r.first.cycle);
+  out.first_ns(to_ns(r.first.time_s));
+  out.last_cycle(r.last.cycle);
+  out.last_ns(to_ns(r.last.time_s));
+  out.passed_cycles(r.passed_cycles);
+  FreezeFrame f;
+  const auto& ff = r.freeze_frame;
+  f.time_s(ff.time_s);
+  f.deflection_m(ff.deflection_m);
+  f.deflection_velocity_mps(ff.deflection_velocity_mps);
+  f.body_accel_mps2(ff.body_accel_mps2);
+  f.damping_command_nspm(ff.damping_command_nspm);
+  f.vehicle_speed_mps(ff.vehicle_speed_mps);
+  f.parity_residual_mps2(ff.parity_residual_mps2);
+  f.body_mass_estimate_kg(ff.body_mass_estimate_kg);
+  f.damping_estimate_nspm(ff.damping_estimate_nspm);
+  f.spring_estimate_npm(ff.spring_estimate_npm);
+  out.freeze_frame(f);
+  return out;
+}
+
+bool from_wire(const StoredFault& in, diagnosis::DtcRecord& r, std::string& why) {
+  if (!config::FaultType_IsValid(in.fault_type())) {
+    why = "stored fault " + std::to_string(in.code()) + " has fault type " + std::to_string(in.fault_type()) +
+          ", not one of suspension.config.FaultType";
+    return false;
+  }
+  r.code = in.code();
+  r.type = static_cast<config::FaultType>(in.fault_type());
+  r.status = in.status();
+  r.occurrences = in.occurrences();
+  r.first = {in.first_cycle(), static_cast<double>(in.first_ns()) * 1e-9};
+  r.last = {in.last_cycle(), static_cast<double>(in.last_ns()) * 1e-9};
+  r.passed_cycles = in.passed_cycles();
+  const auto& f = in.freeze_frame();
+  auto& ff = r.freeze_frame;
+  ff.time_s = f.time_s();
+  ff.deflection_m = f.deflection_m();
+  ff.deflection_velocity_mps = f.deflection_velocity_mps();
+  ff.body_accel_mps2 = f.body_accel_mps2();
+  ff.damping_command_nspm = f.damping_command_nspm();
+  ff.vehicle_speed_mps = f.vehicle_speed_mps();
+  ff.parity_residual_mps2 = f.parity_residual_mps2();
+  ff.body_mass_estimate_kg = f.body_mass_estimate_kg();
+  ff.damping_estimate_nspm = f.damping_estimate_nspm();
+  ff.spring_estimate_npm = f.spring_estimate_npm();
+  return true;
+}
+
+FaultClearRequest to_wire(const diagnosis::ClearRequest& r) {
+  FaultClearRequest out;
+  out.request_id(r.request_id);
+  out.requester(r.requester.substr(0, 63));
+  out.target(r.target.substr(0, 15));
+  out.code(r.code);
+  return out;
+}
+
+bool from_wire(const FaultClearRequest& in, diagnosis::ClearRequest& out, std::string& why) {
+  out.request_id = in.request_id();
+  out.requester = in.requester().to_string();
+  out.target = in.target().to_string();
+  out.code = in.code();
+  if (out.requester.empty()) {
+    why = "clear request " + std::to_string(out.request_id) + " names no requester";
+    return false;
+  }
+  return true;
+}
+
+FaultClearReply to_wire(const diagnosis::ClearReply& r) {
+  FaultClearReply out;
+  out.request_id(r.request_id);
+  out.requester(r.requester.substr(0, 63));
+  out.responder(r.responder.substr(0, 15));
+  out.cleared(r.result.cleared);
+  for (const auto code : r.result.codes) {
+    if (out.cleared_codes().size() >= 128) break;
+    out.cleared_codes().push_back(code);
+  }
+  out.reason(r.result.reason.substr(0, 127));
+  return out;
+}
+
+diagnosis::ClearReply from_wire(const FaultClearReply& in) {
+  diagnosis::ClearReply r;
+  r.request_id = in.request_id();
+  r.requester = in.requester().to_string();
+  r.responder = in.responder().to_string();
+  r.result.cleared = in.cleared();
+  r.result.codes.assign(in.cleared_codes().begin(), in.cleared_codes().end());
+  r.result.reason = in.reason().to_string();
+  return r;
 }
 
 diagnosis::FaultEntry from_wire(const ActiveFault& f) {
@@ -356,6 +463,12 @@ diagnosis::CornerFaultReport from_wire(const CornerFault& in) {
   diagnosis::CornerFaultReport r;
   r.health = from_wire(in.health());
   for (const auto& f : in.faults()) r.faults.push_back(from_wire(f));
+  r.operation_cycle = in.operation_cycle();
+  for (const auto& m : in.memory()) {
+    diagnosis::DtcRecord record;
+    std::string why;
+    if (from_wire(m, record, why)) r.memory.push_back(record);
+  }
   return r;
 }
 

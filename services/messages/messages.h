@@ -5,6 +5,7 @@
 // says why it refuses.
 
 #include "corner/core/corner_io.h"
+#include "diagnosis/fault_clear.h"
 #include "diagnosis/fault_report.h"
 #include "supervisor/core/supervisor_io.h"
 
@@ -12,6 +13,7 @@
 #include "suspension_dds/CornerFault.h"
 #include "suspension_dds/CornerState.h"
 #include "suspension_dds/DamperCommand.h"
+#include "suspension_dds/FaultClear.h"
 #include "suspension_dds/SensorSample.h"
 #include "suspension_dds/SupervisorCommand.h"
 #include "suspension_dds/VehicleFaultState.h"
@@ -52,6 +54,15 @@ CornerFault to_wire(const std::string& corner_id, std::uint64_t counter, std::in
 diagnosis::CornerFaultReport from_wire(const CornerFault& fault);
 // One fault of a CornerFault or VehicleFaultState (its corner is the caller's).
 diagnosis::FaultEntry from_wire(const ActiveFault& fault);
+// A fault memory's record; false for a fault type this build does not know.
+StoredFault to_wire(const diagnosis::DtcRecord& record);
+bool from_wire(const StoredFault& stored, diagnosis::DtcRecord& out, std::string& why);
+
+FaultClearRequest to_wire(const diagnosis::ClearRequest& request);
+// False for a request with no requester (every service logs who cleared).
+bool from_wire(const FaultClearRequest& request, diagnosis::ClearRequest& out, std::string& why);
+FaultClearReply to_wire(const diagnosis::ClearReply& reply);
+diagnosis::ClearReply from_wire(const FaultClearReply& reply);
 
 BodyMotion to_wire(std::uint64_t counter, std::int64_t time_ns, const supervisor::BodyMotionOut& body);
 

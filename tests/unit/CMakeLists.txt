@@ -37,6 +37,10 @@ suspension_unit_test(diagnosis_test
   SOURCES diagnosis_test.cpp
   LIBS suspension::diagnosis)
 
+suspension_unit_test(fault_memory_test
+  SOURCES fault_memory_test.cpp
+  LIBS suspension::diagnosis)
+
 suspension_unit_test(supervisor_test
   SOURCES supervisor_test.cpp
   LIBS suspension::supervisor_core suspension::control suspension::config suspension::dynamics)

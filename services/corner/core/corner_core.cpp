@@ -47,6 +47,29 @@ estimation::CornerEstimatorParams estimator_params(const config::VehicleConfig& 
   return p;
 }
 
+// The codes a corner's memory holds: what its diagnosis can confirm (the
+// model-based findings only where corner_model_confirms lets them; else
+// the supervisor's force balance confirms them and keeps them).
+std::vector<diagnosis::FaultMemory::Supported> memory_codes(const config::VehicleConfig& vehicle, int corner_index) {
+  std::vector<diagnosis::FaultMemory::Supported> codes;
+  for (const auto type : diagnosis::CornerDiagnosis::kTypes) {
+    const bool signal = type == config::SIGNAL_NAN || type == config::SIGNAL_RANGE || type == config::SIGNAL_RATE ||
+                        type == config::SENSOR_STUCK || type == config::SAMPLE_GAP;
+    if (!signal && !vehicle.diagnosis().corner_model_confirms()) continue;
+    codes.push_back({diagnosis::fault_code(corner_index, type), type,
+                     diagnosis::severity_of(type) == diagnosis::Severity::kCritical});
+  }
+  return codes;
+}
+
+diagnosis::FaultMemoryParams memory_params(const config::DiagnosisConfig& config) {
+  diagnosis::FaultMemoryParams p;
+  p.pass_delay_s = config.heal_time_s();
+  p.aging_cycles = config.fault_memory_aging_cycles();
+  p.warning_off_cycles = config.warning_off_cycles();
+  return p;
+}
+
 }  // namespace
 
 CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
@@ -59,7 +82,41 @@ CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
           vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])),
       diagnosis_(diagnosis::corner_diagnosis_params(
           vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])),
+      memory_(memory_params(vehicle.diagnosis()), memory_codes(vehicle, corner_index)),
       diagnosis_enabled_(vehicle.diagnosis().enabled()) {}
+
+bool CornerCore::record_faults(const SensorReading& reading, double vehicle_speed_mps, double t_s) {
+  if (!memory_.cycle_open()) memory_.begin_cycle();
+  const auto& e = estimator_.estimates();
+  diagnosis::FreezeFrame frame;
+  frame.deflection_m = reading.deflection_m;
+  frame.deflection_velocity_mps = e.deflection_velocity_mps;
+  frame.body_accel_mps2 = reading.body_accel_mps2;
+  frame.damping_command_nspm = last_command_.damping_demand_nspm;
+  frame.vehicle_speed_mps = vehicle_speed_mps;
+  frame.parity_residual_mps2 = diagnosis_.residual();
+  frame.body_mass_estimate_kg = e.body_mass_fused_kg;
+  if (e.updates > 0) {
+    frame.damping_estimate_nspm = e.parameters.damping_compression_nspm;
+    frame.spring_estimate_npm = e.parameters.spring_stiffness_npm;
+  }
+  bool changed = false;
+  for (const auto& r : memory_.records()) {
+    const diagnosis::FaultState& f = diagnosis_.fault(r.type);
+    const auto result = f.active()                                       ? diagnosis::TestResult::kFailed
+                        : f.phase() == diagnosis::FaultPhase::kSuspected ? diagnosis::TestResult::kSymptom
+                        : diagnosis_.tested(r.type)                      ? diagnosis::TestResult::kClean
+                                                                         : diagnosis::TestResult::kNotRun;
+    changed |= memory_.report(r.code, result, t_s, frame);
+  }
+  return changed;
+}
+
+diagnosis::ClearResult CornerCore::clear_fault_memory(std::uint32_t code) {
+  diagnosis::ClearResult result = memory_.clear(code);
+  ++fault_counter_;
+  return result;
+}
 
 ActuatorCommand CornerCore::damping_command(const SensorReading& reading, ActuatorMode mode,
                                             double damping_nspm) const {
@@ -113,6 +170,7 @@ ActuatorCommand CornerCore::step(const SensorReading& reading, const SupervisorD
   // the corner's health verdict.
   own_fail_safe_ = !signals_valid(reading) || (diagnosis_enabled_ && diagnosis_.fail_safe());
   if (own_fail_safe_ != was_fail_safe) faults_changed_ = true;
+  if (diagnosis_enabled_ && record_faults(reading, vehicle_speed_mps, t_s)) faults_changed_ = true;
   if (faults_changed_) ++fault_counter_;
   return last_command_;
 }
@@ -205,7 +263,10 @@ CornerStateOut CornerCore::state() const {
 }
 
 diagnosis::CornerFaultReport CornerCore::fault_report() const {
-  return diagnosis::fault_report(diagnosis_.faults(), corner_index_, own_fail_safe_);
+  auto report = diagnosis::fault_report(diagnosis_.faults(), corner_index_, own_fail_safe_);
+  report.operation_cycle = memory_.cycle();
+  report.memory = diagnosis::stored_records(memory_);
+  return report;
 }
 
 }  // namespace suspension::corner

@@ -11,6 +11,7 @@
 #include "control/corner_controller.h"
 #include "corner/core/corner_io.h"
 #include "diagnosis/corner_diagnosis.h"
+#include "diagnosis/fault_memory.h"
 #include "diagnosis/fault_report.h"
 #include "dynamics/current_map.h"
 #include "estimation/corner_estimator.h"
@@ -49,6 +50,16 @@ class CornerCore {
 
   const control::CornerController& controller() const { return controller_; }
   const diagnosis::CornerDiagnosis& diagnosis() const { return diagnosis_; }
+
+  // The corner's fault memory (diagnosis/fault_memory.h): every fault this
+  // corner confirms, kept across operation cycles. The node restores it
+  // before the first sample (which otherwise opens cycle 1) and closes the
+  // cycle at a stop; a clear request goes through clear_fault_memory(),
+  // after which the next fault report is due.
+  const diagnosis::FaultMemory& fault_memory() const { return memory_; }
+  diagnosis::FaultMemory& fault_memory_to_restore() { return memory_; }
+  diagnosis::ClearResult clear_fault_memory(std::uint32_t code);
+  void end_operation_cycle() { memory_.close_cycle(); }
   // Samples refused because their sequence number was repeated or old.
   std::uint64_t rejected_samples() const { return rejected_samples_; }
   // True when the last step changed a fault's phase (the fault topic
@@ -75,6 +86,8 @@ class CornerCore {
  private:
   ActuatorCommand damping_command(const SensorReading& reading, ActuatorMode mode, double damping_nspm) const;
   ActuatorCommand decide(const SensorReading& reading, const SupervisorDemand& demand, double vehicle_speed_mps);
+  // The diagnosis' results into the fault memory; true if a record changed.
+  bool record_faults(const SensorReading& reading, double vehicle_speed_mps, double t_s);
 
   CornerCoreParams params_;
   int corner_index_;
@@ -87,6 +100,7 @@ class CornerCore {
   estimation::CornerEstimator estimator_;
   control::CornerController controller_;
   diagnosis::CornerDiagnosis diagnosis_;
+  diagnosis::FaultMemory memory_;
   diagnosis::SampleTimingCheck timing_;
   bool diagnosis_enabled_ = true;
   bool faults_changed_ = false;

@@ -3,7 +3,9 @@
 #include "node_support/lockstep_start.h"
 
 #include "config/vehicle_config.h"
+#include "diagnosis/fault_memory_file.h"
 #include "estimation/snapshot_file.h"
+#include "files/atomic_file.h"
 #include "messages/messages.h"
 
 #include <spdlog/spdlog.h>
@@ -45,14 +47,22 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
               dds::Topic<CornerState>::qos(node::topic_timing(vehicle, options_.clock))),
       faults_(participant, dds::Topic<CornerFault>::name,
               dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock))),
+      clear_replies_(participant, dds::Topic<FaultClearReply>::name,
+                     dds::Topic<FaultClearReply>::qos(node::topic_timing(vehicle, options_.clock))),
+      clear_requests_(
+          participant, dds::Topic<FaultClearRequest>::name,
+          dds::Topic<FaultClearRequest>::qos(node::topic_timing(vehicle, options_.clock)),
+          dds::ReaderEvents<FaultClearRequest>::delivering(
+              [this](const FaultClearRequest& r, const dds::SampleMeta& meta) { on_clear_request(r, meta); })),
       sample_stream_(node::followed_stream(vehicle, period_ns_)),
       supervisor_stream_(node::followed_stream(vehicle, supervisor_period_ns_)) {
   restore_snapshot();
+  restore_fault_memory();
   last_snapshot_ = std::chrono::steady_clock::now();
-  // The state a late subscriber finds before the first sample.
-  const auto report = core_.fault_report();
-  faults_.write(messages::to_wire(corner_id_, core_.fault_counter(), 0, report));
   std::lock_guard lock(mutex_);
+  // The state a late subscriber finds before the first sample: the fault
+  // memory as restored.
+  publish_faults(0);
   started_ = true;
 }
 
@@ -85,6 +95,90 @@ void CornerNode::save_snapshot(double t_s) {
   if (!estimation::save_snapshot(core_.estimator_snapshot(t_s), options_.snapshot_path, why)) {
     spdlog::warn("corner {}: estimator snapshot not saved to '{}': {}", corner_id_, options_.snapshot_path, why);
   }
+}
+
+void CornerNode::restore_fault_memory() {
+  auto& memory = core_.fault_memory_to_restore();
+  if (options_.fault_memory_path.empty()) {
+    memory.begin_cycle();
+    return;
+  }
+  std::string why;
+  bool missing = false;
+  std::size_t dropped = 0;
+  if (!diagnosis::load_fault_memory(memory, "corner-" + corner_id_, options_.fault_memory_path, why, missing,
+                                    dropped)) {
+    if (missing) {
+      spdlog::info("corner {}: no fault memory at '{}' yet: starting an empty one", corner_id_,
+                   options_.fault_memory_path);
+    } else {
+      spdlog::error("corner {}: fault memory '{}' ignored: {}; starting an empty one", corner_id_,
+                    options_.fault_memory_path, why);
+    }
+  } else {
+    spdlog::info("corner {}: fault memory restored from '{}': operation cycle {}, {} stored codes{}", corner_id_,
+                 options_.fault_memory_path, memory.cycle(), memory.stored_count(),
+                 dropped > 0 ? fmt::format(" ({} records of an older build dropped)", dropped) : std::string());
+    for (const auto& r : memory.records()) {
+      if (r.stored()) {
+        spdlog::warn("corner {}: stored fault {} {} status 0x{:02X} ({}), {} occurrences, last in cycle {}", corner_id_,
+                     r.code, config::FaultType_Name(r.type), r.status, diagnosis::dtc_status_names(r.status),
+                     r.occurrences, r.last.cycle);
+      }
+    }
+  }
+  memory_dirty_ = true;  // the new cycle's bits
+}
+
+void CornerNode::save_fault_memory_if_changed() {
+  if (options_.fault_memory_path.empty()) return;
+  std::string bytes;
+  {
+    std::lock_guard lock(mutex_);
+    if (!memory_dirty_) return;
+    memory_dirty_ = false;
+    bytes = diagnosis::fault_memory_bytes(core_.fault_memory(), "corner-" + corner_id_);
+  }
+  std::string why;
+  if (!files::replace_file(options_.fault_memory_path, bytes, why)) {
+    spdlog::error("corner {}: fault memory not saved: {}", corner_id_, why);
+  }
+}
+
+void CornerNode::publish_faults(std::int64_t time_ns) {
+  faults_.write(messages::to_wire(corner_id_, core_.fault_counter(), time_ns, core_.fault_report()));
+  ++counters_.fault_reports;
+  memory_dirty_ = true;
+}
+
+void CornerNode::on_clear_request(const FaultClearRequest& wire, const dds::SampleMeta& meta) {
+  std::lock_guard lock(mutex_);
+  if (closing_ || !started_) return;
+  diagnosis::ClearRequest request;
+  std::string why;
+  if (!messages::from_wire(wire, request, why)) {
+    if (node::worth_logging(++counters_.rejected_clear_requests)) {
+      spdlog::warn("corner {}: FaultClearRequest refused: {} (writer {})", corner_id_, why,
+                   dds::writer_name(dds::writer_id(meta.writer)));
+    }
+    return;
+  }
+  if (!diagnosis::addressed_to(request, corner_id_)) return;
+  ++counters_.clear_requests;
+  const diagnosis::ClearResult result = core_.clear_fault_memory(request.code);
+  if (result.cleared) {
+    std::string codes;
+    for (const auto c : result.codes) codes += (codes.empty() ? "" : ", ") + std::to_string(c);
+    spdlog::warn("corner {}: fault memory cleared at the request of '{}' (request {}): codes {}", corner_id_,
+                 request.requester, request.request_id, codes);
+  } else {
+    spdlog::info("corner {}: clear request {} of '{}' for code {}: nothing cleared: {}", corner_id_, request.request_id,
+                 request.requester, request.code, result.reason);
+  }
+  if (!clear_replies_.write(messages::to_wire(diagnosis::answer(request, corner_id_, result)))) {
+    ++counters_.write_failures;
+  }
+  publish_faults(last_sample_time_ns_ == std::numeric_limits<std::int64_t>::min() ? 0 : last_sample_time_ns_);
 }
 
 void CornerNode::wake(std::atomic<bool>& ready) {
@@ -304,10 +398,7 @@ void CornerNode::process(const SensorReading& reading) {
   last_t_s_ = static_cast<double>(reading.sample_time_ns) * 1e-9;
   if (!commands_.write(messages::to_wire(corner_id_, ++command_counter_, command))) ++counters_.write_failures;
   ++counters_.commands;
-  if (core_.faults_changed()) {
-    faults_.write(messages::to_wire(corner_id_, core_.fault_counter(), reading.sample_time_ns, core_.fault_report()));
-    ++counters_.fault_reports;
-  }
+  if (core_.faults_changed()) publish_faults(reading.sample_time_ns);
   if (core_.state_due(reading.sequence_number)) {
     auto state = core_.state();
     state.rejected_commands = counters_.rejected_commands;
@@ -344,7 +435,15 @@ void CornerNode::run(const std::atomic<bool>& stop) {
       save_snapshot(last_t_s_);
       last_snapshot_ = clock::now();
     }
+    save_fault_memory_if_changed();
   }
+  {
+    // The end of the operation cycle (a kill leaves it to the next start).
+    std::lock_guard lock(mutex_);
+    core_.end_operation_cycle();
+    memory_dirty_ = true;
+  }
+  save_fault_memory_if_changed();
   std::lock_guard lock(mutex_);
   save_snapshot(last_t_s_);
   spdlog::info(

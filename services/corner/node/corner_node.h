@@ -35,6 +35,9 @@ struct CornerNodeOptions {
   node::Clock clock = node::Clock::kRealtime;
   std::string snapshot_path;      // empty: no persistence
   double snapshot_period_s = 10;  // wall clock
+  // The fault memory's file (empty: kept only while running), written when
+  // a record changes and at the stop.
+  std::string fault_memory_path;
   // Lockstep: how long to wait for an input before going on without it.
   std::chrono::milliseconds lockstep_timeout{2000};
   // Lockstep: how long the first answer waits for its writers' readers.
@@ -45,6 +48,7 @@ struct CornerNodeCounters {
   std::uint64_t samples = 0, commands = 0, states = 0, fault_reports = 0;
   std::uint64_t too_early = 0, rejected_commands = 0, rejected_motion = 0;
   std::uint64_t lockstep_timeouts = 0, write_failures = 0;
+  std::uint64_t clear_requests = 0, rejected_clear_requests = 0;
 };
 
 class CornerNode {
@@ -83,6 +87,11 @@ class CornerNode {
   VehicleContext context_for(std::int64_t time_ns) const;
   void restore_snapshot();
   void save_snapshot(double t_s);
+  void restore_fault_memory();
+  // Writes the fault memory if it changed; takes the lock only to copy it.
+  void save_fault_memory_if_changed();
+  void publish_faults(std::int64_t time_ns);
+  void on_clear_request(const FaultClearRequest& request, const dds::SampleMeta& meta);
 
   config::VehicleConfig vehicle_;
   std::string corner_id_;
@@ -106,6 +115,10 @@ class CornerNode {
   dds::TopicWriter<DamperCommand> commands_;
   dds::TopicWriter<CornerState> states_;
   dds::TopicWriter<CornerFault> faults_;
+  dds::TopicWriter<FaultClearReply> clear_replies_;
+  // Answered on its own thread; after the writer it answers with.
+  dds::TopicReader<FaultClearRequest> clear_requests_;
+  bool memory_dirty_ = false;  // a record changed since the file was written
 
   // Inputs held by vehicle time (the newest few).
   std::array<HeldDemand, 4> demands_{};
