@@ -24,8 +24,15 @@ std::string dtc_status_names(std::uint8_t status) {
   return out;
 }
 
-FaultMemory::FaultMemory(const FaultMemoryParams& params, const std::vector<Supported>& supported)
-    : params_(params) {
+FaultMemoryParams fault_memory_params(const config::DiagnosisConfig& config) {
+  FaultMemoryParams p;
+  p.pass_delay_s = config.heal_time_s();
+  p.aging_cycles = config.fault_memory_aging_cycles();
+  p.warning_off_cycles = config.warning_off_cycles();
+  return p;
+}
+
+FaultMemory::FaultMemory(const FaultMemoryParams& params, const std::vector<Supported>& supported) : params_(params) {
   records_.reserve(supported.size());
   warning_indicator_.reserve(supported.size());
   clean_since_s_.assign(supported.size(), std::nan(""));
@@ -53,9 +60,8 @@ const DtcRecord* FaultMemory::find(std::uint32_t code) const {
 }
 
 std::size_t FaultMemory::stored_count() const {
-  return static_cast<std::size_t>(std::count_if(records_.begin(), records_.end(), [](const DtcRecord& r) {
-    return r.stored();
-  }));
+  return static_cast<std::size_t>(
+      std::count_if(records_.begin(), records_.end(), [](const DtcRecord& r) { return r.stored(); }));
 }
 
 void FaultMemory::begin_cycle() {

@@ -33,6 +33,7 @@
 // then begin_cycle()). No allocation after construction.
 
 #include "suspension/faults.pb.h"
+#include "suspension/vehicle_config.pb.h"
 
 #include <cstdint>
 #include <limits>
@@ -109,11 +110,15 @@ struct FaultMemoryParams {
   std::uint32_t warning_off_cycles = 3;
 };
 
+// From the diagnosis configuration: pass delay = heal_time_s, aging and
+// warning cycles.
+FaultMemoryParams fault_memory_params(const config::DiagnosisConfig& config);
+
 // What a clear request did.
 struct ClearResult {
-  bool cleared = false;               // at least one stored code was removed
-  std::vector<std::uint32_t> codes;   // the codes removed
-  std::string reason;                 // why nothing was cleared
+  bool cleared = false;              // at least one stored code was removed
+  std::vector<std::uint32_t> codes;  // the codes removed
+  std::string reason;                // why nothing was cleared
 };
 
 class FaultMemory {

@@ -506,6 +506,11 @@ VehicleFaultState to_wire(std::uint64_t counter, std::int64_t time_ns, const sup
     const std::string id = f.corner >= 0 ? corner_ids[static_cast<std::size_t>(f.corner)] : std::string();
     out.faults().push_back(to_fault(id, f.fault));
   }
+  out.operation_cycle(health.operation_cycle);
+  for (const auto& r : health.memory) {
+    if (out.memory().size() >= 64) break;
+    out.memory().push_back(to_wire(r));
+  }
   return out;
 }
 

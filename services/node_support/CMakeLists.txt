@@ -4,3 +4,11 @@ target_include_directories(suspension_node_support PUBLIC "${PROJECT_SOURCE_DIR}
 target_link_libraries(suspension_node_support PUBLIC suspension::config suspension::log suspension::dds)
 suspension_warnings(suspension_node_support)
 add_library(suspension::node_support ALIAS suspension_node_support)
+
+# A service's fault memory on disk and its clear requests (corner and
+# supervisor nodes).
+add_library(suspension_fault_memory_store fault_memory_store.cpp)
+target_link_libraries(suspension_fault_memory_store PUBLIC suspension_node_support suspension::messages
+  suspension::diagnosis PRIVATE suspension::files)
+suspension_warnings(suspension_fault_memory_store)
+add_library(suspension::fault_memory_store ALIAS suspension_fault_memory_store)

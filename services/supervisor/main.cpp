@@ -1,7 +1,8 @@
 // suspension-supervisor: roll/pitch coordination and fault aggregation for
 // the whole vehicle, over DDS.
 //   suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]
-//       [--log-level LEVEL] [--clock realtime|lockstep] [--rt-priority N] [--set path=value]...
+//       [--log-level LEVEL] [--clock realtime|lockstep] [--rt-priority N] [--fault-memory FILE]
+//       [--set path=value]...
 // Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
 
 #include "log/logging.h"
@@ -19,14 +20,20 @@ namespace {
 constexpr const char* kUsage =
     "usage: suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]\n"
     "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep] [--rt-priority N]\n"
-    "         [--set path=value]...\n";
+    "         [--fault-memory FILE] [--set path=value]...\n"
+    "  --fault-memory FILE  where the supervisor's fault memory persists (default: only while running)\n";
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace suspension;
+  std::string fault_memory_path;
   const auto common = node::parse_common(argc, argv, "suspension-supervisor", kUsage,
-                                         [](const std::string&, const std::string&) { return false; });
+                                         [&](const std::string& flag, const std::string& value) {
+                                           if (flag != "--fault-memory") return false;
+                                           fault_memory_path = value;
+                                           return true;
+                                         });
   log::init("supervisor", "", *log::parse_level(common.log_level));
   const auto vehicle = node::load_config(common);
   if (!vehicle) return 2;
@@ -35,6 +42,7 @@ int main(int argc, char** argv) {
   try {
     supervisor::SupervisorNodeOptions options;
     options.clock = common.clock;
+    options.fault_memory_path = fault_memory_path;
     // The node exists after the participant; discovery events before it
     // are of no interest (nothing was known to be alive yet).
     // The participant outlives the node: the lock keeps a discovery event

@@ -40,7 +40,8 @@ if(NOT SUSPENSION_SANITIZE)
   list(APPEND distributed_cases MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState
                                 KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
                                 KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
-                                BadDamperCommandsAreRefusedCountedByTheVehicle)
+                                BadDamperCommandsAreRefusedCountedByTheVehicle
+                                FaultMemorySurvivesAKillAndIsClearedThroughTheMonitor)
 endif()
 foreach(case IN LISTS distributed_cases)
   suspension_dds_test(Distributed.${case}

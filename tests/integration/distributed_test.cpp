@@ -129,8 +129,9 @@ class Services {
     for (const auto& c : kCorners) start_corner(c);
   }
   void start_supervisor() {
-    supervisor_ = std::make_unique<ChildProcess>(
-        with_sets({supervisor_bin(), "--config", config_path(), "--clock", clock_}), dir_ + "/supervisor.log");
+    std::vector<std::string> argv{supervisor_bin(), "--config", config_path(), "--clock", clock_};
+    if (!snapshot_dir_.empty()) argv.insert(argv.end(), {"--fault-memory", snapshot_dir_ + "/supervisor.faults"});
+    supervisor_ = std::make_unique<ChildProcess>(with_sets(argv), dir_ + "/supervisor.log");
   }
   void start_corner(const std::string& id) {
     std::vector<std::string> argv{corner_bin(), "--corner", id, "--config", config_path(), "--clock", clock_};
@@ -647,6 +648,26 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   ChildProcess late_text({monitor_bin, "--config", config_path(), "--once"}, dir + "/late.txt");
   EXPECT_EQ(late_text.wait(), 0);
   EXPECT_EQ(sim.wait(), 0);
+  // The vehicle stopped, its services still run (issue 27): the supervisor
+  // says every corner LOST without a sample to tick on, the follower says
+  // the vehicle is STALE, and a --once now exits 3 saying why.
+  auto follower_says = [&](const std::string& what) { return read_file(dir + "/follow.json").find(what); };
+  EXPECT_TRUE(
+      wait_until([&] { return follower_says("\"event\":\"vehicle\",\"level\":\"STALE\"") != std::string::npos; }, 5s))
+      << read_file(dir + "/follow.json").substr(0, 2000);
+  EXPECT_NE(follower_says("{\"id\":\"RR\",\"health\":\"LOST\",\"alive\":false"), std::string::npos);
+  ChildProcess stopped({monitor_bin, "--config", config_path(), "--once"}, dir + "/stopped.txt");
+  EXPECT_EQ(stopped.wait(), 3);
+  const std::string stopped_text = read_file(dir + "/stopped.txt");
+  EXPECT_NE(stopped_text.find("vehicle STALE      no CornerState"), std::string::npos) << stopped_text;
+  EXPECT_NE(stopped_text.find("the vehicle is stale"), std::string::npos) << stopped_text;
+  for (const auto& c : kCorners) {
+    EXPECT_NE(stopped_text.find(c + std::string(8 - c.size(), ' ') + "LOST        STALE"), std::string::npos)
+        << c << " not LOST and STALE in\n"
+        << stopped_text;
+  }
+  EXPECT_NE(services.log("supervisor").find("error [supervisor] supervisor: vehicle FAIL_SAFE"), std::string::npos)
+      << services.log("supervisor");
   follower.kill(SIGTERM);
   EXPECT_EQ(follower.wait(), 0);
   EXPECT_TRUE(services.stop());
@@ -970,6 +991,136 @@ TEST(Distributed, BadDamperCommandsAreRefusedCountedByTheVehicle) {
       static_cast<unsigned long long>(r.loop().rejected_commands()),
       static_cast<unsigned long long>(r.loop().foreign_commands()),
       static_cast<unsigned long long>(r.loop().commands()), static_cast<unsigned long long>(r.loop().samples()));
+}
+
+// The fault memory over DDS (issue 21): a sensor fault confirmed in a
+// real-time run is stored with its ISO 14229-1 status, survives a SIGKILL
+// of its corner (the next start closes the cycle the kill left open), is
+// shown by the monitor, and is cleared through the monitor; a clear of an
+// unknown code is answered by every service; a corrupt file is reported
+// and the corner starts an empty memory.
+std::optional<StoredFault> stored_fault(Monitor& monitor, const std::string& corner, std::uint32_t code,
+                                        std::uint32_t* cycle = nullptr) {
+  std::lock_guard lock(monitor.mutex);
+  const auto it = monitor.faults.find(corner);
+  if (it == monitor.faults.end()) return std::nullopt;
+  if (cycle != nullptr) *cycle = it->second.operation_cycle();
+  for (const auto& m : it->second.memory()) {
+    if (m.code() == code) return m;
+  }
+  return std::nullopt;
+}
+
+TEST(Distributed, FaultMemorySurvivesAKillAndIsClearedThroughTheMonitor) {
+  const std::string dir = out_dir("fault_memory");
+  const std::string monitor_bin = g_bin + "/tools/monitor/suspension-monitor";
+  constexpr std::uint32_t kRlStuck = 3 * 100 + config::SENSOR_STUCK;  // distributed_check: RL stuck at 11 s
+  Monitor monitor;
+  Services services(dir, "realtime", dir);
+  services.start_all();
+  ChildProcess sim(
+      {sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/distributed_check.pb.txt",
+       "--duration", "13", "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--quiet"},
+      dir + "/sim.log");
+  ASSERT_TRUE(wait_until([&] { return stored_fault(monitor, "RL", kRlStuck).has_value(); }, 60s))
+      << "RL's stuck sensor never reached its fault memory: " << read_file(dir + "/sim.log");
+  EXPECT_EQ(sim.wait(), 0);
+  std::this_thread::sleep_for(300ms);
+  std::uint32_t cycle = 0;
+  const auto first = stored_fault(monitor, "RL", kRlStuck, &cycle);
+  ASSERT_TRUE(first.has_value());
+  EXPECT_EQ(cycle, 1u);
+  // testFailed, ..ThisOperationCycle, pending, confirmed, ..SinceLastClear,
+  // warning indicator (a stuck sensor is critical).
+  EXPECT_EQ(first->status(), 0xAF) << "status 0x" << std::hex << int{first->status()};
+  EXPECT_EQ(first->occurrences(), 1u);
+  EXPECT_EQ(first->first_cycle(), 1u);
+  const double first_s = static_cast<double>(first->first_ns()) * 1e-9;
+  EXPECT_GE(first_s, 11.0);
+  EXPECT_LE(first_s, 11.6);
+  EXPECT_TRUE(std::isfinite(first->freeze_frame().deflection_m()));
+  EXPECT_NEAR(first->freeze_frame().time_s(), first_s, 1e-6);
+  EXPECT_GT(first->freeze_frame().vehicle_speed_mps(), 1.0);
+  for (const std::string c : {"FL", "FR", "RR"}) {
+    std::lock_guard lock(monitor.mutex);
+    EXPECT_TRUE(monitor.faults[c].memory().empty()) << c << " stored something";
+  }
+  // One log line names it, at error (it requests the warning indicator).
+  EXPECT_NE(services.log("corner_RL").find("error [corner/RL] corner-RL: fault 307 SENSOR_STUCK confirmed at 11."),
+            std::string::npos)
+      << services.log("corner_RL");
+
+  // SIGKILL: no stop, no end of the cycle. The next start closes it (it
+  // failed: no aging) and opens cycle 2 with the record as it was.
+  services.corner("RL").kill(SIGKILL);
+  services.corner("RL").wait();
+  services.start_corner("RL");
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::uint32_t c = 0;
+        return stored_fault(monitor, "RL", kRlStuck, &c).has_value() && c == 2;
+      },
+      10s))
+      << services.log("corner_RL");
+  const auto restored = stored_fault(monitor, "RL", kRlStuck);
+  ASSERT_TRUE(restored.has_value());
+  EXPECT_EQ(restored->status(), 0xED) << "this cycle not yet tested, the rest held; status 0x" << std::hex
+                                      << int{restored->status()};
+  EXPECT_EQ(restored->occurrences(), 1u);
+  EXPECT_EQ(restored->first_cycle(), 1u);
+  EXPECT_EQ(restored->first_ns(), first->first_ns());
+  EXPECT_EQ(restored->freeze_frame().deflection_m(), first->freeze_frame().deflection_m());
+  EXPECT_NE(services.log("corner_RL").find("fault memory restored from"), std::string::npos)
+      << services.log("corner_RL");
+
+  // The monitor shows it, with its status; the vehicle itself has stopped
+  // (stale: exit 3), its memories are still there to read.
+  ChildProcess view({monitor_bin, "--config", config_path(), "--once"}, dir + "/view.txt");
+  EXPECT_EQ(view.wait(), 3);
+  const std::string text = read_file(dir + "/view.txt");
+  EXPECT_NE(text.find("vehicle STALE"), std::string::npos) << text;
+  EXPECT_NE(text.find("307 SENSOR_STUCK"), std::string::npos) << text;
+  EXPECT_NE(text.find("0xED"), std::string::npos) << text;
+
+  // An unknown code: every service answers, nothing is cleared, exit 4.
+  ChildProcess unknown({monitor_bin, "--config", config_path(), "--clear", "999"}, dir + "/clear_999.txt");
+  EXPECT_EQ(unknown.wait(), 4);
+  const std::string answers = read_file(dir + "/clear_999.txt");
+  for (const std::string s : {"FL", "FR", "RL", "RR", "supervisor"}) {
+    EXPECT_NE(answers.find(s + std::string(10 - s.size(), ' ') + " nothing cleared: code 999 is not one of"),
+              std::string::npos)
+        << s << " did not answer:\n"
+        << answers;
+  }
+  ASSERT_TRUE(stored_fault(monitor, "RL", kRlStuck).has_value());
+
+  // The code itself, at RL: cleared, and the memory published without it.
+  ChildProcess clear({monitor_bin, "--config", config_path(), "--clear", std::to_string(kRlStuck), "--target", "RL"},
+                     dir + "/clear.txt");
+  EXPECT_EQ(clear.wait(), 0);
+  EXPECT_NE(read_file(dir + "/clear.txt").find("RL         cleared 307"), std::string::npos)
+      << read_file(dir + "/clear.txt");
+  EXPECT_TRUE(wait_until([&] { return !stored_fault(monitor, "RL", kRlStuck).has_value(); }, 3s));
+  EXPECT_NE(services.log("corner_RL").find("fault memory cleared at the request of 'suspension-monitor@"),
+            std::string::npos);
+
+  // A corrupt file: reported, and the corner starts an empty memory.
+  services.corner("RL").kill(SIGTERM);
+  EXPECT_EQ(services.corner("RL").wait(), 0);
+  std::ofstream(dir + "/RL.snapshot.faults", std::ios::trunc) << "not a fault memory";
+  std::filesystem::remove(dir + "/corner_RL.log");
+  services.start_corner("RL");
+  ASSERT_TRUE(wait_until([&] { return services.log("corner_RL").find("running") != std::string::npos; }, 10s));
+  EXPECT_NE(services.log("corner_RL").find("is not a fault memory; starting an empty one"), std::string::npos)
+      << services.log("corner_RL");
+  EXPECT_TRUE(wait_until(
+      [&] {
+        std::uint32_t c = 0;
+        stored_fault(monitor, "RL", 0, &c);
+        return c == 1;
+      },
+      5s));
+  EXPECT_TRUE(services.stop());
 }
 
 // A corner's snapshot that is not one, or is another corner's: reported,

@@ -38,7 +38,9 @@ void hold(FaultMemory& m, std::uint32_t code, TestResult result, double from_s, 
   for (double t = from_s; t < to_s - 1e-9; t += 0.01) m.report(code, result, t, frame(deflection));
 }
 
-std::uint8_t status(const FaultMemory& m, std::uint32_t code) { return m.find(code)->status; }
+std::uint8_t status(const FaultMemory& m, std::uint32_t code) {
+  return m.find(code)->status;
+}
 
 TEST(FaultMemory, StartsUntestedAfterClearState) {
   FaultMemory m = make_memory();

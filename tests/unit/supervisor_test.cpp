@@ -303,6 +303,35 @@ TEST(SupervisorCore, ALostCornerLeavesTheAllocationItsPartnerHoldsTheFailSafeFlo
   for (const auto& x : d) EXPECT_FALSE(x.fail_safe);
 }
 
+// A vehicle that stops sends no sample to tick on (issue 27): the node's
+// marks are applied at once, as the next tick would apply them.
+TEST(SupervisorCore, CornersMarkedLostAreLostWithoutATickAndTheNextTickAgrees) {
+  Harness h(sedan());
+  h.run(0.501);  // the last reports (at 0.5 s) applied by the tick after them
+  ASSERT_EQ(h.core.health().health, diagnosis::Health::kOk);
+  EXPECT_FALSE(h.core.apply_losses()) << "nothing marked: nothing changes";
+  h.core.mark_corner_lost(1);
+  ASSERT_TRUE(h.core.apply_losses());
+  EXPECT_TRUE(h.core.health_changed());
+  EXPECT_FALSE(h.core.health().corners[1].alive);
+  EXPECT_EQ(h.core.health().corners[1].health, diagnosis::Health::kLost);
+  EXPECT_EQ(h.core.health().health, diagnosis::Health::kDegraded);
+  EXPECT_FALSE(h.core.apply_losses()) << "applied once";
+  for (int i : {0, 2, 3}) h.core.mark_corner_lost(i);
+  ASSERT_TRUE(h.core.apply_losses());
+  for (const auto& c : h.core.health().corners) EXPECT_EQ(c.health, diagnosis::Health::kLost);
+  EXPECT_EQ(h.core.health().health, diagnosis::Health::kFailSafe);
+  // Ticks again without reports: the same. Reports again: alive.
+  h.reporting.assign(4, false);
+  h.run(0.05);
+  EXPECT_EQ(h.core.health().health, diagnosis::Health::kFailSafe);
+  for (const auto& c : h.core.health().corners) EXPECT_FALSE(c.alive);
+  h.reporting.assign(4, true);
+  h.run(0.1);
+  EXPECT_EQ(h.core.health().health, diagnosis::Health::kOk);
+  for (const auto& c : h.core.health().corners) EXPECT_TRUE(c.alive);
+}
+
 TEST(SupervisorCore, AnInconsistentAccelerometerIsAVehicleFaultIsolatedWithTheCornersResidual) {
   Harness h(sedan());
   h.run(1.0);

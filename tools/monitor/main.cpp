@@ -1,15 +1,26 @@
 // suspension-monitor: joins a running vehicle and shows its suspension's
 // health: vehicle health, per-corner status, active faults (code, state,
-// age), key estimates.
+// age), the fault memories (ISO 14229-1 status bits, freeze frames), key
+// estimates; and clears fault memories.
 //   suspension-monitor --config FILE [--dds-profile FILE] [--domain N]
 //       [--once] [--json] [--timeout S] [--log-level L]
+//       [--clear [CODE]] [--target ID]
 // Live, refreshing view by default; --json writes one JSON object per
 // event (a VehicleFaultState, CornerFault or, at 1 Hz, the corners' states);
 // --once prints the current state (transient-local topics give it to a late
-// joiner at once) and exits. Exit 3 when nothing is found within --timeout.
+// joiner at once) and exits: 0 when the vehicle is there, 3 when nothing is
+// found or the vehicle is stale (no corner heard within its deadline).
+// Levels as ROS diagnostic_msgs: OK, WARN (degraded), ERROR (fail-safe,
+// lost), STALE (nothing heard for the deadline: a CornerState's 10
+// periods, 3 s of the supervisor's 1 Hz VehicleFaultState). --clear asks every service (or --target's) to
+// clear CODE, or every code, waits for each one's answer and prints it;
+// exit 0 if something was cleared (or, for every code, all answered), 4 if
+// every answer was "not stored" / "not one of mine". Exit 3 when nothing is
+// found (or nobody answers) within --timeout.
 
 #include "dds/participant.h"
 #include "dds/topics.h"
+#include "diagnosis/fault_memory.h"
 #include "log/logging.h"
 #include "node_support/node_options.h"
 
@@ -18,14 +29,20 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace {
 
@@ -36,7 +53,12 @@ using Json = nlohmann::ordered_json;
 
 constexpr const char* kUsage =
     "usage: suspension-monitor --config FILE [--dds-profile FILE] [--domain N] [--once] [--json]\n"
-    "         [--timeout S] [--log-level L]\n";
+    "         [--timeout S] [--log-level L] [--clear [CODE]] [--target ID]\n"
+    "  --once          print the current state and exit\n"
+    "  --clear [CODE]  clear CODE (or every code) in the fault memories and print each service's answer\n"
+    "  --target ID     only this service: a corner id or 'supervisor' (default: every service)\n"
+    "exit: 0 ok; 1 DDS error; 2 usage or configuration; 3 no vehicle, a stale vehicle (--once) or no answer\n"
+    "      (--clear); 4 every service answered and nothing was cleared\n";
 
 const char* health_name(Health h) {
   switch (h) {
@@ -50,6 +72,20 @@ const char* health_name(Health h) {
       return "LOST";
   }
   return "?";
+}
+
+// The level of a health as ROS diagnostic_msgs/DiagnosticStatus has it.
+const char* level_name(Health h) {
+  switch (h) {
+    case HEALTH_OK:
+      return "OK";
+    case HEALTH_DEGRADED:
+      return "WARN";
+    case HEALTH_FAIL_SAFE:
+    case HEALTH_LOST:
+      return "ERROR";
+  }
+  return "ERROR";
 }
 
 const char* status_name(FaultStatus s) {
@@ -101,6 +137,67 @@ Json json_number(double v) {
   return v;
 }
 
+std::string fault_name(const StoredFault& f) {
+  if (config::FaultType_IsValid(f.fault_type())) {
+    return config::FaultType_Name(static_cast<config::FaultType>(f.fault_type()));
+  }
+  return "UNKNOWN_TYPE_" + std::to_string(f.fault_type());
+}
+
+Json freeze_frame_json(const FreezeFrame& f) {
+  return {{"time_s", json_number(f.time_s())},
+          {"deflection_m", json_number(f.deflection_m())},
+          {"deflection_velocity_mps", json_number(f.deflection_velocity_mps())},
+          {"body_accel_mps2", json_number(f.body_accel_mps2())},
+          {"damping_command_nspm", json_number(f.damping_command_nspm())},
+          {"vehicle_speed_mps", json_number(f.vehicle_speed_mps())},
+          {"parity_residual_mps2", json_number(f.parity_residual_mps2())},
+          {"body_mass_estimate_kg", json_number(f.body_mass_estimate_kg())},
+          {"damping_estimate_nspm", json_number(f.damping_estimate_nspm())},
+          {"spring_estimate_npm", json_number(f.spring_estimate_npm())}};
+}
+
+Json stored_json(const StoredFault& f) {
+  char status[8];
+  std::snprintf(status, sizeof status, "0x%02X", f.status());
+  Json bits = Json::array();
+  const std::string names = diagnosis::dtc_status_names(f.status());
+  for (std::size_t from = 0; from < names.size();) {
+    const std::size_t bar = names.find('|', from);
+    bits.push_back(names.substr(from, bar == std::string::npos ? std::string::npos : bar - from));
+    if (bar == std::string::npos) break;
+    from = bar + 1;
+  }
+  return {{"code", f.code()},
+          {"type", fault_name(f)},
+          {"status", status},
+          {"status_bits", bits},
+          {"occurrences", f.occurrences()},
+          {"first", {{"cycle", f.first_cycle()}, {"t_s", static_cast<double>(f.first_ns()) * 1e-9}}},
+          {"last", {{"cycle", f.last_cycle()}, {"t_s", static_cast<double>(f.last_ns()) * 1e-9}}},
+          {"passed_cycles", f.passed_cycles()},
+          {"freeze_frame", freeze_frame_json(f.freeze_frame())}};
+}
+
+template <typename Memory>
+Json memory_json(const Memory& memory) {
+  Json out = Json::array();
+  for (const auto& m : memory) out.push_back(stored_json(m));
+  return out;
+}
+
+// The status byte as the eight bits' initials, set ones upper case:
+// "TF TFC PD CD TNC TFS TNCC WIR" reads e.g. "F-FPC--S-W".
+std::string status_letters(std::uint8_t status) {
+  static constexpr const char* kLetters[8] = {"TF", "TC", "PD", "CD", "NC", "FS", "NT", "WI"};
+  std::string out;
+  for (int bit = 0; bit < 8; ++bit) {
+    if (!out.empty()) out += ' ';
+    out += (status & (1u << bit)) != 0 ? kLetters[bit] : "--";
+  }
+  return out;
+}
+
 Json fault_json(const ActiveFault& f) {
   return {{"corner", f.corner_id().to_string()},
           {"code", f.code()},
@@ -123,6 +220,45 @@ struct View {
   std::map<std::string, CornerState> states;
   std::map<std::string, CornerFault> faults;
   bool json = false;
+  // When each was last heard (this host's clock), and how long is stale.
+  std::optional<Clock::time_point> health_heard;
+  std::map<std::string, Clock::time_point> state_heard;
+  Clock::duration corner_deadline = std::chrono::milliseconds(200);
+  Clock::duration health_deadline = std::chrono::seconds(3);
+
+  bool corner_stale(const std::string& id, Clock::time_point now) const {
+    const auto it = state_heard.find(id);
+    return it == state_heard.end() || now - it->second > corner_deadline;
+  }
+  bool health_stale(Clock::time_point now) const { return !health_heard || now - *health_heard > health_deadline; }
+  // Every corner the supervisor lists and every one heard from.
+  std::vector<std::string> corner_ids() const {
+    std::vector<std::string> ids;
+    if (health) {
+      for (const auto& c : health->corners()) ids.push_back(c.corner_id().to_string());
+    }
+    for (const auto& [id, s] : states) {
+      if (std::find(ids.begin(), ids.end(), id) == ids.end()) ids.push_back(id);
+    }
+    return ids;
+  }
+  // The vehicle is there while its supervisor and one corner are heard.
+  bool vehicle_stale(Clock::time_point now) const {
+    if (health_stale(now)) return true;
+    for (const auto& id : corner_ids()) {
+      if (!corner_stale(id, now)) return false;
+    }
+    return true;
+  }
+  std::string why_stale(Clock::time_point now) const {
+    auto ago = [&](Clock::time_point t) { return std::chrono::duration<double>(now - t).count(); };
+    if (!health_heard) return "no VehicleFaultState";
+    if (health_stale(now)) return fmt::format("no VehicleFaultState for {:.1f} s", ago(*health_heard));
+    if (state_heard.empty()) return "no CornerState from any corner";
+    Clock::time_point last = state_heard.begin()->second;
+    for (const auto& [id, t] : state_heard) last = std::max(last, t);
+    return fmt::format("no CornerState for {:.1f} s", ago(last));
+  }
 
   void print_json_health(const VehicleFaultState& s) {
     Json corners = Json::array();
@@ -137,6 +273,7 @@ struct View {
     print_json({{"event", "vehicle_fault_state"},
                 {"t_s", json_number(static_cast<double>(s.sample_time_ns()) * 1e-9)},
                 {"health", health_name(s.health())},
+                {"level", level_name(s.health())},
                 {"corners", corners},
                 {"faults", faults_out}});
   }
@@ -147,13 +284,17 @@ struct View {
                 {"corner", f.corner_id().to_string()},
                 {"t_s", json_number(static_cast<double>(f.sample_time_ns()) * 1e-9)},
                 {"health", health_name(f.health())},
-                {"faults", faults_out}});
+                {"faults", faults_out},
+                {"operation_cycle", f.operation_cycle()},
+                {"memory", memory_json(f.memory())}});
   }
   void print_json_states() {
+    const auto now = Clock::now();
     for (const auto& [id, s] : states) {
       print_json({{"event", "corner_state"},
                   {"corner", id},
                   {"t_s", json_number(static_cast<double>(s.sample_time_ns()) * 1e-9)},
+                  {"stale", corner_stale(id, now)},
                   {"mode", mode_name(s.controller_mode())},
                   {"body_mass_kg", json_number(s.body_mass_kg().value())},
                   {"damping_compression_nspm", json_number(s.damping_compression_nspm().value())},
@@ -166,52 +307,257 @@ struct View {
   // The text view: what the supervisor says, then each corner's state.
   std::string text() {
     std::string out;
-    char line[256];
-    if (health) {
-      std::snprintf(line, sizeof line, "vehicle %-10s at %.2f s\n\n", health_name(health->health()),
-                    static_cast<double>(health->sample_time_ns()) * 1e-9);
+    char line[512];
+    const auto now = Clock::now();
+    if (health && vehicle_stale(now)) {
+      std::snprintf(line, sizeof line, "vehicle STALE      %s (last said %s at %.2f s)\n\n", why_stale(now).c_str(),
+                    health_name(health->health()), static_cast<double>(health->sample_time_ns()) * 1e-9);
+      out += line;
+    } else if (health) {
+      std::snprintf(line, sizeof line, "vehicle %-10s %-5s at %.2f s\n\n", health_name(health->health()),
+                    level_name(health->health()), static_cast<double>(health->sample_time_ns()) * 1e-9);
       out += line;
     } else {
       out += "vehicle: no VehicleFaultState yet (is suspension-supervisor running?)\n\n";
     }
-    out += "corner  health      alive  faults  mode       body mass   damping   command   parity  refused\n";
-    for (const auto& [id, s] : states) {
-      std::string h = "?", alive = "?", count = "?";
+    out += "corner  health      level  alive  faults  mode       body mass   damping   command   parity  refused\n";
+    for (const auto& id : corner_ids()) {
+      std::string h = "?", level = "?", alive = "?", count = "?";
       if (health) {
         for (const auto& c : health->corners()) {
           if (c.corner_id() == id) {
             h = health_name(c.health());
+            level = level_name(c.health());
             alive = c.alive() ? "yes" : "no";
             count = std::to_string(c.active_faults());
           }
         }
       }
+      if (corner_stale(id, now)) level = "STALE";
+      const auto state = states.find(id);
+      if (state == states.end()) {
+        std::snprintf(line, sizeof line, "%-7s %-11s %-6s %-6s %-7s (no CornerState heard)\n", printable(id).c_str(),
+                      h.c_str(), level.c_str(), alive.c_str(), count.c_str());
+        out += line;
+        continue;
+      }
+      const auto& s = state->second;
       const double damping = s.damping_compression_nspm().value();
       char damping_text[24] = "     - Ns/m";  // not estimated (yet)
       if (std::isfinite(damping)) std::snprintf(damping_text, sizeof damping_text, "%6.0f Ns/m", damping);
-      std::snprintf(line, sizeof line, "%-7s %-11s %-6s %-7s %-10s %7.1f kg %s %6.0f Ns/m %6.2f %8u\n",
-                    printable(id).c_str(), h.c_str(), alive.c_str(), count.c_str(), mode_name(s.controller_mode()),
-                    s.body_mass_kg().value(), damping_text, s.damping_command_nspm(), s.parity_residual_normalised(),
-                    s.rejected_samples());
+      std::snprintf(line, sizeof line, "%-7s %-11s %-6s %-6s %-7s %-10s %7.1f kg %s %6.0f Ns/m %6.2f %8u\n",
+                    printable(id).c_str(), h.c_str(), level.c_str(), alive.c_str(), count.c_str(),
+                    mode_name(s.controller_mode()), s.body_mass_kg().value(), damping_text, s.damping_command_nspm(),
+                    s.parity_residual_normalised(), s.rejected_samples());
       out += line;
     }
     out += "\nactive faults\n";
     bool any = false;
     if (health) {
-      const double now = static_cast<double>(health->sample_time_ns()) * 1e-9;
+      const double vehicle_now_s = static_cast<double>(health->sample_time_ns()) * 1e-9;
       for (const auto& f : health->faults()) {
         any = true;
         std::snprintf(line, sizeof line, "  %-5s %5u %-24s %-10s age %6.2f s  severity %.1f\n",
                       f.corner_id().size() == 0 ? "(veh)" : printable(f.corner_id().to_string()).c_str(), f.code(),
                       fault_name(f).c_str(), status_name(f.status()),
-                      now - static_cast<double>(f.first_seen_ns()) * 1e-9, f.severity());
+                      vehicle_now_s - static_cast<double>(f.first_seen_ns()) * 1e-9, f.severity());
         out += line;
       }
     }
     if (!any) out += "  none\n";
+    out +=
+        "\nfault memory (ISO 14229-1 status: TF testFailed, TC ..ThisOperationCycle, PD pending, CD confirmed,\n"
+        "  NC testNotCompletedSinceLastClear, FS testFailedSinceLastClear, NT ..NotCompletedThisCycle, WI warning)\n";
+    bool stored = false;
+    for (const auto& [id, f] : faults) {
+      for (const auto& m : f.memory()) {
+        stored = true;
+        const auto& ff = m.freeze_frame();
+        std::snprintf(line, sizeof line,
+                      "  %-5s %5u %-24s 0x%02X %s  x%-3u first %u:%.2f s last %u:%.2f s aged %u\n"
+                      "        freeze frame: D %.4f m, Ddot %.3f m/s, zB'' %.2f m/s^2, command %.0f Ns/m, %.1f m/s\n",
+                      printable(id).c_str(), m.code(), fault_name(m).c_str(), m.status(),
+                      status_letters(m.status()).c_str(), m.occurrences(), m.first_cycle(),
+                      static_cast<double>(m.first_ns()) * 1e-9, m.last_cycle(), static_cast<double>(m.last_ns()) * 1e-9,
+                      m.passed_cycles(), ff.deflection_m(), ff.deflection_velocity_mps(), ff.body_accel_mps2(),
+                      ff.damping_command_nspm(), ff.vehicle_speed_mps());
+        out += line;
+      }
+    }
+    if (!stored) out += "  empty\n";
     return out;
   }
 };
+
+// --clear [CODE]: CODE is optional, so it is taken out of the arguments
+// before the common parser sees them (which knows only switches and flags
+// with a value). False with a message for a CODE that is not a number.
+bool take_clear(std::vector<char*>& args, std::optional<std::uint32_t>& clear) {
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    const std::string arg = args[i];
+    std::string value;
+    bool has_value = false;
+    if (arg.rfind("--clear=", 0) == 0) {
+      value = arg.substr(8);
+      has_value = true;
+    } else if (arg == "--clear") {
+      if (i + 1 < args.size() && std::strlen(args[i + 1]) > 0 && args[i + 1][0] != '-') {
+        value = args[i + 1];
+        has_value = true;
+        args.erase(args.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      }
+    } else {
+      continue;
+    }
+    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i));
+    clear = 0;
+    if (has_value) {
+      std::size_t used = 0;
+      unsigned long code = 0;
+      try {
+        code = std::stoul(value, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != value.size() || value.empty() || code == 0 || code > 0xFFFFFFFFul) {
+        std::fprintf(stderr, "suspension-monitor: --clear takes a DTC code (a positive number), got '%s'\n%s",
+                     value.c_str(), kUsage);
+        return false;
+      }
+      clear = static_cast<std::uint32_t>(code);
+    }
+    return true;
+  }
+  return true;
+}
+
+// Sends one clear request and prints every answer; the exit code.
+int clear_memories(suspension::dds::Participant& participant, const suspension::dds::TopicTiming& timing,
+                   std::uint32_t code, const std::string& target, double timeout_s, bool json) {
+  namespace sd = suspension::dds;
+  // Who should answer: the corners whose fault topic is there, and the
+  // supervisor if its state is (both transient local, so known at once).
+  std::mutex mutex;
+  std::set<std::string> expected;
+  sd::ReaderEvents<CornerFault> fe;
+  fe.on_data = [&](const CornerFault& f, const sd::SampleMeta&) {
+    std::lock_guard lock(mutex);
+    const std::string id = f.corner_id().to_string();
+    if (target.empty() || target == id) expected.insert(id);
+  };
+  sd::ReaderEvents<VehicleFaultState> he;
+  he.on_data = [&](const VehicleFaultState&, const sd::SampleMeta&) {
+    std::lock_guard lock(mutex);
+    if (target.empty() || target == "supervisor") expected.insert("supervisor");
+  };
+  std::map<std::string, FaultClearReply> replies;
+  std::uint64_t request_id = 0;
+  sd::ReaderEvents<FaultClearReply> re;
+  re.on_data = [&](const FaultClearReply& r, const sd::SampleMeta&) {
+    std::lock_guard lock(mutex);
+    if (r.request_id() == request_id && request_id != 0) replies[r.responder().to_string()] = r;
+  };
+  sd::TopicReader<CornerFault> faults(participant, sd::Topic<CornerFault>::name, sd::Topic<CornerFault>::qos(timing),
+                                      fe);
+  sd::TopicReader<VehicleFaultState> health(participant, sd::Topic<VehicleFaultState>::name,
+                                            sd::Topic<VehicleFaultState>::qos(timing), he);
+  sd::TopicReader<FaultClearReply> reply_reader(participant, sd::Topic<FaultClearReply>::name,
+                                                sd::Topic<FaultClearReply>::qos(timing), re);
+  sd::TopicWriter<FaultClearRequest> requests(participant, sd::Topic<FaultClearRequest>::name,
+                                              sd::Topic<FaultClearRequest>::qos(timing));
+  const auto give_up = Clock::now() + std::chrono::duration<double>(timeout_s);
+  // Discovery: every expected service's request reader and reply writer
+  // matched, and no new service for a while: they are found one by one,
+  // and the test's restarted corner was missed with a 0.2 s wait past the
+  // first match.
+  constexpr auto kQuiet = std::chrono::milliseconds(700);
+  std::size_t known = 0;
+  auto last_new = Clock::now();
+  auto ready = [&] {
+    std::lock_guard lock(mutex);
+    const auto n = static_cast<int>(expected.size());
+    if (expected.size() != known) {
+      known = expected.size();
+      last_new = Clock::now();
+    }
+    return n > 0 && requests.matched_readers() >= n && reply_reader.matched_writers() >= n &&
+           Clock::now() - last_new >= kQuiet;
+  };
+  while (!ready() && Clock::now() < give_up && !node::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::set<std::string> asked;
+  {
+    std::lock_guard lock(mutex);
+    asked = expected;
+    request_id = static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count()) ^
+                 (static_cast<std::uint64_t>(::getpid()) << 48);
+    if (request_id == 0) request_id = 1;
+  }
+  if (asked.empty()) {
+    std::fprintf(stderr, "suspension-monitor: no service%s%s found within %.1f s to clear\n",
+                 target.empty() ? "" : " named ", target.c_str(), timeout_s);
+    return 3;
+  }
+  FaultClearRequest request;
+  request.request_id(request_id);
+  char host[64] = "?";
+  ::gethostname(host, sizeof host - 1);
+  request.requester("suspension-monitor@" + std::string(host).substr(0, 30) + ":" + std::to_string(::getpid()));
+  request.target(target);
+  request.code(code);
+  if (!requests.write(request)) {
+    std::fprintf(stderr, "suspension-monitor: the clear request could not be written\n");
+    return 1;
+  }
+  const auto answers_by = Clock::now() + std::chrono::duration<double>(timeout_s);
+  auto all_answered = [&] {
+    std::lock_guard lock(mutex);
+    for (const auto& id : asked) {
+      if (!replies.count(id)) return false;
+    }
+    return true;
+  };
+  while (!all_answered() && Clock::now() < answers_by && !node::stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::lock_guard lock(mutex);
+  bool cleared = false;
+  for (const auto& id : asked) {
+    const auto it = replies.find(id);
+    if (it == replies.end()) {
+      if (json) {
+        print_json({{"event", "fault_clear_reply"}, {"responder", id}, {"answered", false}});
+      } else {
+        std::printf("%-10s no answer within %.1f s\n", printable(id).c_str(), timeout_s);
+      }
+      continue;
+    }
+    const auto& r = it->second;
+    cleared |= r.cleared();
+    Json codes = Json::array();
+    std::string text;
+    for (const auto c : r.cleared_codes()) {
+      codes.push_back(c);
+      text += (text.empty() ? "" : ", ") + std::to_string(c);
+    }
+    if (json) {
+      print_json({{"event", "fault_clear_reply"},
+                  {"responder", id},
+                  {"answered", true},
+                  {"cleared", r.cleared()},
+                  {"cleared_codes", codes},
+                  {"reason", r.reason().to_string()}});
+    } else if (r.cleared()) {
+      std::printf("%-10s cleared %s\n", printable(id).c_str(), text.c_str());
+    } else {
+      std::printf("%-10s nothing cleared: %s\n", printable(id).c_str(), printable(r.reason().to_string()).c_str());
+    }
+  }
+  if (replies.size() < asked.size()) return replies.empty() ? 3 : (cleared ? 0 : 3);
+  if (cleared || code == 0) return 0;
+  return 4;
+}
 
 }  // namespace
 
@@ -219,11 +565,17 @@ int main(int argc, char** argv) {
   using namespace suspension;
   bool once = false, json = false;
   double timeout_s = 3;
+  std::optional<std::uint32_t> clear;
+  std::string target;
+  std::vector<char*> args(argv, argv + argc);
+  if (!take_clear(args, clear)) return 2;
   const auto common = node::parse_common(
-      argc, argv, "suspension-monitor", kUsage,
+      static_cast<int>(args.size()), args.data(), "suspension-monitor", kUsage,
       [&](const std::string& flag, const std::string& value) {
         if (flag == "--once")
           once = true;
+        else if (flag == "--target")
+          target = value;
         else if (flag == "--json")
           json = true;
         else if (flag == "--timeout") {
@@ -251,8 +603,12 @@ int main(int argc, char** argv) {
     suspension::dds::Participant participant(options);
     // Best-effort readers match lockstep (lossless) and real-time writers alike.
     const auto timing = node::topic_timing(*vehicle, node::Clock::kRealtime);
+    if (clear) return clear_memories(participant, timing, *clear, target, timeout_s, json);
     View view;
     view.json = json && !once;
+    view.corner_deadline = std::chrono::duration_cast<Clock::duration>(
+        suspension::dds::Topic<CornerState>::qos(node::topic_timing(*vehicle, node::Clock::kRealtime))
+            .deadline.value());
     // Whose word the view takes (common/bus): the first supervisor heard,
     // until quiet for three of its 1 s publications; per corner the
     // CornerState writer followed, and CornerFault only from that writer's
@@ -275,6 +631,7 @@ int main(int argc, char** argv) {
         return;
       }
       view.health = s;
+      view.health_heard = Clock::now();
       if (view.json) view.print_json_health(s);
     };
     suspension::dds::ReaderEvents<CornerFault> fe;
@@ -301,6 +658,7 @@ int main(int argc, char** argv) {
         return;
       }
       view.states[id] = s;
+      view.state_heard[id] = Clock::now();
     };
     suspension::dds::TopicReader<VehicleFaultState> health(participant, suspension::dds::Topic<VehicleFaultState>::name,
                                                            suspension::dds::Topic<VehicleFaultState>::qos(timing), he);
@@ -326,13 +684,14 @@ int main(int argc, char** argv) {
       return 3;
     }
     if (once) {
-      // A state of every corner the supervisor lists (they are discovered
-      // one by one), within the timeout.
+      // A state of every corner the supervisor lists as alive (they are
+      // discovered one by one), within the timeout; a lost one is not
+      // waited for.
       auto every_state = [&] {
         std::lock_guard lock(view.mutex);
         if (!view.health) return false;
         for (const auto& c : view.health->corners()) {
-          if (!view.states.count(c.corner_id().to_string())) return false;
+          if (c.alive() && !view.states.count(c.corner_id().to_string())) return false;
         }
         return true;
       };
@@ -341,13 +700,29 @@ int main(int argc, char** argv) {
       std::lock_guard lock(view.mutex);
       if (json) {
         if (view.health) view.print_json_health(*view.health);
+        for (const auto& [id, f] : view.faults) view.print_json_fault(f);
         view.print_json_states();
+        const bool stale = view.vehicle_stale(Clock::now());
+        print_json({{"event", "vehicle"},
+                    {"level", stale ? "STALE" : level_name(view.health->health())},
+                    {"stale", stale},
+                    {"why", stale ? view.why_stale(Clock::now()) : ""}});
       } else {
         std::printf("%s", view.text().c_str());
+      }
+      std::fflush(stdout);
+      // Stale: the supervisor not heard, or no corner within its deadline
+      // (a vehicle that stopped; its supervisor says its corners LOST).
+      if (view.vehicle_stale(Clock::now())) {
+        std::fprintf(stderr, "suspension-monitor: the vehicle is stale: %s\n", view.why_stale(Clock::now()).c_str());
+        return 3;
       }
       return 0;
     }
     auto last_states = Clock::now();
+    // Found is not yet heard from every side: the first word is when the
+    // vehicle is there (then each change).
+    bool was_stale = true;
     while (!node::stop_requested()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
       std::lock_guard lock(view.mutex);
@@ -355,6 +730,18 @@ int main(int argc, char** argv) {
         if (Clock::now() - last_states > std::chrono::seconds(1)) {
           view.print_json_states();
           last_states = Clock::now();
+        }
+        // A vehicle going stale sends nothing: say so when it does, and
+        // when it is back.
+        const bool stale = view.vehicle_stale(Clock::now());
+        if (stale != was_stale) {
+          print_json({{"event", "vehicle"},
+                      {"level", stale         ? "STALE"
+                                : view.health ? level_name(view.health->health())
+                                              : "OK"},
+                      {"stale", stale},
+                      {"why", stale ? view.why_stale(Clock::now()) : ""}});
+          was_stale = stale;
         }
       } else {
         std::printf("\033[H\033[2J%s", view.text().c_str());

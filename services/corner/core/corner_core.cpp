@@ -62,14 +62,6 @@ std::vector<diagnosis::FaultMemory::Supported> memory_codes(const config::Vehicl
   return codes;
 }
 
-diagnosis::FaultMemoryParams memory_params(const config::DiagnosisConfig& config) {
-  diagnosis::FaultMemoryParams p;
-  p.pass_delay_s = config.heal_time_s();
-  p.aging_cycles = config.fault_memory_aging_cycles();
-  p.warning_off_cycles = config.warning_off_cycles();
-  return p;
-}
-
 }  // namespace
 
 CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
@@ -82,7 +74,7 @@ CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
           vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])),
       diagnosis_(diagnosis::corner_diagnosis_params(
           vehicle, corner_index, dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)])),
-      memory_(memory_params(vehicle.diagnosis()), memory_codes(vehicle, corner_index)),
+      memory_(diagnosis::fault_memory_params(vehicle.diagnosis()), memory_codes(vehicle, corner_index)),
       diagnosis_enabled_(vehicle.diagnosis().enabled()) {}
 
 bool CornerCore::record_faults(const SensorReading& reading, double vehicle_speed_mps, double t_s) {

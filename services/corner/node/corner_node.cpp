@@ -3,9 +3,7 @@
 #include "node_support/lockstep_start.h"
 
 #include "config/vehicle_config.h"
-#include "diagnosis/fault_memory_file.h"
 #include "estimation/snapshot_file.h"
-#include "files/atomic_file.h"
 #include "messages/messages.h"
 
 #include <spdlog/spdlog.h>
@@ -23,6 +21,7 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
       corner_id_(vehicle.corner(corner_index).id()),
       options_(std::move(options)),
       core_(vehicle, corner_index),
+      memory_store_(options_.fault_memory_path, "corner-" + corner_id_),
       period_ns_(std::llround(1e9 / vehicle.sample_rate_hz())),
       supervisor_period_ns_(std::llround(1e9 / vehicle.dds().supervisor_rate_hz())),
       supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
@@ -57,7 +56,7 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
       sample_stream_(node::followed_stream(vehicle, period_ns_)),
       supervisor_stream_(node::followed_stream(vehicle, supervisor_period_ns_)) {
   restore_snapshot();
-  restore_fault_memory();
+  memory_store_.restore(core_.fault_memory_to_restore());
   last_snapshot_ = std::chrono::steady_clock::now();
   std::lock_guard lock(mutex_);
   // The state a late subscriber finds before the first sample: the fault
@@ -97,87 +96,21 @@ void CornerNode::save_snapshot(double t_s) {
   }
 }
 
-void CornerNode::restore_fault_memory() {
-  auto& memory = core_.fault_memory_to_restore();
-  if (options_.fault_memory_path.empty()) {
-    memory.begin_cycle();
-    return;
-  }
-  std::string why;
-  bool missing = false;
-  std::size_t dropped = 0;
-  if (!diagnosis::load_fault_memory(memory, "corner-" + corner_id_, options_.fault_memory_path, why, missing,
-                                    dropped)) {
-    if (missing) {
-      spdlog::info("corner {}: no fault memory at '{}' yet: starting an empty one", corner_id_,
-                   options_.fault_memory_path);
-    } else {
-      spdlog::error("corner {}: fault memory '{}' ignored: {}; starting an empty one", corner_id_,
-                    options_.fault_memory_path, why);
-    }
-  } else {
-    spdlog::info("corner {}: fault memory restored from '{}': operation cycle {}, {} stored codes{}", corner_id_,
-                 options_.fault_memory_path, memory.cycle(), memory.stored_count(),
-                 dropped > 0 ? fmt::format(" ({} records of an older build dropped)", dropped) : std::string());
-    for (const auto& r : memory.records()) {
-      if (r.stored()) {
-        spdlog::warn("corner {}: stored fault {} {} status 0x{:02X} ({}), {} occurrences, last in cycle {}", corner_id_,
-                     r.code, config::FaultType_Name(r.type), r.status, diagnosis::dtc_status_names(r.status),
-                     r.occurrences, r.last.cycle);
-      }
-    }
-  }
-  memory_dirty_ = true;  // the new cycle's bits
-}
-
-void CornerNode::save_fault_memory_if_changed() {
-  if (options_.fault_memory_path.empty()) return;
-  std::string bytes;
-  {
-    std::lock_guard lock(mutex_);
-    if (!memory_dirty_) return;
-    memory_dirty_ = false;
-    bytes = diagnosis::fault_memory_bytes(core_.fault_memory(), "corner-" + corner_id_);
-  }
-  std::string why;
-  if (!files::replace_file(options_.fault_memory_path, bytes, why)) {
-    spdlog::error("corner {}: fault memory not saved: {}", corner_id_, why);
-  }
-}
-
 void CornerNode::publish_faults(std::int64_t time_ns) {
   faults_.write(messages::to_wire(corner_id_, core_.fault_counter(), time_ns, core_.fault_report()));
   ++counters_.fault_reports;
-  memory_dirty_ = true;
+  memory_store_.changed(core_.fault_memory());
 }
 
 void CornerNode::on_clear_request(const FaultClearRequest& wire, const dds::SampleMeta& meta) {
   std::lock_guard lock(mutex_);
   if (closing_ || !started_) return;
-  diagnosis::ClearRequest request;
-  std::string why;
-  if (!messages::from_wire(wire, request, why)) {
-    if (node::worth_logging(++counters_.rejected_clear_requests)) {
-      spdlog::warn("corner {}: FaultClearRequest refused: {} (writer {})", corner_id_, why,
-                   dds::writer_name(dds::writer_id(meta.writer)));
-    }
-    return;
-  }
-  if (!diagnosis::addressed_to(request, corner_id_)) return;
+  const auto reply = node::answer_clear_request(
+      wire, meta, corner_id_, [this](std::uint32_t code) { return core_.clear_fault_memory(code); },
+      counters_.rejected_clear_requests);
+  if (!reply) return;
   ++counters_.clear_requests;
-  const diagnosis::ClearResult result = core_.clear_fault_memory(request.code);
-  if (result.cleared) {
-    std::string codes;
-    for (const auto c : result.codes) codes += (codes.empty() ? "" : ", ") + std::to_string(c);
-    spdlog::warn("corner {}: fault memory cleared at the request of '{}' (request {}): codes {}", corner_id_,
-                 request.requester, request.request_id, codes);
-  } else {
-    spdlog::info("corner {}: clear request {} of '{}' for code {}: nothing cleared: {}", corner_id_, request.request_id,
-                 request.requester, request.code, result.reason);
-  }
-  if (!clear_replies_.write(messages::to_wire(diagnosis::answer(request, corner_id_, result)))) {
-    ++counters_.write_failures;
-  }
+  if (!clear_replies_.write(messages::to_wire(*reply))) ++counters_.write_failures;
   publish_faults(last_sample_time_ns_ == std::numeric_limits<std::int64_t>::min() ? 0 : last_sample_time_ns_);
 }
 
@@ -435,15 +368,15 @@ void CornerNode::run(const std::atomic<bool>& stop) {
       save_snapshot(last_t_s_);
       last_snapshot_ = clock::now();
     }
-    save_fault_memory_if_changed();
+    memory_store_.flush();
   }
   {
     // The end of the operation cycle (a kill leaves it to the next start).
     std::lock_guard lock(mutex_);
     core_.end_operation_cycle();
-    memory_dirty_ = true;
+    memory_store_.changed(core_.fault_memory());
   }
-  save_fault_memory_if_changed();
+  memory_store_.flush();
   std::lock_guard lock(mutex_);
   save_snapshot(last_t_s_);
   spdlog::info(

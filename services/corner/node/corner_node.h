@@ -16,6 +16,7 @@
 #include "corner/core/corner_core.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
+#include "node_support/fault_memory_store.h"
 #include "node_support/node_options.h"
 
 #include "suspension/vehicle_config.pb.h"
@@ -87,9 +88,6 @@ class CornerNode {
   VehicleContext context_for(std::int64_t time_ns) const;
   void restore_snapshot();
   void save_snapshot(double t_s);
-  void restore_fault_memory();
-  // Writes the fault memory if it changed; takes the lock only to copy it.
-  void save_fault_memory_if_changed();
   void publish_faults(std::int64_t time_ns);
   void on_clear_request(const FaultClearRequest& request, const dds::SampleMeta& meta);
 
@@ -97,6 +95,7 @@ class CornerNode {
   std::string corner_id_;
   CornerNodeOptions options_;
   CornerCore core_;
+  node::FaultMemoryStore memory_store_;
   std::int64_t period_ns_;
   std::int64_t supervisor_period_ns_;
   std::uint64_t supervisor_every_, motion_every_;
@@ -118,7 +117,6 @@ class CornerNode {
   dds::TopicWriter<FaultClearReply> clear_replies_;
   // Answered on its own thread; after the writer it answers with.
   dds::TopicReader<FaultClearRequest> clear_requests_;
-  bool memory_dirty_ = false;  // a record changed since the file was written
 
   // Inputs held by vehicle time (the newest few).
   std::array<HeldDemand, 4> demands_{};

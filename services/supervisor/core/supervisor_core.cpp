@@ -73,6 +73,29 @@ AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) 
   return p;
 }
 
+// The codes the supervisor's own checks confirm: per corner, the
+// accelerometer check and what it isolates, the force balance and what it
+// isolates; for the vehicle (no corner), the two checks before isolation
+// and what the force balance could not explain. A corner not heard is not
+// stored: the supervisor cannot tell a lost corner from a vehicle that is
+// being switched off (that needs the vehicle's operation-cycle signal).
+std::vector<diagnosis::FaultMemory::Supported> memory_codes(int corner_count) {
+  std::vector<diagnosis::FaultMemory::Supported> codes;
+  auto add = [&](int corner, config::FaultType type) {
+    codes.push_back(
+        {diagnosis::fault_code(corner, type), type, diagnosis::severity_of(type) == diagnosis::Severity::kCritical});
+  };
+  for (const auto type : {config::ACCEL_CONSISTENCY, config::VEHICLE_PARITY, config::UNKNOWN_FAULT}) add(-1, type);
+  for (int i = 0; i < corner_count; ++i) {
+    for (const auto type : {config::ACCEL_CONSISTENCY, config::BODY_ACCEL_OFFSET, config::BODY_ACCEL_GAIN,
+                            config::VEHICLE_PARITY, config::DEFLECTION_OFFSET, config::DEFLECTION_GAIN,
+                            config::DAMPING_CHANGE, config::FRICTION_INCREASE, config::SPRING_STIFFNESS_CHANGE}) {
+      add(i, type);
+    }
+  }
+  return codes;
+}
+
 }  // namespace
 
 VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle) {
@@ -109,6 +132,9 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
       consistency_(consistency_params(vehicle), vehicle.corner_size()),
       parity_(vehicle_parity_params(vehicle)),
+      memory_(diagnosis::fault_memory_params(vehicle.diagnosis()), memory_codes(vehicle.corner_size())),
+      last_accel_mps2_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
+      last_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       damping_demand_nspm_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       preview_(preview_params(vehicle)),
       demands_(static_cast<std::size_t>(vehicle.corner_size())),
@@ -153,6 +179,8 @@ void SupervisorCore::observe_motion(const VehicleMotionIn& motion) {
 
 void SupervisorCore::observe_samples(const double* body_accel_mps2, const double* deflection_m, double t_s) {
   t_s_ = t_s;
+  std::copy(body_accel_mps2, body_accel_mps2 + last_accel_mps2_.size(), last_accel_mps2_.begin());
+  std::copy(deflection_m, deflection_m + last_deflection_m_.size(), last_deflection_m_.begin());
   update_modes(body_accel_mps2, deflection_m);
   for (int i = 0; i < vehicle_estimator_.corner_count(); ++i) {
     if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
@@ -223,6 +251,32 @@ void SupervisorCore::mark_corner_lost(int corner) {
   corners_[static_cast<std::size_t>(corner)].marked_lost = true;
 }
 
+bool SupervisorCore::apply_losses() {
+  if (health_.corners.size() != corners_.size()) return false;  // before the first tick
+  bool changed = false;
+  int degraded_corners = 0;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    auto& status = health_.corners[i];
+    if (corners_[i].marked_lost && status.alive) {
+      status = CornerStatusOut{};
+      status.alive = false;
+      status.health = Health::kLost;
+      // Its faults as last reported stay listed until the next tick, which
+      // leaves out a lost corner's own.
+      changed = true;
+    }
+    if (status.health == Health::kLost || status.health == Health::kFailSafe) ++degraded_corners;
+  }
+  if (!changed) return false;
+  if (degraded_corners > static_cast<int>(config_.max_degraded_corners())) {
+    health_.health = Health::kFailSafe;
+  } else if (health_.health == Health::kOk) {
+    health_.health = Health::kDegraded;
+  }
+  health_changed_ = true;
+  return true;
+}
+
 void SupervisorCore::update_health(double t_s) {
   // Built in the spare copy (its vectors keep their capacity: a tick
   // allocates nothing once the fault list has been as long before).
@@ -286,8 +340,55 @@ void SupervisorCore::update_health(double t_s) {
   if (parity_.fault().active()) any_fault = true;
   const bool fail_safe = degraded_corners > static_cast<int>(config_.max_degraded_corners());
   next.health = fail_safe ? Health::kFailSafe : (degraded_corners > 0 || any_fault) ? Health::kDegraded : Health::kOk;
-  health_changed_ = !same_status(next, health_);
+  const bool memory_changed = record_faults(t_s) || memory_changed_;
+  memory_changed_ = false;
+  next.operation_cycle = memory_.cycle();
+  next.memory.clear();
+  for (const auto& r : memory_.records()) {
+    if (r.stored()) next.memory.push_back(r);
+  }
+  health_changed_ = !same_status(next, health_) || memory_changed;
   std::swap(health_, next_health_);
+}
+
+bool SupervisorCore::record_faults(double t_s) {
+  if (!memory_.cycle_open()) memory_.begin_cycle();
+  bool changed = false;
+  for (const auto& r : memory_.records()) {
+    const int corner = static_cast<int>(r.code / 100) - 1;
+    const diagnosis::FaultEntry* entry = nullptr;
+    for (const auto* list : {&consistency_entries_, &parity_entries_}) {
+      for (const auto& [c, e] : *list) {
+        if (e.code == r.code) entry = &e;
+      }
+    }
+    const bool accel_check =
+        r.type == config::ACCEL_CONSISTENCY || r.type == config::BODY_ACCEL_OFFSET || r.type == config::BODY_ACCEL_GAIN;
+    const bool tested = accel_check ? consistency_.learned() : parity_.learned();
+    diagnosis::TestResult result = tested ? diagnosis::TestResult::kClean : diagnosis::TestResult::kNotRun;
+    if (entry != nullptr) {
+      result = entry->phase == diagnosis::FaultPhase::kConfirmed || entry->phase == diagnosis::FaultPhase::kLatched
+                   ? diagnosis::TestResult::kFailed
+               : entry->phase == diagnosis::FaultPhase::kSuspected ? diagnosis::TestResult::kSymptom
+                                                                   : result;
+    }
+    diagnosis::FreezeFrame frame;
+    frame.vehicle_speed_mps = motion_.speed_mps;
+    if (corner >= 0 && corner < corner_count()) {
+      const auto i = static_cast<std::size_t>(corner);
+      frame.deflection_m = last_deflection_m_[i];
+      frame.body_accel_mps2 = last_accel_mps2_[i];
+      frame.damping_command_nspm = damping_demand_nspm_[i];
+      frame.body_mass_estimate_kg = corner_body_mass_kg(corner);
+    }
+    changed |= memory_.report(r.code, result, t_s, frame);
+  }
+  return changed;
+}
+
+diagnosis::ClearResult SupervisorCore::clear_fault_memory(std::uint32_t code) {
+  memory_changed_ = true;
+  return memory_.clear(code);
 }
 
 void SupervisorCore::coordinate() {

@@ -26,6 +26,7 @@
 // corners the vehicle is in fail-safe and every corner is told so.
 
 #include "control/body_modes.h"
+#include "diagnosis/fault_memory.h"
 #include "diagnosis/fault_state.h"
 #include "estimation/vehicle_estimator.h"
 #include "supervisor/core/accel_consistency.h"
@@ -57,6 +58,12 @@ class SupervisorCore {
   // The node's own evidence that a corner is gone (deadline or liveliness);
   // cleared by the corner's next report.
   void mark_corner_lost(int corner);
+  // Applies the corners marked lost to the health now, without a tick: when
+  // the vehicle stops, no sample comes to tick on, and the health must
+  // still say the corners are gone. True if the health changed (then
+  // health_changed() says so until the next tick). The next tick computes
+  // the same from the same marks.
+  bool apply_losses();
 
   // One tick at vehicle time t_s: applies the reports, updates health,
   // computes the demands (one per configured corner).
@@ -80,6 +87,16 @@ class SupervisorCore {
   // dynamically estimated total mass. NaN before the first update.
   double corner_body_mass_kg(int corner) const;
 
+  // The supervisor's fault memory (diagnosis/fault_memory.h): what its own
+  // checks confirmed (the accelerometer check, the force balance and what
+  // it isolated), per corner and for the vehicle. The node restores it
+  // before the first tick (which otherwise opens cycle 1), closes the cycle
+  // at a stop and clears through clear_fault_memory().
+  const diagnosis::FaultMemory& fault_memory() const { return memory_; }
+  diagnosis::FaultMemory& fault_memory_to_restore() { return memory_; }
+  diagnosis::ClearResult clear_fault_memory(std::uint32_t code);
+  void end_operation_cycle() { memory_.close_cycle(); }
+
   double period_s() const { return period_s_; }
   int corner_count() const { return static_cast<int>(corners_.size()); }
 
@@ -97,6 +114,8 @@ class SupervisorCore {
 
   void update_modes(const double* body_accel_mps2, const double* deflection_m);
   void update_health(double t_s);
+  // The own checks' results into the fault memory; true if a record changed.
+  bool record_faults(double t_s);
   void coordinate();
 
   config::SupervisorConfig config_;
@@ -116,6 +135,9 @@ class SupervisorCore {
   std::vector<std::pair<int, diagnosis::FaultEntry>> consistency_entries_;
   VehicleParity parity_;
   std::vector<std::pair<int, diagnosis::FaultEntry>> parity_entries_;
+  diagnosis::FaultMemory memory_;
+  bool memory_changed_ = false;                              // by a clear, published at the next tick
+  std::vector<double> last_accel_mps2_, last_deflection_m_;  // for freeze frames
   std::vector<double> damping_demand_nspm_;
   VehicleMotionIn motion_;
   double motion_slope_[2] = {0, 0};  // d/dt of ax, ay between the last two

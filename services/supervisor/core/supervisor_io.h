@@ -70,6 +70,9 @@ struct VehicleHealthOut {
   Health health = Health::kOk;
   std::vector<CornerStatusOut> corners;  // configuration order
   std::vector<VehicleFault> faults;      // every fault not at rest, of every corner and the vehicle
+  // The supervisor's fault memory: its operation cycle, every stored record.
+  std::uint32_t operation_cycle = 0;
+  std::vector<diagnosis::DtcRecord> memory;
 };
 
 }  // namespace suspension::supervisor

@@ -24,6 +24,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
     : vehicle_(vehicle),
       options_(options),
       core_(vehicle),
+      memory_store_(options_.fault_memory_path, "supervisor"),
       period_ns_(std::llround(1e9 / vehicle.sample_rate_hz())),
       supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())),
       motion_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().vehicle_motion_rate_hz())),
@@ -53,7 +54,14 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       body_(participant, dds::Topic<BodyMotion>::name,
             dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle, options_.clock))),
       health_(participant, dds::Topic<VehicleFaultState>::name,
-              dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle, options_.clock))) {
+              dds::Topic<VehicleFaultState>::qos(node::topic_timing(vehicle, options_.clock))),
+      clear_replies_(participant, dds::Topic<FaultClearReply>::name,
+                     dds::Topic<FaultClearReply>::qos(node::topic_timing(vehicle, options_.clock))),
+      clear_requests_(
+          participant, dds::Topic<FaultClearRequest>::name,
+          dds::Topic<FaultClearRequest>::qos(node::topic_timing(vehicle, options_.clock)),
+          dds::ReaderEvents<FaultClearRequest>::delivering(
+              [this](const FaultClearRequest& r, const dds::SampleMeta& meta) { on_clear_request(r, meta); })) {
   const auto n = static_cast<std::size_t>(vehicle.corner_size());
   for (const auto& c : vehicle.corner()) corner_ids_.push_back(c.id());
   rows_.resize(kRing);
@@ -82,6 +90,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
         participant, dds::Topic<SupervisorCommand>::name,
         dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle, options_.clock)), dds::WriterEvents{}, id));
   }
+  memory_store_.restore(core_.fault_memory_to_restore());
   std::lock_guard lock(mutex_);
   started_ = true;
 }
@@ -116,6 +125,7 @@ void SupervisorNode::pump(const std::atomic<bool>* source) {
   if (closing_ || !started_) return;  // data that came early waits in its reader
   drain_inputs(source);
   if (options_.clock == node::Clock::kRealtime) {
+    bool any_lost = false;
     for (std::size_t i = 0; i < lost_flags_.size(); ++i) {
       const unsigned why = lost_flags_[i].exchange(0);
       if (why == 0) continue;
@@ -135,7 +145,10 @@ void SupervisorNode::pump(const std::atomic<bool>* source) {
         spdlog::warn("supervisor: corner {}: its participant left or its lease ran out", corner_ids_[i]);
       }
       lost_reasons_logged_[i] |= why;
+      any_lost = true;
     }
+    // Said at once: a vehicle that stopped sends no sample to tick on.
+    if (any_lost && core_.apply_losses()) publish_health(last_tick_ns_);
   }
   feed_reports();
   // Skip ahead over a row nobody will complete (a restart of the vehicle).
@@ -435,33 +448,58 @@ void SupervisorNode::publish_tick(std::int64_t time_ns) {
   }
   body_.write(messages::to_wire(++body_counter_, time_ns, core_.body_motion()));
   const auto now = std::chrono::steady_clock::now();
+  last_tick_ns_ = time_ns;
   if (core_.health_changed() || health_counter_ == 0 || now - last_health_publish_ > std::chrono::seconds(1)) {
-    health_.write(messages::to_wire(++health_counter_, time_ns, health, corner_ids_));
-    last_health_publish_ = now;
-    if (core_.health_changed()) {
-      if (health.health != logged_health_) {
-        spdlog::info("supervisor: vehicle {} at {:.3f} s", diagnosis::health_name(health.health),
-                     static_cast<double>(time_ns) * 1e-9);
-        logged_health_ = health.health;
+    publish_health(time_ns);
+  }
+}
+
+void SupervisorNode::publish_health(std::int64_t time_ns) {
+  health_.write(messages::to_wire(++health_counter_, time_ns, core_.health(), corner_ids_));
+  last_health_publish_ = std::chrono::steady_clock::now();
+  if (!core_.health_changed()) return;
+  memory_store_.changed(core_.fault_memory());
+  const auto& health = core_.health();
+  if (health.health != logged_health_) {
+    // One line per change of the vehicle's health: degraded is a
+    // warning, fail-safe and lost are errors, back to OK is routine.
+    const auto level = health.health == diagnosis::Health::kOk         ? spdlog::level::info
+                       : health.health == diagnosis::Health::kDegraded ? spdlog::level::warn
+                                                                       : spdlog::level::err;
+    spdlog::log(level, "supervisor: vehicle {} at {:.3f} s", diagnosis::health_name(health.health),
+                static_cast<double>(time_ns) * 1e-9);
+    logged_health_ = health.health;
+  }
+  for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+    if (health.corners[i].alive != logged_alive_[i]) {
+      if (!health.corners[i].alive) {
+        const unsigned why = lost_reasons_logged_[i];
+        spdlog::warn("supervisor: corner {} lost ({})", corner_ids_[i],
+                     why == 0                    ? "no CornerState for the corner timeout of vehicle time"
+                     : why == kLostByDeadline    ? "deadline"
+                     : why == kLostByParticipant ? "participant"
+                                                 : "deadline and participant");
+      } else {
+        spdlog::info("supervisor: corner {} alive", corner_ids_[i]);
+        lost_reasons_logged_[i] = 0;
       }
-      for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
-        if (health.corners[i].alive != logged_alive_[i]) {
-          if (!health.corners[i].alive) {
-            const unsigned why = lost_reasons_logged_[i];
-            spdlog::warn("supervisor: corner {} lost ({})", corner_ids_[i],
-                         why == 0                    ? "no CornerState for the corner timeout of vehicle time"
-                         : why == kLostByDeadline    ? "deadline"
-                         : why == kLostByParticipant ? "participant"
-                                                     : "deadline and participant");
-          } else {
-            spdlog::info("supervisor: corner {} alive", corner_ids_[i]);
-            lost_reasons_logged_[i] = 0;
-          }
-          logged_alive_[i] = health.corners[i].alive;
-        }
-      }
+      logged_alive_[i] = health.corners[i].alive;
     }
   }
+}
+
+void SupervisorNode::on_clear_request(const FaultClearRequest& wire, const dds::SampleMeta& meta) {
+  std::lock_guard lock(mutex_);
+  if (closing_ || !started_) return;
+  const auto reply = node::answer_clear_request(
+      wire, meta, "supervisor", [this](std::uint32_t code) { return core_.clear_fault_memory(code); },
+      counters_.rejected_clear_requests);
+  if (!reply) return;
+  ++counters_.clear_requests;
+  clear_replies_.write(messages::to_wire(*reply));
+  // The memory as it is now goes out with the next tick's VehicleFaultState
+  // (the core marks it changed); the file is written at once.
+  memory_store_.changed(core_.fault_memory());
 }
 
 void SupervisorNode::run(const std::atomic<bool>& stop) {
@@ -469,10 +507,29 @@ void SupervisorNode::run(const std::atomic<bool>& stop) {
                options_.clock == node::Clock::kLockstep ? "lockstep" : "real-time", corner_ids_.size());
   // Rows are processed by the readers' threads; this one closes rows a
   // silent corner leaves open, and applies losses.
+  int loops = 0;
   while (!stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     pump(nullptr);
+    if (++loops % 20 == 0) {
+      memory_store_.flush();
+      // In real time the health goes out at 1 Hz even with no tick (a
+      // stopped vehicle), so a listener can tell a quiet vehicle from a
+      // supervisor that is gone. Lockstep's stream stays the ticks'.
+      std::lock_guard lock(mutex_);
+      if (options_.clock == node::Clock::kRealtime && health_counter_ > 0 &&
+          std::chrono::steady_clock::now() - last_health_publish_ > std::chrono::seconds(1)) {
+        publish_health(last_tick_ns_);
+      }
+    }
   }
+  {
+    // The end of the operation cycle (a kill leaves it to the next start).
+    std::lock_guard lock(mutex_);
+    core_.end_operation_cycle();
+    memory_store_.changed(core_.fault_memory());
+  }
+  memory_store_.flush();
   std::lock_guard lock(mutex_);
   spdlog::info("supervisor: stopped after {} rows ({} incomplete), {} ticks, {} unknown-corner samples", counters_.rows,
                counters_.incomplete_rows, counters_.ticks, counters_.unknown_corner);

@@ -21,6 +21,7 @@
 #include "corner/core/corner_io.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
+#include "node_support/fault_memory_store.h"
 #include "node_support/node_options.h"
 #include "supervisor/core/supervisor_core.h"
 
@@ -42,6 +43,8 @@ struct SupervisorNodeOptions {
   std::chrono::milliseconds lockstep_timeout{2000};
   // Lockstep: how long the first tick waits for its writers' readers.
   std::chrono::milliseconds lockstep_start_timeout{10000};
+  // The fault memory's file (empty: kept only while running).
+  std::string fault_memory_path;
 };
 
 struct SupervisorNodeCounters {
@@ -52,6 +55,7 @@ struct SupervisorNodeCounters {
   // one followed for that corner, or a sample the stream cannot have.
   std::uint64_t foreign_samples = 0, implausible_samples = 0, foreign_damper_commands = 0, foreign_states = 0,
                 foreign_faults = 0;
+  std::uint64_t clear_requests = 0, rejected_clear_requests = 0;
 };
 
 class SupervisorNode {
@@ -90,10 +94,13 @@ class SupervisorNode {
   void feed_reports();
   void process(Row& row);
   void publish_tick(std::int64_t time_ns);
+  void publish_health(std::int64_t time_ns);
+  void on_clear_request(const FaultClearRequest& request, const dds::SampleMeta& meta);
 
   config::VehicleConfig vehicle_;
   SupervisorNodeOptions options_;
   SupervisorCore core_;
+  node::FaultMemoryStore memory_store_;
   std::vector<std::string> corner_ids_;
   std::int64_t period_ns_;
   std::uint64_t supervisor_every_, motion_every_, state_every_;
@@ -121,6 +128,9 @@ class SupervisorNode {
   std::vector<std::unique_ptr<dds::TopicWriter<SupervisorCommand>>> commands_;  // per corner
   dds::TopicWriter<BodyMotion> body_;
   dds::TopicWriter<VehicleFaultState> health_;
+  dds::TopicWriter<FaultClearReply> clear_replies_;
+  dds::TopicReader<FaultClearRequest> clear_requests_;  // after the writer it answers with
+  std::int64_t last_tick_ns_ = 0;
 
   std::vector<Row> rows_;                             // a ring, by sequence number
   std::uint64_t next_sequence_ = 1;                   // the row to process next
