@@ -41,6 +41,9 @@ find_package(spdlog REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# sd_notify (readiness, watchdog) and the journal's log sink.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 

@@ -1,5 +1,5 @@
 add_library(suspension_log logging.cpp)
 target_include_directories(suspension_log PUBLIC "${PROJECT_SOURCE_DIR}/common")
-target_link_libraries(suspension_log PUBLIC spdlog::spdlog)
+target_link_libraries(suspension_log PUBLIC spdlog::spdlog PRIVATE PkgConfig::SYSTEMD)
 suspension_warnings(suspension_log)
 add_library(suspension::log ALIAS suspension_log)

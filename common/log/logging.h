@@ -16,6 +16,12 @@ namespace suspension::log {
 // "trace", "debug", "info", "warn", "error", "critical", "off".
 std::optional<spdlog::level::level_enum> parse_level(std::string_view name);
 
+// Under systemd with stderr connected to the journal: JOURNAL_STREAM
+// ("device:inode") names stderr. Then the lines go to the journal with
+// their priority (warning, err, ...) and the logger's name as
+// SYSLOG_IDENTIFIER, without a timestamp of their own; else to stderr.
+bool stderr_is_journal(const char* journal_stream);
+
 // Sets up the process-wide stderr sink and pattern, and returns the logger of
 // this executable, named "component" or "component/corner".
 std::shared_ptr<spdlog::logger> init(std::string_view component, std::string_view corner,

@@ -12,3 +12,10 @@ target_link_libraries(suspension_fault_memory_store PUBLIC suspension_node_suppo
   suspension::diagnosis PRIVATE suspension::files)
 suspension_warnings(suspension_fault_memory_store)
 add_library(suspension::fault_memory_store ALIAS suspension_fault_memory_store)
+
+# Readiness and the watchdog for systemd (a no-op without NOTIFY_SOCKET).
+add_library(suspension_service_manager service_manager.cpp)
+target_include_directories(suspension_service_manager PUBLIC "${PROJECT_SOURCE_DIR}/services")
+target_link_libraries(suspension_service_manager PUBLIC spdlog::spdlog PRIVATE PkgConfig::SYSTEMD)
+suspension_warnings(suspension_service_manager)
+add_library(suspension::service_manager ALIAS suspension_service_manager)

@@ -44,7 +44,7 @@ class FaultMemoryStore {
 
   std::string path_, service_;
   std::map<std::uint32_t, std::uint8_t> logged_status_;  // per stored code
-  std::mutex mutex_;  // pending_ and dirty_
+  std::mutex mutex_;                                     // pending_ and dirty_
   std::string pending_;
   bool dirty_ = false;
 };

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Another vehicle domain plugs in through the installed package:
-#  1. `cmake --install` the build into a fresh prefix;
+#  1. `cmake --install --strip` the build into a fresh prefix (the programs
+#     without their debug information);
 #  2. build deploy/examples/other-domain against it with find_package(SuspensionTopics);
 #  3. run the installed supervisor and corners with a vehicle in real time
 #     (a stuck sensor mid-run), then the example as a late joiner: it must
@@ -12,10 +13,13 @@ set -euo pipefail
 build=$1 src=$2 work=$3
 rm -rf "$work" && mkdir -p "$work"
 prefix=$work/prefix
-cmake --install "$build" --prefix "$prefix" > "$work/install.log"
+cmake --install "$build" --prefix "$prefix" --strip > "$work/install.log"
 for f in bin/suspension-corner bin/suspension-supervisor lib/cmake/SuspensionTopics/SuspensionTopicsConfig.cmake \
          include/suspension_dds/topic_catalog.h share/suspension/dds/ecus.xml lib/systemd/system/suspension-corner@.service; do
   [ -e "$prefix/$f" ] || { echo "FAIL: $f not installed"; exit 1; }
+done
+for p in suspension-corner suspension-supervisor suspension-sim suspension-monitor; do
+  if readelf -S "$prefix/bin/$p" | grep -q '\.debug_info'; then echo "FAIL: $p installed with its debug information"; exit 1; fi
 done
 generator=()
 command -v ninja >/dev/null && generator=(-G Ninja)

@@ -52,6 +52,17 @@ foreach(case IN LISTS distributed_cases)
   set_tests_properties(Distributed.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()
 
+# Under a service manager (issue 27): sd_notify's READY, WATCHDOG and
+# STOPPING reach a listener in the test, as systemd's would.
+add_executable(service_manager_test service_manager_test.cpp process.cpp)
+target_link_libraries(service_manager_test PRIVATE GTest::gtest)
+suspension_warnings(service_manager_test)
+add_dependencies(service_manager_test suspension-corner suspension-supervisor)
+suspension_dds_test(ServiceManager
+  COMMAND $<TARGET_FILE:service_manager_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
+          --out ${CMAKE_CURRENT_BINARY_DIR}/service_manager
+  TIMEOUT 120)
+
 # A participant that has it wrong (issue 22): its own program from the IDL's
 # types and plain Fast DDS, none of the project's DDS code.
 add_executable(hostile_peer hostile_peer.cpp)

@@ -6,7 +6,11 @@
 #include <gtest/gtest.h>
 #include <spdlog/sinks/ostream_sink.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <sstream>
+#include <string>
 
 namespace suspension::log {
 namespace {
@@ -49,3 +53,18 @@ TEST(Logging, RateLimitedWarningLogsFirstThenOncePerIntervalWithCount) {
 
 }  // namespace
 }  // namespace suspension::log
+
+// Under systemd the journal is stderr only if JOURNAL_STREAM names it
+// (device:inode): a child that inherited the variable but whose stderr was
+// redirected elsewhere logs to that stderr.
+TEST(Logging, TheJournalIsUsedOnlyWhenJournalStreamNamesStderr) {
+  struct stat st {};
+  ASSERT_EQ(::fstat(STDERR_FILENO, &st), 0);
+  const std::string own = std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
+  EXPECT_TRUE(suspension::log::stderr_is_journal(own.c_str()));
+  EXPECT_FALSE(suspension::log::stderr_is_journal(nullptr));
+  EXPECT_FALSE(suspension::log::stderr_is_journal(""));
+  EXPECT_FALSE(suspension::log::stderr_is_journal("not:numbers"));
+  const std::string other = std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino + 1);
+  EXPECT_FALSE(suspension::log::stderr_is_journal(other.c_str()));
+}

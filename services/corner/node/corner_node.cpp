@@ -355,11 +355,14 @@ void CornerNode::run(const std::atomic<bool>& stop) {
   using clock = std::chrono::steady_clock;
   spdlog::info("corner {}: running ({} clock)", corner_id_,
                options_.clock == node::Clock::kLockstep ? "lockstep" : "real-time");
+  service_manager_.ready("corner " + corner_id_ + " running");
   // The samples are processed by the readers' threads (wake()); this one
   // only looks after time: lockstep timeouts, deadlines, snapshots.
   while (!stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     pump(nullptr);  // timeouts only: this thread takes from no reader
+    // Past the node's lock: fed only while the loop goes round.
+    service_manager_.progress();
     if (supervisor_deadline_missed_.exchange(false)) {
       spdlog::debug("corner {}: SupervisorCommand deadline missed", corner_id_);
     }
@@ -370,6 +373,7 @@ void CornerNode::run(const std::atomic<bool>& stop) {
     }
     memory_store_.flush();
   }
+  service_manager_.stopping();
   {
     // The end of the operation cycle (a kill leaves it to the next start).
     std::lock_guard lock(mutex_);

@@ -18,6 +18,7 @@
 #include "dds/topics.h"
 #include "node_support/fault_memory_store.h"
 #include "node_support/node_options.h"
+#include "node_support/service_manager.h"
 
 #include "suspension/vehicle_config.pb.h"
 
@@ -96,6 +97,7 @@ class CornerNode {
   CornerNodeOptions options_;
   CornerCore core_;
   node::FaultMemoryStore memory_store_;
+  node::ServiceManager service_manager_;  // systemd's readiness and watchdog
   std::int64_t period_ns_;
   std::int64_t supervisor_period_ns_;
   std::uint64_t supervisor_every_, motion_every_;

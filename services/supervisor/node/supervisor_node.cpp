@@ -505,12 +505,15 @@ void SupervisorNode::on_clear_request(const FaultClearRequest& wire, const dds::
 void SupervisorNode::run(const std::atomic<bool>& stop) {
   spdlog::info("supervisor: running ({} clock, {} corners)",
                options_.clock == node::Clock::kLockstep ? "lockstep" : "real-time", corner_ids_.size());
+  service_manager_.ready("supervisor running");
   // Rows are processed by the readers' threads; this one closes rows a
   // silent corner leaves open, and applies losses.
   int loops = 0;
   while (!stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
     pump(nullptr);
+    // Past the node's lock: fed only while the loop goes round.
+    service_manager_.progress();
     if (++loops % 20 == 0) {
       memory_store_.flush();
       // In real time the health goes out at 1 Hz even with no tick (a
@@ -523,6 +526,7 @@ void SupervisorNode::run(const std::atomic<bool>& stop) {
       }
     }
   }
+  service_manager_.stopping();
   {
     // The end of the operation cycle (a kill leaves it to the next start).
     std::lock_guard lock(mutex_);

@@ -23,6 +23,7 @@
 #include "dds/topics.h"
 #include "node_support/fault_memory_store.h"
 #include "node_support/node_options.h"
+#include "node_support/service_manager.h"
 #include "supervisor/core/supervisor_core.h"
 
 #include "suspension/vehicle_config.pb.h"
@@ -101,6 +102,7 @@ class SupervisorNode {
   SupervisorNodeOptions options_;
   SupervisorCore core_;
   node::FaultMemoryStore memory_store_;
+  node::ServiceManager service_manager_;  // systemd's readiness and watchdog
   std::vector<std::string> corner_ids_;
   std::int64_t period_ns_;
   std::uint64_t supervisor_every_, motion_every_, state_every_;
