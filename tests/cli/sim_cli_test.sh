@@ -12,7 +12,7 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 
 "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/fault_body_accel_offset.pb.txt" \
   --report "$out/run.json" --trace "$out/trace.csv" --trace-every 10 --quiet
-for key in '"scenario": "fault_body_accel_offset"' '"seed": "1"' '"id": "RR"' '"comfort"' '"safety"' \
+for key in '"scenario": "fault_body_accel_offset"' '"seed": 1,' '"id": "RR"' '"comfort"' '"safety"' \
            '"travel_rms_m"' '"travel_max_m"' '"lift_off_s"' '"roll_rms_rad"' '"pitch_rms_rad"' \
            '"actuator_energy_j"' '"type": "BODY_ACCEL_OFFSET"' '"injected_at_s": 40'; do
   grep -qF "$key" "$out/run.json" || fail "report lacks $key"

@@ -33,7 +33,9 @@ using namespace std::chrono_literals;
 
 std::string g_bin, g_deploy, g_out;
 
-std::string config_path() { return g_deploy + "/config/sedan.pb.txt"; }
+std::string config_path() {
+  return g_deploy + "/config/sedan.pb.txt";
+}
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);

@@ -154,6 +154,16 @@ TEST(Simulator, ReportJsonUsesTheSchemaNames) {
         "\"pitch_rms_rad\"", "\"actuator_energy_j\"", "\"faults\"", "\"injected_at_s\"", "\"BODY_ACCEL_OFFSET\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
+  // Integers as numbers (issue 27), not as proto3's strings; and the text
+  // reads back to the same report.
+  EXPECT_NE(json.find("\"samples\": " + std::to_string(r.samples())), std::string::npos) << json.substr(0, 400);
+  EXPECT_NE(json.find("\"seed\": " + std::to_string(r.seed())), std::string::npos);
+  EXPECT_EQ(json.find("\"samples\": \""), std::string::npos);
+  const std::string path = ::testing::TempDir() + "/report_integers.json";
+  write_json(path, r);
+  report::RunReport back;
+  read_json(path, back);
+  EXPECT_EQ(back.SerializeAsString(), r.SerializeAsString());
 }
 
 // --- fault injection ---------------------------------------------------------
