@@ -21,7 +21,7 @@ const char* health_name(Health health);
 
 struct FaultEntry {
   config::FaultType type = config::FAULT_NONE;
-  std::uint32_t code = 0;  // fault_code(corner, type)
+  std::uint32_t code = 0;  // fault_code(code position, type)
   FaultPhase phase = FaultPhase::kNone;
   double severity = 0;      // 0..1: info 0.3, warning 0.6, critical 1
   double first_seen_s = 0;  // suspected
@@ -50,10 +50,10 @@ double severity_value(Severity severity);
 
 // The entry of one fault state (not at rest) at a corner (-1: the
 // vehicle), for the fault topics.
-inline FaultEntry fault_entry(const FaultState& f, int corner_index, double severity) {
+inline FaultEntry fault_entry(const FaultState& f, int position, double severity) {
   FaultEntry e;
   e.type = f.type();
-  e.code = fault_code(corner_index, f.type());
+  e.code = fault_code(position, f.type());
   e.phase = f.phase();
   e.severity = severity;
   e.first_seen_s = f.suspected_at_s();
@@ -67,12 +67,12 @@ inline FaultEntry fault_entry(const FaultState& f, int corner_index, double seve
 // fault asks for it or the corner commands fail-safe, degraded with any
 // confirmed fault).
 template <typename States>
-CornerFaultReport fault_report(const States& states, int corner_index, bool commanding_fail_safe) {
+CornerFaultReport fault_report(const States& states, int position, bool commanding_fail_safe) {
   CornerFaultReport report;
   bool fail_safe = commanding_fail_safe, degraded = false;
   for (const FaultState& f : states) {
     if (f.phase() == FaultPhase::kNone || f.phase() == FaultPhase::kHealed) continue;
-    report.faults.push_back(fault_entry(f, corner_index, severity_value(severity_of(f.type()))));
+    report.faults.push_back(fault_entry(f, position, severity_value(severity_of(f.type()))));
     if (f.active()) {
       degraded = true;
       if (reaction_of(f.type()) == Reaction::kFailSafe) fail_safe = true;

@@ -1,6 +1,8 @@
 #include "diagnosis/fault_state.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace suspension::diagnosis {
 
@@ -61,8 +63,37 @@ Reaction reaction_of(config::FaultType type) {
   }
 }
 
-std::uint32_t fault_code(int corner_index, config::FaultType type) {
-  return static_cast<std::uint32_t>(corner_index + 1) * 100u + static_cast<std::uint32_t>(type);
+std::uint32_t fault_code(int position, config::FaultType type) {
+  return static_cast<std::uint32_t>(position + 1) * 100u + static_cast<std::uint32_t>(type);
+}
+
+std::vector<int> code_positions(const config::VehicleConfig& vehicle) {
+  const int n = vehicle.corner_size();
+  std::vector<int> by_x(static_cast<std::size_t>(n));
+  std::iota(by_x.begin(), by_x.end(), 0);
+  const auto& c = vehicle.corner();
+  std::stable_sort(by_x.begin(), by_x.end(), [&](int a, int b) { return c[a].x_m() > c[b].x_m(); });
+  // Axles: a gap of more than 0.1 m in x starts the next one.
+  std::vector<int> axle(static_cast<std::size_t>(n), 0);
+  for (std::size_t k = 1; k < by_x.size(); ++k) {
+    const bool next = c[by_x[k - 1]].x_m() - c[by_x[k]].x_m() > 0.1;
+    axle[static_cast<std::size_t>(by_x[k])] = axle[static_cast<std::size_t>(by_x[k - 1])] + (next ? 1 : 0);
+  }
+  std::vector<int> order = by_x;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    const int axle_a = axle[static_cast<std::size_t>(a)], axle_b = axle[static_cast<std::size_t>(b)];
+    if (axle_a != axle_b) return axle_a < axle_b;
+    if (c[a].y_m() != c[b].y_m()) return c[a].y_m() > c[b].y_m();
+    return c[a].id() < c[b].id();
+  });
+  std::vector<int> position(static_cast<std::size_t>(n), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) position[static_cast<std::size_t>(order[k])] = static_cast<int>(k);
+  return position;
+}
+
+int code_position(const config::VehicleConfig& vehicle, int corner_index) {
+  if (corner_index < 0 || corner_index >= vehicle.corner_size()) return -1;
+  return code_positions(vehicle)[static_cast<std::size_t>(corner_index)];
 }
 
 bool FaultState::update(bool symptom, double t_s) {

@@ -6,9 +6,11 @@
 // kept for the fault topic and the report. No allocation.
 
 #include "suspension/faults.pb.h"
+#include "suspension/vehicle_config.pb.h"
 
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 namespace suspension::diagnosis {
 
@@ -26,8 +28,18 @@ enum class Reaction : std::uint8_t {
 
 Severity severity_of(config::FaultType type);
 Reaction reaction_of(config::FaultType type);
-// A stable code per corner and fault type: (corner index + 1) * 100 + type.
-std::uint32_t fault_code(int corner_index, config::FaultType type);
+// A stable code per corner and fault type: (position + 1) * 100 + type,
+// with the corner's code_position(); a vehicle-level code (position -1)
+// is the type alone.
+std::uint32_t fault_code(int position, config::FaultType type);
+// A corner's place for its codes: axles front to rear (x_m falling;
+// corners within 0.1 m of x are one axle), on an axle left before right
+// (y_m falling), then by id. The codes so do not depend on the order the
+// configuration lists the corners in: FL 1xx, FR 2xx, RL 3xx, RR 4xx on a
+// car; FL FR ML MR RL RR on the six-wheeler. 0-based.
+int code_position(const config::VehicleConfig& vehicle, int corner_index);
+// Every corner's position, by configuration index.
+std::vector<int> code_positions(const config::VehicleConfig& vehicle);
 
 class FaultState {
  public:

@@ -8,6 +8,7 @@
 
 #include "dds/participant.h"
 #include "dds/topics.h"
+#include "diagnosis/fault_state.h"
 #include "process.h"
 #include "sim/report_json.h"
 #include "sim/simulation.h"
@@ -604,7 +605,7 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   EXPECT_NE(read_file(dir + "/empty.log").find("no suspension found on domain 0"), std::string::npos);
 
   // What the scenario injects, and the code the fault topics must give it:
-  // (corner index + 1) * 100 + fault type.
+  // (the corner's place on the vehicle + 1) * 100 + fault type.
   const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
   const auto vehicle = load_vehicle();
   const auto scenario = config::load_scenario(scenario_path, {}, &vehicle);
@@ -617,9 +618,10 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   }
   ASSERT_GE(corner_index, 0);
   const std::string type = config::FaultType_Name(injected.type());
-  const std::string listed = "\"corner\":\"" + injected.corner() +
-                             "\",\"code\":" + std::to_string((corner_index + 1) * 100 + injected.type()) +
-                             ",\"type\":\"" + type + "\"";
+  const std::string listed =
+      "\"corner\":\"" + injected.corner() + "\",\"code\":" +
+      std::to_string(diagnosis::fault_code(diagnosis::code_position(vehicle, corner_index), injected.type())) +
+      ",\"type\":\"" + type + "\"";
 
   Services services(dir, "realtime");
   services.start_all();
@@ -682,7 +684,10 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   // corner in fail-safe.
   const std::string text = read_file(dir + "/late.txt");
   EXPECT_NE(text.find("DEGRADED"), std::string::npos) << text;
-  EXPECT_NE(text.find(std::to_string((corner_index + 1) * 100 + injected.type())), std::string::npos) << text;
+  EXPECT_NE(text.find(std::to_string(
+                diagnosis::fault_code(diagnosis::code_position(vehicle, corner_index), injected.type()))),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find(type), std::string::npos) << text;
   // The follower saw the vehicle healthy first, then the fault appear after
   // its injection, within the detection time the report gives.

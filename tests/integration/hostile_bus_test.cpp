@@ -22,6 +22,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace suspension::test {
@@ -102,16 +103,27 @@ VehicleRun run_vehicle(const std::string& name, const std::string& mode) {
 
 // What must hold whatever the peer did: the vehicle answered its samples,
 // rode as without the peer, and the real FR fault was found as itself.
-// `command_share`: the commands in their period against the run without the
-// peer. A flood of 22 kHz costs the receivers' middleware CPU on the same
-// two cores as the peer itself (on a car it is another ECU): measured
-// 95.2-96.9 % of the baseline's, against 98.8-99.8 % for single packets.
-void expect_vehicle_unharmed(const VehicleRun& attacked, const VehicleRun& baseline, double command_share = 0.97) {
+// Every sample gets its real command, none is dropped as stale (the attack
+// of issue 22 had 2897 real FL commands dropped so): timing-free.
+// Which of them came within the 1 ms period is the host's timing: on this
+// shared 2-core VM runs without any peer ranged 28828-30852 of 32000 in one
+// suite, and 25633-28325 with the peers that cost the receivers CPU on the
+// same cores (a flood of 22 kHz, a second writer at 1 kHz; on a car the
+// peer is another ECU). So the share in period is only held to
+// `command_share` of the slower of two baselines, as a guard against a
+// loop that answers everything but late; figures are the benchmarks'.
+void expect_vehicle_unharmed(const VehicleRun& attacked, const VehicleRun& baseline, double command_share = 0.75) {
   const auto& a = attacked.report;
   const auto& b = baseline.report;
   ASSERT_EQ(a.samples(), b.samples());
+  // (Best effort over loopback may lose a packet: one in a thousand at
+  // most; in every run measured none was.)
+  EXPECT_GE(a.loop().commands() + a.loop().late_commands(), a.loop().samples() - a.loop().samples() / 1000)
+      << a.loop().commands() << " in period and " << a.loop().late_commands() << " late of " << a.loop().samples();
+  EXPECT_LE(a.loop().stale_commands(), b.loop().stale_commands() + a.loop().samples() / 1000)
+      << "real commands dropped as stale";
   EXPECT_GE(static_cast<double>(a.loop().commands()), command_share * static_cast<double>(b.loop().commands()))
-      << a.loop().commands() << " commands against " << b.loop().commands() << " without the peer";
+      << a.loop().commands() << " commands in period against " << b.loop().commands() << " without the peer";
   // FL answered every sample of the vehicle's it took, and took nearly all
   // (8000 sent): the peer's samples displaced none of them.
   const std::string fl = attacked.log("corner_FL");
@@ -149,7 +161,15 @@ void expect_vehicle_unharmed(const VehicleRun& attacked, const VehicleRun& basel
 
 class HostileBus : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { baseline_ = new VehicleRun(run_vehicle("baseline", "")); }
+  // Two runs without the peer, the slower the baseline: two such runs
+  // differ by up to 7 % in commands in period on this VM (measured
+  // 2026-12-20: 28828 and 30852 of 32000 in one suite).
+  static void SetUpTestSuite() {
+    baseline_ = new VehicleRun(run_vehicle("baseline", ""));
+    auto* second = new VehicleRun(run_vehicle("baseline_2", ""));
+    if (second->report.loop().commands() < baseline_->report.loop().commands()) std::swap(baseline_, second);
+    delete second;
+  }
   static void TearDownTestSuite() {
     delete baseline_;
     baseline_ = nullptr;
@@ -195,13 +215,13 @@ TEST_F(HostileBus, AForgedCornerFaultIsRefusedAndNeverPrinted) {
 
 TEST_F(HostileBus, AFloodOfPlausibleSamplesStarvesNothing) {
   const VehicleRun run = run_vehicle("flood", "flood");
-  expect_vehicle_unharmed(run, *baseline_, 0.93);
+  expect_vehicle_unharmed(run, *baseline_);
   EXPECT_NE(run.log("corner_FL").find("refused: from a second writer"), std::string::npos);
 }
 
 TEST_F(HostileBus, FlSamplesInPartitionRrAreNotTakenAsFls) {
   const VehicleRun run = run_vehicle("wrong_partition", "wrong-partition");
-  expect_vehicle_unharmed(run, *baseline_, 0.93);
+  expect_vehicle_unharmed(run, *baseline_);
   EXPECT_NE(run.log("supervisor").find("SensorSample"), std::string::npos);
   EXPECT_NE(run.log("supervisor").find("refused: from a second writer"), std::string::npos) << run.log("supervisor");
 }

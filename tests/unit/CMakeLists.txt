@@ -43,7 +43,7 @@ suspension_unit_test(fault_memory_test
 
 suspension_unit_test(supervisor_test
   SOURCES supervisor_test.cpp
-  LIBS suspension::supervisor_core suspension::control suspension::config suspension::dynamics)
+  LIBS suspension::supervisor_core suspension::corner_core suspension::control suspension::config suspension::dynamics)
 target_compile_definitions(supervisor_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
 
 suspension_unit_test(profile_test

@@ -4,12 +4,14 @@
 
 #include "config/vehicle_config.h"
 #include "control/body_modes.h"
+#include "corner/core/corner_core.h"
 #include "dynamics/drive_profile.h"
 #include "supervisor/core/manoeuvre_preview.h"
 #include "supervisor/core/supervisor_core.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -301,6 +303,41 @@ TEST(SupervisorCore, ALostCornerLeavesTheAllocationItsPartnerHoldsTheFailSafeFlo
   d = h.run(0.1, motion);
   EXPECT_EQ(h.core.health().health, diagnosis::Health::kOk);
   for (const auto& x : d) EXPECT_FALSE(x.fail_safe);
+}
+
+// Fault codes go by the corner's place on the vehicle, not by the order the
+// configuration lists the corners in (issue 27): the same corner has the
+// same codes at its corner service and at the supervisor, in any order.
+TEST(FaultCodes, FollowTheCornersPlaceNotTheConfigurationsOrder) {
+  const auto car = sedan();
+  EXPECT_EQ(diagnosis::code_positions(car), (std::vector<int>{0, 1, 2, 3}));  // FL FR RL RR
+  auto van = config::load_vehicle_config(std::string(SUSPENSION_DEPLOY_DIR) + "/config/van6.pb.txt", {});
+  ASSERT_TRUE(van.ok());
+  EXPECT_EQ(diagnosis::code_positions(van.value), (std::vector<int>{0, 1, 2, 3, 4, 5}));  // FL FR ML MR RL RR
+  // The sedan listed RR, RL, FR, FL.
+  config::VehicleConfig reversed = car;
+  std::reverse(reversed.mutable_corner()->begin(), reversed.mutable_corner()->end());
+  ASSERT_EQ(reversed.corner(0).id(), "RR");
+  const supervisor::SupervisorCore listed(car), reordered(reversed);
+  for (int i = 0; i < car.corner_size(); ++i) {
+    int j = 0;
+    while (reversed.corner(j).id() != car.corner(i).id()) ++j;
+    SCOPED_TRACE(car.corner(i).id());
+    EXPECT_EQ(diagnosis::code_position(car, i), diagnosis::code_position(reversed, j));
+    const std::uint32_t stuck = diagnosis::fault_code(diagnosis::code_position(car, i), config::SENSOR_STUCK);
+    const std::uint32_t worn = diagnosis::fault_code(diagnosis::code_position(car, i), config::DAMPING_CHANGE);
+    EXPECT_EQ(stuck, static_cast<std::uint32_t>(100 * (i + 1) + config::SENSOR_STUCK));
+    EXPECT_TRUE(corner::CornerCore(car, i).fault_memory().supports(stuck));
+    EXPECT_TRUE(corner::CornerCore(reversed, j).fault_memory().supports(stuck));
+    EXPECT_TRUE(listed.fault_memory().supports(worn));
+    EXPECT_TRUE(reordered.fault_memory().supports(worn));
+  }
+  // A corner a little behind its partner is still on its axle; a missing
+  // index has no place.
+  config::VehicleConfig skewed = car;
+  skewed.mutable_corner(1)->set_x_m(car.corner(1).x_m() - 0.05);
+  EXPECT_EQ(diagnosis::code_positions(skewed), (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(diagnosis::code_position(car, 7), -1);
 }
 
 // A vehicle that stops sends no sample to tick on (issue 27): the node's

@@ -56,7 +56,7 @@ std::vector<diagnosis::FaultMemory::Supported> memory_codes(const config::Vehicl
     const bool signal = type == config::SIGNAL_NAN || type == config::SIGNAL_RANGE || type == config::SIGNAL_RATE ||
                         type == config::SENSOR_STUCK || type == config::SAMPLE_GAP;
     if (!signal && !vehicle.diagnosis().corner_model_confirms()) continue;
-    codes.push_back({diagnosis::fault_code(corner_index, type), type,
+    codes.push_back({diagnosis::fault_code(diagnosis::code_position(vehicle, corner_index), type), type,
                      diagnosis::severity_of(type) == diagnosis::Severity::kCritical});
   }
   return codes;
@@ -67,6 +67,7 @@ std::vector<diagnosis::FaultMemory::Supported> memory_codes(const config::Vehicl
 CornerCore::CornerCore(const config::VehicleConfig& vehicle, int corner_index)
     : params_(make_params(vehicle, corner_index)),
       corner_index_(corner_index),
+      code_position_(diagnosis::code_position(vehicle, corner_index)),
       state_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().corner_state_rate_hz())),
       current_map_(make_current_map(vehicle.corner(corner_index).damper_actuator())),
       estimator_(estimator_params(vehicle, corner_index)),
@@ -255,7 +256,7 @@ CornerStateOut CornerCore::state() const {
 }
 
 diagnosis::CornerFaultReport CornerCore::fault_report() const {
-  auto report = diagnosis::fault_report(diagnosis_.faults(), corner_index_, own_fail_safe_);
+  auto report = diagnosis::fault_report(diagnosis_.faults(), code_position_, own_fail_safe_);
   report.operation_cycle = memory_.cycle();
   report.memory = diagnosis::stored_records(memory_);
   return report;

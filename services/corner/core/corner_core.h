@@ -91,6 +91,7 @@ class CornerCore {
 
   CornerCoreParams params_;
   int corner_index_;
+  int code_position_;  // of its fault codes (diagnosis::code_position)
   std::uint64_t state_every_;
   std::uint64_t fault_counter_ = 0;
   bool supervisor_lost_ = true;

@@ -79,11 +79,14 @@ AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) 
 // and what the force balance could not explain. A corner not heard is not
 // stored: the supervisor cannot tell a lost corner from a vehicle that is
 // being switched off (that needs the vehicle's operation-cycle signal).
-std::vector<diagnosis::FaultMemory::Supported> memory_codes(int corner_count) {
+std::vector<diagnosis::FaultMemory::Supported> memory_codes(const config::VehicleConfig& vehicle) {
+  const int corner_count = vehicle.corner_size();
+  const auto positions = diagnosis::code_positions(vehicle);
   std::vector<diagnosis::FaultMemory::Supported> codes;
   auto add = [&](int corner, config::FaultType type) {
+    const int position = corner < 0 ? -1 : positions[static_cast<std::size_t>(corner)];
     codes.push_back(
-        {diagnosis::fault_code(corner, type), type, diagnosis::severity_of(type) == diagnosis::Severity::kCritical});
+        {diagnosis::fault_code(position, type), type, diagnosis::severity_of(type) == diagnosis::Severity::kCritical});
   };
   for (const auto type : {config::ACCEL_CONSISTENCY, config::VEHICLE_PARITY, config::UNKNOWN_FAULT}) add(-1, type);
   for (int i = 0; i < corner_count; ++i) {
@@ -126,13 +129,14 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       body_mass_kg_(vehicle.body().mass_kg()),
       cog_height_m_(vehicle.body().cog_height_m()),
       corners_(static_cast<std::size_t>(vehicle.corner_size())),
+      code_positions_(diagnosis::code_positions(vehicle)),
       sensor_modes_(positions(vehicle)),
       redundancy_modes_(positions(vehicle)),
       actuator_modes_(positions(vehicle)),
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
       consistency_(consistency_params(vehicle), vehicle.corner_size()),
       parity_(vehicle_parity_params(vehicle)),
-      memory_(diagnosis::fault_memory_params(vehicle.diagnosis()), memory_codes(vehicle.corner_size())),
+      memory_(diagnosis::fault_memory_params(vehicle.diagnosis()), memory_codes(vehicle)),
       last_accel_mps2_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       last_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       damping_demand_nspm_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
@@ -330,12 +334,14 @@ void SupervisorCore::update_health(double t_s) {
   consistency_.evaluate(t_s, suspect_corner);
   consistency_entries_.clear();
   consistency_.append_entries(consistency_entries_);
+  with_vehicle_codes(consistency_entries_);
   for (const auto& [corner, entry] : consistency_entries_) next.faults.push_back({corner, entry});
   if (consistency_.fault().active()) any_fault = true;
   // The vehicle-level force balance (deflection sensors, dampers, springs).
   parity_.evaluate(t_s);
   parity_entries_.clear();
   parity_.append_entries(parity_entries_);
+  with_vehicle_codes(parity_entries_);
   for (const auto& [corner, entry] : parity_entries_) next.faults.push_back({corner, entry});
   if (parity_.fault().active()) any_fault = true;
   const bool fail_safe = degraded_corners > static_cast<int>(config_.max_degraded_corners());
@@ -351,11 +357,25 @@ void SupervisorCore::update_health(double t_s) {
   std::swap(health_, next_health_);
 }
 
+void SupervisorCore::with_vehicle_codes(std::vector<std::pair<int, diagnosis::FaultEntry>>& entries) const {
+  // The checks number their entries by configuration index; the codes go
+  // by the corner's place on the vehicle (diagnosis::code_position).
+  for (auto& [corner, entry] : entries) {
+    const int position =
+        corner >= 0 && corner < corner_count() ? code_positions_[static_cast<std::size_t>(corner)] : -1;
+    entry.code = diagnosis::fault_code(position, entry.type);
+  }
+}
+
 bool SupervisorCore::record_faults(double t_s) {
   if (!memory_.cycle_open()) memory_.begin_cycle();
   bool changed = false;
   for (const auto& r : memory_.records()) {
-    const int corner = static_cast<int>(r.code / 100) - 1;
+    const int position = static_cast<int>(r.code / 100) - 1;
+    int corner = -1;
+    for (std::size_t i = 0; i < code_positions_.size(); ++i) {
+      if (code_positions_[i] == position) corner = static_cast<int>(i);
+    }
     const diagnosis::FaultEntry* entry = nullptr;
     for (const auto* list : {&consistency_entries_, &parity_entries_}) {
       for (const auto& [c, e] : *list) {

@@ -116,12 +116,15 @@ class SupervisorCore {
   void update_health(double t_s);
   // The own checks' results into the fault memory; true if a record changed.
   bool record_faults(double t_s);
+  // Codes by the corners' code positions, not their configuration index.
+  void with_vehicle_codes(std::vector<std::pair<int, diagnosis::FaultEntry>>& entries) const;
   void coordinate();
 
   config::SupervisorConfig config_;
   double period_s_, dt_s_;
   double body_mass_kg_, cog_height_m_;
   std::vector<CornerSlot> corners_;
+  std::vector<int> code_positions_;  // per corner: diagnosis::code_position
   control::BodyModes sensor_modes_;  // over the corners with valid signals
   // Over every corner: the rigid-body redundancy of the accelerometers
   // (N - 3 combinations no rigid motion explains; the first is watched,
