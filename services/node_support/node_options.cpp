@@ -31,7 +31,7 @@ extern "C" void on_stop_signal(int) {
 
 CommonOptions parse_common(int argc, char** argv, const std::string& program, const std::string& usage,
                            const std::function<bool(const std::string&, const std::string&)>& own,
-                           const std::vector<std::string>& switches) {
+                           const std::vector<std::string>& switches, bool config_required) {
   CommonOptions o;
   for (int i = 1; i < argc; ++i) {
     const std::string flag = argv[i];
@@ -80,7 +80,7 @@ CommonOptions parse_common(int argc, char** argv, const std::string& program, co
       usage_error(program, usage, "unknown option '" + flag + "'");
     }
   }
-  if (o.config.empty()) usage_error(program, usage, "--config is required");
+  if (o.config.empty() && config_required) usage_error(program, usage, "--config is required");
   return o;
 }
 

@@ -34,10 +34,12 @@ struct CommonOptions {
 // Parses the common options; an option it does not know is handed to
 // `own(flag, value)`, which returns false if it does not know it either.
 // Flags without a value are listed in `switches`. Exits 2 with the usage
-// on bad input, 0 on --help.
+// on bad input, 0 on --help. `config_required`: a missing --config is a
+// usage error (every service); a tool that can go on the schema's
+// defaults passes false.
 CommonOptions parse_common(int argc, char** argv, const std::string& program, const std::string& usage,
                            const std::function<bool(const std::string& flag, const std::string& value)>& own,
-                           const std::vector<std::string>& switches = {});
+                           const std::vector<std::string>& switches = {}, bool config_required = true);
 
 // Loads and validates the vehicle configuration; logs every error (file,
 // field, reason) and returns nothing on failure.

@@ -647,7 +647,9 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
       << "the vehicle never got 2 s past the fault: " << read_file(dir + "/sim.log");
   ChildProcess late({monitor_bin, "--config", config_path(), "--once", "--json"}, dir + "/late.json");
   EXPECT_EQ(late.wait(), 0);
-  ChildProcess late_text({monitor_bin, "--config", config_path(), "--once"}, dir + "/late.txt");
+  // Without the vehicle's configuration (issue 27): the corners come from
+  // the topics, the rest from the schema's defaults.
+  ChildProcess late_text({monitor_bin, "--once"}, dir + "/late.txt");
   EXPECT_EQ(late_text.wait(), 0);
   EXPECT_EQ(sim.wait(), 0);
   // The vehicle stopped, its services still run (issue 27): the supervisor
@@ -684,6 +686,8 @@ TEST(Distributed, MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState) {
   // corner in fail-safe.
   const std::string text = read_file(dir + "/late.txt");
   EXPECT_NE(text.find("DEGRADED"), std::string::npos) << text;
+  for (const auto& c : kCorners)
+    EXPECT_NE(text.find("\n" + c + " "), std::string::npos) << c << " not listed:\n" << text;
   EXPECT_NE(text.find(std::to_string(
                 diagnosis::fault_code(diagnosis::code_position(vehicle, corner_index), injected.type()))),
             std::string::npos)

@@ -2,7 +2,7 @@
 // health: vehicle health, per-corner status, active faults (code, state,
 // age), the fault memories (ISO 14229-1 status bits, freeze frames), key
 // estimates; and clears fault memories.
-//   suspension-monitor --config FILE [--dds-profile FILE] [--domain N]
+//   suspension-monitor [--config FILE] [--dds-profile FILE] [--domain N]
 //       [--once] [--json] [--timeout S] [--log-level L]
 //       [--clear [CODE]] [--target ID]
 // Live, refreshing view by default; --json writes one JSON object per
@@ -52,8 +52,10 @@ using Clock = std::chrono::steady_clock;
 using Json = nlohmann::ordered_json;
 
 constexpr const char* kUsage =
-    "usage: suspension-monitor --config FILE [--dds-profile FILE] [--domain N] [--once] [--json]\n"
+    "usage: suspension-monitor [--config FILE] [--dds-profile FILE] [--domain N] [--once] [--json]\n"
     "         [--timeout S] [--log-level L] [--clear [CODE]] [--target ID]\n"
+    "  --config FILE   the vehicle's configuration, for its DDS profile, domain and topic timing\n"
+    "                  (default: the schema's defaults; the corners come from the topics)\n"
     "  --once          print the current state and exit\n"
     "  --clear [CODE]  clear CODE (or every code) in the fault memories and print each service's answer\n"
     "  --target ID     only this service: a corner id or 'supervisor' (default: every service)\n"
@@ -593,9 +595,17 @@ int main(int argc, char** argv) {
         }
         return true;
       },
-      {"--once", "--json"});
+      {"--once", "--json"}, /*config_required=*/false);
   log::init("monitor", "", *log::parse_level(common.log_level));
-  const auto vehicle = node::load_config(common);
+  // The corners come from the topics; the configuration gives only the
+  // participant (profile, domain) and the topics' timing. Without one,
+  // the schema's defaults (those of the shipped vehicles).
+  if (common.config.empty() && !common.sets.empty()) {
+    std::fprintf(stderr, "suspension-monitor: --set needs --config\n%s", kUsage);
+    return 2;
+  }
+  const auto vehicle =
+      common.config.empty() ? std::optional<config::VehicleConfig>(config::VehicleConfig{}) : node::load_config(common);
   if (!vehicle) return 2;
   node::install_stop_handlers();
   try {
