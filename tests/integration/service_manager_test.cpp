@@ -67,30 +67,21 @@ class NotifyListener {
     Clock::time_point at;
     std::string text;
   };
-  // Everything that came within `duration`.
-  std::vector<Message> receive_for(Clock::duration duration) {
+  // What came within `duration`; stops early after a message containing
+  // `stop_at` (if given).
+  std::vector<Message> receive_until(const std::string& stop_at, Clock::duration duration) {
     std::vector<Message> out;
     const auto until = Clock::now() + duration;
     char buffer[4096];
     while (Clock::now() < until) {
       const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
-      if (n > 0) out.push_back({Clock::now(), std::string(buffer, static_cast<std::size_t>(n))});
-    }
-    return out;
-  }
-  // Receives until a message contains `what` (returned) or `timeout`.
-  std::vector<Message> receive_until(const std::string& what, Clock::duration timeout) {
-    std::vector<Message> out;
-    const auto until = Clock::now() + timeout;
-    char buffer[4096];
-    while (Clock::now() < until) {
-      const ssize_t n = ::recv(fd_, buffer, sizeof buffer, 0);
       if (n <= 0) continue;
       out.push_back({Clock::now(), std::string(buffer, static_cast<std::size_t>(n))});
-      if (out.back().text.find(what) != std::string::npos) break;
+      if (!stop_at.empty() && out.back().text.find(stop_at) != std::string::npos) break;
     }
     return out;
   }
+  std::vector<Message> receive_for(Clock::duration duration) { return receive_until({}, duration); }
 
  private:
   std::string path_;

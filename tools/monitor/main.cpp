@@ -120,7 +120,9 @@ const char* mode_name(ControllerMode m) {
 
 // A fault's name from its code, never from the wire's text: a peer sent
 // `FORGED","status":"HEALED` as a name and the JSON carried it (issue 22).
-std::string fault_name(const ActiveFault& f) {
+// For an ActiveFault and a StoredFault alike.
+template <typename Fault>
+std::string fault_name(const Fault& f) {
   if (config::FaultType_IsValid(f.fault_type())) {
     return config::FaultType_Name(static_cast<config::FaultType>(f.fault_type()));
   }
@@ -137,13 +139,6 @@ std::string printable(const std::string& text) {
 Json json_number(double v) {
   if (!std::isfinite(v)) return nullptr;
   return v;
-}
-
-std::string fault_name(const StoredFault& f) {
-  if (config::FaultType_IsValid(f.fault_type())) {
-    return config::FaultType_Name(static_cast<config::FaultType>(f.fault_type()));
-  }
-  return "UNKNOWN_TYPE_" + std::to_string(f.fault_type());
 }
 
 Json freeze_frame_json(const FreezeFrame& f) {

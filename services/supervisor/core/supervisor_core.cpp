@@ -255,6 +255,11 @@ void SupervisorCore::mark_corner_lost(int corner) {
   corners_[static_cast<std::size_t>(corner)].marked_lost = true;
 }
 
+Health SupervisorCore::vehicle_health(int degraded_corners, bool any_fault) const {
+  if (degraded_corners > static_cast<int>(config_.max_degraded_corners())) return Health::kFailSafe;
+  return degraded_corners > 0 || any_fault ? Health::kDegraded : Health::kOk;
+}
+
 bool SupervisorCore::apply_losses() {
   if (health_.corners.size() != corners_.size()) return false;  // before the first tick
   bool changed = false;
@@ -272,11 +277,7 @@ bool SupervisorCore::apply_losses() {
     if (status.health == Health::kLost || status.health == Health::kFailSafe) ++degraded_corners;
   }
   if (!changed) return false;
-  if (degraded_corners > static_cast<int>(config_.max_degraded_corners())) {
-    health_.health = Health::kFailSafe;
-  } else if (health_.health == Health::kOk) {
-    health_.health = Health::kDegraded;
-  }
+  health_.health = vehicle_health(degraded_corners, health_.health != Health::kOk);
   health_changed_ = true;
   return true;
 }
@@ -344,8 +345,7 @@ void SupervisorCore::update_health(double t_s) {
   with_vehicle_codes(parity_entries_);
   for (const auto& [corner, entry] : parity_entries_) next.faults.push_back({corner, entry});
   if (parity_.fault().active()) any_fault = true;
-  const bool fail_safe = degraded_corners > static_cast<int>(config_.max_degraded_corners());
-  next.health = fail_safe ? Health::kFailSafe : (degraded_corners > 0 || any_fault) ? Health::kDegraded : Health::kOk;
+  next.health = vehicle_health(degraded_corners, any_fault);
   const bool memory_changed = record_faults(t_s) || memory_changed_;
   memory_changed_ = false;
   next.operation_cycle = memory_.cycle();

@@ -114,6 +114,9 @@ class SupervisorCore {
 
   void update_modes(const double* body_accel_mps2, const double* deflection_m);
   void update_health(double t_s);
+  // The vehicle's health from its corners lost or in fail-safe and any
+  // fault (one rule for a tick and for losses applied between ticks).
+  Health vehicle_health(int degraded_corners, bool any_fault) const;
   // The own checks' results into the fault memory; true if a record changed.
   bool record_faults(double t_s);
   // Codes by the corners' code positions, not their configuration index.
