@@ -7,6 +7,7 @@
 
 #include "corner/node/corner_node.h"
 #include "log/logging.h"
+#include "node_support/crash_report.h"
 #include "node_support/node_options.h"
 #include "node_support/realtime.h"
 
@@ -24,6 +25,7 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace suspension;
+  node::install_crash_report("suspension-corner");
   std::string corner_id;
   corner::CornerNodeOptions options;
   const auto common = node::parse_common(

@@ -6,6 +6,7 @@
 // Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
 
 #include "log/logging.h"
+#include "node_support/crash_report.h"
 #include "node_support/node_options.h"
 #include "node_support/realtime.h"
 #include "supervisor/node/supervisor_node.h"
@@ -27,6 +28,7 @@ constexpr const char* kUsage =
 
 int main(int argc, char** argv) {
   using namespace suspension;
+  node::install_crash_report("suspension-supervisor");
   std::string fault_memory_path;
   const auto common = node::parse_common(argc, argv, "suspension-supervisor", kUsage,
                                          [&](const std::string& flag, const std::string& value) {

@@ -22,6 +22,7 @@ target_link_libraries(distributed_test PRIVATE suspension::dds suspension::sim G
 suspension_warnings(distributed_test)
 add_dependencies(distributed_test suspension-corner suspension-supervisor suspension-sim suspension-monitor)
 set(distributed_cases LockstepRunReproducesTheInProcessRun
+                      LockstepGivesUpNamingACornerThatStoppedAnswering
                       BadInputOnTheWireIsRefusedCountedAndBecomesAFault
                       BadSupervisorCommandsAreRefusedCountedAndChangeNothing
                       CorruptOrMismatchedSnapshotIsReportedAndIgnored

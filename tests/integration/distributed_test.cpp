@@ -338,6 +338,36 @@ TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
       dds_report.vehicle().comfort(), local.vehicle().comfort(), dds_report.faults(0).detected_at_s());
 }
 
+// A corner that stops answering in lockstep: the vehicle gives the run up
+// after three samples unanswered in a row, naming the corner, instead of
+// waiting the lockstep timeout on every sample for ever (a CI run hung so
+// for its test's whole 300 s).
+TEST(Distributed, LockstepGivesUpNamingACornerThatStoppedAnswering) {
+  const std::string dir = out_dir("lockstep_lost_corner");
+  Services services(dir, "lockstep");
+  services.start_all();
+  ChildProcess sim(
+      {sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt", "--dds",
+       "--clock", "lockstep", "--lockstep-timeout-ms", "300", "--report", dir + "/dds.json", "--quiet"},
+      dir + "/sim.log");
+  ASSERT_TRUE(wait_until([&] { return read_file(dir + "/sim.log").find("found") != std::string::npos; }, 40s))
+      << read_file(dir + "/sim.log");
+  std::this_thread::sleep_for(500ms);
+  services.corner("RL").kill(SIGKILL);
+  services.corner("RL").wait();
+  const auto killed_at = Clock::now();
+  const auto code = sim.wait_for(30s);
+  ASSERT_TRUE(code.has_value()) << "the vehicle still waits for RL 30 s after it was killed:\n"
+                                << read_file(dir + "/sim.log");
+  EXPECT_EQ(*code, 1) << read_file(dir + "/sim.log");
+  // Three timeouts of 0.3 s, and the time the others take to answer.
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - killed_at).count(), 10.0);
+  const std::string log = read_file(dir + "/sim.log");
+  EXPECT_NE(log.find("3 samples in a row not answered within 300 ms each"), std::string::npos) << log;
+  EXPECT_NE(log.find("by corner RL"), std::string::npos) << log;
+  EXPECT_EQ(log.find("corner FL"), std::string::npos) << log;
+}
+
 // The force balance over DDS: the supervisor models each valve from the
 // corners' DamperCommand as the in-process run does from their commands; a
 // worn damper at FR (learning shortened to 8 s) is found and isolated at
@@ -384,7 +414,13 @@ void run_on_ecus(const std::string& discovery) {
   ChildProcess ecus({g_deploy + "/../tools/multi-ecu", "--bin", g_bin, "--config", config_path(), "--scenario",
                      scenario_path, "--discovery", discovery, "--out", dir, "--log-level", "info"},
                     dir + "/multi-ecu.log");
-  ASSERT_EQ(ecus.wait(), 0) << read_file(dir + "/multi-ecu.log") << read_file(dir + "/sim.log");
+  // The script bounds every wait of its own (the vehicle's lockstep, each
+  // service's stop); past this it hangs somewhere else: stop it, and say.
+  const auto code = ecus.wait_for(240s);
+  if (!code) ecus.kill(SIGTERM);
+  ASSERT_TRUE(code.has_value()) << "tools/multi-ecu still running after 240 s:\n"
+                                << read_file(dir + "/multi-ecu.log") << read_file(dir + "/sim.log");
+  ASSERT_EQ(*code, 0) << read_file(dir + "/multi-ecu.log") << read_file(dir + "/sim.log");
   if (discovery == "server") {
     // Found through the server, which ran on the supervisor's ECU.
     EXPECT_NE(read_file(dir + "/discovery_server.log").find("Server is running"), std::string::npos);

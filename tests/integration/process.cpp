@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <csignal>
 #include <stdexcept>
+#include <thread>
 
 extern char** environ;
 
@@ -65,6 +66,15 @@ int ChildProcess::wait() {
   }
   pid_ = -1;
   exit_code_ = code_of(status);
+  return exit_code_;
+}
+
+std::optional<int> ChildProcess::wait_for(std::chrono::milliseconds timeout) {
+  const auto give_up = std::chrono::steady_clock::now() + timeout;
+  while (alive()) {
+    if (std::chrono::steady_clock::now() >= give_up) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   return exit_code_;
 }
 

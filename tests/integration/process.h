@@ -3,6 +3,8 @@
 // and reaped on destruction so a failing test leaves nothing behind.
 
 #include <sys/types.h>
+#include <chrono>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,9 @@ class ChildProcess {
   // Waits for the child; returns its exit code, or 128 + signal (also
   // after alive() found it ended; -1 if it was never started).
   int wait();
+  // As wait(), for at most `timeout`: nothing if the child is still running
+  // then (it is left running: the caller says what it was doing).
+  std::optional<int> wait_for(std::chrono::milliseconds timeout);
 
  private:
   static int code_of(int status);

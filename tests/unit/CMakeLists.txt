@@ -65,3 +65,7 @@ suspension_unit_test(vehicle_parity_test
 suspension_unit_test(bus_test
   SOURCES bus_test.cpp
   LIBS suspension::bus)
+
+suspension_unit_test(crash_report_test
+  SOURCES crash_report_test.cpp
+  LIBS suspension::node_support)

@@ -22,6 +22,7 @@
 #include "dds/topics.h"
 #include "diagnosis/fault_memory.h"
 #include "log/logging.h"
+#include "node_support/crash_report.h"
 #include "node_support/node_options.h"
 
 #include "suspension/faults.pb.h"
@@ -560,6 +561,7 @@ int clear_memories(suspension::dds::Participant& participant, const suspension::
 
 int main(int argc, char** argv) {
   using namespace suspension;
+  node::install_crash_report("suspension-monitor");
   bool once = false, json = false;
   double timeout_s = 3;
   std::optional<std::uint32_t> clear;
@@ -689,19 +691,35 @@ int main(int argc, char** argv) {
       return 3;
     }
     if (once) {
-      // A state of every corner the supervisor lists as alive (they are
-      // discovered one by one), within the timeout; a lost one is not
-      // waited for.
-      auto every_state = [&] {
+      // A state of every corner the supervisor lists as alive, and the
+      // fault topic (its fault memory) of every corner it lists, within the
+      // timeout: they are discovered one by one, and a view printed at the
+      // first supervisor sample missed a corner's memory (CI, a loaded
+      // machine). A lost corner may have no process to publish either: its
+      // fault topic is waited for only until no new fault writer has been
+      // matched for kQuiet.
+      constexpr auto kQuiet = std::chrono::milliseconds(700);
+      int fault_writers = faults.matched_writers();
+      auto fault_writers_changed = Clock::now();
+      auto complete = [&] {
+        const int matched = faults.matched_writers();
+        if (matched != fault_writers) {
+          fault_writers = matched;
+          fault_writers_changed = Clock::now();
+        }
         std::lock_guard lock(view.mutex);
         if (!view.health) return false;
+        bool every_fault_topic = true;
         for (const auto& c : view.health->corners()) {
-          if (c.alive() && !view.states.count(c.corner_id().to_string())) return false;
+          const std::string id = c.corner_id().to_string();
+          if (c.alive() && !view.states.count(id)) return false;
+          every_fault_topic = every_fault_topic && view.faults.count(id) > 0;
         }
-        return true;
+        return every_fault_topic ||
+               (static_cast<int>(view.faults.size()) >= matched && Clock::now() - fault_writers_changed >= kQuiet);
       };
       const auto states_by = Clock::now() + std::chrono::duration<double>(timeout_s);
-      while (!every_state() && Clock::now() < states_by) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      while (!complete() && Clock::now() < states_by) std::this_thread::sleep_for(std::chrono::milliseconds(20));
       std::lock_guard lock(view.mutex);
       if (json) {
         if (view.health) view.print_json_health(*view.health);

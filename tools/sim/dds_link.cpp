@@ -291,6 +291,21 @@ bool DdsLink::all_answered(const SampleExchange& sample, const std::vector<Comma
   return !need_supervisor || supervisor_answers_ >= static_cast<int>(corner_ids_.size());
 }
 
+std::string DdsLink::not_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands,
+                                  bool need_supervisor) const {
+  std::string who;
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    if ((*sample.published)[i] && !commands[i].received)
+      who += (who.empty() ? "corner " : ", corner ") + corner_ids_[i];
+  }
+  const auto n = static_cast<int>(corner_ids_.size());
+  if (need_supervisor && supervisor_answers_ < n) {
+    who += (who.empty() ? "" : ", ") + std::string("supervisor (") + std::to_string(supervisor_answers_) + " of " +
+           std::to_string(n) + " commands)";
+  }
+  return who;
+}
+
 void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& commands) {
   for (auto& c : commands) c.received = false;
   const bool lockstep = options_.clock == node::Clock::kLockstep;
@@ -341,11 +356,22 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
     const auto give_up = published_at + options_.lockstep_timeout;
     while (true) {
       drain(sequence, sample.time_ns, commands, published_at);
-      if (all_answered(sample, commands, need_supervisor) || stopping()) break;
+      if (all_answered(sample, commands, need_supervisor) || stopping()) {
+        lockstep_timeouts_in_a_row_ = 0;
+        break;
+      }
       if (clock::now() > give_up) {
-        if (node::worth_logging(++lockstep_timeouts_)) {
-          spdlog::warn("sim: lockstep sample {} not answered by every service within {} ms", sequence,
-                       options_.lockstep_timeout.count());
+        const std::string who = not_answered(sample, commands, need_supervisor);
+        ++lockstep_timeouts_;
+        if (++lockstep_timeouts_in_a_row_ >= options_.lockstep_unanswered_in_a_row_limit) {
+          throw dds::DdsError("lockstep: " + std::to_string(lockstep_timeouts_in_a_row_) +
+                              " samples in a row not answered within " +
+                              std::to_string(options_.lockstep_timeout.count()) + " ms each (the last, " +
+                              std::to_string(sequence) + ", by " + who + "); giving up the run");
+        }
+        if (node::worth_logging(lockstep_timeouts_)) {
+          spdlog::warn("sim: lockstep sample {} not answered within {} ms by {}", sequence,
+                       options_.lockstep_timeout.count(), who);
         }
         break;
       }

@@ -43,7 +43,11 @@ struct DdsLinkOptions {
   dds::ParticipantOptions participant;
   // How long to wait for the services to appear before giving up.
   std::chrono::milliseconds discovery_timeout{30000};
+  // Lockstep: how long one sample may wait for every answer, and after how
+  // many such samples in a row the run is given up (a service that stopped
+  // answering would otherwise cost lockstep_timeout per sample, for ever).
   std::chrono::milliseconds lockstep_timeout{5000};
+  int lockstep_unanswered_in_a_row_limit = 3;
   // Also wait for the supervisor (lockstep barrier, discovery); false runs
   // the corners alone.
   bool expect_supervisor = true;
@@ -82,6 +86,9 @@ class DdsLink final : public ServiceLink {
   void drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<CommandSlot>& commands,
              std::chrono::steady_clock::time_point published_at);
   bool all_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands, bool need_supervisor) const;
+  // Who did not answer a sample: "corner RL, supervisor (2 of 4 commands)".
+  std::string not_answered(const SampleExchange& sample, const std::vector<CommandSlot>& commands,
+                           bool need_supervisor) const;
   bool stopping() const { return options_.stop != nullptr && options_.stop->load(); }
 
   config::VehicleConfig vehicle_;
@@ -146,6 +153,7 @@ class DdsLink final : public ServiceLink {
   LatencyHistogram latencies_us_;
   std::uint64_t published_ = 0, answered_ = 0, within_period_ = 0, late_ = 0, stale_ = 0, rejected_ = 0;
   std::uint64_t overruns_ = 0, lockstep_timeouts_ = 0, clock_slips_ = 0;
+  int lockstep_timeouts_in_a_row_ = 0;
   std::chrono::nanoseconds clock_slip_{0};
 };
 

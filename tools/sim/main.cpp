@@ -11,6 +11,7 @@
 #include "config/vehicle_config.h"
 #include "files/regular_file.h"
 #include "log/logging.h"
+#include "node_support/crash_report.h"
 #include "node_support/realtime.h"
 #include "sim/conflict.h"
 #include "sim/dds_link.h"
@@ -50,6 +51,9 @@ struct Args {
   std::string dds_profile;
   std::optional<std::uint32_t> domain;
   int discovery_timeout_s = 30;
+  // Lockstep: one sample's wait for every answer (three such in a row give
+  // the run up, naming who did not answer).
+  int lockstep_timeout_ms = 5000;
   // --duration: the run is cut to this many seconds; what the scenario
   // has after it is left out (and said so), not an error.
   std::optional<double> duration_s;
@@ -63,7 +67,8 @@ constexpr const char* kUsage =
     "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
     "         [--log-level trace|debug|info|warn|error|off]\n"
     "         [--dds [--clock lockstep|realtime] [--dds-profile FILE] [--domain N]\n"
-    "          [--no-supervisor] [--discovery-timeout S] [--rt-priority N]]\n"
+    "          [--no-supervisor] [--discovery-timeout S] [--lockstep-timeout-ms N]\n"
+    "          [--rt-priority N]]\n"
     "exit: 0 done, 1 failed, 2 bad usage, 130 --dds run stopped by SIGINT/SIGTERM\n"
     "      (the report covers what ran and says interrupted)\n";
 
@@ -191,7 +196,10 @@ Args parse(int argc, char** argv) {
       args.domain = static_cast<std::uint32_t>(std::stoi(value));
     } else if (flag == "--discovery-timeout")
       args.discovery_timeout_s = to_int(flag, value);
-    else if (flag == "--rt-priority") {
+    else if (flag == "--lockstep-timeout-ms") {
+      args.lockstep_timeout_ms = to_int(flag, value);
+      if (args.lockstep_timeout_ms < 1) usage_error("--lockstep-timeout-ms needs a positive number of ms");
+    } else if (flag == "--rt-priority") {
       if (!node::parse_rt_priority(value, args.rt_priority)) {
         usage_error("--rt-priority needs 0 (off) or a SCHED_FIFO priority 1..99, got '" + value + "'");
       }
@@ -320,6 +328,7 @@ int run(const Args& args) {
       dds_options.clock = args.clock;
       dds_options.expect_supervisor = args.with_supervisor;
       dds_options.discovery_timeout = std::chrono::seconds(args.discovery_timeout_s);
+      dds_options.lockstep_timeout = std::chrono::milliseconds(args.lockstep_timeout_ms);
       node::CommonOptions common;
       common.config = args.config;
       common.dds_profile = args.dds_profile;
@@ -356,6 +365,7 @@ int run(const Args& args) {
 }  // namespace suspension::sim
 
 int main(int argc, char** argv) {
+  suspension::node::install_crash_report("suspension-sim");
   const auto args = suspension::sim::parse(argc, argv);
   try {
     return suspension::sim::run(args);
