@@ -2,3 +2,7 @@ add_subdirectory(unit)
 add_subdirectory(integration)
 add_subdirectory(cli)
 add_subdirectory(system)
+# The fuzz targets' corpus, replayed (tests/fuzz; fuzzing itself: tools/fuzz).
+if(NOT SUSPENSION_FUZZ)
+  add_subdirectory(fuzz)
+endif()
