@@ -32,7 +32,8 @@ install(DIRECTORY "${dds_gen_dir}/" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/susp
 add_library(suspension::dds_types ALIAS suspension_dds_types)
 
 # --- Protobuf schemas: configuration, scenarios, reports, snapshots --------
-set(SUSPENSION_PROTO_FILES limits faults vehicle_config scenario report estimator_snapshot fault_memory)
+set(SUSPENSION_PROTO_FILES limits faults vehicle_config scenario report estimator_snapshot fault_memory
+                           supervisor_snapshot)
 set(proto_root "${CMAKE_CURRENT_SOURCE_DIR}/proto")
 set(proto_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen")
 set(proto_sources)

@@ -20,11 +20,13 @@
 #include "estimation/regressors.h"
 #include "estimation/state_variable_filter.h"
 
+#include "suspension/estimator_snapshot.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <string>
 
 namespace suspension::diagnosis {
 
@@ -106,6 +108,16 @@ class CornerDiagnosis {
   // "test completed"): the signal checks on every sample, the parity and
   // the signatures once learned, excited and with no load settling.
   bool tested(config::FaultType type) const;
+
+  // What was learned of the fault-free state, for a restart: false (and
+  // nothing written) until the parity evaluation has learned.
+  bool save_references(estimation::DiagnosisReferences& out) const;
+  // Takes references saved by a diagnosis of the same configuration: the
+  // tests run at full sensitivity from the next sample on (once the
+  // filters have settled: the evaluator's 0.2 s and 0.5 s). False, with the
+  // reason, and nothing changed, if they do not fit; the diagnosis then
+  // learns as at a first start.
+  bool restore_references(const estimation::DiagnosisReferences& references, std::string& why);
 
  private:
   void update_signature(const DiagnosisInputs& in, double deflection_m, double t_s);

@@ -29,6 +29,18 @@ struct EvaluatorParams {
   double min_relative_spread = 0.1;  // s_v >= this * v0 (a short learning period)
 };
 
+// What an evaluator learned: enough to test again at once (a restart).
+struct EvaluatorReference {
+  double mean = 0, mean_spread = 1;
+  double variance = 0, variance_spread = 1;
+  double excitation = 1;
+  bool usable() const {
+    return std::isfinite(mean) && std::isfinite(variance) && variance >= 0 && std::isfinite(mean_spread) &&
+           mean_spread > 0 && std::isfinite(variance_spread) && variance_spread > 0 && std::isfinite(excitation) &&
+           excitation > 0;
+  }
+};
+
 class ResidualEvaluator {
  public:
   ResidualEvaluator() = default;
@@ -73,6 +85,19 @@ class ResidualEvaluator {
   }
 
   bool learned() const { return learned_; }
+  EvaluatorReference reference() const { return {m0_, s_m_, v0_, s_v_, e0_}; }
+  // Learned from `r` (the caller checked r.usable()): the statistics start
+  // at the reference, so that the first scores are not a jump from zero.
+  void restore(const EvaluatorReference& r) {
+    m0_ = r.mean;
+    s_m_ = r.mean_spread;
+    v0_ = r.variance;
+    s_v_ = r.variance_spread;
+    e0_ = r.excitation;
+    mean_ = m0_;
+    variance_ = v0_;
+    learned_ = true;
+  }
   double mean_score() const { return mean_score_; }
   double variance_score() const { return variance_score_; }
   bool mean_alarm() const { return learned_ && mean_score_ > p_.threshold_sigma; }

@@ -42,7 +42,8 @@ if(NOT SUSPENSION_SANITIZE)
                                 KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
                                 KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
                                 BadDamperCommandsAreRefusedCountedByTheVehicle
-                                FaultMemorySurvivesAKillAndIsClearedThroughTheMonitor)
+                                FaultMemorySurvivesAKillAndIsClearedThroughTheMonitor
+                                KilledSupervisorAndCornerComeBackWithWhatTheyLearned)
 endif()
 foreach(case IN LISTS distributed_cases)
   suspension_dds_test(Distributed.${case}

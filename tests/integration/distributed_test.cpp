@@ -131,7 +131,10 @@ class Services {
   }
   void start_supervisor() {
     std::vector<std::string> argv{supervisor_bin(), "--config", config_path(), "--clock", clock_};
-    if (!snapshot_dir_.empty()) argv.insert(argv.end(), {"--fault-memory", snapshot_dir_ + "/supervisor.faults"});
+    if (!snapshot_dir_.empty()) {
+      argv.insert(argv.end(), {"--fault-memory", snapshot_dir_ + "/supervisor.faults", "--snapshot",
+                               snapshot_dir_ + "/supervisor.snapshot", "--snapshot-period", "0.5"});
+    }
     supervisor_ = std::make_unique<ChildProcess>(with_sets(argv), dir_ + "/supervisor.log");
   }
   void start_corner(const std::string& id) {
@@ -366,6 +369,106 @@ TEST(Distributed, LockstepGivesUpNamingACornerThatStoppedAnswering) {
   EXPECT_NE(log.find("3 samples in a row not answered within 300 ms each"), std::string::npos) << log;
   EXPECT_NE(log.find("by corner RL"), std::string::npos) << log;
   EXPECT_EQ(log.find("corner FL"), std::string::npos) << log;
+}
+
+// A restart keeps what was learned (issue 21): the supervisor and the RR
+// corner are killed (SIGKILL) in a real-time run while RR's worn damper is
+// confirmed, and started again. Each restores its references from its
+// snapshot within a second of its start (the log says so), and the
+// restarted supervisor confirms the fault again, as sensitive as before (a
+// first start would learn the worn damper as the reference); the fault
+// memory holds the one record, nothing else is said.
+TEST(Distributed, KilledSupervisorAndCornerComeBackWithWhatTheyLearned) {
+  const std::string dir = out_dir("restart_references");
+  const std::vector<std::string> sets{"diagnosis.learn_period_s=8"};
+  const std::string scenario_path = dir + "/worn_damper.pb.txt";
+  {
+    std::ofstream f(scenario_path);
+    // The onset once the corners' parity has learned too (8 s of excited,
+    // fault-free samples: about 11 s here).
+    f << "name: \"worn_damper\" duration_s: 26 seed: 5 speed_mps: 20 road { random { road_class: C } }\n"
+         "fault { corner: \"RR\" type: DAMPING_CHANGE start_s: 14 magnitude: 0.7 }\n";
+  }
+  Monitor monitor;
+  Services services(dir, "realtime", dir, sets);
+  services.start_all();
+  std::vector<std::string> argv{sim_bin(), "--config", config_path(), "--scenario",     scenario_path, "--dds",
+                                "--clock", "realtime", "--report",    dir + "/rt.json", "--quiet"};
+  for (const auto& set : sets) argv.insert(argv.end(), {"--set", set});
+  ChildProcess sim(argv, dir + "/sim.log");
+  // Vehicle time of the confirmation of RR's worn damper in the given
+  // operation cycle of the supervisor, if it is.
+  std::optional<double> confirmed_s;
+  auto worn_at_rr = [&](std::uint32_t cycle) {
+    std::lock_guard lock(monitor.mutex);
+    if (!monitor.health || monitor.health->operation_cycle() != cycle) return false;
+    for (const auto& f : monitor.health->faults()) {
+      if (f.corner_id().to_string() == "RR" && f.fault_type() == config::DAMPING_CHANGE &&
+          (f.status() == FAULT_CONFIRMED || f.status() == FAULT_LATCHED)) {
+        confirmed_s = 1e-9 * static_cast<double>(f.confirmed_ns());
+        return true;
+      }
+    }
+    return false;
+  };
+  ASSERT_TRUE(wait_until([&] { return worn_at_rr(1); }, 40s))
+      << "RR's worn damper never confirmed: " << services.log("supervisor");
+  const double first_confirmed_s = *confirmed_s;
+  // The memory file is written within about 20 ms of a change
+  // (docs/diagnosis.md); a kill before that loses the record, as a power
+  // cut would.
+  std::this_thread::sleep_for(500ms);
+
+  services.supervisor().kill(SIGKILL);
+  services.supervisor().wait();
+  services.corner("RR").kill(SIGKILL);
+  services.corner("RR").wait();
+  const auto wall_restarted = std::chrono::system_clock::now();
+  const auto restarted = Clock::now();
+  services.start_supervisor();
+  services.start_corner("RR");
+  std::optional<double> supervisor_ms, corner_ms;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        supervisor_ms = log_delay_ms(services.log("supervisor"), "force balance references restored", wall_restarted);
+        corner_ms = log_delay_ms(services.log("corner_RR"), "diagnosis references restored", wall_restarted);
+        return supervisor_ms && corner_ms;
+      },
+      5s))
+      << services.log("supervisor") << services.log("corner_RR");
+  EXPECT_LE(*supervisor_ms, 1000.0);
+  EXPECT_LE(*corner_ms, 1000.0);
+  EXPECT_NE(services.log("supervisor").find("accelerometer check references restored"), std::string::npos);
+  // The restarted supervisor finds it again: its second operation cycle.
+  ASSERT_TRUE(wait_until([&] { return worn_at_rr(2); }, 20s))
+      << "the restarted supervisor did not confirm RR's worn damper again:\n"
+      << services.log("supervisor");
+  const double reconfirmed_after_s = std::chrono::duration<double>(Clock::now() - restarted).count();
+  const double reconfirmed_s = *confirmed_s;
+  ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  {
+    std::lock_guard lock(monitor.mutex);
+    ASSERT_TRUE(monitor.health.has_value());
+    constexpr std::uint32_t kRrWorn = 4 * 100 + config::DAMPING_CHANGE;
+    std::size_t records = 0;
+    for (const auto& m : monitor.health->memory()) {
+      ++records;
+      if (m.code() != kRrWorn) continue;
+      EXPECT_TRUE(m.status() & 0x08) << "confirmedDTC kept; status 0x" << std::hex << int{m.status()};
+      EXPECT_EQ(m.first_cycle(), 1u);
+      EXPECT_EQ(m.occurrences(), 1u) << "it never passed in between";
+    }
+    EXPECT_GE(records, 1u);
+  }
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+  report::RunReport r;
+  sim::read_json(dir + "/rt.json", r);
+  for (const auto& a : r.false_alarms()) ADD_FAILURE() << a.corner() << " " << a.type() << " at " << a.at_s();
+  std::printf(
+      "worn damper at RR from 14 s: confirmed at %.2f s; SIGKILL and restart: references back %.0f ms (supervisor) "
+      "and %.0f ms (corner) after the start, the fault confirmed again at %.2f s (%.1f s of wall clock after the "
+      "restart)\n",
+      first_confirmed_s, *supervisor_ms, *corner_ms, reconfirmed_s, reconfirmed_after_s);
 }
 
 // The force balance over DDS: the supervisor models each valve from the

@@ -12,9 +12,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -210,6 +213,91 @@ TEST(ForceBalanceDiagnosis, QuietOverALoadManoeuvresAndRoadsOfEveryClass) {
     std::printf("%s: %.0f s fault-free, %d false alarms\n", scenario.value.name().c_str(), r.duration_s(),
                 r.false_alarms_size());
   }
+}
+
+// A restart keeps what was learned (issue 21, persistence): a sedan learns
+// on one drive (class C, 20 m/s, seed 11) and saves its services'
+// snapshots; later drives on other roads (seeds 12-14) restore them and a
+// fault present from 1 s, which a first start learns as the reference and
+// never finds, is isolated as itself at its corner, with nothing else said.
+class RestartedDiagnosis : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ =
+        new std::string(std::filesystem::temp_directory_path() / ("restarted_diagnosis_" + std::to_string(::getpid())));
+    std::filesystem::create_directories(*dir_);
+    const auto r =
+        drive("name: \"learn\" duration_s: 60 seed: 11 speed_mps: 20 road { random { road_class: C } }", "", *dir_);
+    for (const auto& a : r.false_alarms()) ADD_FAILURE() << "learning drive: " << a.corner() << " " << a.type();
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
+    delete dir_;
+  }
+  static report::RunReport drive(const std::string& text, const std::string& restore_from,
+                                 const std::string& save_to = "", const std::string& config = "sedan") {
+    auto vehicle = config::load_vehicle_config(kDeploy + "/config/" + config + ".pb.txt");
+    EXPECT_TRUE(vehicle.ok());
+    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+    EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    sim::SimOptions options;
+    options.restore_from_dir = restore_from;
+    options.save_to_dir = save_to;
+    return sim::Simulation(vehicle.value, scenario.value, options).run();
+  }
+  static std::string* dir_;
+};
+std::string* RestartedDiagnosis::dir_ = nullptr;
+
+TEST_F(RestartedDiagnosis, EveryPartIsRestoredAndAFaultFreeDriveSaysNothing) {
+  const auto r =
+      drive("name: \"later\" duration_s: 30 seed: 12 speed_mps: 20 road { random { road_class: C } }", *dir_);
+  ASSERT_EQ(r.restored_size(), 4 * 2 + 2);
+  for (const auto& line : r.restored()) EXPECT_NE(line.find(": restored"), std::string::npos) << line;
+  for (const auto& e : r.diagnosis_events()) ADD_FAILURE() << e.corner() << " " << e.type() << " at " << e.at_s();
+}
+
+TEST_F(RestartedDiagnosis, AFaultPresentFromTheStartIsIsolatedAsItself) {
+  struct Case {
+    const char* type;
+    const char* magnitude;
+    int seed;
+  };
+  for (const Case c : {Case{"DAMPING_CHANGE", "0.7", 12}, Case{"FRICTION_INCREASE", "100", 13},
+                       Case{"SPRING_STIFFNESS_CHANGE", "0.9", 14}}) {
+    const std::string text = "name: \"faulty\" duration_s: 25 seed: " + std::to_string(c.seed) +
+                             " speed_mps: 20 road { random { road_class: C } }\n"
+                             "fault { corner: \"RR\" type: " +
+                             c.type + " start_s: 1 magnitude: " + c.magnitude + " }";
+    const auto restored = drive(text, *dir_);
+    ASSERT_EQ(restored.faults_size(), 1);
+    const auto& f = restored.faults(0);
+    EXPECT_EQ(f.isolated_as(), c.type) << "restored, " << c.type;
+    ASSERT_TRUE(f.has_isolated_at_s()) << "restored, " << c.type;
+    // The issue-6 time, from the injection (the references are there at once).
+    EXPECT_LE(f.isolated_at_s() - f.injected_at_s(), 20.0) << c.type;
+    for (const auto& a : restored.false_alarms())
+      ADD_FAILURE() << "restored, " << c.type << ": " << a.corner() << " " << a.type() << " at " << a.at_s();
+    // A first start learns the fault as normal and finds nothing.
+    const auto first = drive(text, "");
+    ASSERT_EQ(first.faults_size(), 1);
+    EXPECT_FALSE(first.faults(0).has_isolated_at_s()) << "a first start found " << c.type << "?";
+    std::printf("%s %s at RR from 1 s: isolated after %.1f s with the restored references, never at a first start\n",
+                c.type, c.magnitude, f.isolated_at_s() - f.injected_at_s());
+  }
+}
+
+TEST_F(RestartedDiagnosis, AnotherVehiclesSnapshotsAreRefusedAndItLearnsAsAtAFirstStart) {
+  const auto r =
+      drive("name: \"van\" duration_s: 5 seed: 15 speed_mps: 20 road { random { road_class: C } }", *dir_, "", "van6");
+  ASSERT_GT(r.restored_size(), 0);
+  for (const auto& line : r.restored()) EXPECT_EQ(line.find(": restored"), std::string::npos) << line;
+  bool named = false;
+  for (const auto& line : r.restored()) {
+    named |= line.find("supervisor: nothing restored") != std::string::npos ||
+             line.find("saved for the corners [FL FR RL RR]") != std::string::npos;
+  }
+  EXPECT_TRUE(named) << "the supervisor's refusal says why";
 }
 
 }  // namespace

@@ -400,7 +400,7 @@ TEST(Snapshot, FileRoundTripAndBadFilesAreReportedNotThrown) {
                    trained.estimates().parameters.damping_compression_nspm);
 
   EXPECT_FALSE(load_snapshot((dir / "missing").string(), loaded, why));
-  EXPECT_NE(why.find("no snapshot"), std::string::npos) << why;
+  EXPECT_NE(why.find("no estimator snapshot at"), std::string::npos) << why;
   { std::ofstream((dir / "garbage").string()) << "this is not a protobuf \xff\xfe"; }
   EXPECT_FALSE(load_snapshot((dir / "garbage").string(), loaded, why));
   EXPECT_NE(why.find("not an estimator snapshot"), std::string::npos) << why;

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <numeric>
 
 namespace suspension::sim {
@@ -346,6 +347,128 @@ TEST(FaultInjection, StuckAndSlowActuator) {
   EXPECT_NEAR(healthy_at - kStart, 0.010, 0.0015);
   EXPECT_NEAR(slow_at - kStart, 0.034, 0.0015);
 }
+
+// What the services learned survives a restart only where it fits: a
+// restore takes each part on its own and says why it refused one.
+namespace restore_checks {
+
+struct Learned {
+  config::VehicleConfig vehicle;
+  supervisor::SupervisorSnapshot supervisor;
+  estimation::EstimatorSnapshot corner;  // FL's
+};
+
+const Learned& learned() {
+  static const Learned l = [] {
+    Learned out;
+    auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+    EXPECT_TRUE(vehicle.ok());
+    out.vehicle = vehicle.value;
+    auto scenario = config::parse_scenario(
+        "name: \"learn\" duration_s: 60 seed: 11 speed_mps: 20 road { random { road_class: C } }", "sim_test", {},
+        &out.vehicle);
+    EXPECT_TRUE(scenario.ok());
+    Simulation sim(out.vehicle, scenario.value);
+    sim.run();
+    out.supervisor = sim.in_process().supervisor().snapshot(sim.time_s());
+    out.corner = sim.corner_core(0).estimator_snapshot(sim.time_s());
+    return out;
+  }();
+  return l;
+}
+
+TEST(RestoredReferences, ALearnedVehicleSavesEveryPartAndAFreshOneTakesThem) {
+  const auto& l = learned();
+  ASSERT_TRUE(l.supervisor.has_force_balance());
+  ASSERT_TRUE(l.supervisor.has_accel_consistency());
+  ASSERT_TRUE(l.corner.has_diagnosis());
+  EXPECT_TRUE(l.corner.diagnosis().signature_reference_set());
+  supervisor::SupervisorCore fresh(l.vehicle);
+  EXPECT_FALSE(fresh.vehicle_parity().learned());
+  const auto r = fresh.restore(l.supervisor);
+  EXPECT_TRUE(r.force_balance) << r.force_balance_why;
+  EXPECT_TRUE(r.accel_consistency) << r.accel_consistency_why;
+  EXPECT_TRUE(fresh.vehicle_parity().learned());
+  EXPECT_TRUE(fresh.accel_consistency().learned());
+  // What it restored is what it saves again.
+  const auto again = fresh.snapshot(0);
+  EXPECT_EQ(again.force_balance().SerializeAsString(), l.supervisor.force_balance().SerializeAsString());
+  EXPECT_EQ(again.accel_consistency().SerializeAsString(), l.supervisor.accel_consistency().SerializeAsString());
+  corner::CornerCore corner(l.vehicle, 0);
+  std::string why;
+  EXPECT_FALSE(corner.diagnosis().learned());
+  ASSERT_TRUE(corner.restore_diagnosis(l.corner, why)) << why;
+  EXPECT_TRUE(corner.diagnosis().learned());
+  EXPECT_EQ(corner.estimator_snapshot(0).diagnosis().SerializeAsString(), l.corner.diagnosis().SerializeAsString());
+}
+
+TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) {
+  const auto& l = learned();
+  const auto refused = [&](supervisor::SupervisorSnapshot s, const std::string& part, const std::string& reason) {
+    supervisor::SupervisorCore core(l.vehicle);
+    const auto r = core.restore(s);
+    const bool ok = part == "force balance" ? r.force_balance : r.accel_consistency;
+    const std::string& why = part == "force balance" ? r.force_balance_why : r.accel_consistency_why;
+    EXPECT_FALSE(ok) << part << " taken; expected: " << reason;
+    EXPECT_NE(why.find(reason), std::string::npos) << why;
+    if (part == "force balance") EXPECT_FALSE(core.vehicle_parity().learned());
+  };
+  auto s = l.supervisor;
+  s.set_corner_ids(0, "XX");
+  refused(s, "force balance", "saved for the corners [XX FR RL RR]");
+  refused(s, "accelerometer check", "saved for the corners [XX FR RL RR]");
+  s = l.supervisor;
+  s.set_format_version(2);
+  refused(s, "force balance", "unknown snapshot format 2");
+  s = l.supervisor;
+  s.mutable_force_balance()->set_configuration(1, s.force_balance().configuration(1) + 0.01);
+  refused(s, "force balance", "identified with another vehicle configuration");
+  s = l.supervisor;
+  s.mutable_force_balance()->set_theta(0, -1400);
+  refused(s, "force balance", "not positive");
+  s = l.supervisor;
+  s.mutable_force_balance()->set_noise_variance(2, std::nan(""));
+  refused(s, "force balance", "not finite");
+  s = l.supervisor;
+  s.mutable_force_balance()->mutable_theta()->RemoveLast();
+  refused(s, "force balance", "parameters, the force balance");
+  s = l.supervisor;
+  s.mutable_accel_consistency()->set_threshold_mps2(std::numeric_limits<double>::infinity());
+  refused(s, "accelerometer check", "is not finite or below the floor");
+  s = l.supervisor;
+  s.clear_force_balance();
+  refused(s, "force balance", "not in the snapshot");
+
+  const auto refused_corner = [&](estimation::EstimatorSnapshot c, const std::string& reason) {
+    corner::CornerCore core(l.vehicle, 0);
+    std::string why;
+    EXPECT_FALSE(core.restore_diagnosis(c, why)) << "expected: " << reason;
+    EXPECT_NE(why.find(reason), std::string::npos) << why;
+    EXPECT_FALSE(core.diagnosis().learned());
+  };
+  auto c = l.corner;
+  c.mutable_diagnosis()->set_spring_stiffness_npm(21000);
+  refused_corner(c, "learned with cB 21000");
+  c = l.corner;
+  c.mutable_diagnosis()->set_residual_mean_spread(0);
+  refused_corner(c, "the parity references are not finite and positive");
+  c = l.corner;
+  c.mutable_diagnosis()->set_reference_damping_rebound_nspm(std::nan(""));
+  refused_corner(c, "the signature reference is not finite");
+  c = l.corner;
+  c.mutable_diagnosis()->mutable_signature_estimator()->set_algorithm("RLS");
+  refused_corner(c, "signature estimator: snapshot is for RLS");
+  c = l.corner;
+  c.clear_diagnosis();
+  refused_corner(c, "no diagnosis references");
+  // Another corner's references, of another spring (the rear's 17000 N/m).
+  corner::CornerCore rear(l.vehicle, 2);
+  std::string why;
+  EXPECT_FALSE(rear.restore_diagnosis(l.corner, why));
+  EXPECT_NE(why.find("learned with cB 20000"), std::string::npos) << why;
+}
+
+}  // namespace restore_checks
 
 }  // namespace
 }  // namespace suspension::sim

@@ -1,8 +1,11 @@
 #include "sim/in_process_link.h"
 
 #include "config/vehicle_config.h"
+#include "estimation/snapshot_file.h"
+#include "files/message_file.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace suspension::sim {
 
@@ -13,7 +16,10 @@ InProcessLink::InProcessLink(const config::VehicleConfig& vehicle)
     : supervisor_(vehicle),
       supervisor_every_(config::samples_per_period(vehicle.sample_rate_hz(), vehicle.dds().supervisor_rate_hz())) {
   const auto n = static_cast<std::size_t>(vehicle.corner_size());
-  for (int i = 0; i < vehicle.corner_size(); ++i) corners_.emplace_back(vehicle, i);
+  for (int i = 0; i < vehicle.corner_size(); ++i) {
+    corners_.emplace_back(vehicle, i);
+    corner_ids_.push_back(vehicle.corner(i).id());
+  }
   demands_.assign(n, corner::SupervisorDemand{});
   states_.assign(n, std::nullopt);
   accel_.assign(n, 0.0);
@@ -75,6 +81,50 @@ void InProcessLink::take_vehicle_faults(std::vector<supervisor::VehicleFault>& o
 void InProcessLink::take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) {
   out.swap(fault_reports_);
   fault_reports_.clear();
+}
+
+std::vector<std::string> InProcessLink::restore(const std::string& dir) {
+  std::vector<std::string> said;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    const std::string path = dir + "/" + corner_ids_[i] + ".snapshot";
+    const std::string who = "corner " + corner_ids_[i];
+    estimation::EstimatorSnapshot snapshot;
+    std::string why;
+    if (!estimation::load_snapshot(path, snapshot, why)) {
+      said.push_back(who + ": nothing restored: " + why);
+      continue;
+    }
+    said.push_back(
+        who + " estimator: " + (corners_[i].restore_estimator(snapshot, why) ? "restored" : "not restored: " + why));
+    said.push_back(
+        who + " diagnosis: " + (corners_[i].restore_diagnosis(snapshot, why) ? "restored" : "not restored: " + why));
+  }
+  const std::string path = dir + "/supervisor.snapshot";
+  supervisor::SupervisorSnapshot snapshot;
+  std::string why;
+  if (!files::load_message(path, "supervisor snapshot", snapshot, why)) {
+    said.push_back("supervisor: nothing restored: " + why);
+    return said;
+  }
+  const auto r = supervisor_.restore(snapshot);
+  said.push_back(std::string("supervisor force balance: ") +
+                 (r.force_balance ? "restored" : "not restored: " + r.force_balance_why));
+  said.push_back(std::string("supervisor accelerometer check: ") +
+                 (r.accel_consistency ? "restored" : "not restored: " + r.accel_consistency_why));
+  return said;
+}
+
+void InProcessLink::save(const std::string& dir, double t_s) const {
+  std::string why;
+  for (std::size_t i = 0; i < corners_.size(); ++i) {
+    if (!estimation::save_snapshot(corners_[i].estimator_snapshot(t_s), dir + "/" + corner_ids_[i] + ".snapshot",
+                                   why)) {
+      throw std::runtime_error("snapshot of corner " + corner_ids_[i] + ": " + why);
+    }
+  }
+  if (!files::save_message(supervisor_.snapshot(t_s), dir + "/supervisor.snapshot", why)) {
+    throw std::runtime_error("supervisor snapshot: " + why);
+  }
 }
 
 }  // namespace suspension::sim

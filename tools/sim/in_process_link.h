@@ -10,6 +10,7 @@
 
 #include "suspension/vehicle_config.pb.h"
 
+#include <string>
 #include <vector>
 
 namespace suspension::sim {
@@ -29,7 +30,19 @@ class InProcessLink final : public ServiceLink {
   const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
   const supervisor::SupervisorCore& supervisor() const { return supervisor_; }
 
+  // What the services learned, in the files the services themselves keep
+  // (`dir`/<corner id>.snapshot as suspension-corner --snapshot,
+  // `dir`/supervisor.snapshot as suspension-supervisor --snapshot), so that
+  // a run can start where an earlier one, in-process or over DDS, stopped.
+  // restore(): before the first sample; one line per part, saying what was
+  // restored or why not (a missing or mismatched file is not an error: that
+  // part learns as at a first start). save(): throws std::runtime_error
+  // naming the file that could not be written.
+  std::vector<std::string> restore(const std::string& dir);
+  void save(const std::string& dir, double t_s) const;
+
  private:
+  std::vector<std::string> corner_ids_;
   std::vector<corner::CornerCore> corners_;
   supervisor::SupervisorCore supervisor_;
   std::vector<supervisor::VehicleFault> vehicle_faults_, latest_vehicle_faults_;

@@ -58,6 +58,9 @@ struct Args {
   // has after it is left out (and said so), not an error.
   std::optional<double> duration_s;
   int rt_priority = 0;  // --dds only: SCHED_FIFO for the vehicle's clock (node_support/realtime.h)
+  // In-process only: the services' snapshots from an earlier run, and where
+  // this run's go (one file per corner and the supervisor's).
+  std::string restore_from, save_to;
 };
 
 constexpr const char* kUsage =
@@ -65,6 +68,7 @@ constexpr const char* kUsage =
     "         [--trace FILE] [--trace-every N] [--points N] [--controller KIND]\n"
     "         [--passive-curve REPORT] [--set path=value]...\n"
     "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
+    "         [--restore-from DIR] [--save-to DIR]\n"
     "         [--log-level trace|debug|info|warn|error|off]\n"
     "         [--dds [--clock lockstep|realtime] [--dds-profile FILE] [--domain N]\n"
     "          [--no-supervisor] [--discovery-timeout S] [--lockstep-timeout-ms N]\n"
@@ -173,6 +177,10 @@ Args parse(int argc, char** argv) {
       args.duration_s = to_seconds(flag, value);
     else if (flag == "--seed")
       args.scenario_sets.push_back("seed=" + value);
+    else if (flag == "--restore-from")
+      args.restore_from = value;
+    else if (flag == "--save-to")
+      args.save_to = value;
     else if (flag == "--log-level")
       args.log_level = value;
     else if (flag == "--controller")
@@ -292,6 +300,13 @@ int run(const Args& args) {
     }
   } else {
     SimOptions options;
+    if (args.dds && (!args.restore_from.empty() || !args.save_to.empty())) {
+      usage_error(
+          "--restore-from and --save-to are for in-process runs (over DDS the services keep their own "
+          "snapshots: suspension-corner and suspension-supervisor --snapshot)");
+    }
+    options.restore_from_dir = args.restore_from;
+    options.save_to_dir = args.save_to;
     options.trace_path = args.trace;
     options.trace_every = args.trace_every;
     options.config_name = args.config;
@@ -341,6 +356,7 @@ int run(const Args& args) {
       dds_link = link.get();
     }
     Simulation simulation(vehicle.value, scenario.value, options, std::move(link));
+    for (const auto& line : simulation.restored()) spdlog::info("sim: {}", line);
     result = simulation.run();
     if (dds_link != nullptr)
       *result.mutable_loop() = dds_link->loop_report();

@@ -47,6 +47,14 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
     in_process_ = in_process.get();
     link_ = std::move(in_process);
   }
+  if (!options_.restore_from_dir.empty() || !options_.save_to_dir.empty()) {
+    if (in_process_ == nullptr) {
+      throw std::invalid_argument(
+          "restoring and saving the services' snapshots is for in-process runs "
+          "(over DDS the services keep their own: --snapshot)");
+    }
+    if (!options_.restore_from_dir.empty()) restored_ = in_process_->restore(options_.restore_from_dir);
+  }
   const auto n = static_cast<std::size_t>(vehicle_in.corner_size());
   for (int i = 0; i < vehicle_in.corner_size(); ++i) {
     const auto& c = vehicle_in.corner(i);
@@ -411,6 +419,7 @@ report::RunReport Simulation::run() {
   watch_fault_reports();
   wall_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (trace_) trace_->flush();
+  if (!options_.save_to_dir.empty()) in_process_->save(options_.save_to_dir, time_s());
   return report();
 }
 
@@ -422,6 +431,7 @@ report::RunReport Simulation::report() const {
   r.set_seed(scenario_.seed());
   r.set_duration_s(time_s());
   if (interrupted_) r.set_interrupted(true);
+  for (const auto& line : restored_) r.add_restored(line);
   r.set_samples(sample_);
   r.set_sample_rate_hz(vehicle_.sample_rate_hz());
   r.set_integrator_substeps(scenario_.integrator_substeps());

@@ -41,6 +41,10 @@ struct SimOptions {
   // When set (SIGINT/SIGTERM), run() ends after the current sample and
   // reports what ran, marked interrupted.
   const std::atomic<bool>* stop = nullptr;
+  // In-process only: what the services learned, restored from this folder
+  // before the first sample, and saved to that one at the end of run()
+  // (InProcessLink::restore/save; the report lists what was restored).
+  std::string restore_from_dir, save_to_dir;
 };
 
 // The plant's state became non-finite: what (corner or body, the value's
@@ -81,6 +85,8 @@ class Simulation {
   // The vehicle's VehicleMotion for the services (held between its ticks).
   const supervisor::VehicleMotionIn& vehicle_motion() const { return motion_; }
   bool published(int corner) const { return published_[static_cast<std::size_t>(corner)]; }
+  // What the in-process services restored (SimOptions::restore_from_dir).
+  const std::vector<std::string>& restored() const { return restored_; }
 
  private:
   void check_finite() const;
@@ -111,7 +117,8 @@ class Simulation {
   FaultInjector faults_;
 
   std::unique_ptr<ServiceLink> link_;
-  const InProcessLink* in_process_ = nullptr;
+  InProcessLink* in_process_ = nullptr;
+  std::vector<std::string> restored_;
   std::uint64_t motion_every_;
   supervisor::VehicleMotionIn motion_;
   std::vector<corner::SensorReading> readings_;

@@ -41,11 +41,24 @@ class CornerCore {
                        const VehicleContext& vehicle = {});
 
   const estimation::CornerEstimator& estimator() const { return estimator_; }
-  // What the estimator has learned, to survive a restart (the node saves
-  // it; a snapshot that does not fit is refused with the reason).
-  estimation::EstimatorSnapshot estimator_snapshot(double t_s) const { return estimator_.snapshot(t_s); }
+  // What the estimator and the diagnosis have learned, to survive a
+  // restart (the node saves it; a snapshot that does not fit is refused
+  // with the reason). The estimator and the diagnosis' references are
+  // restored each on its own: one that does not fit leaves the other.
+  estimation::EstimatorSnapshot estimator_snapshot(double t_s) const {
+    auto snapshot = estimator_.snapshot(t_s);
+    if (!diagnosis_.save_references(*snapshot.mutable_diagnosis())) snapshot.clear_diagnosis();
+    return snapshot;
+  }
   bool restore_estimator(const estimation::EstimatorSnapshot& snapshot, std::string& why) {
     return estimator_.restore(snapshot, why);
+  }
+  bool restore_diagnosis(const estimation::EstimatorSnapshot& snapshot, std::string& why) {
+    if (!snapshot.has_diagnosis()) {
+      why = "the snapshot has no diagnosis references (saved before the diagnosis had learned)";
+      return false;
+    }
+    return diagnosis_.restore_references(snapshot.diagnosis(), why);
   }
 
   const control::CornerController& controller() const { return controller_; }

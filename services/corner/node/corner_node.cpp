@@ -83,15 +83,29 @@ void CornerNode::restore_snapshot() {
   }
   if (!core_.restore_estimator(snapshot, why)) {
     spdlog::warn("corner {}: estimator snapshot '{}' ignored: {}", corner_id_, options_.snapshot_path, why);
+  } else {
+    spdlog::info("corner {}: estimator restored from '{}'", corner_id_, options_.snapshot_path);
+  }
+  // The diagnosis' references on their own: a restarted corner tests at
+  // full sensitivity at once; without them it learns again.
+  if (!core_.restore_diagnosis(snapshot, why)) {
+    spdlog::warn("corner {}: diagnosis references of '{}' not restored: {}; learning them again", corner_id_,
+                 options_.snapshot_path, why);
     return;
   }
-  spdlog::info("corner {}: estimator restored from '{}'", corner_id_, options_.snapshot_path);
+  spdlog::info("corner {}: diagnosis references restored from '{}': testing at full sensitivity", corner_id_,
+               options_.snapshot_path);
 }
 
-void CornerNode::save_snapshot(double t_s) {
+void CornerNode::save_snapshot() {
   if (options_.snapshot_path.empty()) return;
+  estimation::EstimatorSnapshot snapshot;
+  {
+    std::lock_guard lock(mutex_);
+    snapshot = core_.estimator_snapshot(last_t_s_);
+  }
   std::string why;
-  if (!estimation::save_snapshot(core_.estimator_snapshot(t_s), options_.snapshot_path, why)) {
+  if (!estimation::save_snapshot(snapshot, options_.snapshot_path, why)) {
     spdlog::warn("corner {}: estimator snapshot not saved to '{}': {}", corner_id_, options_.snapshot_path, why);
   }
 }
@@ -367,8 +381,7 @@ void CornerNode::run(const std::atomic<bool>& stop) {
       spdlog::debug("corner {}: SupervisorCommand deadline missed", corner_id_);
     }
     if (clock::now() - last_snapshot_ > std::chrono::duration<double>(options_.snapshot_period_s)) {
-      std::lock_guard lock(mutex_);
-      save_snapshot(last_t_s_);
+      save_snapshot();
       last_snapshot_ = clock::now();
     }
     memory_store_.flush();
@@ -381,8 +394,8 @@ void CornerNode::run(const std::atomic<bool>& stop) {
     memory_store_.changed(core_.fault_memory());
   }
   memory_store_.flush();
+  save_snapshot();
   std::lock_guard lock(mutex_);
-  save_snapshot(last_t_s_);
   spdlog::info(
       "corner {}: stopped after {} samples ({} commands, {} too early, {} from a second writer, {} implausible, {} "
       "commands refused)",

@@ -88,7 +88,9 @@ class CornerNode {
   SupervisorDemand demand_for(std::int64_t time_ns) const;
   VehicleContext context_for(std::int64_t time_ns) const;
   void restore_snapshot();
-  void save_snapshot(double t_s);
+  // Takes the node's lock only to copy what was learned; the file is
+  // written (fsync) outside it, off the sample path.
+  void save_snapshot();
   void publish_faults(std::int64_t time_ns);
   void on_clear_request(const FaultClearRequest& request, const dds::SampleMeta& meta);
 

@@ -36,6 +36,29 @@ AccelConsistencyCheck::AccelConsistencyCheck(const AccelConsistencyParams& param
       mean_(static_cast<std::size_t>(corners), 0.0),
       correlation_(static_cast<std::size_t>(corners), 0.0) {}
 
+bool AccelConsistencyCheck::save_references(AccelConsistencyReferences& out) const {
+  if (!learned()) return false;
+  out.Clear();
+  out.set_threshold_mps2(threshold_);
+  out.set_sample_period_s(params_.dt_s);
+  return true;
+}
+
+bool AccelConsistencyCheck::restore_references(const AccelConsistencyReferences& in, std::string& why) {
+  if (!(std::abs(in.sample_period_s() - params_.dt_s) <= 1e-12)) {
+    why = "learned at a sample period of " + std::to_string(in.sample_period_s()) + " s";
+    return false;
+  }
+  if (!std::isfinite(in.threshold_mps2()) || in.threshold_mps2() < params_.floor_mps2) {
+    why = "threshold " + std::to_string(in.threshold_mps2()) + " m/s^2 is not finite or below the floor";
+    return false;
+  }
+  threshold_ = in.threshold_mps2();
+  // Past the learning period: the threshold stays as restored.
+  learned_s_ = params_.learn_period_s + params_.dt_s;
+  return true;
+}
+
 void AccelConsistencyCheck::observe(double redundant_mps2, const double* accel_mps2, double t_s) {
   if (!params_.enabled) return;
   residual_ += alpha_ * (redundant_mps2 - residual_);

@@ -27,7 +27,10 @@
 #include "diagnosis/fault_state.h"
 
 #include <cmath>
+#include "suspension/supervisor_snapshot.pb.h"
+
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace suspension::supervisor {
@@ -77,6 +80,12 @@ class AccelConsistencyCheck {
   // detection (at its corner once known, else the vehicle) and, once
   // isolated, the fault it was isolated as. Appended to `out`.
   void append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const;
+
+  // The learned threshold, for a restart: false (nothing written) until
+  // learned. A restored one is used as learned, from the next sample on;
+  // false with the reason, and nothing changed, if it does not fit.
+  bool save_references(AccelConsistencyReferences& out) const;
+  bool restore_references(const AccelConsistencyReferences& references, std::string& why);
 
  private:
   bool isolated() const { return kind_ == config::BODY_ACCEL_OFFSET || kind_ == config::BODY_ACCEL_GAIN; }

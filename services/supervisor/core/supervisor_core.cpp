@@ -152,6 +152,7 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       mean_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), 0.0) {
   for (int i = 0; i < vehicle.corner_size(); ++i) {
     const auto& c = vehicle.corner(i);
+    corner_ids_.push_back(c.id());
     auto& slot = corners_[static_cast<std::size_t>(i)];
     slot.force_limit_n =
         c.active_actuator().fitted() ? c.active_actuator().force_limit_n() : config_.semi_active_force_limit_n();
@@ -486,6 +487,46 @@ double SupervisorCore::corner_body_mass_kg(int corner) const {
   const auto k = static_cast<std::size_t>(corner);
   const double static_share = nominal_corner_masses_kg_[k] + change_n[k] / kGravity;
   return static_share * mass / static_total;
+}
+
+SupervisorSnapshot SupervisorCore::snapshot(double t_s) const {
+  SupervisorSnapshot snapshot;
+  snapshot.set_format_version(1);
+  for (const auto& id : corner_ids_) snapshot.add_corner_ids(id);
+  snapshot.set_saved_at_s(t_s);
+  if (!parity_.save_references(*snapshot.mutable_force_balance())) snapshot.clear_force_balance();
+  if (!consistency_.save_references(*snapshot.mutable_accel_consistency())) snapshot.clear_accel_consistency();
+  return snapshot;
+}
+
+SupervisorCore::Restored SupervisorCore::restore(const SupervisorSnapshot& snapshot) {
+  Restored r;
+  std::string why;
+  if (snapshot.format_version() != 1) {
+    why = "unknown snapshot format " + std::to_string(snapshot.format_version());
+  } else if (!std::equal(snapshot.corner_ids().begin(), snapshot.corner_ids().end(), corner_ids_.begin(),
+                         corner_ids_.end())) {
+    std::string ids;
+    for (const auto& id : snapshot.corner_ids()) ids += (ids.empty() ? "" : " ") + id;
+    why = "saved for the corners [" + ids + "], not this vehicle's";
+  }
+  if (!why.empty()) {
+    r.force_balance_why = r.accel_consistency_why = why;
+    return r;
+  }
+  if (!snapshot.has_force_balance()) {
+    r.force_balance_why = "not in the snapshot (saved before the force balance had learned)";
+  } else if (!parity_.enabled()) {
+    r.force_balance_why = "the force balance is off for this vehicle";
+  } else {
+    r.force_balance = parity_.restore_references(snapshot.force_balance(), r.force_balance_why);
+  }
+  if (!snapshot.has_accel_consistency()) {
+    r.accel_consistency_why = "not in the snapshot (saved before the accelerometer check had learned)";
+  } else {
+    r.accel_consistency = consistency_.restore_references(snapshot.accel_consistency(), r.accel_consistency_why);
+  }
+  return r;
 }
 
 }  // namespace suspension::supervisor

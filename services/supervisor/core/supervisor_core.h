@@ -34,9 +34,11 @@
 #include "supervisor/core/supervisor_io.h"
 #include "supervisor/core/vehicle_parity.h"
 
+#include "suspension/supervisor_snapshot.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace suspension::supervisor {
@@ -97,6 +99,18 @@ class SupervisorCore {
   diagnosis::ClearResult clear_fault_memory(std::uint32_t code);
   void end_operation_cycle() { memory_.close_cycle(); }
 
+  // What the vehicle-level diagnosis learned of the fault-free vehicle
+  // (the force balance's identification, the accelerometer check's
+  // threshold), to survive a restart: the node saves it, and restores it
+  // before the first sample. Each part is restored on its own; one that
+  // does not fit is learned again (the result says why).
+  SupervisorSnapshot snapshot(double t_s) const;
+  struct Restored {
+    bool force_balance = false, accel_consistency = false;
+    std::string force_balance_why, accel_consistency_why;
+  };
+  Restored restore(const SupervisorSnapshot& snapshot);
+
   double period_s() const { return period_s_; }
   int corner_count() const { return static_cast<int>(corners_.size()); }
 
@@ -127,6 +141,7 @@ class SupervisorCore {
   double period_s_, dt_s_;
   double body_mass_kg_, cog_height_m_;
   std::vector<CornerSlot> corners_;
+  std::vector<std::string> corner_ids_;
   std::vector<int> code_positions_;  // per corner: diagnosis::code_position
   control::BodyModes sensor_modes_;  // over the corners with valid signals
   // Over every corner: the rigid-body redundancy of the accelerometers

@@ -187,6 +187,68 @@ void VehicleParity::learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, c
   next_test_s_ = t_s_;
 }
 
+std::vector<double> VehicleParity::configuration() const {
+  const auto& m = params_.model;
+  std::vector<double> c{static_cast<double>(n_), m.cog_height_m,         m.dt_s,
+                        m.filter_cutoff_hz,      m.derivative_cutoff_hz, params_.nominal_body_mass_kg};
+  for (const auto& corner : m.corners) c.insert(c.end(), {corner.x_m, corner.y_m, corner.spring_stiffness_npm});
+  for (const auto& bar : m.bars) {
+    c.insert(c.end(), {static_cast<double>(bar.left), static_cast<double>(bar.right), bar.stiffness_npm});
+  }
+  for (const auto& v : params_.valves) {
+    c.insert(c.end(), {v.damping_min_nspm, v.damping_max_nspm, v.time_constant_s, v.dead_time_s});
+  }
+  return c;
+}
+
+bool VehicleParity::save_references(ForceBalanceReferences& out) const {
+  if (!learned_) return false;
+  out.Clear();
+  for (const double v : configuration()) out.add_configuration(v);
+  for (Eigen::Index i = 0; i < theta_.size(); ++i) out.add_theta(theta_[i]);
+  for (Eigen::Index i = 0; i < noise_var_.size(); ++i) out.add_noise_variance(noise_var_[i]);
+  out.set_warp_mean_m(warp_mean_);
+  out.set_relearns(relearns_);
+  return true;
+}
+
+bool VehicleParity::restore_references(const ForceBalanceReferences& in, std::string& why) {
+  const std::vector<double> running = configuration();
+  bool same = static_cast<std::size_t>(in.configuration_size()) == running.size();
+  for (std::size_t i = 0; same && i < running.size(); ++i) {
+    same = std::abs(in.configuration(static_cast<int>(i)) - running[i]) <= 1e-9 * std::max(std::abs(running[i]), 1.0);
+  }
+  if (!same) {
+    why = "identified with another vehicle configuration (geometry, springs, bars or valves differ)";
+    return false;
+  }
+  if (in.theta_size() != theta_.size() || in.noise_variance_size() != noise_var_.size()) {
+    why = "has " + std::to_string(in.theta_size()) + " parameters, the force balance " + std::to_string(theta_.size());
+    return false;
+  }
+  Eigen::VectorXd theta(theta_.size());
+  for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = in.theta(static_cast<int>(i));
+  Row4 noise;
+  for (Eigen::Index i = 0; i < noise.size(); ++i) noise[i] = in.noise_variance(static_cast<int>(i));
+  // As learn() accepts them: finite, positive mass and inertias and noise.
+  if (!theta.allFinite() || theta[0] <= 0 || theta[1] <= 0 || theta[2] <= 0 || !noise.allFinite() ||
+      (noise.array() <= 0).any() || !std::isfinite(in.warp_mean_m())) {
+    why = "the references are not finite, or a mass, inertia or noise level is not positive";
+    return false;
+  }
+  start_learning();
+  theta_ = theta;
+  noise_var_ = noise;
+  noise_now_ = noise_var_;
+  warp_mean_ = in.warp_mean_m();
+  relearns_ = in.relearns();
+  learned_ = true;
+  learn_from_s_ = 0;
+  next_test_s_ = t_s_;
+  restored_ = true;
+  return true;
+}
+
 void VehicleParity::observe(const double* body_accel_mps2, const double* deflection_m,
                             const double* damping_demand_nspm, double ax, double ay, double speed_mps, bool hold,
                             double t_s) {
@@ -194,6 +256,14 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   t_s_ = t_s;
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
+  }
+  // Held: what the last test saw is not a symptom either (it may be the
+  // accelerometer's fault, seen before its own check spoke: an offset
+  // present at a start with restored references raised VEHICLE_PARITY
+  // 1 s later and UNKNOWN_FAULT 10 s after that, on the van).
+  if (hold) {
+    symptom_ = candidate_ = false;
+    candidate_since_s_ = -1;
   }
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -243,6 +313,14 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // (D = zW - zB) and from the angular accelerations.
   const Eigen::Vector3d modal = accel_fit_ * accel_;
   const Eigen::Vector3d relative = -(accel_fit_ * d_);
+  if (restored_) {
+    // From the raw deflections: the filtered ones are still rising from rest.
+    const Eigen::Vector3d at_rest = -(accel_fit_ * Eigen::Map<const Eigen::VectorXd>(deflection_m, n_));
+    pitch_.reset(at_rest[1]);
+    roll_.reset(at_rest[2]);
+    test_from_s_ = t_s + params_.restart_settle_s;
+    restored_ = false;
+  }
   pitch_rad_ = pitch_.step(modal[1], relative[1]);
   roll_rad_ = roll_.step(modal[2], relative[2]);
   // The equations themselves only where they are used: every sample while
@@ -254,7 +332,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     learn(phi_, y_);
     return;
   }
-  if (hold || !moving || t_s < next_test_s_) return;
+  if (hold || !moving || t_s < next_test_s_ || t_s < test_from_s_) return;
   next_test_s_ = t_s + params_.decimation_s;
   rows(modal, phi_, y_);
   residual_ = y_ - phi_ * theta_;

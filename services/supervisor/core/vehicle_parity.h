@@ -54,12 +54,14 @@
 #include "estimation/vehicle_estimator.h"
 
 #include "suspension/faults.pb.h"
+#include "suspension/supervisor_snapshot.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
 #include <Eigen/Core>
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace suspension::supervisor {
@@ -122,6 +124,11 @@ struct VehicleParityParams {
   // The residual's power over the memory this many times its noise is a
   // symptom of its own, whatever explains it.
   double energy_ratio = 4;
+  // After references are restored (a restart mid-drive), the filters start
+  // from rest while the car is not: the body angles' complementary filter
+  // starts at the angle the deflections give, and nothing is tested for
+  // this long (the 15 Hz filters, the valve models and the heave settling).
+  double restart_settle_s = 1.0;
 };
 
 // From the vehicle's configuration (supervisor_core.cpp): its geometry,
@@ -148,6 +155,14 @@ class ComplementaryAngle {
  public:
   ComplementaryAngle() = default;
   ComplementaryAngle(double tau_s, double dt_s) : tau_(tau_s), dt_(dt_s) {}
+  // At rest at `relative_angle`: what step() converges to for a constant
+  // relative angle and no angular acceleration.
+  void reset(double relative_angle) {
+    a_[0] = relative_angle;
+    a_[1] = 0;
+    b_[0] = 2.0 * tau_ * relative_angle;
+    b_[1] = 0;
+  }
   double step(double angular_accel, double relative_angle) {
     // (1 + tau s)^2 x = w, twice: x_a from w = tau^2 a + r, x_b from 2 tau r
     // (read as its derivative).
@@ -211,7 +226,17 @@ class VehicleParity {
   // Entries for VehicleFaultState, appended to `out` (as accel_consistency.h).
   void append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const;
 
+  // What was identified of the fault-free vehicle, for a restart: false
+  // (nothing written) until learned.
+  bool save_references(ForceBalanceReferences& out) const;
+  // References saved by a force balance of the same configuration: tested
+  // from the next decimated sample on, as just after learning. False, with
+  // the reason, and nothing changed, if they do not fit.
+  bool restore_references(const ForceBalanceReferences& references, std::string& why);
+
  private:
+  // What the references depend on, in a fixed order (save and compare).
+  std::vector<double> configuration() const;
   static constexpr int kBody = 6, kPerCorner = 2;
   static constexpr int kLoad = 5;            // M, Iyy, Ixx, F0, M0_pitch
   using Row4 = Eigen::Matrix<double, 4, 1>;  // heave, pitch, roll (high-passed), warp
@@ -274,6 +299,8 @@ class VehicleParity {
   double noise_alpha_ = 0;
   Eigen::Vector3d energy_ = Eigen::Vector3d::Zero();
   double learn_from_s_ = 0;  // a load settles before the references are learned again
+  bool restored_ = false;    // references restored, the first sample not yet seen
+  double test_from_s_ = 0;   // after a restore: no test before
   bool symptom_ = false, candidate_ = false;
   bool quiet_ = true;  // the last test saw nothing: the noise level may learn
   int candidate_corner_ = -1;

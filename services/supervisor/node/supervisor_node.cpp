@@ -1,4 +1,6 @@
 #include "supervisor/node/supervisor_node.h"
+
+#include "files/message_file.h"
 #include "node_support/lockstep_start.h"
 
 #include "config/vehicle_config.h"
@@ -91,8 +93,52 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
         dds::Topic<SupervisorCommand>::qos(node::topic_timing(vehicle, options_.clock)), dds::WriterEvents{}, id));
   }
   memory_store_.restore(core_.fault_memory_to_restore());
+  restore_snapshot();
+  last_snapshot_ = std::chrono::steady_clock::now();
   std::lock_guard lock(mutex_);
   started_ = true;
+}
+
+void SupervisorNode::restore_snapshot() {
+  if (options_.snapshot_path.empty()) return;
+  SupervisorSnapshot snapshot;
+  std::string why;
+  bool missing = false;
+  if (!files::load_message(options_.snapshot_path, "supervisor snapshot", snapshot, why, &missing)) {
+    if (missing) {
+      spdlog::info("supervisor: {}; learning the vehicle's references", why);
+    } else {
+      spdlog::error("supervisor: {}; ignored, learning the vehicle's references", why);
+    }
+    return;
+  }
+  std::lock_guard lock(mutex_);
+  const auto restored = core_.restore(snapshot);
+  const auto say = [&](const char* what, bool ok, const std::string& reason) {
+    if (ok) {
+      spdlog::info("supervisor: {} references restored from '{}': testing at full sensitivity", what,
+                   options_.snapshot_path);
+    } else {
+      spdlog::warn("supervisor: {} references of '{}' not restored: {}; learning them again", what,
+                   options_.snapshot_path, reason);
+    }
+  };
+  say("force balance", restored.force_balance, restored.force_balance_why);
+  say("accelerometer check", restored.accel_consistency, restored.accel_consistency_why);
+}
+
+void SupervisorNode::save_snapshot() {
+  if (options_.snapshot_path.empty()) return;
+  SupervisorSnapshot snapshot;
+  {
+    std::lock_guard lock(mutex_);
+    snapshot = core_.snapshot(static_cast<double>(last_tick_ns_) * 1e-9);
+  }
+  // Off the sample path: the readers' threads do not wait for the disk.
+  std::string why;
+  if (!files::save_message(snapshot, options_.snapshot_path, why)) {
+    spdlog::warn("supervisor: snapshot not saved: {}", why);
+  }
 }
 
 SupervisorNode::~SupervisorNode() {
@@ -516,6 +562,11 @@ void SupervisorNode::run(const std::atomic<bool>& stop) {
     service_manager_.progress();
     if (++loops % 20 == 0) {
       memory_store_.flush();
+      if (std::chrono::steady_clock::now() - last_snapshot_ >
+          std::chrono::duration<double>(options_.snapshot_period_s)) {
+        save_snapshot();
+        last_snapshot_ = std::chrono::steady_clock::now();
+      }
       // In real time the health goes out at 1 Hz even with no tick (a
       // stopped vehicle), so a listener can tell a quiet vehicle from a
       // supervisor that is gone. Lockstep's stream stays the ticks'.
@@ -534,6 +585,7 @@ void SupervisorNode::run(const std::atomic<bool>& stop) {
     memory_store_.changed(core_.fault_memory());
   }
   memory_store_.flush();
+  save_snapshot();
   std::lock_guard lock(mutex_);
   spdlog::info("supervisor: stopped after {} rows ({} incomplete), {} ticks, {} unknown-corner samples", counters_.rows,
                counters_.incomplete_rows, counters_.ticks, counters_.unknown_corner);

@@ -46,6 +46,11 @@ struct SupervisorNodeOptions {
   std::chrono::milliseconds lockstep_start_timeout{10000};
   // The fault memory's file (empty: kept only while running).
   std::string fault_memory_path;
+  // What the vehicle-level diagnosis learned (core's snapshot()), restored
+  // at start and saved every snapshot_period_s (wall clock) and at the
+  // stop; empty: learned again at every start.
+  std::string snapshot_path;
+  double snapshot_period_s = 10;
 };
 
 struct SupervisorNodeCounters {
@@ -97,6 +102,8 @@ class SupervisorNode {
   void publish_tick(std::int64_t time_ns);
   void publish_health(std::int64_t time_ns);
   void on_clear_request(const FaultClearRequest& request, const dds::SampleMeta& meta);
+  void restore_snapshot();
+  void save_snapshot();
 
   config::VehicleConfig vehicle_;
   SupervisorNodeOptions options_;
@@ -106,6 +113,8 @@ class SupervisorNode {
   std::vector<std::string> corner_ids_;
   std::int64_t period_ns_;
   std::uint64_t supervisor_every_, motion_every_, state_every_;
+
+  std::chrono::steady_clock::time_point last_snapshot_{};
 
   std::mutex mutex_;  // everything below; taken by whichever thread delivers
   bool closing_ = false;
