@@ -411,7 +411,9 @@ TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) 
     const std::string& why = part == "force balance" ? r.force_balance_why : r.accel_consistency_why;
     EXPECT_FALSE(ok) << part << " taken; expected: " << reason;
     EXPECT_NE(why.find(reason), std::string::npos) << why;
-    if (part == "force balance") EXPECT_FALSE(core.vehicle_parity().learned());
+    if (part == "force balance") {
+      EXPECT_FALSE(core.vehicle_parity().learned());
+    }
   };
   auto s = l.supervisor;
   s.set_corner_ids(0, "XX");
