@@ -54,6 +54,21 @@ foreach(case IN LISTS distributed_cases)
   set_tests_properties(Distributed.${case} PROPERTIES RUN_SERIAL TRUE)
 endforeach()
 
+# The bus under loss (issue 22): tools/netns-run drops the share given in
+# SUSPENSION_LOSS_PERCENT of the UDP datagrams on the namespace's loopback.
+# Real time at 10 %. Lockstep under loss is measured by hand
+# (docs/robustness.md, "Open"): at 1 % it is exact but 10x slower than real
+# time, at 5 % participants are dropped at the start.
+if(NOT SUSPENSION_SANITIZE)
+  suspension_dds_test(Distributed.RealTimeUnder10PercentLoss
+    COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
+            --out ${CMAKE_CURRENT_BINARY_DIR}/distributed
+            --gtest_filter=Distributed.RealTimeUnderLossDeclaresNoHealthyCornerLost
+    TIMEOUT 300)
+  set_tests_properties(Distributed.RealTimeUnder10PercentLoss PROPERTIES RUN_SERIAL TRUE
+    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_LOSS_PERCENT=10")
+endif()
+
 # Under a service manager (issue 27): sd_notify's READY, WATCHDOG and
 # STOPPING reach a listener in the test, as systemd's would.
 add_executable(service_manager_test service_manager_test.cpp process.cpp)

@@ -189,6 +189,7 @@ struct Monitor {
   std::map<std::string, Clock::time_point> state_at;
   std::map<std::string, CornerFault> faults;
   std::map<std::string, std::set<std::string>> faults_ever;  // every fault type a corner has reported
+  std::set<std::string> ever_lost;  // every corner a VehicleFaultState said was not alive or LOST
 
   dds::TopicTiming timing{};
   dds::Participant participant{dds::ParticipantOptions{.name = "distributed_test"}};
@@ -204,6 +205,9 @@ struct Monitor {
     e.on_data = [this](const VehicleFaultState& s, const dds::SampleMeta&) {
       std::lock_guard lock(mutex);
       health = s;
+      for (const auto& c : s.corners()) {
+        if (!c.alive() || c.health() == HEALTH_LOST) ever_lost.insert(c.corner_id().to_string());
+      }
     };
     return e;
   }
@@ -339,6 +343,99 @@ TEST(Distributed, LockstepRunReproducesTheInProcessRun) {
       "fault detected at %.3f s both ways\n",
       static_cast<unsigned long long>(dds_report.samples()), dds_report.wall_time_s(), dds_report.real_time_factor(),
       dds_report.vehicle().comfort(), local.vehicle().comfort(), dds_report.faults(0).detected_at_s());
+}
+
+// The bus under loss (issue 22): the ctest entries run these with
+// SUSPENSION_LOSS_PERCENT set, and tools/netns-run drops that share of
+// every UDP datagram on the namespace's loopback at random (nftables), the
+// discovery's among them. How many it dropped is read back from its counter.
+std::uint64_t datagrams_dropped() {
+  const std::string path = std::filesystem::temp_directory_path() / ("nft_" + std::to_string(::getpid()) + ".txt");
+  ChildProcess nft({"/usr/sbin/nft", "list", "table", "inet", "suspension_loss"}, path);
+  nft.wait();
+  const std::string text = read_file(path);
+  std::filesystem::remove(path);
+  const auto at = text.find("counter packets ");
+  return at == std::string::npos ? 0 : std::stoull(text.substr(at + 16));
+}
+
+int loss_percent() {
+  const char* loss = std::getenv("SUSPENSION_LOSS_PERCENT");
+  return loss == nullptr ? 0 : std::atoi(loss);
+}
+
+// Lockstep: every lost sample, command, state and acknowledgement is
+// repaired (reliable streams, a 2 ms heartbeat: qos.cpp), and the run
+// equals the in-process one to the last bit. Not a ctest entry: run by hand
+// (docs/robustness.md, "Open": exact at 1 %, but 10x slower than real time;
+// at 5 % participants are dropped at the start), as
+//   SUSPENSION_LOSS_PERCENT=1 tools/netns-run build/default/tests/integration/distributed_test
+//     --bin build/default --deploy deploy --out /tmp/loss
+//     --gtest_filter=Distributed.LockstepUnderLossReproducesTheInProcessRun
+TEST(Distributed, LockstepUnderLossReproducesTheInProcessRun) {
+  const int loss = loss_percent();
+  ASSERT_GT(loss, 0) << "run by its ctest entries, which set SUSPENSION_LOSS_PERCENT";
+  const std::string dir = out_dir("lockstep_loss_" + std::to_string(loss));
+  const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
+  Services services(dir, "lockstep");
+  services.start_all();
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", scenario_path, "--dds", "--clock", "lockstep",
+                    "--report", dir + "/dds.json", "--quiet"},
+                   dir + "/sim.log");
+  const auto code = sim.wait_for(240s);
+  ASSERT_TRUE(code.has_value()) << "the lockstep run did not finish in 240 s at " << loss << " % loss";
+  ASSERT_EQ(*code, 0) << read_file(dir + "/sim.log");
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+  const std::uint64_t dropped = datagrams_dropped();
+  EXPECT_GT(dropped, 1000u) << "the loss was not applied";
+  report::RunReport dds_report;
+  sim::read_json(dir + "/dds.json", dds_report);
+  expect_same_run(dds_report, in_process_run(scenario_path));
+  std::printf(
+      "lockstep at %d %% loss: %llu datagrams dropped, %llu samples in %.2f s wall (%.2fx real time), equal "
+      "to the in-process run\n",
+      loss, static_cast<unsigned long long>(dropped), static_cast<unsigned long long>(dds_report.samples()),
+      dds_report.wall_time_s(), dds_report.real_time_factor());
+}
+
+// Real time: a lost sample is lost (best effort), but no healthy corner is
+// declared lost, and the vehicle keeps controlling.
+TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
+  const int loss = loss_percent();
+  ASSERT_GT(loss, 0) << "run by its ctest entry, which sets SUSPENSION_LOSS_PERCENT";
+  const std::string dir = out_dir("realtime_loss_" + std::to_string(loss));
+  Monitor monitor;
+  Services services(dir, "realtime");
+  services.start_all();
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt",
+                    "--duration", "12", "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--quiet"},
+                   dir + "/sim.log");
+  ASSERT_TRUE(wait_until([&] { return monitor.all_alive(); }, 20s)) << read_file(dir + "/sim.log");
+  // From here to the end of the drive, nothing may be said lost.
+  {
+    std::lock_guard lock(monitor.mutex);
+    monitor.ever_lost.clear();
+  }
+  const auto code = sim.wait_for(60s);
+  ASSERT_TRUE(code.has_value());
+  ASSERT_EQ(*code, 0) << read_file(dir + "/sim.log");
+  {
+    std::lock_guard lock(monitor.mutex);
+    for (const auto& c : monitor.ever_lost) ADD_FAILURE() << "corner " << c << " was declared lost at " << loss << " %";
+  }
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+  report::RunReport r;
+  sim::read_json(dir + "/rt.json", r);
+  const auto& l = r.loop();
+  // Each sample and each command crosses the wire once: about
+  // (1 - loss)^2 of the samples are answered.
+  const double answered = static_cast<double>(l.commands() + l.late_commands()) / static_cast<double>(l.samples());
+  EXPECT_GT(answered, 0.9 * (1 - loss / 100.0) * (1 - loss / 100.0)) << answered;
+  EXPECT_EQ(r.false_alarms_size(), 0) << "first: " << r.false_alarms(0).corner() << " " << r.false_alarms(0).type();
+  std::printf(
+      "real time at %d %% loss: %llu datagrams dropped, %.1f %% of the samples answered (%.1f %% within the "
+      "period), no corner declared lost\n",
+      loss, static_cast<unsigned long long>(datagrams_dropped()), 100 * answered, 100 * l.within_period_share());
 }
 
 // A corner that stops answering in lockstep: the vehicle gives the run up
