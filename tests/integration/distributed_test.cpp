@@ -189,7 +189,11 @@ struct Monitor {
   std::map<std::string, Clock::time_point> state_at;
   std::map<std::string, CornerFault> faults;
   std::map<std::string, std::set<std::string>> faults_ever;  // every fault type a corner has reported
-  std::set<std::string> ever_lost;  // every corner a VehicleFaultState said was not alive or LOST
+  // Every corner a VehicleFaultState said was not alive or LOST, with the
+  // vehicle time of the newest CornerState heard then (a stopped vehicle's
+  // corners are lost after its last sample).
+  std::set<std::pair<std::string, double>> ever_lost;
+  double newest_state_s = 0;
 
   dds::TopicTiming timing{};
   dds::Participant participant{dds::ParticipantOptions{.name = "distributed_test"}};
@@ -206,7 +210,7 @@ struct Monitor {
       std::lock_guard lock(mutex);
       health = s;
       for (const auto& c : s.corners()) {
-        if (!c.alive() || c.health() == HEALTH_LOST) ever_lost.insert(c.corner_id().to_string());
+        if (!c.alive() || c.health() == HEALTH_LOST) ever_lost.emplace(c.corner_id().to_string(), newest_state_s);
       }
     };
     return e;
@@ -217,6 +221,7 @@ struct Monitor {
       std::lock_guard lock(mutex);
       states[s.corner_id().to_string()] = s;
       state_at[s.corner_id().to_string()] = Clock::now();
+      newest_state_s = std::max(newest_state_s, 1e-9 * static_cast<double>(s.sample_time_ns()));
     };
     return e;
   }
@@ -410,18 +415,41 @@ TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
   ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", g_deploy + "/scenarios/iso_c_20mps.pb.txt",
                     "--duration", "12", "--dds", "--clock", "realtime", "--report", dir + "/rt.json", "--quiet"},
                    dir + "/sim.log");
-  ASSERT_TRUE(wait_until([&] { return monitor.all_alive(); }, 20s)) << read_file(dir + "/sim.log");
+  // Healthy: every corner running and heard, by this monitor and by the
+  // supervisor. (Under loss the matching at the start takes longer than
+  // the supervisor's corner timeout: a corner not yet heard is counted
+  // lost then; docs/robustness.md, "Open".)
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(monitor.mutex);
+        if (monitor.states.size() < kCorners.size() || !monitor.health) return false;
+        for (const auto& c : monitor.health->corners()) {
+          if (!c.alive()) return false;
+        }
+        return true;
+      },
+      20s))
+      << read_file(dir + "/sim.log");
   // From here to the end of the drive, nothing may be said lost.
+  double healthy_from_s = 0;
   {
     std::lock_guard lock(monitor.mutex);
     monitor.ever_lost.clear();
+    healthy_from_s = monitor.newest_state_s;
   }
   const auto code = sim.wait_for(60s);
   ASSERT_TRUE(code.has_value());
   ASSERT_EQ(*code, 0) << read_file(dir + "/sim.log");
+  int lost_during_drive = 0;
   {
+    // During the drive: what is said after its last half second is the
+    // vehicle stopping, its corners rightly lost.
     std::lock_guard lock(monitor.mutex);
-    for (const auto& c : monitor.ever_lost) ADD_FAILURE() << "corner " << c << " was declared lost at " << loss << " %";
+    for (const auto& [c, at_s] : monitor.ever_lost) {
+      if (at_s >= 11.5 || at_s <= healthy_from_s) continue;
+      ++lost_during_drive;
+      ADD_FAILURE() << "corner " << c << " was declared lost at " << at_s << " s at " << loss << " %";
+    }
   }
   EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
   report::RunReport r;
@@ -434,8 +462,9 @@ TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
   EXPECT_EQ(r.false_alarms_size(), 0) << "first: " << r.false_alarms(0).corner() << " " << r.false_alarms(0).type();
   std::printf(
       "real time at %d %% loss: %llu datagrams dropped, %.1f %% of the samples answered (%.1f %% within the "
-      "period), no corner declared lost\n",
-      loss, static_cast<unsigned long long>(datagrams_dropped()), 100 * answered, 100 * l.within_period_share());
+      "period), %d corners declared lost during the drive\n",
+      loss, static_cast<unsigned long long>(datagrams_dropped()), 100 * answered, 100 * l.within_period_share(),
+      lost_during_drive);
 }
 
 // A corner that stops answering in lockstep: the vehicle gives the run up
