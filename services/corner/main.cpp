@@ -1,61 +1,42 @@
-// suspension-corner: the corner service of one corner, over DDS.
-//   suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]
-//       [--log-level LEVEL] [--clock realtime|lockstep] [--rt-priority N] [--snapshot FILE]
-//       [--snapshot-period S] [--fault-memory FILE] [--set path=value]...
-// The fault memory's file defaults to the snapshot's path + ".faults".
-// Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
+// suspension-corner: the corner service of one corner, over DDS
+// (`suspension-corner --help` lists the options and exit codes). The fault
+// memory's file defaults to the snapshot's path + ".faults".
 
 #include "corner/node/corner_node.h"
 #include "log/logging.h"
+#include "node_support/command_line.h"
 #include "node_support/crash_report.h"
 #include "node_support/node_options.h"
 #include "node_support/realtime.h"
 
 #include <spdlog/spdlog.h>
 
-namespace {
-
-constexpr const char* kUsage =
-    "usage: suspension-corner --corner ID --config FILE [--dds-profile FILE] [--domain N]\n"
-    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep] [--rt-priority N]\n"
-    "         [--snapshot FILE] [--snapshot-period S] [--fault-memory FILE] [--set path=value]...\n"
-    "  --fault-memory FILE  where the fault memory persists (default: the snapshot's path + \".faults\")\n";
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace suspension;
   node::install_crash_report("suspension-corner");
   std::string corner_id;
   corner::CornerNodeOptions options;
-  const auto common = node::parse_common(
-      argc, argv, "suspension-corner", kUsage, [&](const std::string& flag, const std::string& value) {
-        if (flag == "--corner")
-          corner_id = value;
-        else if (flag == "--snapshot")
-          options.snapshot_path = value;
-        else if (flag == "--fault-memory")
-          options.fault_memory_path = value;
-        else if (flag == "--snapshot-period") {
-          try {
-            options.snapshot_period_s = std::stod(value);
-          } catch (const std::exception&) {
-            options.snapshot_period_s = -1;
-          }
-          if (!(options.snapshot_period_s > 0)) {
-            std::fprintf(stderr, "suspension-corner: --snapshot-period needs a positive number of seconds, got '%s'\n",
-                         value.c_str());
-            std::exit(2);
-          }
-        } else {
-          return false;
-        }
-        return true;
-      });
-  if (corner_id.empty()) {
-    std::fprintf(stderr, "suspension-corner: --corner is required\n%s", kUsage);
-    return 2;
-  }
+  node::CommonOptions common;
+  CLI::App app;
+  node::describe(app, "suspension-corner",
+                 "The corner service of one corner: signal filtering, parameter estimation, control and fault "
+                 "diagnosis, over DDS. Runs until SIGINT or SIGTERM.",
+                 {node::kExitOk, node::kExitFailed, node::kExitUsage});
+  app.add_option("--corner", corner_id, "the corner's id in the configuration (FL, FR, ...)")
+      ->type_name("ID")
+      ->required();
+  node::add_common_options(app, common, /*config_required=*/true, /*service=*/true);
+  app.add_option("--snapshot", options.snapshot_path,
+                 "where what the estimator and the diagnosis learned persists (default: not persisted)")
+      ->type_name("FILE");
+  app.add_option("--snapshot-period", options.snapshot_period_s,
+                 "how often the snapshot is saved while running, wall clock, s (also at the stop)")
+      ->type_name("S")
+      ->check(node::positive_seconds());
+  app.add_option("--fault-memory", options.fault_memory_path,
+                 "where the fault memory persists (default: the snapshot's path + \".faults\")")
+      ->type_name("FILE");
+  node::parse_or_exit(app, argc, argv);
   log::init("corner", corner_id, *log::parse_level(common.log_level));
   const auto vehicle = node::load_config(common);
   if (!vehicle) return 2;

@@ -1,7 +1,19 @@
 # Command line, configuration and shutdown shared by every process.
-add_library(suspension_node_support node_options.cpp lockstep_start.cpp realtime.cpp crash_report.cpp)
+find_package(CLI11 REQUIRED)
+add_library(suspension_node_support node_options.cpp lockstep_start.cpp realtime.cpp crash_report.cpp command_line.cpp)
 target_include_directories(suspension_node_support PUBLIC "${PROJECT_SOURCE_DIR}/services")
-target_link_libraries(suspension_node_support PUBLIC suspension::config suspension::log suspension::dds)
+target_link_libraries(suspension_node_support PUBLIC suspension::config suspension::log suspension::dds CLI11::CLI11)
+# What --version says: the project's version and the commit configured from.
+execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse --short HEAD OUTPUT_VARIABLE suspension_revision
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
+if(NOT git_result EQUAL 0 OR suspension_revision STREQUAL "")
+  set(suspension_revision "unknown")
+endif()
+set_source_files_properties(command_line.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SUSPENSION_VERSION=\"${PROJECT_VERSION}\";SUSPENSION_REVISION=\"${suspension_revision}\""
+  # GCC 12 at -O2 sees a null std::string inside CLI11's detail::split,
+  # inlined from the header (a false positive: the vector's own storage).
+  COMPILE_OPTIONS "-Wno-null-dereference")
 suspension_warnings(suspension_node_support)
 add_library(suspension::node_support ALIAS suspension_node_support)
 

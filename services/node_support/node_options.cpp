@@ -22,67 +22,7 @@ extern "C" void on_stop_signal(int) {
   g_stop.store(true);
 }
 
-[[noreturn]] void usage_error(const std::string& program, const std::string& usage, const std::string& message) {
-  std::cerr << program << ": " << message << "\n" << usage;
-  std::exit(2);
-}
-
 }  // namespace
-
-CommonOptions parse_common(int argc, char** argv, const std::string& program, const std::string& usage,
-                           const std::function<bool(const std::string&, const std::string&)>& own,
-                           const std::vector<std::string>& switches, bool config_required) {
-  CommonOptions o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") {
-      std::cout << usage;
-      std::exit(0);
-    }
-    bool is_switch = false;
-    for (const auto& s : switches) is_switch = is_switch || s == flag;
-    if (is_switch) {
-      if (!own(flag, "")) usage_error(program, usage, "unknown option '" + flag + "'");
-      continue;
-    }
-    if (i + 1 >= argc) usage_error(program, usage, flag + " needs a value");
-    const std::string value = argv[++i];
-    if (flag == "--config") {
-      o.config = value;
-    } else if (flag == "--set") {
-      o.sets.push_back(value);
-    } else if (flag == "--dds-profile") {
-      o.dds_profile = value;
-    } else if (flag == "--domain") {
-      try {
-        std::size_t used = 0;
-        const unsigned long d = std::stoul(value, &used);
-        if (used != value.size() || d > 232) throw std::out_of_range("domain");
-        o.domain = static_cast<std::uint32_t>(d);
-      } catch (const std::exception&) {
-        usage_error(program, usage, "--domain needs a DDS domain id 0..232, got '" + value + "'");
-      }
-    } else if (flag == "--log-level") {
-      if (!log::parse_level(value)) usage_error(program, usage, "unknown log level '" + value + "'");
-      o.log_level = value;
-    } else if (flag == "--clock") {
-      if (value == "realtime")
-        o.clock = Clock::kRealtime;
-      else if (value == "lockstep")
-        o.clock = Clock::kLockstep;
-      else
-        usage_error(program, usage, "--clock is realtime or lockstep, got '" + value + "'");
-    } else if (flag == "--rt-priority") {
-      if (!parse_rt_priority(value, o.rt_priority)) {
-        usage_error(program, usage, "--rt-priority needs 0 (off) or a SCHED_FIFO priority 1..99, got '" + value + "'");
-      }
-    } else if (!own(flag, value)) {
-      usage_error(program, usage, "unknown option '" + flag + "'");
-    }
-  }
-  if (o.config.empty() && config_required) usage_error(program, usage, "--config is required");
-  return o;
-}
 
 std::optional<config::VehicleConfig> load_config(const CommonOptions& options) {
   const auto loaded = config::load_vehicle_config(options.config, options.sets);

@@ -1,8 +1,7 @@
 #pragma once
-// What every suspension process takes on its command line and how it stops:
-//   --config FILE  --dds-profile FILE  --domain N  --log-level LEVEL
-//   --clock realtime|lockstep  --rt-priority N  (and the process's own options)
-// SIGINT and SIGTERM ask for a clean shutdown (stop_requested()).
+// What every suspension process takes from its command line (the options
+// themselves: command_line.h) and how it stops: SIGINT and SIGTERM ask for
+// a clean shutdown (stop_requested()).
 
 #include "bus/followed_stream.h"
 #include "dds/participant.h"
@@ -12,7 +11,6 @@
 
 #include <atomic>
 #include <cstdint>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,16 +28,6 @@ struct CommonOptions {
   Clock clock = Clock::kRealtime;
   int rt_priority = 0;  // SCHED_FIFO priority, 0: normal policy (realtime.h)
 };
-
-// Parses the common options; an option it does not know is handed to
-// `own(flag, value)`, which returns false if it does not know it either.
-// Flags without a value are listed in `switches`. Exits 2 with the usage
-// on bad input, 0 on --help. `config_required`: a missing --config is a
-// usage error (every service); a tool that can go on the schema's
-// defaults passes false.
-CommonOptions parse_common(int argc, char** argv, const std::string& program, const std::string& usage,
-                           const std::function<bool(const std::string& flag, const std::string& value)>& own,
-                           const std::vector<std::string>& switches = {}, bool config_required = true);
 
 // Loads and validates the vehicle configuration; logs every error (file,
 // field, reason) and returns nothing on failure.

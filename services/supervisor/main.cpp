@@ -1,11 +1,9 @@
 // suspension-supervisor: roll/pitch coordination and fault aggregation for
-// the whole vehicle, over DDS.
-//   suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]
-//       [--log-level LEVEL] [--clock realtime|lockstep] [--rt-priority N] [--fault-memory FILE]
-//       [--snapshot FILE] [--snapshot-period S] [--set path=value]...
-// Exit 0 after SIGINT/SIGTERM, 2 on bad input, 1 when DDS cannot start.
+// the whole vehicle, over DDS (`suspension-supervisor --help` lists the
+// options and exit codes).
 
 #include "log/logging.h"
+#include "node_support/command_line.h"
 #include "node_support/crash_report.h"
 #include "node_support/node_options.h"
 #include "node_support/realtime.h"
@@ -13,49 +11,33 @@
 
 #include <spdlog/spdlog.h>
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <mutex>
-
-namespace {
-
-constexpr const char* kUsage =
-    "usage: suspension-supervisor --config FILE [--dds-profile FILE] [--domain N]\n"
-    "         [--log-level trace|debug|info|warn|error|off] [--clock realtime|lockstep] [--rt-priority N]\n"
-    "         [--fault-memory FILE] [--snapshot FILE] [--snapshot-period S] [--set path=value]...\n"
-    "  --fault-memory FILE    where the supervisor's fault memory persists (default: only while running)\n"
-    "  --snapshot FILE        where what its diagnosis learned persists (default: learned at every start)\n"
-    "  --snapshot-period S    how often it is saved while running, wall clock (default 10 s; also at the stop)\n";
-
-}  // namespace
 
 int main(int argc, char** argv) {
   using namespace suspension;
   node::install_crash_report("suspension-supervisor");
   std::string fault_memory_path, snapshot_path;
   double snapshot_period_s = 10;
-  const auto common = node::parse_common(
-      argc, argv, "suspension-supervisor", kUsage, [&](const std::string& flag, const std::string& value) {
-        if (flag == "--fault-memory") {
-          fault_memory_path = value;
-        } else if (flag == "--snapshot") {
-          snapshot_path = value;
-        } else if (flag == "--snapshot-period") {
-          char* end = nullptr;
-          snapshot_period_s = std::strtod(value.c_str(), &end);
-          if (end == value.c_str() || *end != '\0' || !(snapshot_period_s > 0) || !std::isfinite(snapshot_period_s)) {
-            std::fprintf(stderr,
-                         "suspension-supervisor: --snapshot-period needs a positive number of seconds, got '%s'\n",
-                         value.c_str());
-            std::exit(2);
-          }
-        } else {
-          return false;
-        }
-        return true;
-      });
+  node::CommonOptions common;
+  CLI::App app;
+  node::describe(app, "suspension-supervisor",
+                 "The vehicle's suspension supervisor: roll and pitch coordination over every corner, fault "
+                 "aggregation, degraded operation and the vehicle-level diagnosis, over DDS. Runs until SIGINT or "
+                 "SIGTERM.",
+                 {node::kExitOk, node::kExitFailed, node::kExitUsage});
+  node::add_common_options(app, common, /*config_required=*/true, /*service=*/true);
+  app.add_option("--fault-memory", fault_memory_path,
+                 "where the supervisor's fault memory persists (default: only while running)")
+      ->type_name("FILE");
+  app.add_option("--snapshot", snapshot_path,
+                 "where what its diagnosis learned persists (default: learned again at every start)")
+      ->type_name("FILE");
+  app.add_option("--snapshot-period", snapshot_period_s,
+                 "how often the snapshot is saved while running, wall clock, s (also at the stop)")
+      ->type_name("S")
+      ->check(node::positive_seconds());
+  node::parse_or_exit(app, argc, argv);
   log::init("supervisor", "", *log::parse_level(common.log_level));
   const auto vehicle = node::load_config(common);
   if (!vehicle) return 2;

@@ -3,6 +3,12 @@ add_test(NAME sim_cli COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.sh" $<TA
                               "${SUSPENSION_DEPLOY_DIR}")
 set_tests_properties(sim_cli PROPERTIES LABELS cli TIMEOUT 120)
 
+# Every program's command line: --version, --help, usage errors, --opt=value
+# (in a namespace: the monitor looks for a vehicle).
+suspension_dds_test(programs_cli
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/programs_cli_test.sh" "${PROJECT_BINARY_DIR}" "${SUSPENSION_DEPLOY_DIR}"
+  LABELS cli TIMEOUT 120)
+
 # Another domain's code built against the installed package, talking to the
 # installed services (a real install into a temporary prefix). Not under the
 # sanitizers: the installed libraries are instrumented and the example is

@@ -138,5 +138,5 @@ expect_refused 2 "is a FIFO" timeout 10 "$sim" --config "$deploy/config/sedan.pb
 grep -qF -- "--duration 5: left out SENSOR_STUCK at FR from 15 s (after the end)" "$out/log.txt" \
   || fail "the left-out fault is not said: $(cat "$out/log.txt")"
 grep -qF '"duration_s": 5' "$out/short.json" || fail "the cut run is not 5 s"
-expect_refused 2 "--duration needs seconds > 0, got 'abc'" "$sim" "${base[@]}" --duration abc
+expect_refused 2 "--duration: needs seconds > 0, got 'abc'" "$sim" "${base[@]}" --duration abc
 echo "sim CLI: ok"

@@ -22,6 +22,7 @@
 #include "dds/topics.h"
 #include "diagnosis/fault_memory.h"
 #include "log/logging.h"
+#include "node_support/command_line.h"
 #include "node_support/crash_report.h"
 #include "node_support/node_options.h"
 
@@ -51,17 +52,6 @@ using namespace suspension;
 using Clock = std::chrono::steady_clock;
 // Keys in the order written: readers (and tests) see the fields as listed.
 using Json = nlohmann::ordered_json;
-
-constexpr const char* kUsage =
-    "usage: suspension-monitor [--config FILE] [--dds-profile FILE] [--domain N] [--once] [--json]\n"
-    "         [--timeout S] [--log-level L] [--clear [CODE]] [--target ID]\n"
-    "  --config FILE   the vehicle's configuration, for its DDS profile, domain and topic timing\n"
-    "                  (default: the schema's defaults; the corners come from the topics)\n"
-    "  --once          print the current state and exit\n"
-    "  --clear [CODE]  clear CODE (or every code) in the fault memories and print each service's answer\n"
-    "  --target ID     only this service: a corner id or 'supervisor' (default: every service)\n"
-    "exit: 0 ok; 1 DDS error; 2 usage or configuration; 3 no vehicle, a stale vehicle (--once) or no answer\n"
-    "      (--clear); 4 every service answered and nothing was cleared\n";
 
 const char* health_name(Health h) {
   switch (h) {
@@ -387,48 +377,6 @@ struct View {
   }
 };
 
-// --clear [CODE]: CODE is optional, so it is taken out of the arguments
-// before the common parser sees them (which knows only switches and flags
-// with a value). False with a message for a CODE that is not a number.
-bool take_clear(std::vector<char*>& args, std::optional<std::uint32_t>& clear) {
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    const std::string arg = args[i];
-    std::string value;
-    bool has_value = false;
-    if (arg.rfind("--clear=", 0) == 0) {
-      value = arg.substr(8);
-      has_value = true;
-    } else if (arg == "--clear") {
-      if (i + 1 < args.size() && std::strlen(args[i + 1]) > 0 && args[i + 1][0] != '-') {
-        value = args[i + 1];
-        has_value = true;
-        args.erase(args.begin() + static_cast<std::ptrdiff_t>(i) + 1);
-      }
-    } else {
-      continue;
-    }
-    args.erase(args.begin() + static_cast<std::ptrdiff_t>(i));
-    clear = 0;
-    if (has_value) {
-      std::size_t used = 0;
-      unsigned long code = 0;
-      try {
-        code = std::stoul(value, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != value.size() || value.empty() || code == 0 || code > 0xFFFFFFFFul) {
-        std::fprintf(stderr, "suspension-monitor: --clear takes a DTC code (a positive number), got '%s'\n%s",
-                     value.c_str(), kUsage);
-        return false;
-      }
-      clear = static_cast<std::uint32_t>(code);
-    }
-    return true;
-  }
-  return true;
-}
-
 // Sends one clear request and prints every answer; the exit code.
 int clear_memories(suspension::dds::Participant& participant, const suspension::dds::TopicTiming& timing,
                    std::uint32_t code, const std::string& target, double timeout_s, bool json) {
@@ -566,40 +514,49 @@ int main(int argc, char** argv) {
   double timeout_s = 3;
   std::optional<std::uint32_t> clear;
   std::string target;
-  std::vector<char*> args(argv, argv + argc);
-  if (!take_clear(args, clear)) return 2;
-  const auto common = node::parse_common(
-      static_cast<int>(args.size()), args.data(), "suspension-monitor", kUsage,
-      [&](const std::string& flag, const std::string& value) {
-        if (flag == "--once")
-          once = true;
-        else if (flag == "--target")
-          target = value;
-        else if (flag == "--json")
-          json = true;
-        else if (flag == "--timeout") {
-          try {
-            timeout_s = std::stod(value);
-          } catch (const std::exception&) {
-            timeout_s = -1;
-          }
-          if (!(timeout_s > 0)) {
-            std::fprintf(stderr, "suspension-monitor: --timeout needs seconds > 0, got '%s'\n", value.c_str());
-            std::exit(2);
-          }
-        } else {
-          return false;
-        }
-        return true;
-      },
-      {"--once", "--json"}, /*config_required=*/false);
+  node::CommonOptions common;
+  CLI::App app;
+  node::describe(app, "suspension-monitor",
+                 "Joins a running vehicle and shows its suspension's health, each corner's status and estimates, "
+                 "the active faults and the fault memories (ISO 14229-1 status bits, freeze frames), refreshing; "
+                 "or clears fault memories. The corners come from the topics.",
+                 {node::kExitOk, node::kExitFailed, node::kExitUsage, node::kExitNoVehicle, node::kExitNothingCleared});
+  node::add_common_options(app, common, /*config_required=*/false, /*service=*/false);
+  app.add_flag("--once", once, "print the current state and exit (3 if there is no vehicle or it is stale)");
+  app.add_flag("--json", json, "one JSON object per line and event instead of the refreshing view");
+  app.add_option("--timeout", timeout_s, "how long to look for the vehicle, or wait for answers, s")
+      ->type_name("S")
+      ->check(node::positive_seconds());
+  // --clear with a code or without (every code): a text checked here, so
+  // that "no value" is not a value.
+  std::string clear_text;
+  auto* clear_option =
+      app.add_option("--clear", clear_text, "clear CODE, or without it every code, in the fault memories")
+          ->expected(0, 1)
+          ->default_str("")
+          ->type_name("[CODE]")
+          ->check(CLI::Validator(
+              [](std::string& code) {
+                const bool number = !code.empty() && code.size() <= 10 &&
+                                    code.find_first_not_of("0123456789") == std::string::npos &&
+                                    std::stoull(code) >= 1 && std::stoull(code) <= 0xFFFFFFFFull;
+                return code.empty() || number ? std::string() : "a DTC code is a positive number, got '" + code + "'";
+              },
+              "CODE"));
+  app.add_option("--target", target, "only this service: a corner id or 'supervisor' (default: every service)")
+      ->type_name("ID")
+      ->needs(clear_option);
+  node::parse_or_exit(app, argc, argv);
+  if (clear_option->count() > 0) {
+    clear = clear_text.empty() ? 0u : static_cast<std::uint32_t>(std::stoull(clear_text));
+  }
   log::init("monitor", "", *log::parse_level(common.log_level));
   // The corners come from the topics; the configuration gives only the
   // participant (profile, domain) and the topics' timing. Without one,
   // the schema's defaults (those of the shipped vehicles).
   if (common.config.empty() && !common.sets.empty()) {
-    std::fprintf(stderr, "suspension-monitor: --set needs --config\n%s", kUsage);
-    return 2;
+    std::fprintf(stderr, "suspension-monitor: --set needs --config (run with --help for the options)\n");
+    return node::kExitUsage;
   }
   const auto vehicle =
       common.config.empty() ? std::optional<config::VehicleConfig>(config::VehicleConfig{}) : node::load_config(common);

@@ -11,6 +11,7 @@
 #include "config/vehicle_config.h"
 #include "files/regular_file.h"
 #include "log/logging.h"
+#include "node_support/command_line.h"
 #include "node_support/crash_report.h"
 #include "node_support/realtime.h"
 #include "sim/conflict.h"
@@ -34,7 +35,12 @@ namespace {
 
 // --dds: SIGINT/SIGTERM ended the run before the scenario's end (the
 // shells' code for Ctrl-C); the report covers what ran.
-constexpr int kExitInterrupted = 130;
+constexpr int kExitInterrupted = node::kExitInterrupted;
+
+[[noreturn]] void usage_error(const std::string& message) {
+  std::fprintf(stderr, "suspension-sim: %s (run with --help for the options)\n", message.c_str());
+  std::exit(node::kExitUsage);
+}
 
 struct Args {
   std::string command = "run";
@@ -62,44 +68,6 @@ struct Args {
   // this run's go (one file per corner and the supervisor's).
   std::string restore_from, save_to;
 };
-
-constexpr const char* kUsage =
-    "usage: suspension-sim [run|conflict] --config FILE --scenario FILE [--report FILE]\n"
-    "         [--trace FILE] [--trace-every N] [--points N] [--controller KIND]\n"
-    "         [--passive-curve REPORT] [--set path=value]...\n"
-    "         [--scenario-set path=value]... [--duration S] [--seed N] [--quiet]\n"
-    "         [--restore-from DIR] [--save-to DIR]\n"
-    "         [--log-level trace|debug|info|warn|error|off]\n"
-    "         [--dds [--clock lockstep|realtime] [--dds-profile FILE] [--domain N]\n"
-    "          [--no-supervisor] [--discovery-timeout S] [--lockstep-timeout-ms N]\n"
-    "          [--rt-priority N]]\n"
-    "exit: 0 done, 1 failed, 2 bad usage, 130 --dds run stopped by SIGINT/SIGTERM\n"
-    "      (the report covers what ran and says interrupted)\n";
-
-[[noreturn]] void usage_error(const std::string& message) {
-  std::cerr << "suspension-sim: " << message << "\n" << kUsage;
-  std::exit(2);
-}
-
-int to_int(const std::string& flag, const std::string& value) {
-  try {
-    std::size_t used = 0;
-    const int v = std::stoi(value, &used);
-    if (used == value.size() && v > 0) return v;
-  } catch (const std::exception&) {
-  }
-  usage_error(flag + " needs a positive whole number, got '" + value + "'");
-}
-
-double to_seconds(const std::string& flag, const std::string& value) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(value, &used);
-    if (used == value.size() && v > 0 && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  usage_error(flag + " needs seconds > 0, got '" + value + "'");
-}
 
 // The scenario cut to `duration_s`: faults and manoeuvres that start at or
 // after the end are left out, each said in the log; one that runs past the
@@ -134,90 +102,67 @@ config::Loaded<config::Scenario> cut_to(const config::Scenario& scenario, double
 
 Args parse(int argc, char** argv) {
   Args args;
-  int i = 1;
-  if (i < argc && argv[i][0] != '-') args.command = argv[i++];
-  if (args.command != "run" && args.command != "conflict") usage_error("unknown command '" + args.command + "'");
-  for (; i < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--help" || flag == "-h") {
-      std::cout << kUsage;
-      std::exit(0);
-    }
-    if (flag == "--quiet") {
-      args.quiet = true;
-      continue;
-    }
-    if (flag == "--dds") {
-      args.dds = true;
-      continue;
-    }
-    if (flag == "--no-supervisor") {
-      args.with_supervisor = false;
-      continue;
-    }
-    if (i + 1 >= argc) usage_error(flag + " needs a value");
-    const std::string value = argv[++i];
-    if (flag == "--config")
-      args.config = value;
-    else if (flag == "--scenario")
-      args.scenario = value;
-    else if (flag == "--report")
-      args.report = value;
-    else if (flag == "--trace")
-      args.trace = value;
-    else if (flag == "--trace-every")
-      args.trace_every = to_int(flag, value);
-    else if (flag == "--points")
-      args.points = to_int(flag, value);
-    else if (flag == "--set")
-      args.sets.push_back(value);
-    else if (flag == "--scenario-set")
-      args.scenario_sets.push_back(value);
-    else if (flag == "--duration")
-      args.duration_s = to_seconds(flag, value);
-    else if (flag == "--seed")
-      args.scenario_sets.push_back("seed=" + value);
-    else if (flag == "--restore-from")
-      args.restore_from = value;
-    else if (flag == "--save-to")
-      args.save_to = value;
-    else if (flag == "--log-level")
-      args.log_level = value;
-    else if (flag == "--controller")
-      args.sets.push_back("controller.kind=" + value);
-    else if (flag == "--passive-curve")
-      args.passive_curve = value;
-    else if (flag == "--clock") {
-      if (value == "lockstep")
-        args.clock = node::Clock::kLockstep;
-      else if (value == "realtime")
-        args.clock = node::Clock::kRealtime;
-      else
-        usage_error("--clock is lockstep or realtime, got '" + value + "'");
-    } else if (flag == "--dds-profile")
-      args.dds_profile = value;
-    else if (flag == "--domain") {
-      if (value.empty() || value.find_first_not_of("0123456789") != std::string::npos || value.size() > 3 ||
-          std::stoi(value) > 232) {
-        usage_error("--domain needs a DDS domain id 0..232, got '" + value + "'");
-      }
-      args.domain = static_cast<std::uint32_t>(std::stoi(value));
-    } else if (flag == "--discovery-timeout")
-      args.discovery_timeout_s = to_int(flag, value);
-    else if (flag == "--lockstep-timeout-ms") {
-      args.lockstep_timeout_ms = to_int(flag, value);
-      if (args.lockstep_timeout_ms < 1) usage_error("--lockstep-timeout-ms needs a positive number of ms");
-    } else if (flag == "--rt-priority") {
-      if (!node::parse_rt_priority(value, args.rt_priority)) {
-        usage_error("--rt-priority needs 0 (off) or a SCHED_FIFO priority 1..99, got '" + value + "'");
-      }
-    } else
-      usage_error("unknown option '" + flag + "'");
-  }
-  if (!log::parse_level(args.log_level)) usage_error("unknown log level '" + args.log_level + "'");
-  if (args.config.empty()) usage_error("--config is required");
-  if (args.scenario.empty()) usage_error("--scenario is required");
+  node::CommonOptions common;
+  common.clock = node::Clock::kLockstep;
+  CLI::App app;
+  node::describe(app, "suspension-sim",
+                 "The vehicle simulator: the full car on its road with its manoeuvres, sensors and faults, closed "
+                 "in-process over the services' cores, or over DDS with the services as processes (--dds). "
+                 "'conflict' measures the passive comfort/safety curve and places the configured controller on it.",
+                 {node::kExitOk, node::kExitFailed, node::kExitUsage, node::kExitInterrupted});
+  app.add_option("command", args.command, "run (default) or conflict")->check(CLI::IsMember({"run", "conflict"}));
+  node::add_common_options(app, common, /*config_required=*/true, /*service=*/true);
+  app.add_option("--scenario", args.scenario, "the scenario (protobuf text)")->type_name("FILE")->required();
+  app.add_option("--report", args.report, "where the JSON report goes")->type_name("FILE");
+  app.add_option("--trace", args.trace, "a CSV time series of truth and sensors")->type_name("FILE");
+  app.add_option("--trace-every", args.trace_every, "write every n-th sample to the trace")
+      ->type_name("N")
+      ->check(node::positive_count());
+  app.add_option("--points", args.points, "conflict: passive damping settings on the curve")
+      ->type_name("N")
+      ->check(node::positive_count());
+  app.add_option_function<std::string>(
+      "--controller", [&common](const std::string& kind) { common.sets.push_back("controller.kind=" + kind); },
+      "the controller (as --set controller.kind=KIND)");
+  app.add_option("--passive-curve", args.passive_curve, "conflict: the passive curve of an earlier report")
+      ->type_name("REPORT");
+  app.add_option("--scenario-set", args.scenario_sets, "override one scenario field, path=value (repeatable)")
+      ->type_name("PATH=VALUE")
+      ->default_str("")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->allow_extra_args(false);
+  app.add_option_function<double>(
+         "--duration", [&args](const double& s) { args.duration_s = s; },
+         "cut the run to this many seconds (what starts later is left out, and said so)")
+      ->type_name("S")
+      ->check(node::positive_seconds());
+  app.add_option_function<std::string>(
+      "--seed", [&args](const std::string& seed) { args.scenario_sets.push_back("seed=" + seed); },
+      "the scenario's seed (as --scenario-set seed=N)");
+  app.add_flag("--quiet", args.quiet, "no progress and no summary on stderr");
+  app.add_option("--restore-from", args.restore_from,
+                 "in-process: restore what the services learned from this folder's snapshots")
+      ->type_name("DIR");
+  app.add_option("--save-to", args.save_to, "in-process: save what the services learned to this folder")
+      ->type_name("DIR");
+  app.add_flag("--dds", args.dds, "the services are processes on DDS (suspension-corner, suspension-supervisor)");
+  app.add_flag("!--no-supervisor", args.with_supervisor, "--dds: run the corners without the supervisor");
+  app.add_option("--discovery-timeout", args.discovery_timeout_s, "--dds: how long to wait for the services, s")
+      ->type_name("S")
+      ->check(node::positive_count());
+  app.add_option("--lockstep-timeout-ms", args.lockstep_timeout_ms,
+                 "--dds lockstep: one sample's wait for every answer, ms (three in a row give the run up)")
+      ->type_name("MS")
+      ->check(node::positive_count());
+  node::parse_or_exit(app, argc, argv);
   if (args.dds && args.command != "run") usage_error("--dds runs one scenario ('run'), not '" + args.command + "'");
+  args.config = common.config;
+  args.sets = common.sets;
+  args.log_level = common.log_level;
+  args.clock = common.clock;
+  args.dds_profile = common.dds_profile;
+  args.domain = common.domain;
+  args.rt_priority = common.rt_priority;
   return args;
 }
 
