@@ -44,18 +44,17 @@ constexpr int kExitInterrupted = node::kExitInterrupted;
 
 struct Args {
   std::string command = "run";
-  std::string config, scenario, report, trace, passive_curve;
-  std::vector<std::string> sets, scenario_sets;
+  // --config, --set, --log-level, --clock, --dds-profile, --domain,
+  // --rt-priority: as every program takes them (command_line.h).
+  node::CommonOptions common;
+  std::string scenario, report, trace, passive_curve;
+  std::vector<std::string> scenario_sets;
   int trace_every = 1;
   int points = 14;
   bool quiet = false;
-  std::string log_level = "info";
   // --dds: the services are processes (suspension-corner, -supervisor).
   bool dds = false;
   bool with_supervisor = true;
-  suspension::node::Clock clock = suspension::node::Clock::kLockstep;
-  std::string dds_profile;
-  std::optional<std::uint32_t> domain;
   int discovery_timeout_s = 30;
   // Lockstep: one sample's wait for every answer (three such in a row give
   // the run up, naming who did not answer).
@@ -63,7 +62,6 @@ struct Args {
   // --duration: the run is cut to this many seconds; what the scenario
   // has after it is left out (and said so), not an error.
   std::optional<double> duration_s;
-  int rt_priority = 0;  // --dds only: SCHED_FIFO for the vehicle's clock (node_support/realtime.h)
   // In-process only: the services' snapshots from an earlier run, and where
   // this run's go (one file per corner and the supervisor's).
   std::string restore_from, save_to;
@@ -102,7 +100,7 @@ config::Loaded<config::Scenario> cut_to(const config::Scenario& scenario, double
 
 Args parse(int argc, char** argv) {
   Args args;
-  node::CommonOptions common;
+  auto& common = args.common;
   common.clock = node::Clock::kLockstep;
   CLI::App app;
   node::describe(app, "suspension-sim",
@@ -156,13 +154,6 @@ Args parse(int argc, char** argv) {
       ->check(node::positive_count());
   node::parse_or_exit(app, argc, argv);
   if (args.dds && args.command != "run") usage_error("--dds runs one scenario ('run'), not '" + args.command + "'");
-  args.config = common.config;
-  args.sets = common.sets;
-  args.log_level = common.log_level;
-  args.clock = common.clock;
-  args.dds_profile = common.dds_profile;
-  args.domain = common.domain;
-  args.rt_priority = common.rt_priority;
   return args;
 }
 
@@ -186,8 +177,8 @@ void print_summary(const report::RunReport& r) {
 }
 
 int run(const Args& args) {
-  const auto logger = log::init("sim", "", *log::parse_level(args.log_level));
-  const auto vehicle = config::load_vehicle_config(args.config, args.sets);
+  const auto logger = log::init("sim", "", *log::parse_level(args.common.log_level));
+  const auto vehicle = config::load_vehicle_config(args.common.config, args.common.sets);
   if (!vehicle.ok()) {
     for (const auto& error : vehicle.errors) logger->error("{}", error.to_string());
     return 2;
@@ -227,7 +218,7 @@ int run(const Args& args) {
       result = passive ? passive_conflict_curve(vehicle.value, scenario.value, options)
                        : controlled_conflict(vehicle.value, scenario.value, options);
     }
-    result.set_config(args.config);
+    result.set_config(args.common.config);
     if (!args.quiet) {
       for (const auto& p : result.passive_curve()) {
         std::fprintf(stderr, "  damping %7.0f Ns/m: comfort %.4f, safety %.4f\n", p.damping_nspm(), p.comfort(),
@@ -254,7 +245,7 @@ int run(const Args& args) {
     options.save_to_dir = args.save_to;
     options.trace_path = args.trace;
     options.trace_every = args.trace_every;
-    options.config_name = args.config;
+    options.config_name = args.common.config;
     std::unique_ptr<DdsLink> link;
     DdsLink* dds_link = nullptr;
     if (show_progress) {
@@ -285,17 +276,13 @@ int run(const Args& args) {
       node::install_stop_handlers();
       options.stop = &node::stop_flag();
       DdsLinkOptions dds_options;
-      dds_options.clock = args.clock;
+      dds_options.clock = args.common.clock;
       dds_options.expect_supervisor = args.with_supervisor;
       dds_options.discovery_timeout = std::chrono::seconds(args.discovery_timeout_s);
       dds_options.lockstep_timeout = std::chrono::milliseconds(args.lockstep_timeout_ms);
-      node::CommonOptions common;
-      common.config = args.config;
-      common.dds_profile = args.dds_profile;
-      common.domain = args.domain;
-      dds_options.participant = node::participant_options(common, vehicle.value, "suspension-sim");
+      dds_options.participant = node::participant_options(args.common, vehicle.value, "suspension-sim");
       dds_options.stop = &node::stop_flag();
-      node::enter_realtime(args.rt_priority, "suspension-sim");
+      node::enter_realtime(args.common.rt_priority, "suspension-sim");
       link = std::make_unique<DdsLink>(vehicle.value, dds_options);
       link->wait_for_services();
       dds_link = link.get();
