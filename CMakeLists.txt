@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(mechatronic_suspension VERSION 0.1.0 LANGUAGES CXX)
 
 # Fischer & Isermann (2004) mechatronic suspension as a distributed vehicle
-# service. See ../shared/ARCHITECTURE.md for the shape and README.md for use.
+# service. See docs/architecture.md for the shape and README.md for use.
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -79,6 +79,7 @@ install(FILES deploy/systemd/suspension-corner@.service deploy/systemd/suspensio
 install(FILES deploy/systemd/suspension.default DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/systemd)
 install(DIRECTORY idl/dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/idl FILES_MATCHING PATTERN "*.idl")
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")
 
 # The topic types and catalog as a CMake package, for another vehicle
 # domain's code: find_package(SuspensionTopics) gives suspension::topic_types

@@ -21,7 +21,7 @@ endfunction()
 # a private network namespace with only `lo` up and a private tmpfs on
 # /dev/shm, so it can neither leak discovery onto a real interface nor meet
 # (or be confused by) shared-memory segments of any other test or process.
-# See ../shared/FASTDDS-NOTES.md, "Namespaces and shared memory".
+# See docs/dds.md, "Namespaces and shared memory".
 function(suspension_dds_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "COMMAND;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)

@@ -1,7 +1,7 @@
 #pragma once
 // Loading and validating a vehicle configuration (idl/proto/suspension/
 // vehicle_config.proto): parse, apply --set overrides, check every (limits)
-// range, then the rules that span fields (ARCHITECTURE.md rule 5).
+// range, then the rules that span fields (docs/architecture.md rule 5).
 
 #include "config/config_error.h"
 

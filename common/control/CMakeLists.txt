@@ -1,5 +1,5 @@
 # Suspension control (section 5): design models, Riccati, observer,
-# feedback laws, realisation, adaptation. No DDS (ARCHITECTURE.md rule 1).
+# feedback laws, realisation, adaptation. No DDS (docs/architecture.md rule 1).
 add_library(suspension_control body_modes.cpp quarter_car_design.cpp suspension_observer.cpp corner_controller.cpp)
 target_include_directories(suspension_control PUBLIC "${PROJECT_SOURCE_DIR}/common")
 target_link_libraries(suspension_control PUBLIC Eigen3::Eigen suspension::proto suspension::estimation

@@ -1,5 +1,5 @@
 #pragma once
-// The body as one rigid plate over N corners (REFERENCE.md section 1): the
+// The body as one rigid plate over N corners (docs/equations.md section 1): the
 // vertical motion of corner i's body point is
 //   zB_i = z - x_i theta + y_i phi        (pitch nose down, roll left up)
 // so corner quantities u (accelerations, deflections, forces) relate to the

@@ -1,6 +1,6 @@
 #pragma once
 // The linearised quarter car (5.1)/(5.2) as design model, and the LQ /
-// minimum-variance state feedback on it (REFERENCE.md section 5).
+// minimum-variance state feedback on it (docs/equations.md section 5).
 //
 //   mB zB'' = cB D + dB Ddot + dFu          (FB, the manoeuvre load, is the
 //   mW zW'' = cW (r - zW) - cB D - dB Ddot - dFu    supervisor's business)

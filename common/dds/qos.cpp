@@ -81,7 +81,7 @@ eprosima::fastdds::dds::DataWriterQos TopicQos::writer_qos() const {
   qos.liveliness().announcement_period = to_duration(liveliness_lease / 3);
   if (kind != Kind::kStream) {
     // Repair fast: the default heartbeat (3 s) stalls a lossy reliable
-    // exchange for up to half a second (FASTDDS-NOTES.md).
+    // exchange for up to half a second (docs/dds.md, "Reliable repair").
     qos.reliable_writer_qos().times.heartbeatPeriod = to_duration(std::chrono::milliseconds(100));
   } else if (lossless) {
     // Lockstep: every sample waits for its answers, so a datagram lost on

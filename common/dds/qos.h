@@ -1,6 +1,6 @@
 #pragma once
 // The few kinds of topic this system has, and the QoS each one gets
-// (README, "Topics and QoS"). Writers and readers of one topic must use the
+// (docs/dds.md, "Topics and QoS"). Writers and readers of one topic must use the
 // same TopicQos so that they match.
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>

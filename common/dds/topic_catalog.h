@@ -1,6 +1,6 @@
 #pragma once
 // The topics of the suspension domain: name, type and QoS in one place, so
-// that every writer and reader of a topic agrees (README, "Topics and QoS").
+// that every writer and reader of a topic agrees (docs/dds.md, "Topics and QoS").
 // Plain Fast DDS and the generated types only: installed with the topic
 // types (find_package(SuspensionTopics)) for other domains' code.
 

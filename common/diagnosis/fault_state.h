@@ -20,7 +20,7 @@ const char* phase_name(FaultPhase phase);
 
 enum class Severity : std::uint8_t { kInfo, kWarning, kCritical };
 
-// What a confirmed fault asks the corner to do (ARCHITECTURE.md rule 4).
+// What a confirmed fault asks the corner to do (docs/architecture.md rule 4).
 enum class Reaction : std::uint8_t {
   kReport,    // keep controlling, report (a worn damper, friction)
   kFailSafe,  // the corner's sensors cannot be trusted: fail-safe damping

@@ -1,6 +1,6 @@
 #pragma once
 // Signal-level checks of one sensor channel, every sample (section 6,
-// ARCHITECTURE.md rule 3): non-finite or flagged invalid, at the end of its
+// docs/architecture.md rule 3): non-finite or flagged invalid, at the end of its
 // range (saturated), moving faster than physics allows between two
 // samples, holding one value. And the sample stream's timing: gaps,
 // repeated or old sequence numbers. Each returns symptoms for the fault

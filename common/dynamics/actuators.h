@@ -29,7 +29,7 @@ struct SemiActiveDamperParams {
 
 // A semi-active damper: FD = dB(t)*Ddot + F0*sign(Ddot), where dB(t) follows
 // the demand through dead time then a first-order lag, clipped to
-// [dB_min, dB_max] (REFERENCE.md section 2).
+// [dB_min, dB_max] (docs/equations.md section 2).
 class SemiActiveDamper {
  public:
   SemiActiveDamper(const SemiActiveDamperParams& params, double dt_s);

@@ -1,6 +1,6 @@
 #pragma once
 // Damper characteristics of the paper, as force on the body (up positive)
-// for a deflection velocity Ddot (> 0 compression, REFERENCE.md section 1).
+// for a deflection velocity Ddot (> 0 compression, docs/equations.md section 1).
 
 #include <array>
 #include <cmath>
@@ -17,7 +17,7 @@ inline double smooth_sign(double ddot_mps) {
 
 // (3.3): FD = dBl*Ddot + dBnl*|Ddot|^(1/2)*sign(Ddot) + F0*sign(Ddot), with
 // its own coefficients for compression and rebound (n = 1.5, so the
-// exponent 2/(1+2n) is 1/2; REFERENCE.md fixes the paper's typo).
+// exponent 2/(1+2n) is 1/2; docs/equations.md section 2 fixes the paper's typo).
 struct NonlinearDamper {
   double linear_compression_nspm = 0;
   double linear_rebound_nspm = 0;

@@ -44,7 +44,7 @@ void FullCar::add_mass(int i, double mass_kg) {
   pitch_inertia_ += mass_kg * c.x_m * c.x_m;
   extra_force_n_[static_cast<std::size_t>(i)] -= mass_kg * params_.gravity_mps2;
   // The wheel now sits lower, in equilibrium under a larger tyre load; the
-  // ride metric's Fz_dyn is about that load (REFERENCE.md section 1).
+  // ride metric's Fz_dyn is about that load (docs/equations.md section 1).
   loaded_static_load_n_ = static_tyre_loads_n(extra_force_n_);
 }
 

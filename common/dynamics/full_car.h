@@ -1,7 +1,7 @@
 #pragma once
 // Full car: a rigid body with heave zc, pitch theta (nose down positive) and
 // roll phi (left side up positive) on N corners at (x_i, y_i) from the
-// centre of gravity (REFERENCE.md section 1), each with an unsprung mass,
+// centre of gravity (docs/equations.md section 1), each with an unsprung mass,
 // spring, damper (semi-active or fixed), optional active actuator and
 // variable spring, and a tyre that cannot pull; optional anti-roll bars.
 // Displacements are from static equilibrium. Per corner, with

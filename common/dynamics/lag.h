@@ -1,6 +1,6 @@
 #pragma once
 // Discrete first-order lag and dead time, the actuator dynamics of the
-// paper's "sum time constant" (REFERENCE.md section 2). Fixed storage: no
+// paper's "sum time constant" (docs/equations.md section 2). Fixed storage: no
 // allocation per step.
 
 #include <algorithm>

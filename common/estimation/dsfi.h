@@ -1,6 +1,6 @@
 #pragma once
 // DSFI: discrete square-root filtering in information form (Isermann;
-// REFERENCE.md section 4). Keeps an upper-triangular S with S^T S = P^-1
+// docs/equations.md section 4). Keeps an upper-triangular S with S^T S = P^-1
 // (the information matrix) and b = S theta. Each sample stacks
 //   [sqrt(lambda) S ; psi^T],  [sqrt(lambda) b ; y]
 // restores the triangle with Givens rotations and solves S theta = b by back

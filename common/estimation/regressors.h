@@ -1,7 +1,7 @@
 #pragma once
 // Linear-in-parameters forms y = psi^T theta (4.9) of the paper's
 // estimation equations, each with the conversion of the normalised vector
-// back to physical parameters. Sign conventions: REFERENCE.md section 1;
+// back to physical parameters. Sign conventions: docs/equations.md section 1;
 // Fgl1 (compression) and Fgl2 (rebound) are signed as in the paper
 // (Fig. 7: +100 N / -50 N); PhysicalEstimate reports friction magnitudes.
 //

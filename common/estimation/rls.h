@@ -1,5 +1,5 @@
 #pragma once
-// Recursive least squares with exponential forgetting (REFERENCE.md
+// Recursive least squares with exponential forgetting (docs/equations.md
 // section 4):
 //   k = P psi / (lambda + psi^T P psi),  theta += k (y - psi^T theta),
 //   P = (P - k psi^T P) / lambda

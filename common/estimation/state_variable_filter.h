@@ -2,7 +2,7 @@
 // State-variable filter: a third-order Butterworth low-pass
 //   G(s) = w^3 / (s^3 + 2 w s^2 + 2 w^2 s + w^3)
 // whose states are the filtered signal and its first and second
-// derivatives, all proper (REFERENCE.md section 4, "Derivatives"). Third
+// derivatives, all proper (docs/equations.md section 4, "Derivatives"). Third
 // order because D'' of (4.4) must come from a state, not from the input
 // (a second-order filter's D'' passes the sampled input straight through).
 // Applied with identical dynamics to every signal of a regression so that

@@ -4,7 +4,7 @@
 // corner's D and zB'' at once. A corner's (4.1) is a quarter-car equation:
 // on a car its body acceleration also follows the other corners' forces
 // through pitch and roll inertia, and the anti-roll bars act on it unseen,
-// so per corner the damping and mass come out biased (README, Estimation).
+// so per corner the damping and mass come out biased (docs/estimation.md).
 // Here the spring and bar forces are known from configuration and
 // deflections, the body's modal accelerations are fitted to the corner
 // accelerometers, and the unknowns are

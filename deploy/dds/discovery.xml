@@ -14,7 +14,7 @@
 
   The server's GUID prefix is the one `fast-discovery-server -i 0` takes
   (44.53.00.5f...: "DS" + id 0 + "_EPROSIMA"). Clients announce themselves to
-  the server every 100 ms until it answers (../shared/FASTDDS-NOTES.md: about
+  the server every 100 ms until it answers (docs/dds.md, "Discovery without leaking onto the network": about
   1 s to match with the default period, 0.7 s with 100 ms). UDPv4 only, nothing multicast; data flows directly
   between the clients once they know each other.
 

@@ -3,7 +3,7 @@
   Default profile: one host. UDPv4 restricted to 127.0.0.1, discovery by
   unicast to localhost only. Nothing is ever sent out of a real interface,
   even when a process is started by hand on a laptop
-  (../shared/FASTDDS-NOTES.md: "Discovery without leaking onto the network").
+  (docs/dds.md, "Discovery without leaking onto the network").
   maxInitialPeersRange 32 covers six corners, the supervisor, the simulator,
   monitors and test tools (an address-only initial peer reaches participant
   ids 0-3 only by default).

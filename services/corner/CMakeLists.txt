@@ -1,6 +1,6 @@
 
 
-# The DDS node: converts messages, runs the core (ARCHITECTURE.md rule 1).
+# The DDS node: converts messages, runs the core (docs/architecture.md rule 1).
 add_library(suspension_corner_node node/corner_node.cpp)
 target_include_directories(suspension_corner_node PUBLIC "${PROJECT_SOURCE_DIR}/services")
 target_link_libraries(suspension_corner_node PUBLIC suspension::corner_core suspension::dds suspension::messages

@@ -1,4 +1,4 @@
-# The DDS node: converts messages, runs the core (ARCHITECTURE.md rule 1).
+# The DDS node: converts messages, runs the core (docs/architecture.md rule 1).
 add_library(suspension_supervisor_node node/supervisor_node.cpp)
 target_include_directories(suspension_supervisor_node PUBLIC "${PROJECT_SOURCE_DIR}/services")
 target_link_libraries(suspension_supervisor_node PUBLIC suspension::supervisor_core suspension::dds suspension::messages

@@ -33,7 +33,7 @@ r = json.load(open(os.path.join(out, "report.json")))
 assert r["loop"]["transport"] == "dds" and r["loop"]["clock"] == "realtime", r["loop"]
 assert int(r["samples"]) == 8000, r["samples"]
 # The loop was closed over DDS: commands came back for most samples (in time
-# for most here: the 99.9 % real-time target is not met on this VM, README).
+# for most here: the 99.9 % real-time target is not met on this VM, docs/architecture.md).
 assert int(r["loop"]["commands"]) > 0.5 * 4 * 8000, "commands came back: %s" % r["loop"]["commands"]
 assert r["loop"]["latency_p50_us"] > 0
 f = r["faults"][0]

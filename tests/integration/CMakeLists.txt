@@ -16,7 +16,7 @@ suspension_dds_test(dds_exchange
 
 # The distributed system: every service a process, this test a monitor.
 # One ctest entry per case, so each gets its own namespace and /dev/shm
-# (a SIGKILLed process leaves segments behind: FASTDDS-NOTES.md).
+# (a SIGKILLed process leaves segments behind: docs/dds.md, "Namespaces and shared memory").
 add_executable(distributed_test distributed_test.cpp process.cpp)
 target_link_libraries(distributed_test PRIVATE suspension::dds suspension::sim GTest::gtest)
 suspension_warnings(distributed_test)

@@ -1,4 +1,4 @@
-// Control quality against the passive conflict curve (REFERENCE.md
+// Control quality against the passive conflict curve (docs/equations.md
 // sections 3 and 5), full car, sensor noise, the observer's states (never
 // truth), valve lag and dead time, ISO 8608 class C at 20 m/s. Each check
 // is a number the control note and tools/control-sweeps report; the

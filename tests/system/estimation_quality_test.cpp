@@ -168,7 +168,7 @@ TEST(EstimationQuality, BoardsSoftMediumStiffClearlyApart) {
   // the end every corner of the stiff setting within 5 % (with the
   // errors-in-variables compensation; 5.8 % without). From 2.5 s after the
   // first board on the stiff one is not within 5 %: the rear corners read
-  // up to 10 % low until about 12 s (README).
+  // up to 10 % low until about 12 s (docs/estimation.md).
   EXPECT_LT(medium.worst_error, 0.10);
   EXPECT_LT(stiff.worst_error, 0.05);
   EXPECT_GT(medium.mean_estimate, 1.5 * soft.mean_estimate);

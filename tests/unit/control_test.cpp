@@ -114,7 +114,7 @@ TEST(QuarterCarDesign, ModelHasTheBodyAndWheelModes) {
   std::vector<double> hz;
   for (int k = 0; k < 4; ++k) hz.push_back(std::abs(poles[k]) / (2 * M_PI));
   std::sort(hz.begin(), hz.end());
-  // Body sqrt(cB/mB) ~ 1.3 Hz, wheel sqrt((cB + cW)/mW) ~ 12 Hz (REFERENCE.md section 2).
+  // Body sqrt(cB/mB) ~ 1.3 Hz, wheel sqrt((cB + cW)/mW) ~ 12 Hz (docs/equations.md section 2).
   EXPECT_NEAR(hz[0], std::sqrt(p.spring_npm / p.body_mass_kg) / (2 * M_PI), 0.15);
   EXPECT_NEAR(hz[3], std::sqrt((p.spring_npm + p.tyre_npm) / p.wheel_mass_kg) / (2 * M_PI), 1.0);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// The passive conflict curve (REFERENCE.md section 3, paper Fig. 3): the
+// The passive conflict curve (docs/equations.md section 3, paper Fig. 3): the
 // same scenario driven with the passive damping fixed at points across the
 // damper's range, giving comfort against safety. A controller is judged
 // against this curve at equal safety, never against one passive setting.

@@ -1,4 +1,4 @@
-# The corner service's logic, without DDS (ARCHITECTURE.md rule 1): the
+# The corner service's logic, without DDS (docs/architecture.md rule 1): the
 # simulator runs it in-process, the DDS node wraps it.
 add_library(suspension_corner_core corner_core.cpp)
 target_include_directories(suspension_corner_core PUBLIC "${PROJECT_SOURCE_DIR}/services")

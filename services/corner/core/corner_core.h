@@ -1,5 +1,5 @@
 #pragma once
-// One corner's pipeline (ARCHITECTURE.md): sample order -> diagnosis
+// One corner's pipeline (docs/architecture.md): sample order -> diagnosis
 // (signal checks, parity, signatures, fault states: common/diagnosis) ->
 // estimator (common/estimation; it waits while a fault is suspected or the
 // damping moves) -> controller (common/control: the configured feedback

@@ -1,4 +1,4 @@
-# The supervisor's logic, without DDS (ARCHITECTURE.md rule 1).
+# The supervisor's logic, without DDS (docs/architecture.md rule 1).
 add_library(suspension_supervisor_core supervisor_core.cpp accel_consistency.cpp manoeuvre_preview.cpp
   vehicle_parity.cpp)
 target_include_directories(suspension_supervisor_core PUBLIC "${PROJECT_SOURCE_DIR}/services")

@@ -1,5 +1,5 @@
 #pragma once
-// The supervisor's logic (ARCHITECTURE.md), the same in the simulator and in
+// The supervisor's logic (docs/architecture.md), the same in the simulator and in
 // the DDS node:
 //  - modal body estimate (heave, pitch, roll and their rates) from every
 //    corner's body accelerometer and deflection, for any corner layout

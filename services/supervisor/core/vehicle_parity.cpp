@@ -357,7 +357,7 @@ void VehicleParity::test() {
   // Weights from the learned noise, so that magnitudes are fitted alike
   // over the memory; the statistics are read against the noise the
   // residual has now, which a rougher road or a lower speed raises (model
-  // errors grow with excitation, README): its level while nothing is
+  // errors grow with excitation, docs/diagnosis.md): its level while nothing is
   // suspected, each sample clipped at three of its deviations (an onset
   // must not teach it), never below the learned level.
   if (quiet_) {

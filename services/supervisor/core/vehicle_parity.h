@@ -9,7 +9,7 @@
 //   F_i = c_i D_i + F_bar_i + s_i dB_i(t) Ddot_i + Fgl_i sign(Ddot_i)
 // hold up to sensor noise. A corner's quarter-car parity (6.3) cannot: its
 // body point also moves with the other corners' forces and the anti-roll
-// bar, about 1 m/s^2 RMS on class C (README, Diagnosis), fifty times the
+// bar, about 1 m/s^2 RMS on class C (docs/diagnosis.md), fifty times the
 // accelerometer's noise. Here nothing is left out, so the residual is
 // small and a fault stands out in it with the pattern only that fault
 // makes.
@@ -44,7 +44,7 @@
 // becomes UNKNOWN_FAULT. The statistics are read against the residual's
 // noise now (never below the learned). Body-accelerometer faults are the
 // accelerometer check's (accel_consistency.h): while it has a symptom the
-// force balance holds. README, Diagnosis, has the measurements behind each.
+// force balance holds. docs/diagnosis.md has the measurements behind each.
 // Bounded time, no allocation per sample.
 
 #include "diagnosis/fault_report.h"

@@ -16,7 +16,7 @@
 // corner_timeout_s), on its CornerState deadline (per instance), or when its
 // participant leaves or its lease expires (named "suspension-corner-ID"):
 // writer liveliness is not used, Fast DDS 2.9 does not report one lost
-// writer among several (FASTDDS-NOTES.md).
+// writer among several (docs/dds.md, "Reliable repair").
 
 #include "corner/core/corner_io.h"
 #include "dds/participant.h"
