@@ -11,6 +11,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SUSPENSION_WERROR "Treat warnings in project code as errors (CI)" OFF)
 option(SUSPENSION_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SUSPENSION_TSAN "Build with ThreadSanitizer" OFF)
 option(SUSPENSION_BUILD_TESTS "Build the test suite" ON)
 option(SUSPENSION_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(SUSPENSION_FUZZ "Build the libFuzzer targets (clang; preset fuzz)" OFF)
@@ -25,6 +26,23 @@ if(SUSPENSION_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
                       -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(SUSPENSION_TSAN)
+  if(SUSPENSION_SANITIZE)
+    message(FATAL_ERROR "SUSPENSION_TSAN and SUSPENSION_SANITIZE cannot be combined")
+  endif()
+  # Our code and the generated types; Debian's Fast DDS is not instrumented,
+  # but its locks are pthread's, which ThreadSanitizer intercepts.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+# Instrumented binaries run several times slower: the tests whose checks are
+# real-time deadlines at 1 kHz are left out of such builds (tests/).
+if(SUSPENSION_SANITIZE OR SUSPENSION_TSAN)
+  set(SUSPENSION_INSTRUMENTED ON)
+else()
+  set(SUSPENSION_INSTRUMENTED OFF)
 endif()
 
 if(SUSPENSION_FUZZ)

@@ -1,19 +1,29 @@
 include(GoogleTest)
 
-# A plain unit test: one gtest binary, each TEST registered with ctest.
-# TIMEOUT (seconds, default ctest's 1500) for the closed-loop system tests,
-# which run dozens of simulations and take minutes under the sanitizers.
+# A gtest binary without DDS, each TEST registered with ctest. Labels say
+# what a test is (tools/check and ctest -L select by them):
+#   unit    one library or core, directly, in one process, no DDS
+#   system  closed-loop quality against the issues' targets, in the simulator
+#   dds     starts DDS participants (always in a private namespace, below)
+#   cli     runs the programs as a user does
+#   docs    the documents against the code
+# LABEL defaults to unit. TIMEOUT (seconds, default 1500) for the closed-loop
+# system tests, which run dozens of simulations and take minutes under the
+# sanitizers.
 function(suspension_unit_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;LABEL" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 1500)
+  endif()
+  if(NOT ARG_LABEL)
+    set(ARG_LABEL unit)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   suspension_warnings(${name})
   gtest_discover_tests(${name}
     WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}"
-    PROPERTIES LABELS unit TIMEOUT ${ARG_TIMEOUT}
+    PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
     DISCOVERY_TIMEOUT 30)
 endfunction()
 

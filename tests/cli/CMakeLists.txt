@@ -14,11 +14,11 @@ suspension_dds_test(programs_cli
 # sanitizers: the installed libraries are instrumented and the example is
 # not, and both this and the demo are real-time runs the sanitized binaries
 # cannot keep (as the kill tests, tests/integration).
-if(NOT SUSPENSION_SANITIZE)
+if(NOT SUSPENSION_INSTRUMENTED)
 suspension_dds_test(other_domain_package
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/other_domain_test.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}"
           "${CMAKE_CURRENT_BINARY_DIR}/other_domain"
-  TIMEOUT 300)
+  LABELS cli TIMEOUT 300)
 # Real time: nothing else on the two cores meanwhile.
 set_tests_properties(other_domain_package PROPERTIES RUN_SERIAL TRUE)
 
@@ -27,6 +27,6 @@ set_tests_properties(other_domain_package PROPERTIES RUN_SERIAL TRUE)
 suspension_dds_test(demo
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_SOURCE_DIR}"
           "${CMAKE_CURRENT_BINARY_DIR}/demo"
-  TIMEOUT 300)
+  LABELS cli TIMEOUT 300)
 set_tests_properties(demo PROPERTIES RUN_SERIAL TRUE)
 endif()

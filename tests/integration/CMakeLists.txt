@@ -37,7 +37,7 @@ set(distributed_cases LockstepRunReproducesTheInProcessRun
 # sanitizers the other three still run every process sanitized.
 # The monitor's real-time run likewise (measured under ASan: the vehicle at
 # 9.4 s of its 16 s after 13 s of wall clock, every corner with sample gaps).
-if(NOT SUSPENSION_SANITIZE)
+if(NOT SUSPENSION_INSTRUMENTED)
   list(APPEND distributed_cases MonitorSaysWhenNothingIsThereAndALateOneSeesTheCurrentState
                                 KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimates
                                 KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
@@ -59,7 +59,7 @@ endforeach()
 # Real time at 10 %. Lockstep under loss is measured by hand
 # (docs/robustness.md, "Open"): at 1 % it is exact but 10x slower than real
 # time, at 5 % participants are dropped at the start.
-if(NOT SUSPENSION_SANITIZE)
+if(NOT SUSPENSION_INSTRUMENTED)
   suspension_dds_test(Distributed.RealTimeUnder10PercentLoss
     COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
             --out ${CMAKE_CURRENT_BINARY_DIR}/distributed
@@ -89,7 +89,7 @@ suspension_warnings(hostile_peer)
 # Real time in every run (commands in period against a baseline): not under
 # the sanitizers, which cannot keep a 1 kHz loop on two cores (as the kill
 # tests above).
-if(NOT SUSPENSION_SANITIZE)
+if(NOT SUSPENSION_INSTRUMENTED)
 add_executable(hostile_bus_test hostile_bus_test.cpp process.cpp)
 target_link_libraries(hostile_bus_test PRIVATE suspension::sim GTest::gtest nlohmann_json::nlohmann_json)
 suspension_warnings(hostile_bus_test)
