@@ -116,3 +116,11 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/SuspensionTopicsConfigVe
 install(FILES "${PROJECT_BINARY_DIR}/SuspensionTopicsConfig.cmake"
               "${PROJECT_BINARY_DIR}/SuspensionTopicsConfigVersion.cmake"
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/SuspensionTopics)
+
+# What every tier links, for the check that keeps the tiers apart
+# (tests/architecture).
+include(DependencyReport)
+suspension_dependency_report("${PROJECT_BINARY_DIR}/target_dependencies.txt"
+  suspension_bus suspension_files suspension_dynamics suspension_vehicle_params suspension_estimation
+  suspension_control suspension_diagnosis suspension_interfaces suspension_corner_core suspension_supervisor_core
+  suspension_messages suspension_corner_node suspension_supervisor_node suspension-corner suspension-supervisor)

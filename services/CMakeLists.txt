@@ -1,4 +1,5 @@
 add_subdirectory(node_support)
+add_subdirectory(interfaces)
 add_subdirectory(corner/core)
 add_subdirectory(supervisor/core)
 add_subdirectory(messages)

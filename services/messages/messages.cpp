@@ -207,7 +207,7 @@ bool from_wire(const SupervisorCommand& command, corner::SupervisorDemand& out, 
   return true;
 }
 
-VehicleMotion to_wire(std::uint64_t counter, const supervisor::VehicleMotionIn& motion) {
+VehicleMotion to_wire(std::uint64_t counter, const interfaces::VehicleMotionIn& motion) {
   VehicleMotion m;
   m.counter(counter);
   m.sample_time_ns(motion.sample_time_ns);
@@ -221,7 +221,7 @@ VehicleMotion to_wire(std::uint64_t counter, const supervisor::VehicleMotionIn& 
   return m;
 }
 
-bool from_wire(const VehicleMotion& motion, supervisor::VehicleMotionIn& out, std::string& why) {
+bool from_wire(const VehicleMotion& motion, interfaces::VehicleMotionIn& out, std::string& why) {
   for (const double v : {motion.longitudinal_accel_mps2(), motion.lateral_accel_mps2()}) {
     // 30 m/s^2 is three times what a tyre can transmit.
     if (!std::isfinite(v) || std::abs(v) > 30) {

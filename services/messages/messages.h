@@ -4,10 +4,10 @@
 // both. Every conversion from the wire checks what it takes (rule 3) and
 // says why it refuses.
 
-#include "corner/core/corner_io.h"
 #include "diagnosis/fault_clear.h"
 #include "diagnosis/fault_report.h"
-#include "supervisor/core/supervisor_io.h"
+#include "interfaces/corner_io.h"
+#include "interfaces/supervisor_io.h"
 
 #include "suspension_dds/BodyMotion.h"
 #include "suspension_dds/CornerFault.h"
@@ -39,11 +39,11 @@ SupervisorCommand to_wire(const std::string& corner_id, std::uint64_t counter, s
 // False for non-finite forces or a negative damping floor.
 bool from_wire(const SupervisorCommand& command, corner::SupervisorDemand& out, std::string& why);
 
-VehicleMotion to_wire(std::uint64_t counter, const supervisor::VehicleMotionIn& motion);
+VehicleMotion to_wire(std::uint64_t counter, const interfaces::VehicleMotionIn& motion);
 // False for accelerations or a speed no car has. A bad steering angle or
 // brake pressure alone is dropped (NaN in out) and said in why; the message
 // is still taken.
-bool from_wire(const VehicleMotion& motion, supervisor::VehicleMotionIn& out, std::string& why);
+bool from_wire(const VehicleMotion& motion, interfaces::VehicleMotionIn& out, std::string& why);
 
 CornerState to_wire(const std::string& corner_id, std::uint64_t counter, const corner::CornerStateOut& state,
                     diagnosis::Health own_health);

@@ -4,8 +4,8 @@
 // "Timing"), so that a lockstep DDS run gives the same numbers.
 
 #include "corner/core/corner_core.h"
+#include "interfaces/corner_exchange.h"
 #include "sim/service_link.h"
-#include "supervisor/core/corner_exchange.h"
 #include "supervisor/core/supervisor_core.h"
 
 #include "suspension/vehicle_config.pb.h"

@@ -7,9 +7,9 @@
 // back; what the services tell the rest of the vehicle (corner states and
 // fault reports) comes back the same way and goes into the report.
 
-#include "corner/core/corner_io.h"
 #include "diagnosis/fault_report.h"
-#include "supervisor/core/supervisor_io.h"
+#include "interfaces/corner_io.h"
+#include "interfaces/supervisor_io.h"
 
 #include <cstdint>
 #include <optional>

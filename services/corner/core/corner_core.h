@@ -9,12 +9,12 @@
 // and old samples are refused and counted (rule 3).
 
 #include "control/corner_controller.h"
-#include "corner/core/corner_io.h"
 #include "diagnosis/corner_diagnosis.h"
 #include "diagnosis/fault_memory.h"
 #include "diagnosis/fault_report.h"
 #include "dynamics/current_map.h"
 #include "estimation/corner_estimator.h"
+#include "interfaces/corner_io.h"
 
 #include "suspension/vehicle_config.pb.h"
 

@@ -169,7 +169,7 @@ void CornerNode::drain_inputs(const std::atomic<bool>* source) {
 
 void CornerNode::drain_motion() {
   motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
-    supervisor::VehicleMotionIn in;
+    interfaces::VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
       if (node::worth_logging(++counters_.rejected_motion))

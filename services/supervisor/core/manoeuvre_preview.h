@@ -15,7 +15,7 @@
 // pressure p. In steady state a_target = a and the measured acceleration
 // stands, so a wrong wheelbase or brake gain only shapes the transient.
 
-#include "supervisor/core/supervisor_io.h"
+#include "interfaces/supervisor_io.h"
 
 namespace suspension::supervisor {
 

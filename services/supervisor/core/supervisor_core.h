@@ -29,9 +29,9 @@
 #include "diagnosis/fault_memory.h"
 #include "diagnosis/fault_state.h"
 #include "estimation/vehicle_estimator.h"
+#include "interfaces/supervisor_io.h"
 #include "supervisor/core/accel_consistency.h"
 #include "supervisor/core/manoeuvre_preview.h"
-#include "supervisor/core/supervisor_io.h"
 #include "supervisor/core/vehicle_parity.h"
 
 #include "suspension/supervisor_snapshot.pb.h"

@@ -4,8 +4,8 @@
 #include "node_support/lockstep_start.h"
 
 #include "config/vehicle_config.h"
+#include "interfaces/corner_exchange.h"
 #include "messages/messages.h"
-#include "supervisor/core/corner_exchange.h"
 
 #include <spdlog/spdlog.h>
 
@@ -216,144 +216,164 @@ void SupervisorNode::pump(const std::atomic<bool>* source) {
 
 void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
   // Only the reader whose thread this is (corner_node.cpp says why).
-  if (source == &motion_ready_)
-    motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
-      VehicleMotionIn in;
-      std::string why;
-      if (!messages::from_wire(m, in, why)) {
-        if (node::worth_logging(++counters_.rejected_motion))
-          spdlog::warn("supervisor: VehicleMotion refused: {}", why);
-        return;
-      }
-      if (!why.empty() && node::worth_logging(++counters_.motion_fields_dropped)) {
-        spdlog::warn("supervisor: VehicleMotion: {}; dropped, the accelerations taken", why);
-      }
-      motions_.insert(motions_.begin(), in);
-      if (motions_.size() > 4) motions_.pop_back();
-    });
-  if (source == &dampers_ready_)
-    dampers_.take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
-      const int i = corner_of(c.corner_id().to_string());
-      if (i >= 0) {
-        const bus::WriterId writer = dds::writer_id(meta.writer);
-        if (damper_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
-          if (node::worth_logging(++counters_.foreign_damper_commands)) {
-            spdlog::warn("supervisor: DamperCommand of {} from a second writer {} refused ({} so far)",
-                         corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer),
-                         counters_.foreign_damper_commands);
-          }
-          return;
-        }
-      }
-      if (i < 0 || !std::isfinite(c.damping_demand_nspm()) || c.answers_sequence() == 0) {
-        if (node::worth_logging(++counters_.rejected_damper_commands)) {
-          spdlog::warn("supervisor: DamperCommand of '{}' for sample {} refused (unknown corner or no damping)",
-                       c.corner_id().to_string(), c.answers_sequence());
-        }
-        return;
-      }
-      damping_[static_cast<std::size_t>(i)][c.answers_sequence() % kDampingRing] = {c.answers_sequence(),
-                                                                                    c.damping_demand_nspm()};
-    });
-  if (source == &samples_ready_)
-    samples_.take([&](const SensorSample& s, const dds::SampleMeta& meta) {
-      const int i = corner_of(s.corner_id().to_string());
-      if (i < 0) {
-        if (node::worth_logging(++counters_.unknown_corner)) {
-          spdlog::warn("supervisor: SensorSample for unknown corner '{}' refused", s.corner_id().to_string());
-        }
-        return;
-      }
-      // Each corner's samples from the vehicle's writer followed for it,
-      // moving only as the rate allows: one sample numbered 2^62 made the
-      // supervisor start over there and report nothing again before.
+  if (source == &motion_ready_) drain_motion();
+  if (source == &dampers_ready_) drain_dampers();
+  if (source == &samples_ready_) drain_samples();
+  if (source == &states_ready_) drain_states();
+  if (source == &faults_ready_) drain_faults();
+}
+
+void SupervisorNode::drain_motion() {
+  motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
+    VehicleMotionIn in;
+    std::string why;
+    if (!messages::from_wire(m, in, why)) {
+      if (node::worth_logging(++counters_.rejected_motion)) spdlog::warn("supervisor: VehicleMotion refused: {}", why);
+      return;
+    }
+    if (!why.empty() && node::worth_logging(++counters_.motion_fields_dropped)) {
+      spdlog::warn("supervisor: VehicleMotion: {}; dropped, the accelerations taken", why);
+    }
+    motions_.insert(motions_.begin(), in);
+    if (motions_.size() > 4) motions_.pop_back();
+  });
+}
+
+void SupervisorNode::drain_dampers() {
+  dampers_.take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
+    const int i = corner_of(c.corner_id().to_string());
+    if (i >= 0) {
       const bus::WriterId writer = dds::writer_id(meta.writer);
-      const bus::Admit admit = sample_streams_[static_cast<std::size_t>(i)].admit(
-          writer, node::monotonic_ns(), s.sequence_number(), s.sample_time_ns());
-      if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
-        auto& count = admit == bus::Admit::kForeignWriter ? counters_.foreign_samples : counters_.implausible_samples;
-        if (node::worth_logging(++count)) {
-          spdlog::warn("supervisor: SensorSample {} of {} refused: {} (writer {}; {} so far)", s.sequence_number(),
-                       corner_ids_[static_cast<std::size_t>(i)], bus::admit_name(admit), dds::writer_name(writer),
-                       count);
+      if (damper_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
+        if (node::worth_logging(++counters_.foreign_damper_commands)) {
+          spdlog::warn("supervisor: DamperCommand of {} from a second writer {} refused ({} so far)",
+                       corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer),
+                       counters_.foreign_damper_commands);
         }
         return;
       }
-      const std::uint64_t seq = s.sequence_number();
-      if (seq < next_sequence_) {
-        ++counters_.stale_samples;  // processed already (late, repeated or old)
-        return;
+    }
+    // The same content checks as the vehicle's (messages), and a sample
+    // to answer: the force balance models the valve from it.
+    corner::ActuatorCommand command;
+    std::string why;  // from_wire says why it refuses; empty: taken
+    if (i < 0) {
+      why = "unknown corner";
+    } else if (messages::from_wire(c, command, why) && command.answers_sequence == 0) {
+      why = "answers no sample";
+    }
+    if (!why.empty()) {
+      if (node::worth_logging(++counters_.rejected_damper_commands)) {
+        spdlog::warn("supervisor: DamperCommand of '{}' for sample {} refused: {}", c.corner_id().to_string(),
+                     c.answers_sequence(), why);
       }
-      if (seq >= next_sequence_ + kRing) {
-        // Far ahead: joined a running vehicle, or the vehicle restarted its
-        // numbering; start over at this sample.
-        spdlog::info("supervisor: joining the sample stream at sequence {}", seq);
-        for (auto& r : rows_) r.sequence = 0;
-        next_sequence_ = seq;
+      return;
+    }
+    damping_[static_cast<std::size_t>(i)][command.answers_sequence % kDampingRing] = {command.answers_sequence,
+                                                                                      command.damping_demand_nspm};
+  });
+}
+
+void SupervisorNode::drain_samples() {
+  samples_.take([&](const SensorSample& s, const dds::SampleMeta& meta) {
+    const int i = corner_of(s.corner_id().to_string());
+    if (i < 0) {
+      if (node::worth_logging(++counters_.unknown_corner)) {
+        spdlog::warn("supervisor: SensorSample for unknown corner '{}' refused", s.corner_id().to_string());
       }
-      Row& row = rows_[seq % kRing];
-      if (row.sequence != seq) {
-        row.sequence = seq;
-        row.time_ns = s.sample_time_ns();
-        std::fill(row.accel.begin(), row.accel.end(), std::nan(""));
-        std::fill(row.deflection.begin(), row.deflection.end(), std::nan(""));
-        std::fill(row.have.begin(), row.have.end(), false);
-        row.count = 0;
-        row.first_seen = std::chrono::steady_clock::now();
+      return;
+    }
+    // Each corner's samples from the vehicle's writer followed for it,
+    // moving only as the rate allows: one sample numbered 2^62 made the
+    // supervisor start over there and report nothing again before.
+    const bus::WriterId writer = dds::writer_id(meta.writer);
+    const bus::Admit admit = sample_streams_[static_cast<std::size_t>(i)].admit(
+        writer, node::monotonic_ns(), s.sequence_number(), s.sample_time_ns());
+    if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
+      auto& count = admit == bus::Admit::kForeignWriter ? counters_.foreign_samples : counters_.implausible_samples;
+      if (node::worth_logging(++count)) {
+        spdlog::warn("supervisor: SensorSample {} of {} refused: {} (writer {}; {} so far)", s.sequence_number(),
+                     corner_ids_[static_cast<std::size_t>(i)], bus::admit_name(admit), dds::writer_name(writer), count);
       }
-      const auto k = static_cast<std::size_t>(i);
-      if (row.have[k]) return;  // repeated
-      row.have[k] = true;
-      ++row.count;
-      const bool valid = (s.validity() & 1) != 0 && (s.validity() & 4) != 0;
-      row.accel[k] = valid ? s.body_accel_mps2() : std::nan("");
-      row.deflection[k] = valid ? s.deflection_m() : std::nan("");
-    });
-  if (source == &states_ready_)
-    states_.take([&](const CornerState& s, const dds::SampleMeta& meta) {
-      const int i = corner_of(s.corner_id().to_string());
-      if (i < 0) return;
-      const bus::WriterId writer = dds::writer_id(meta.writer);
-      if (state_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
-        if (node::worth_logging(++counters_.foreign_states)) {
-          spdlog::warn("supervisor: CornerState of {} from a second writer {} refused ({} so far)",
-                       corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer), counters_.foreign_states);
-        }
-        return;
+      return;
+    }
+    const std::uint64_t seq = s.sequence_number();
+    if (seq < next_sequence_) {
+      ++counters_.stale_samples;  // processed already (late, repeated or old)
+      return;
+    }
+    if (seq >= next_sequence_ + kRing) {
+      // Far ahead: joined a running vehicle, or the vehicle restarted its
+      // numbering; start over at this sample.
+      spdlog::info("supervisor: joining the sample stream at sequence {}", seq);
+      for (auto& r : rows_) r.sequence = 0;
+      next_sequence_ = seq;
+    }
+    Row& row = rows_[seq % kRing];
+    if (row.sequence != seq) {
+      row.sequence = seq;
+      row.time_ns = s.sample_time_ns();
+      std::fill(row.accel.begin(), row.accel.end(), std::nan(""));
+      std::fill(row.deflection.begin(), row.deflection.end(), std::nan(""));
+      std::fill(row.have.begin(), row.have.end(), false);
+      row.count = 0;
+      row.first_seen = std::chrono::steady_clock::now();
+    }
+    const auto k = static_cast<std::size_t>(i);
+    if (row.have[k]) return;  // repeated
+    row.have[k] = true;
+    ++row.count;
+    const bool valid = (s.validity() & 1) != 0 && (s.validity() & 4) != 0;
+    row.accel[k] = valid ? s.body_accel_mps2() : std::nan("");
+    row.deflection[k] = valid ? s.deflection_m() : std::nan("");
+  });
+}
+
+void SupervisorNode::drain_states() {
+  states_.take([&](const CornerState& s, const dds::SampleMeta& meta) {
+    const int i = corner_of(s.corner_id().to_string());
+    if (i < 0) return;
+    const bus::WriterId writer = dds::writer_id(meta.writer);
+    if (state_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
+      if (node::worth_logging(++counters_.foreign_states)) {
+        spdlog::warn("supervisor: CornerState of {} from a second writer {} refused ({} so far)",
+                     corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer), counters_.foreign_states);
       }
-      auto& waiting = waiting_states_[static_cast<std::size_t>(i)];
-      waiting.push_back(messages::from_wire(s));
-      if (waiting.size() > 8) waiting.erase(waiting.begin());
-    });
-  if (source == &faults_ready_)
-    faults_.take([&](const CornerFault& f, const dds::SampleMeta& meta) {
-      const int i = corner_of(f.corner_id().to_string());
-      if (i < 0) return;
-      const auto k = static_cast<std::size_t>(i);
-      const bus::WriterId writer = dds::writer_id(meta.writer);
-      // Only the corner's own service reports its faults: the participant
-      // whose CornerState is followed (before the first state, any writer
-      // is kept apart until one is).
-      if (!bus::of_followed_participant(state_writers_[k], writer)) {
-        if (node::worth_logging(++counters_.foreign_faults)) {
-          spdlog::warn(
-              "supervisor: CornerFault of {} from writer {}, not the corner's own service: refused ({} so far)",
-              corner_ids_[k], dds::writer_name(writer), counters_.foreign_faults);
-        }
-        return;
+      return;
+    }
+    auto& waiting = waiting_states_[static_cast<std::size_t>(i)];
+    waiting.push_back(messages::from_wire(s));
+    if (waiting.size() > 8) waiting.erase(waiting.begin());
+  });
+}
+
+void SupervisorNode::drain_faults() {
+  faults_.take([&](const CornerFault& f, const dds::SampleMeta& meta) {
+    const int i = corner_of(f.corner_id().to_string());
+    if (i < 0) return;
+    const auto k = static_cast<std::size_t>(i);
+    const bus::WriterId writer = dds::writer_id(meta.writer);
+    // Only the corner's own service reports its faults: the participant
+    // whose CornerState is followed (before the first state, any writer
+    // is kept apart until one is).
+    if (!bus::of_followed_participant(state_writers_[k], writer)) {
+      if (node::worth_logging(++counters_.foreign_faults)) {
+        spdlog::warn("supervisor: CornerFault of {} from writer {}, not the corner's own service: refused ({} so far)",
+                     corner_ids_[k], dds::writer_name(writer), counters_.foreign_faults);
       }
-      auto& writers = fault_reports_[k];
-      auto it =
-          std::find_if(writers.begin(), writers.end(), [&](const WriterReports& w) { return w.writer == writer; });
-      if (it == writers.end()) {
-        // A handful of writers per corner (restarts); the oldest goes.
-        if (writers.size() >= 4) writers.erase(writers.begin());
-        writers.push_back({writer, {}});
-        it = writers.end() - 1;
-      }
-      it->by_counter[f.counter()] = messages::from_wire(f);
-      while (it->by_counter.size() > 8) it->by_counter.erase(it->by_counter.begin());
-    });
+      return;
+    }
+    auto& writers = fault_reports_[k];
+    auto it = std::find_if(writers.begin(), writers.end(), [&](const WriterReports& w) { return w.writer == writer; });
+    if (it == writers.end()) {
+      // A handful of writers per corner (restarts); the oldest goes.
+      if (writers.size() >= 4) writers.erase(writers.begin());
+      writers.push_back({writer, {}});
+      it = writers.end() - 1;
+    }
+    it->by_counter[f.counter()] = messages::from_wire(f);
+    while (it->by_counter.size() > 8) it->by_counter.erase(it->by_counter.begin());
+  });
 }
 
 const std::map<std::uint64_t, diagnosis::CornerFaultReport>* SupervisorNode::owner_reports(std::size_t corner) const {

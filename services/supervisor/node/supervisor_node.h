@@ -18,9 +18,9 @@
 // writer liveliness is not used, Fast DDS 2.9 does not report one lost
 // writer among several (docs/dds.md, "Reliable repair").
 
-#include "corner/core/corner_io.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
+#include "interfaces/corner_io.h"
 #include "node_support/fault_memory_store.h"
 #include "node_support/node_options.h"
 #include "node_support/service_manager.h"
@@ -95,6 +95,12 @@ class SupervisorNode {
   void wake(std::atomic<bool>& ready);
   void pump(const std::atomic<bool>* source);
   void drain_inputs(const std::atomic<bool>* source);
+  // One per reader, each on its reader's thread.
+  void drain_motion();
+  void drain_dampers();
+  void drain_samples();
+  void drain_states();
+  void drain_faults();
   bool row_ready(const Row& row) const;
   bool reports_ready(std::uint64_t k) const;
   void feed_reports();

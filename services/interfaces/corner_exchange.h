@@ -4,9 +4,9 @@
 // fault report as the supervisor takes them. The simulator's in-process
 // link and the DDS nodes use the same two functions.
 
-#include "corner/core/corner_io.h"
 #include "diagnosis/fault_report.h"
-#include "supervisor/core/supervisor_io.h"
+#include "interfaces/corner_io.h"
+#include "interfaces/supervisor_io.h"
 
 namespace suspension::supervisor {
 

@@ -4,6 +4,7 @@
 // SupervisorCommand, BodyMotion, VehicleFaultState). SI units.
 
 #include "diagnosis/fault_report.h"
+#include "interfaces/vehicle_motion.h"
 
 #include <cstdint>
 #include <limits>
@@ -13,18 +14,7 @@ namespace suspension::supervisor {
 
 using diagnosis::Health;
 
-// The VehicleMotion topic: what the chassis, brake and steering domains say.
-struct VehicleMotionIn {
-  bool valid = false;
-  std::int64_t sample_time_ns = 0;
-  double speed_mps = std::numeric_limits<double>::quiet_NaN();
-  double longitudinal_accel_mps2 = 0;  // forward positive
-  double lateral_accel_mps2 = 0;       // to the left positive
-  double yaw_rate_radps = 0;
-  double steering_angle_rad = 0;  // road-wheel angle, left positive
-  double brake_pressure_pa = 0;   // master cylinder
-  bool brake_active = false;
-};
+using interfaces::VehicleMotionIn;
 
 // One corner's report (its CornerState, with the CornerFault it refers to).
 struct CornerReportIn {
