@@ -69,3 +69,8 @@ suspension_unit_test(bus_test
 suspension_unit_test(crash_report_test
   SOURCES crash_report_test.cpp
   LIBS suspension::node_support)
+
+suspension_unit_test(corner_core_test
+  SOURCES corner_core_test.cpp
+  LIBS suspension::corner_core suspension::config)
+target_compile_definitions(corner_core_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")

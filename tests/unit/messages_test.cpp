@@ -1,5 +1,7 @@
 // Topic types <-> the cores' values (services/messages): what a receiver
-// takes, drops or refuses of a VehicleMotion from another domain.
+// takes, drops or refuses, one refusal at a time, for every message with a
+// content check (VehicleMotion, DamperCommand, SupervisorCommand, the
+// fault topics and the clear requests).
 
 #include "messages/messages.h"
 
@@ -149,6 +151,60 @@ TEST(CornerFaultWire, AnUnknownFaultTypeBecomesUnknownFaultNotItsName) {
   const auto report = messages::from_wire(f);
   ASSERT_EQ(report.faults.size(), 1u);
   EXPECT_EQ(report.faults[0].type, config::UNKNOWN_FAULT);
+}
+
+TEST(VehicleMotionWire, ASpeedNoCarHasRefusesTheMessageAndAnUnknownOneIsTaken) {
+  for (const double speed : {200.0, -200.0, std::numeric_limits<double>::infinity()}) {
+    auto wire = messages::to_wire(1, braking_in_a_bend());
+    wire.speed_mps(speed);
+    supervisor::VehicleMotionIn back;
+    std::string why;
+    EXPECT_FALSE(messages::from_wire(wire, back, why)) << speed;
+    EXPECT_NE(why.find("speed"), std::string::npos) << why;
+  }
+  auto wire = messages::to_wire(1, braking_in_a_bend());
+  wire.speed_mps(std::nan(""));  // not known to the sender: the estimator's speed gate stays shut
+  supervisor::VehicleMotionIn back;
+  std::string why;
+  EXPECT_TRUE(messages::from_wire(wire, back, why)) << why;
+  EXPECT_TRUE(std::isnan(back.speed_mps));
+}
+
+TEST(CornerFaultWire, AStoredFaultOfAnUnknownTypeIsRefusedAndNamed) {
+  StoredFault stored;
+  stored.code(0x123456);
+  stored.fault_type(9999);
+  diagnosis::DtcRecord record;
+  std::string why;
+  EXPECT_FALSE(messages::from_wire(stored, record, why));
+  EXPECT_NE(why.find(std::to_string(0x123456)), std::string::npos) << why;
+  EXPECT_NE(why.find("9999"), std::string::npos) << why;
+
+  stored.fault_type(static_cast<std::uint16_t>(config::SENSOR_STUCK));
+  stored.occurrences(3);
+  why.clear();
+  ASSERT_TRUE(messages::from_wire(stored, record, why)) << why;
+  EXPECT_EQ(record.type, config::SENSOR_STUCK);
+  EXPECT_EQ(record.occurrences, 3u);
+}
+
+TEST(FaultClearWire, ARequestThatNamesNoRequesterIsRefusedAndAGoodOneCarriesEverything) {
+  diagnosis::ClearRequest request;
+  request.request_id = 17;
+  request.target = "RL";
+  request.code = 0x0307;
+  diagnosis::ClearRequest back;
+  std::string why;
+  EXPECT_FALSE(messages::from_wire(messages::to_wire(request), back, why));
+  EXPECT_NE(why.find("17"), std::string::npos) << why;
+
+  request.requester = "tester-1";
+  why.clear();
+  ASSERT_TRUE(messages::from_wire(messages::to_wire(request), back, why)) << why;
+  EXPECT_EQ(back.request_id, 17u);
+  EXPECT_EQ(back.requester, "tester-1");
+  EXPECT_EQ(back.target, "RL");
+  EXPECT_EQ(back.code, 0x0307u);
 }
 
 }  // namespace
