@@ -340,6 +340,14 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
 }
 
 void VehicleParity::test() {
+  const TestRows rows = test_rows();
+  const HypothesisScores faults = score_hypotheses(rows);
+  const LoadScore load = score_load(rows);
+  decide(faults, load, rows.energy_ratio);
+}
+
+VehicleParity::TestRows VehicleParity::test_rows() {
+  TestRows rows;
   // The rows the tests read: heave as it is; pitch and roll without their
   // slow parts (below angle_highpass_hz), which the road's own grade and
   // cross-slope fill through M g h th and M g h ph and which no sensor
@@ -347,7 +355,7 @@ void VehicleParity::test() {
   // drifting over minutes); and the warp of the deflections about its
   // learned mean, where a deflection offset shows and a load (a rigid body
   // on its springs) does not.
-  Row4 e;
+  Row4& e = rows.e;
   e << residual_[0], pitch_residual_.step(residual_[1]), roll_residual_.step(residual_[2]), warp_ - warp_mean_;
   // A static force still moving (a load being placed, the first seconds
   // of an offset): what it is is decided once it has settled.
@@ -364,16 +372,21 @@ void VehicleParity::test() {
     const Row4 clipped = e.cwiseAbs2().cwiseMin(9.0 * noise_now_);
     noise_now_ += noise_alpha_ * (clipped - noise_now_);
   }
-  const double ratio = std::max(1.0, noise_now_.head<3>().cwiseQuotient(noise_var_.head<3>()).maxCoeff());
+  rows.noise_ratio = std::max(1.0, noise_now_.head<3>().cwiseQuotient(noise_var_.head<3>()).maxCoeff());
   // The parity residual's own power over the memory against its noise:
   // what no hypothesis explains is still a symptom (then UNKNOWN_FAULT).
   energy_ = lambda_ * energy_ + (1.0 - lambda_) * e.head<3>().cwiseAbs2();
-  const double energy_ratio = energy_.cwiseQuotient(noise_now_.head<3>().cwiseMax(noise_var_.head<3>())).maxCoeff();
-  const Row4 w = noise_var_.cwiseInverse();
-  const Row4 we = w.cwiseProduct(e);
-  double best_score = -1e300, second_score = -1e300;
-  int best_h = -1;
-  bool any = false;
+  rows.energy_ratio = energy_.cwiseQuotient(noise_now_.head<3>().cwiseMax(noise_var_.head<3>())).maxCoeff();
+  rows.w = noise_var_.cwiseInverse();
+  rows.we = rows.w.cwiseProduct(e);
+  return rows;
+}
+
+VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& rows) {
+  HypothesisScores out;
+  const Row4& w = rows.w;
+  const Row4& we = rows.we;
+  const double ratio = rows.noise_ratio;
   const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,
                                         params_.min_friction_n, params_.min_spring_change};
   // Beyond these a hypothesis no longer means what it says (a spring at
@@ -416,17 +429,24 @@ void VehicleParity::test() {
       }
       if (!admissible) continue;
       const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
-      any = any || significant;
+      out.any = out.any || significant;
       const double score = t - penalty;
-      if (significant && score > best_score) {
-        second_score = std::max(second_score, best_score);
-        best_score = score;
-        best_h = static_cast<int>(h);
+      if (significant && score > out.best) {
+        out.second = std::max(out.second, out.best);
+        out.best = score;
+        out.hypothesis = static_cast<int>(h);
       } else {
-        second_score = std::max(second_score, score);
+        out.second = std::max(out.second, score);
       }
     }
   }
+  return out;
+}
+
+VehicleParity::LoadScore VehicleParity::score_load(const TestRows& rows) {
+  const Row4& w = rows.w;
+  const Row4& we = rows.we;
+  const double penalty = params_.penalty_per_parameter;
   // A load: the body's own parameters moved (mass, inertias, the weight
   // and its pitch moment), at once, with the body's columns as regressors.
   // (Its roll moment is constant, which the high-passed roll row cannot
@@ -441,20 +461,27 @@ void VehicleParity::test() {
   load_q_ = lambda_ * load_q_ + body.transpose() * w.asDiagonal() * body;
   const Eigen::LDLT<Eigen::Matrix<double, kLoad, kLoad>> ldlt(load_q_);
   const Eigen::Matrix<double, kLoad, 1> change = ldlt.solve(load_s_);
-  const double load_statistic = ldlt.info() == Eigen::Success && change.allFinite() ? load_s_.dot(change) / ratio : 0.0;
-  const double load_score = load_statistic - kLoad * penalty;
+  const double load_statistic =
+      ldlt.info() == Eigen::Success && change.allFinite() ? load_s_.dot(change) / rows.noise_ratio : 0.0;
+  LoadScore out;
+  out.score = load_statistic - kLoad * penalty;
   // A load has weight and mass alike: its static force (the residual it
   // leaves in heave; the constant column is -1) and its inertia agree in
   // sign and, loosely, in size (the mass is the less sure of the two over
   // a few seconds).
   const double weight_n = -change[3], mass_change_kg = change[0];
   const double weight_as_mass_kg = weight_n / kGravity;
-  const bool load_significant = load_statistic > params_.threshold && std::abs(weight_n) > params_.min_load_n &&
-                                mass_change_kg * weight_as_mass_kg > 0 &&
-                                std::abs(mass_change_kg) > params_.load_mass_share * std::abs(weight_as_mass_kg);
-  const int best_corner = best_h >= 0 ? best_h / kParityKinds : -1;
-  const auto best_kind = best_h >= 0 ? static_cast<ParityKind>(best_h % kParityKinds) : ParityKind::kDeflectionOffset;
-  if (load_significant && !settling_ && load_score - std::max(best_score, second_score) >= params_.isolation_margin) {
+  out.significant = load_statistic > params_.threshold && std::abs(weight_n) > params_.min_load_n &&
+                    mass_change_kg * weight_as_mass_kg > 0 &&
+                    std::abs(mass_change_kg) > params_.load_mass_share * std::abs(weight_as_mass_kg);
+  return out;
+}
+
+void VehicleParity::decide(const HypothesisScores& faults, const LoadScore& load, double energy_ratio) {
+  const int best_corner = faults.hypothesis >= 0 ? faults.hypothesis / kParityKinds : -1;
+  const auto best_kind = faults.hypothesis >= 0 ? static_cast<ParityKind>(faults.hypothesis % kParityKinds)
+                                                : ParityKind::kDeflectionOffset;
+  if (load.significant && !settling_ && load.score - std::max(faults.best, faults.second) >= params_.isolation_margin) {
     // A load (placed, moved or taken off) explains it better than any
     // fault: the fault-free state changed. Learn it again once it has
     // settled; faults keep their states.
@@ -466,9 +493,10 @@ void VehicleParity::test() {
   // While a static force still moves, nothing is decided, not even that
   // something is wrong: a load being placed looks like a fault until it
   // has settled.
-  symptom_ = (any || energy_ratio > params_.energy_ratio) && !settling_;
-  quiet_ = !any && energy_ratio <= params_.energy_ratio && !settling_;
-  candidate_ = best_h >= 0 && !settling_ && best_score - std::max(second_score, load_score) >= params_.isolation_margin;
+  symptom_ = (faults.any || energy_ratio > params_.energy_ratio) && !settling_;
+  quiet_ = !faults.any && energy_ratio <= params_.energy_ratio && !settling_;
+  candidate_ = faults.hypothesis >= 0 && !settling_ &&
+               faults.best - std::max(faults.second, load.score) >= params_.isolation_margin;
   if (!candidate_ || best_corner != candidate_corner_ || best_kind != candidate_kind_) {
     candidate_since_s_ = candidate_ ? t_s_ : -1;
     candidate_corner_ = candidate_ ? best_corner : -1;

@@ -244,7 +244,28 @@ class VehicleParity {
   void rows(const Eigen::Vector3d& modal_accel, Eigen::Matrix<double, 3, Eigen::Dynamic>& phi,
             Eigen::Vector3d& y) const;
   void learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, const Eigen::Vector3d& y);
+  // One test of the learned model, every test period: the rows the tests
+  // read and their noise; each fault hypothesis' likelihood ratio; the
+  // load's; then what they say (a fault candidate, a load, a symptom).
+  struct TestRows {
+    Row4 e, w, we;            // the rows, their weights (inverse learned noise), weighted rows
+    double noise_ratio = 1;   // the noise now over the learned noise, at least 1
+    double energy_ratio = 0;  // the residual's power over the memory against its noise
+  };
+  struct HypothesisScores {
+    double best = -1e300, second = -1e300;  // statistic less its penalty
+    int hypothesis = -1;                    // of the best significant one (-1: none)
+    bool any = false;                       // some hypothesis is significant
+  };
+  struct LoadScore {
+    double score = 0;
+    bool significant = false;
+  };
   void test();
+  TestRows test_rows();
+  HypothesisScores score_hypotheses(const TestRows& rows);
+  LoadScore score_load(const TestRows& rows);
+  void decide(const HypothesisScores& faults, const LoadScore& load, double energy_ratio);
   void start_learning();
 
   VehicleParityParams params_;
