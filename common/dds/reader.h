@@ -85,6 +85,9 @@ struct ReaderEvents {
   }
   // Events that only wake the owner's thread (it takes the samples), and
   // optionally report missed deadlines.
+  // `wake` is moved below; clang-tidy 14 misses the move of a non-dependent
+  // parameter in a class template.
+  // NOLINTNEXTLINE(performance-unnecessary-value-param)
   static ReaderEvents waking(std::function<void()> wake,
                              std::function<void(const T& key, std::uint32_t total_count)> deadline = {}) {
     ReaderEvents e;

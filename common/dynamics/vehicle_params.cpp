@@ -67,6 +67,7 @@ CornerSensorParams sensor_params(const config::Corner& corner) {
 std::vector<double> corner_sprung_masses_kg(const config::VehicleConfig& vehicle) {
   const FullCar car(full_car_params(vehicle), 1.0 / vehicle.sample_rate_hz());
   std::vector<double> masses;
+  masses.reserve(static_cast<std::size_t>(vehicle.corner_size()));
   for (int i = 0; i < vehicle.corner_size(); ++i) {
     masses.push_back(car.static_load_n(i) / car.params().gravity_mps2 - vehicle.corner(i).unsprung_mass_kg());
   }

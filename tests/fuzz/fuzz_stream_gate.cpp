@@ -44,7 +44,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const bool absurd = (data[at + 11] & 1) != 0;
     // Most of a real stream: the time follows the sequence, give or take.
     const bool in_step = (data[at + 11] & 2) != 0;
-    now += dnow * 10'000;  // up to 655 ms a step
+    now += static_cast<std::int64_t>(dnow) * 10'000;  // up to 655 ms a step
     const std::uint64_t seq_step = absurd ? static_cast<std::uint64_t>(static_cast<std::uint32_t>(dseq)) << 31
                                           : static_cast<std::uint64_t>(static_cast<std::int64_t>(dseq % 3000));
     seq += seq_step;

@@ -61,7 +61,7 @@ std::string sim_bin() {
 }
 
 std::string out_dir(const std::string& test) {
-  const std::string dir = g_out + "/" + test;
+  std::string dir = g_out + "/" + test;
   // The attempt before stays beside it (a failure's logs survive a rerun).
   if (std::filesystem::exists(dir)) {
     std::filesystem::remove_all(dir + ".previous");
@@ -309,7 +309,7 @@ void expect_same_run(const report::RunReport& dds_report, const report::RunRepor
   ASSERT_EQ(dds_report.corners_size(), local.corners_size());
   for (int i = 0; i < local.corners_size(); ++i) {
     const auto &x = dds_report.corners(i), &y = local.corners(i);
-    const std::string id = y.id();
+    const std::string& id = y.id();
     expect_close(x.comfort(), y.comfort(), id + " comfort");
     expect_close(x.safety(), y.safety(), id + " safety");
     expect_close(x.travel_max_m(), y.travel_max_m(), id + " travel max");

@@ -132,7 +132,7 @@ void expect_vehicle_unharmed(const VehicleRun& attacked, const VehicleRun& basel
   unsigned long taken = 0, answered = 0;
   ASSERT_EQ(std::sscanf(fl.c_str() + at, "stopped after %lu samples (%lu commands", &taken, &answered), 2);
   EXPECT_EQ(taken, answered);
-  EXPECT_GE(static_cast<double>(taken), 0.99 * static_cast<double>(a.samples() / kCorners.size()));
+  EXPECT_GE(static_cast<double>(taken), 0.99 * static_cast<double>(a.samples()) / static_cast<double>(kCorners.size()));
   // Comfort and safety: the same road, the same controller; a real-time run
   // differs in which commands were in time (measured between two runs
   // without a peer: under 1 %).

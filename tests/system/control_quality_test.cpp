@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace suspension {
@@ -23,7 +24,7 @@ namespace {
 const std::string kDeploy = SUSPENSION_DEPLOY_DIR;
 const std::vector<std::string> kCorners = {"FL", "FR", "RL", "RR"};
 
-config::VehicleConfig sedan(std::vector<std::string> overrides = {}) {
+config::VehicleConfig sedan(const std::vector<std::string>& overrides = {}) {
   auto loaded = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt", overrides);
   EXPECT_TRUE(loaded.ok()) << config::to_string(loaded.errors);
   return loaded.value;
@@ -40,7 +41,16 @@ config::Scenario class_c(const config::VehicleConfig& vehicle, const std::string
 
 std::vector<std::string> per_corner(const std::string& field, const std::string& value) {
   std::vector<std::string> out;
-  for (const auto& c : kCorners) out.push_back("corner[" + c + "]." + field + "=" + value);
+  out.reserve(kCorners.size());
+  for (const auto& c : kCorners) {
+    std::string set = "corner[";
+    set += c;
+    set += "].";
+    set += field;
+    set += "=";
+    set += value;
+    out.push_back(std::move(set));
+  }
   return out;
 }
 
@@ -216,8 +226,8 @@ TEST(ControlAdaptation, FadeCompensationHoldsTheOperatingPoint) {
 // supervisor's coordination off. Active corners can hold the moment; a
 // semi-active damper only while the body moves (it cannot push), which the
 // second half shows and prints.
-report::RunReport run_scenario(const std::string& scenario_file, std::vector<std::string> overrides) {
-  const auto vehicle = sedan(std::move(overrides));
+report::RunReport run_scenario(const std::string& scenario_file, const std::vector<std::string>& overrides) {
+  const auto vehicle = sedan(overrides);
   auto scenario = config::load_scenario(kDeploy + "/scenarios/" + scenario_file, {}, &vehicle);
   EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
   return sim::Simulation(vehicle, scenario.value).run();

@@ -112,6 +112,7 @@ TEST(QuarterCarDesign, ModelHasTheBodyAndWheelModes) {
   const auto m = quarter_car_model(p);
   const Eigen::VectorXcd poles = Eigen::EigenSolver<DesignMatrix>(m.a).eigenvalues();
   std::vector<double> hz;
+  hz.reserve(4);
   for (int k = 0; k < 4; ++k) hz.push_back(std::abs(poles[k]) / (2 * M_PI));
   std::sort(hz.begin(), hz.end());
   // Body sqrt(cB/mB) ~ 1.3 Hz, wheel sqrt((cB + cW)/mW) ~ 12 Hz (docs/equations.md section 2).

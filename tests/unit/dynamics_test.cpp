@@ -252,13 +252,15 @@ TEST(Road, PrbsIsMaximalLength) {
   p.bandwidth_hz = 1000;  // edges practically sharp
   RigExcitation rig(p, 3);
   std::vector<int> bits;
+  bits.reserve(254);
   for (int k = 0; k < 254; ++k) bits.push_back(rig.height_m(k + 0.5) > 0 ? 1 : 0);
   // Period 2^7 - 1 = 127, and no shorter one.
   for (int k = 0; k < 127; ++k) ASSERT_EQ(bits[static_cast<std::size_t>(k)], bits[static_cast<std::size_t>(k + 127)]);
   for (int period = 1; period < 127; ++period) {
     bool repeats = true;
     for (int k = 0; k + period < 254 && repeats; ++k) {
-      repeats = bits[static_cast<std::size_t>(k)] == bits[static_cast<std::size_t>(k + period)];
+      repeats =
+          bits[static_cast<std::size_t>(k)] == bits[static_cast<std::size_t>(k) + static_cast<std::size_t>(period)];
     }
     EXPECT_FALSE(repeats) << "period " << period;
   }

@@ -4,18 +4,19 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <utility>
 
 namespace suspension::dds {
 namespace {
 
 ProfileEnvironment fake(std::map<std::string, std::string> variables, std::map<std::string, std::string> interfaces) {
   ProfileEnvironment e;
-  e.variable = [variables](const std::string& name) -> std::optional<std::string> {
+  e.variable = [variables = std::move(variables)](const std::string& name) -> std::optional<std::string> {
     const auto it = variables.find(name);
     if (it == variables.end()) return std::nullopt;
     return it->second;
   };
-  e.interface_address = [interfaces](const std::string& name) -> std::optional<std::string> {
+  e.interface_address = [interfaces = std::move(interfaces)](const std::string& name) -> std::optional<std::string> {
     const auto it = interfaces.find(name);
     if (it == interfaces.end()) return std::nullopt;
     return it->second;

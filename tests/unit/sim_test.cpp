@@ -404,7 +404,8 @@ TEST(RestoredReferences, ALearnedVehicleSavesEveryPartAndAFreshOneTakesThem) {
 
 TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) {
   const auto& l = learned();
-  const auto refused = [&](supervisor::SupervisorSnapshot s, const std::string& part, const std::string& reason) {
+  const auto refused = [&](const supervisor::SupervisorSnapshot& s, const std::string& part,
+                           const std::string& reason) {
     supervisor::SupervisorCore core(l.vehicle);
     const auto r = core.restore(s);
     const bool ok = part == "force balance" ? r.force_balance : r.accel_consistency;
@@ -441,7 +442,7 @@ TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) 
   s.clear_force_balance();
   refused(s, "force balance", "not in the snapshot");
 
-  const auto refused_corner = [&](estimation::EstimatorSnapshot c, const std::string& reason) {
+  const auto refused_corner = [&](const estimation::EstimatorSnapshot& c, const std::string& reason) {
     corner::CornerCore core(l.vehicle, 0);
     std::string why;
     EXPECT_FALSE(core.restore_diagnosis(c, why)) << "expected: " << reason;

@@ -27,6 +27,7 @@ const std::vector<control::CornerPosition> kSedan = {{1.2, 0.775}, {1.2, -0.775}
 // Corner values of a rigid motion q = [heave, pitch, roll].
 std::vector<double> rigid(const Eigen::Vector3d& q, const std::vector<control::CornerPosition>& corners) {
   std::vector<double> u;
+  u.reserve(corners.size());
   for (const auto& c : corners) u.push_back(q[0] - c.x_m * q[1] + c.y_m * q[2]);
   return u;
 }
@@ -83,7 +84,7 @@ TEST(BodyModes, AllocationMakesTheWrenchWithTheLeastForceAndWithoutALostCorner) 
 
 // ---------------------------------------------------------------------------
 
-config::VehicleConfig sedan(std::vector<std::string> overrides = {}) {
+config::VehicleConfig sedan(const std::vector<std::string>& overrides = {}) {
   auto loaded = config::load_vehicle_config(std::string(SUSPENSION_DEPLOY_DIR) + "/config/sedan.pb.txt", overrides);
   EXPECT_TRUE(loaded.ok());
   return loaded.value;

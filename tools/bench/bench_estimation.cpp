@@ -75,8 +75,10 @@ BENCHMARK(BM_CornerEstimatorStep)->ArgsProduct({{0, 1, 2}, {0}, {0}});
 void BM_VehicleEstimatorStep(benchmark::State& state) {
   VehicleEstimatorParams p;
   const int n = static_cast<int>(state.range(0));
-  for (int i = 0; i < n; ++i)
-    p.corners.push_back({1.5 - 3.0 * (i / 2) / std::max(1, n / 2 - 1), i % 2 ? -0.8 : 0.8, 20000});
+  for (int i = 0; i < n; ++i) {
+    const int axle = i / 2;  // corners in pairs, front to back
+    p.corners.push_back({1.5 - 3.0 * axle / std::max(1, n / 2 - 1), i % 2 ? -0.8 : 0.8, 20000});
+  }
   p.min_speed_mps = 0;
   p.stick_velocity_mps = 0;  // always update: the worst case
   VehicleEstimator estimator(p);

@@ -18,6 +18,7 @@ std::vector<double> conflict_damping_points(const config::VehicleConfig& vehicle
   }
   std::vector<double> out;
   const int n = std::max(2, points);
+  out.reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) out.push_back(lo * std::pow(hi / lo, static_cast<double>(k) / (n - 1)));
   return out;
 }

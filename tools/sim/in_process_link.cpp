@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 namespace suspension::sim {
 
@@ -91,7 +92,10 @@ std::vector<std::string> InProcessLink::restore(const std::string& dir) {
     estimation::EstimatorSnapshot snapshot;
     std::string why;
     if (!estimation::load_snapshot(path, snapshot, why)) {
-      said.push_back(who + ": nothing restored: " + why);
+      std::string line = who;
+      line += ": nothing restored: ";
+      line += why;
+      said.push_back(std::move(line));
       continue;
     }
     said.push_back(

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <memory>
 #include <thread>
+#include <utility>
 
 namespace suspension::supervisor {
 namespace {
@@ -24,7 +25,7 @@ constexpr std::size_t kRing = 64;
 SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Participant& participant,
                                SupervisorNodeOptions options)
     : vehicle_(vehicle),
-      options_(options),
+      options_(std::move(options)),
       core_(vehicle),
       memory_store_(options_.fault_memory_path, "supervisor"),
       period_ns_(std::llround(1e9 / vehicle.sample_rate_hz())),
