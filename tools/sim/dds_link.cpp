@@ -363,11 +363,18 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
       if (clock::now() > give_up) {
         const std::string who = not_answered(sample, commands, need_supervisor);
         ++lockstep_timeouts_;
+        // Who stopped first is the cause: the others then wait for the
+        // supervisor, which waits for the one that stopped, and stop too.
+        if (lockstep_timeouts_in_a_row_ == 0) {
+          first_unanswered_sequence_ = sequence;
+          first_unanswered_by_ = who;
+        }
         if (++lockstep_timeouts_in_a_row_ >= options_.lockstep_unanswered_in_a_row_limit) {
           throw dds::DdsError("lockstep: " + std::to_string(lockstep_timeouts_in_a_row_) +
                               " samples in a row not answered within " +
-                              std::to_string(options_.lockstep_timeout.count()) + " ms each (the last, " +
-                              std::to_string(sequence) + ", by " + who + "); giving up the run");
+                              std::to_string(options_.lockstep_timeout.count()) + " ms each (from sample " +
+                              std::to_string(first_unanswered_sequence_) + ", first not answered by " +
+                              first_unanswered_by_ + "); giving up the run");
         }
         if (node::worth_logging(lockstep_timeouts_)) {
           spdlog::warn("sim: lockstep sample {} not answered within {} ms by {}", sequence,

@@ -154,6 +154,8 @@ class DdsLink final : public ServiceLink {
   std::uint64_t published_ = 0, answered_ = 0, within_period_ = 0, late_ = 0, stale_ = 0, rejected_ = 0;
   std::uint64_t overruns_ = 0, lockstep_timeouts_ = 0, clock_slips_ = 0;
   int lockstep_timeouts_in_a_row_ = 0;
+  std::uint64_t first_unanswered_sequence_ = 0;  // of the timeouts in a row
+  std::string first_unanswered_by_;
   std::chrono::nanoseconds clock_slip_{0};
 };
 
