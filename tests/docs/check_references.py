@@ -3,13 +3,14 @@
 
 Checked in every source, build, configuration and document file (the fuzz
 corpus excepted: it is mutated data):
-  - nothing points outside the repository (`../shared/`, `seeds/`);
+  - no relative path climbs out of the repository (a `../x` that, from the
+    file's folder, resolves above the repository's root);
   - every repository path written in backticks or as a Markdown link
     (`common/estimation/rls.h`, [dds](dds.md)) exists;
   - `docs/equations.md section N` names a section that exists, and
     `docs/architecture.md rule N` a rule that exists;
-  - a bare document name (`ARCHITECTURE.md`, `REFERENCE.md`, ...) that is not
-    a file of the repository is an error.
+  - a bare document name in capitals (a .md file) that is not a file beside the
+    citing file is an error.
 Usage: check_references.py REPO_ROOT
 """
 
@@ -20,9 +21,9 @@ import sys
 ROOTS = ("common/", "services/", "tools/", "deploy/", "idl/", "tests/", "cmake/", "docs/", ".ci/")
 SKIP_DIRS = {".git", "build", "out", "node_modules"}
 SKIP_PREFIXES = ("tests/fuzz/corpus/",)
-SELF = "tests/docs/check_references.py"
 TEXT_SUFFIXES = (".h", ".cpp", ".cc", ".proto", ".idl", ".txt", ".cmake", ".md", ".xml", ".sh", ".py",
-                 ".service", ".default", ".json", "")
+                 ".service", ".default", ".json")
+SCRIPT_FOLDERS = ("tools/", ".ci/")  # scripts without a suffix
 
 
 def files(root):
@@ -30,11 +31,10 @@ def files(root):
         dirs[:] = [d for d in dirs if d not in SKIP_DIRS]
         for name in names:
             path = os.path.relpath(os.path.join(directory, name), root)
-            if path.startswith(SKIP_PREFIXES) or not name.endswith(TEXT_SUFFIXES):
+            if path.startswith(SKIP_PREFIXES):
                 continue
-            if name.endswith("") and "." not in name and not path.startswith(("tools/", ".ci/")):
-                continue
-            yield path
+            if name.endswith(TEXT_SUFFIXES) or ("." not in name and path.startswith(SCRIPT_FOLDERS)):
+                yield path
 
 
 def read(root, path):
@@ -64,9 +64,11 @@ def main():
         here = os.path.dirname(path)
         for number, line in enumerate(text.splitlines(), 1):
             where = f"{path}:{number}"
-            if path != SELF and ("../shared" in line or re.search(r"\bseeds/", line)):
-                problems.append(f"{where}: points outside the repository: {line.strip()}")
-            for m in re.finditer(r"\b([A-Z][A-Z-]+\.md)\b", line if path != SELF else ""):
+            for m in re.finditer(r"(?<![\w./])((?:\.\./)+[\w.-][\w./-]*)", line):
+                target = os.path.normpath(os.path.join(root, here, m.group(1)))
+                if os.path.commonpath([root, target]) != root:
+                    problems.append(f"{where}: {m.group(1)} points outside the repository")
+            for m in re.finditer(r"\b([A-Z][A-Z-]+\.md)\b", line):
                 name = m.group(1)
                 if name not in ("README.md",) and not os.path.exists(os.path.join(root, here, name)):
                     problems.append(f"{where}: {name} is not a file of the repository")
