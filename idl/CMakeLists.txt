@@ -2,6 +2,7 @@
 set(SUSPENSION_IDL_FILES
   Common SensorSample DamperCommand CornerState CornerFault
   SupervisorCommand VehicleMotion BodyMotion VehicleFaultState FaultClear)
+set(SUSPENSION_IDL_FILES ${SUSPENSION_IDL_FILES} PARENT_SCOPE)  # common/recording embeds them
 
 set(dds_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/gen/suspension_dds")
 file(MAKE_DIRECTORY "${dds_gen_dir}")

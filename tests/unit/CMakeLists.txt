@@ -74,3 +74,7 @@ suspension_unit_test(corner_core_test
   SOURCES corner_core_test.cpp
   LIBS suspension::corner_core suspension::config)
 target_compile_definitions(corner_core_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
+
+suspension_unit_test(mcap_test
+  SOURCES mcap_test.cpp
+  LIBS suspension::mcap suspension::recording)
