@@ -1,5 +1,6 @@
 add_subdirectory(sim)
 add_subdirectory(monitor)
+add_subdirectory(record)
 if(SUSPENSION_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -10,7 +10,8 @@ suspension_warnings(suspension_sim)
 add_library(suspension::sim ALIAS suspension_sim)
 
 add_executable(suspension-sim main.cpp)
-target_link_libraries(suspension-sim PRIVATE suspension::sim suspension_sim_dds suspension::log suspension::files)
+target_link_libraries(suspension-sim PRIVATE suspension::sim suspension_sim_dds suspension_sim_recording suspension::log
+                      suspension::files)
 suspension_warnings(suspension-sim)
 install(TARGETS suspension-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
@@ -18,3 +19,8 @@ install(TARGETS suspension-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 add_library(suspension_sim_dds dds_link.cpp)
 target_link_libraries(suspension_sim_dds PUBLIC suspension::sim suspension::dds suspension::messages suspension::node_support)
 suspension_warnings(suspension_sim_dds)
+
+# suspension-sim --record: the in-process services' bus into an MCAP file.
+add_library(suspension_sim_recording recording_tap.cpp)
+target_link_libraries(suspension_sim_recording PUBLIC suspension::sim suspension::recording suspension::messages)
+suspension_warnings(suspension_sim_recording)

@@ -35,17 +35,25 @@ void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSl
   if (sample.motion != nullptr) {
     context_ = {sample.motion->speed_mps, sample.motion->longitudinal_accel_mps2, sample.motion->lateral_accel_mps2};
     supervisor_.observe_motion(*sample.motion);
+    if (tap_ != nullptr) tap_->vehicle_motion(*sample.motion, sample.time_ns);
   }
   // The corners answer with the supervisor's demand of its last tick.
   for (std::size_t i = 0; i < corners_.size(); ++i) {
     commands[i].received = published[i];
     if (!published[i]) continue;
     auto& core = corners_[i];
+    const int corner = static_cast<int>(i);
+    if (tap_ != nullptr) tap_->sensor_sample(corner, readings[i]);
     commands[i].command = core.step(readings[i], demands_[i], context_);
-    if (core.faults_changed()) fault_reports_.emplace_back(static_cast<int>(i), core.fault_report());
+    if (tap_ != nullptr) tap_->damper_command(corner, commands[i].command, sample.time_ns);
+    if (core.faults_changed()) {
+      fault_reports_.emplace_back(corner, core.fault_report());
+      if (tap_ != nullptr) tap_->corner_fault(corner, core.fault_counter(), core.fault_report(), sample.time_ns);
+    }
     if (core.state_due(readings[i].sequence_number)) {
       states_[i] = core.state();
-      supervisor_.observe_corner_report(static_cast<int>(i), to_report(*states_[i], core.fault_report()));
+      supervisor_.observe_corner_report(corner, to_report(*states_[i], core.fault_report()));
+      if (tap_ != nullptr) tap_->corner_state(corner, *states_[i], core.fault_report().health, sample.time_ns);
     }
   }
   // The supervisor sees every corner's sample (missing or invalid: NaN).
@@ -70,6 +78,10 @@ void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSl
     if (supervisor_.health_changed()) {
       latest_vehicle_faults_ = supervisor_.health().faults;
       for (const auto& f : supervisor_.health().faults) vehicle_faults_.push_back(f);
+    }
+    if (tap_ != nullptr) {
+      tap_->supervisor_tick(out, supervisor_.body_motion(), supervisor_.health(), supervisor_.health_changed(),
+                            sample.time_ns);
     }
   }
 }

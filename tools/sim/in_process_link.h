@@ -5,6 +5,7 @@
 
 #include "corner/core/corner_core.h"
 #include "interfaces/corner_exchange.h"
+#include "sim/bus_tap.h"
 #include "sim/service_link.h"
 #include "supervisor/core/supervisor_core.h"
 
@@ -26,6 +27,10 @@ class InProcessLink final : public ServiceLink {
   void take_fault_reports(std::vector<std::pair<int, diagnosis::CornerFaultReport>>& out) override;
   void take_vehicle_faults(std::vector<supervisor::VehicleFault>& out) override;
   const std::vector<supervisor::VehicleFault>& vehicle_faults() const override { return latest_vehicle_faults_; }
+
+  // What the services would have put on the bus goes to `tap` too (none:
+  // nullptr); it must outlive the link.
+  void set_tap(BusTap* tap) { tap_ = tap; }
 
   const corner::CornerCore& corner_core(int corner) const { return corners_[static_cast<std::size_t>(corner)]; }
   const supervisor::SupervisorCore& supervisor() const { return supervisor_; }
@@ -52,6 +57,7 @@ class InProcessLink final : public ServiceLink {
   std::vector<std::optional<corner::CornerStateOut>> states_;
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<double> accel_, deflection_, damping_demand_;
+  BusTap* tap_ = nullptr;
 };
 
 }  // namespace suspension::sim

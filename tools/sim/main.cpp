@@ -16,6 +16,7 @@
 #include "node_support/realtime.h"
 #include "sim/conflict.h"
 #include "sim/dds_link.h"
+#include "sim/recording_tap.h"
 #include "sim/report_json.h"
 #include "sim/simulation.h"
 
@@ -47,7 +48,7 @@ struct Args {
   // --config, --set, --log-level, --clock, --dds-profile, --domain,
   // --rt-priority: as every program takes them (command_line.h).
   node::CommonOptions common;
-  std::string scenario, report, trace, passive_curve;
+  std::string scenario, report, trace, passive_curve, record;
   std::vector<std::string> scenario_sets;
   int trace_every = 1;
   int points = 14;
@@ -113,6 +114,10 @@ Args parse(int argc, char** argv) {
   app.add_option("--scenario", args.scenario, "the scenario (protobuf text)")->type_name("FILE")->required();
   app.add_option("--report", args.report, "where the JSON report goes")->type_name("FILE");
   app.add_option("--trace", args.trace, "a CSV time series of truth and sensors")->type_name("FILE");
+  app.add_option("--record", args.record,
+                 "in-process: what the services would have put on the bus, as an MCAP file (suspension-record's "
+                 "format; over --dds run suspension-record beside the vehicle)")
+      ->type_name("FILE.mcap");
   app.add_option("--trace-every", args.trace_every, "write every n-th sample to the trace")
       ->type_name("N")
       ->check(node::positive_count());
@@ -189,7 +194,11 @@ int run(const Args& args) {
     for (const auto& error : scenario.errors) logger->error("{}", error.to_string());
     return 2;
   }
-  for (const auto* output : {&args.report, &args.trace}) {
+  if (args.dds && !args.record.empty()) {
+    usage_error("--record is for in-process runs; over --dds, run suspension-record beside the vehicle");
+  }
+  if (args.command != "run" && !args.record.empty()) usage_error("--record records one run ('run')");
+  for (const auto* output : {&args.report, &args.trace, &args.record}) {
     std::string why;
     if (!output->empty() && !files::writable_output(*output, why)) {
       logger->error("{}", why);
@@ -246,6 +255,16 @@ int run(const Args& args) {
     options.trace_path = args.trace;
     options.trace_every = args.trace_every;
     options.config_name = args.common.config;
+    std::optional<recording::BusRecording> recording;
+    std::optional<RecordingTap> tap;
+    if (!args.record.empty()) {
+      recording.emplace(recording::RecordingOptions{.path = args.record,
+                                                    .metadata = {{"recorder", node::version_text("suspension-sim")}}});
+      std::vector<std::string> ids;
+      for (const auto& c : vehicle.value.corner()) ids.push_back(c.id());
+      tap.emplace(*recording, ids);
+      options.bus_tap = &*tap;
+    }
     std::unique_ptr<DdsLink> link;
     DdsLink* dds_link = nullptr;
     if (show_progress) {
@@ -290,6 +309,11 @@ int run(const Args& args) {
     Simulation simulation(vehicle.value, scenario.value, options, std::move(link));
     for (const auto& line : simulation.restored()) spdlog::info("sim: {}", line);
     result = simulation.run();
+    if (recording) {
+      recording->finish();
+      logger->info("recording written to {}: {} messages, {:.2f} MB", args.record, recording->messages(),
+                   static_cast<double>(recording->bytes()) * 1e-6);
+    }
     if (dds_link != nullptr)
       *result.mutable_loop() = dds_link->loop_report();
     else

@@ -45,6 +45,7 @@ Simulation::Simulation(const config::VehicleConfig& vehicle_in, const config::Sc
   if (!link_) {
     auto in_process = std::make_unique<InProcessLink>(vehicle_);
     in_process_ = in_process.get();
+    in_process->set_tap(options_.bus_tap);
     link_ = std::move(in_process);
   }
   if (!options_.restore_from_dir.empty() || !options_.save_to_dir.empty()) {

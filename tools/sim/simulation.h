@@ -45,6 +45,9 @@ struct SimOptions {
   // before the first sample, and saved to that one at the end of run()
   // (InProcessLink::restore/save; the report lists what was restored).
   std::string restore_from_dir, save_to_dir;
+  // In-process only: what the services would have put on the bus goes
+  // here too (suspension-sim --record); it must outlive the run.
+  BusTap* bus_tap = nullptr;
 };
 
 // The plant's state became non-finite: what (corner or body, the value's
