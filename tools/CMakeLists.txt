@@ -1,6 +1,7 @@
 add_subdirectory(sim)
 add_subdirectory(monitor)
 add_subdirectory(record)
+add_subdirectory(replay)
 if(SUSPENSION_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

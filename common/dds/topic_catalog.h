@@ -34,8 +34,11 @@ struct TopicTiming {
   bool lossless_streams = false;
 };
 
+// Specialised below: PubSub, name, qos(timing), and per_corner_partition:
+// whether each corner's messages go in a partition named by its id (a
+// corner's process is then never woken by another corner's).
 template <typename T>
-struct Topic;  // specialised below: PubSub, name, qos(timing)
+struct Topic;
 
 namespace detail {
 inline std::chrono::nanoseconds times(std::chrono::nanoseconds period, double factor) {
@@ -46,6 +49,7 @@ inline std::chrono::nanoseconds times(std::chrono::nanoseconds period, double fa
 template <>
 struct Topic<suspension::SensorSample> {
   using PubSub = suspension::SensorSamplePubSubType;
+  static constexpr bool per_corner_partition = true;
   static constexpr const char* name = "suspension/sensor_sample";
   static TopicQos qos(const TopicTiming& t) {
     return TopicQos::stream(detail::times(t.sample_period, t.sample_deadline_periods))
@@ -57,6 +61,7 @@ struct Topic<suspension::SensorSample> {
 template <>
 struct Topic<suspension::DamperCommand> {
   using PubSub = suspension::DamperCommandPubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/damper_command";
   static TopicQos qos(const TopicTiming& t) {
     return TopicQos::stream(detail::times(t.sample_period, t.sample_deadline_periods))
@@ -68,6 +73,7 @@ struct Topic<suspension::DamperCommand> {
 template <>
 struct Topic<suspension::CornerState> {
   using PubSub = suspension::CornerStatePubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/corner_state";
   // Deadline ten periods: the supervisor takes a miss as a lost corner,
   // and three periods were missed by healthy corners under load.
@@ -81,6 +87,7 @@ struct Topic<suspension::CornerState> {
 template <>
 struct Topic<suspension::CornerFault> {
   using PubSub = suspension::CornerFaultPubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/corner_fault";
   static TopicQos qos(const TopicTiming& t) { return TopicQos::latched(1).with_lease(t.liveliness_lease); }
 };
@@ -88,6 +95,7 @@ struct Topic<suspension::CornerFault> {
 template <>
 struct Topic<suspension::SupervisorCommand> {
   using PubSub = suspension::SupervisorCommandPubSubType;
+  static constexpr bool per_corner_partition = true;
   static constexpr const char* name = "suspension/supervisor_command";
   static TopicQos qos(const TopicTiming& t) {
     return TopicQos::stream(detail::times(t.supervisor_period, 3))
@@ -99,6 +107,7 @@ struct Topic<suspension::SupervisorCommand> {
 template <>
 struct Topic<suspension::VehicleMotion> {
   using PubSub = suspension::VehicleMotionPubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/vehicle_motion";
   static TopicQos qos(const TopicTiming& t) {
     return TopicQos::stream(std::chrono::milliseconds(50))
@@ -110,6 +119,7 @@ struct Topic<suspension::VehicleMotion> {
 template <>
 struct Topic<suspension::BodyMotion> {
   using PubSub = suspension::BodyMotionPubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/body_motion";
   static TopicQos qos(const TopicTiming& t) {
     return TopicQos::stream(detail::times(t.supervisor_period, 3))
@@ -121,6 +131,7 @@ struct Topic<suspension::BodyMotion> {
 template <>
 struct Topic<suspension::VehicleFaultState> {
   using PubSub = suspension::VehicleFaultStatePubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/vehicle_fault_state";
   static TopicQos qos(const TopicTiming& t) { return TopicQos::latched(1).with_lease(t.liveliness_lease); }
 };
@@ -131,6 +142,7 @@ struct Topic<suspension::VehicleFaultState> {
 template <>
 struct Topic<suspension::FaultClearRequest> {
   using PubSub = suspension::FaultClearRequestPubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/fault_clear_request";
   static TopicQos qos(const TopicTiming& t) { return TopicQos::reliable(8).with_lease(t.liveliness_lease); }
 };
@@ -138,6 +150,7 @@ struct Topic<suspension::FaultClearRequest> {
 template <>
 struct Topic<suspension::FaultClearReply> {
   using PubSub = suspension::FaultClearReplyPubSubType;
+  static constexpr bool per_corner_partition = false;
   static constexpr const char* name = "suspension/fault_clear_reply";
   static TopicQos qos(const TopicTiming& t) { return TopicQos::reliable(32).with_lease(t.liveliness_lease); }
 };

@@ -29,6 +29,8 @@ const char* meaning(ExitCode code) {
       return "no vehicle found, the vehicle is stale (--once), or nobody answered (--clear)";
     case kExitNothingCleared:
       return "every service answered and nothing was cleared (--clear)";
+    case kExitDiffers:
+      return "the re-run's commands differ from the recorded ones (--rerun-corner)";
     case kExitInterrupted:
       return "stopped by SIGINT or SIGTERM (the report covers what ran)";
   }

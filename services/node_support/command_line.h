@@ -20,6 +20,7 @@ enum ExitCode : int {
   kExitUsage = 2,           // the command line or a file given on it (configuration, scenario)
   kExitNoVehicle = 3,       // monitor: no vehicle, a stale one (--once), no answer (--clear)
   kExitNothingCleared = 4,  // monitor --clear: every service answered, nothing was cleared
+  kExitDiffers = 5,         // replay --rerun-corner: the re-run's commands differ from the recorded ones
   kExitInterrupted = 130,   // simulator over DDS: stopped by SIGINT or SIGTERM
 };
 
