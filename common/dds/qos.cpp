@@ -1,11 +1,19 @@
 #include "dds/qos.h"
 
+#include <algorithm>
+
 namespace suspension::dds {
 namespace {
 
 namespace fdds = eprosima::fastdds::dds;
 
 constexpr std::chrono::milliseconds kLosslessHeartbeat{2};
+// A lossless stream's history, writer and reader: what a reader that was
+// off the CPU for a while can still have repaired. At the streams' own 4
+// to 16 a recorder beside a lockstep run on two cores lost one burst of
+// 39 samples per corner in a 16 s run (a stall of about 30 ms); 256 is
+// 0.2 s of a lockstep run there.
+constexpr int kLosslessDepth = 256;
 
 eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds value) {
   const auto seconds = std::chrono::duration_cast<std::chrono::seconds>(value);
@@ -22,7 +30,7 @@ void apply(const TopicQos& topic, Qos& qos) {
       qos.reliability().kind = topic.lossless ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
       qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
       qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-      qos.history().depth = topic.depth;
+      qos.history().depth = topic.lossless ? std::max(topic.depth, kLosslessDepth) : topic.depth;
       break;
     case TopicQos::Kind::kLatched:
       qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;

@@ -23,7 +23,9 @@ namespace suspension::record {
 
 struct RecorderOptions {
   dds::TopicTiming timing{};
-  int history_depth = 64;                        // per instance and reader: a burst waits here for the recording thread
+  // Per instance and reader: what waits for the recording thread while it
+  // is off the CPU.
+  int history_depth = 2048;
   std::chrono::milliseconds flush_period{1000};  // the open chunk to the file at least this often
 };
 
