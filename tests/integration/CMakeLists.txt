@@ -101,3 +101,30 @@ suspension_dds_test(HostileBus
   TIMEOUT 400)
 set_tests_properties(HostileBus PROPERTIES RUN_SERIAL TRUE)
 endif()
+
+# Recordings (issue 26): suspension-sim --record, suspension-record beside
+# a lockstep and a real-time vehicle, suspension-replay --rerun-corner;
+# each file read by tests/recording/check_mcap.mjs (Node.js and the npm
+# packages of tools/install-deps), an MCAP reader that is not ours.
+add_executable(recording_test recording_test.cpp process.cpp)
+target_link_libraries(recording_test PRIVATE suspension::sim GTest::gtest nlohmann_json::nlohmann_json)
+suspension_warnings(recording_test)
+add_dependencies(recording_test suspension-corner suspension-supervisor suspension-sim suspension-record
+                 suspension-replay)
+set(recording_args --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/recording
+                   --checker ${PROJECT_SOURCE_DIR}/tests/recording/check_mcap.mjs)
+foreach(case SimulationRecordingHoldsWhatTheSimulatorSentAndReRunsBitForBit BadInputIsRefusedNamingWhat)
+  add_test(NAME Recording.${case} COMMAND recording_test ${recording_args} --gtest_filter=Recording.${case})
+  set_tests_properties(Recording.${case} PROPERTIES LABELS cli TIMEOUT 300)
+endforeach()
+set(recording_dds_cases DdsLockstepRecordingIsCompleteAndReRunsEveryCornerBitForBit)
+if(NOT SUSPENSION_INSTRUMENTED)
+  list(APPEND recording_dds_cases DdsLateRecorderHasTheLatchedStateAndAKilledOneLeavesAReadableFile)
+endif()
+foreach(case IN LISTS recording_dds_cases)
+  suspension_dds_test(Recording.${case}
+    COMMAND $<TARGET_FILE:recording_test> ${recording_args} --gtest_filter=Recording.${case}
+    TIMEOUT 300)
+  set_tests_properties(Recording.${case} PROPERTIES RUN_SERIAL TRUE)
+endforeach()

@@ -9,7 +9,9 @@
 // every message with the IDL its channel names. Prints one JSON object:
 //   {complete, chunks (from the index), messages, statistics_messages, channels: {topic:
 //    {count, indexed_count, schema, first_log_time, last_log_time,
-//     sums: {field: sum of that top-level number}, first: {decoded}}},
+//     head_publish_times: [the first 8],
+//     sums: {field: sum of that top-level number}, abs_sums: {... of its
+//     magnitude}, first: {decoded}}},
 //    problems: [...]}
 // and exits 1 if any problem was found.
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
@@ -67,7 +69,7 @@ function plain(value) {
 function entry(topic) {
   if (!out.channels[topic]) {
     out.channels[topic] = { count: 0, indexed_count: null, schema: null, first_log_time: null, last_log_time: null,
-                            sums: {}, first: null };
+                            head_publish_times: [], sums: {}, abs_sums: {}, first: null };
   }
   return out.channels[topic];
 }
@@ -82,6 +84,7 @@ function take(message) {
   e.count += 1;
   const t = message.logTime.toString();
   if (e.first_log_time === null) e.first_log_time = t;
+  if (e.head_publish_times.length < 8) e.head_publish_times.push(message.publishTime.toString());
   e.last_log_time = t;
   const reader = readerFor(channel);
   if (!reader) return;
@@ -94,8 +97,10 @@ function take(message) {
   }
   if (e.first === null) e.first = plain(decoded);
   for (const [k, v] of Object.entries(decoded)) {
-    if (typeof v === "number") e.sums[k] = (e.sums[k] ?? 0) + v;
-    else if (typeof v === "bigint") e.sums[k] = (e.sums[k] ?? 0) + Number(v);
+    const x = typeof v === "number" ? v : typeof v === "bigint" ? Number(v) : null;
+    if (x === null) continue;
+    e.sums[k] = (e.sums[k] ?? 0) + x;
+    e.abs_sums[k] = (e.abs_sums[k] ?? 0) + Math.abs(x);
   }
 }
 

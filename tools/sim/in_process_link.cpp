@@ -37,6 +37,12 @@ void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSl
     supervisor_.observe_motion(*sample.motion);
     if (tap_ != nullptr) tap_->vehicle_motion(*sample.motion, sample.time_ns);
   }
+  // Each corner node publishes its (latched) fault report as it starts.
+  if (tap_ != nullptr && sample.sample == 0) {
+    for (std::size_t i = 0; i < corners_.size(); ++i) {
+      tap_->corner_fault(static_cast<int>(i), corners_[i].fault_counter(), corners_[i].fault_report(), 0);
+    }
+  }
   // The corners answer with the supervisor's demand of its last tick.
   for (std::size_t i = 0; i < corners_.size(); ++i) {
     commands[i].received = published[i];
