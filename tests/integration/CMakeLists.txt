@@ -118,7 +118,8 @@ foreach(case SimulationRecordingHoldsWhatTheSimulatorSentAndReRunsBitForBit BadI
   add_test(NAME Recording.${case} COMMAND recording_test ${recording_args} --gtest_filter=Recording.${case})
   set_tests_properties(Recording.${case} PROPERTIES LABELS cli TIMEOUT 300)
 endforeach()
-set(recording_dds_cases DdsLockstepRecordingIsCompleteAndReRunsEveryCornerBitForBit)
+set(recording_dds_cases DdsLockstepRecordingIsCompleteAndReRunsEveryCornerBitForBit
+                        DdsReplayPublishesTheRecordingBackOnItsTopics)
 if(NOT SUSPENSION_INSTRUMENTED)
   list(APPEND recording_dds_cases DdsLateRecorderHasTheLatchedStateAndAKilledOneLeavesAReadableFile)
 endif()

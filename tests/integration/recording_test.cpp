@@ -59,6 +59,22 @@ double field_sum(const nlohmann::json& j, const std::string& topic, const std::s
   return j["channels"][topic]["sums"][field].get<double>();
 }
 
+// The same values in two readings of a topic: the sums of every top-level
+// number, summed in another order (the bus's arrival order), so equal to
+// the rounding of the sum of their magnitudes.
+void expect_same_sums(const nlohmann::json& got, const nlohmann::json& want, const std::string& topic) {
+  for (const auto& [field, sum] : want["channels"][topic]["sums"].items()) {
+    const auto& other = got["channels"][topic]["sums"][field];
+    if (sum.is_null() || other.is_null()) {  // a NaN in the sum (a signal not fitted)
+      EXPECT_EQ(sum.is_null(), other.is_null()) << topic << " " << field;
+      continue;
+    }
+    const double a = sum.get<double>(), b = other.get<double>();
+    const double scale = want["channels"][topic]["abs_sums"][field].get<double>();
+    EXPECT_LE(std::abs(a - b), 1e-12 * scale) << topic << " " << field << ": " << a << " vs " << b;
+  }
+}
+
 const std::string kSamples = "suspension/sensor_sample";
 const std::string kCommands = "suspension/damper_command";
 const std::string kStates = "suspension/corner_state";
@@ -205,20 +221,7 @@ TEST(Recording, DdsLockstepRecordingIsCompleteAndReRunsEveryCornerBitForBit) {
   EXPECT_GE(count(j, kFaults), count(local.check, kFaults));
   EXPECT_GE(count(j, kHealth), 1U);
   // The same values: the sums of every top-level number of the streams.
-  for (const auto& topic : {kSamples, kCommands, kSupervisor, kStates}) {
-    for (const auto& [field, sum] : local.check["channels"][topic]["sums"].items()) {
-      const auto& other = j["channels"][topic]["sums"][field];
-      if (sum.is_null() || other.is_null()) {  // a NaN in the sum (a signal not fitted)
-        EXPECT_EQ(sum.is_null(), other.is_null()) << topic << " " << field;
-        continue;
-      }
-      // Summed in another order (the bus's arrival order): equal to the
-      // rounding of the sum of magnitudes.
-      const double a = sum.get<double>(), b = other.get<double>();
-      const double scale = local.check["channels"][topic]["abs_sums"][field].get<double>();
-      EXPECT_LE(std::abs(a - b), 1e-12 * scale) << topic << " " << field << ": " << a << " vs " << b;
-    }
-  }
+  for (const auto& topic : {kSamples, kCommands, kSupervisor, kStates}) expect_same_sums(j, local.check, topic);
   for (const auto& corner : kCorners) {
     const auto r = rerun(mcap, corner, dir, 0);
     EXPECT_EQ(r["identical"].get<std::uint64_t>(), dds_report.samples()) << corner;
@@ -263,6 +266,45 @@ TEST(Recording, DdsLateRecorderHasTheLatchedStateAndAKilledOneLeavesAReadableFil
     for (int i = 0; i < 4; ++i) EXPECT_EQ(head[static_cast<std::size_t>(i)], "0") << head.dump();
     EXPECT_GE(count(*j, kHealth), 1U);
   }
+}
+
+// A recording published back (suspension-replay) is what a recorder on the
+// bus takes: as fast as the writers go, every message of every topic (each
+// corner in its partition); paced at 8x, no faster than that.
+TEST(Recording, DdsReplayPublishesTheRecordingBackOnItsTopics) {
+  const std::string dir = out_dir("dds_replay");
+  const Recorded original = record_in_process(dir);
+  auto record_replay = [&](const std::string& name, const std::vector<std::string>& replay_args, bool lossless) {
+    const std::string mcap = dir + "/" + name + ".mcap";
+    std::vector<std::string> argv{record_bin(), "--config", config_path(), "--out", mcap};
+    if (lossless) argv.emplace_back("--lossless");
+    ChildProcess recorder(argv, dir + "/record_" + name + ".log");
+    std::this_thread::sleep_for(1s);
+    std::vector<std::string> replay{replay_bin(), original.mcap, "--config", config_path()};
+    replay.insert(replay.end(), replay_args.begin(), replay_args.end());
+    ChildProcess publisher(replay, dir + "/replay_" + name + ".log");
+    EXPECT_EQ(publisher.wait(), 0) << read_file(dir + "/replay_" + name + ".log");
+    std::this_thread::sleep_for(1s);
+    recorder.kill(SIGINT);
+    EXPECT_EQ(recorder.wait(), 0) << read_file(dir + "/record_" + name + ".log");
+    return check(mcap, dir);
+  };
+  const auto fast = record_replay("fast", {"--fast"}, true);
+  for (const auto& [topic, channel] : original.check["channels"].items()) {
+    EXPECT_EQ(count(fast, topic), channel["count"].get<std::uint64_t>()) << topic;
+  }
+  // The same values: the field sums, and the first command field by field.
+  for (const auto& topic : {kSamples, kCommands, kSupervisor, kStates}) expect_same_sums(fast, original.check, topic);
+  EXPECT_EQ(fast["channels"][kCommands]["first"], original.check["channels"][kCommands]["first"]);
+
+  const auto paced = record_replay("paced", {"--rate", "8"}, false);
+  EXPECT_GT(count(paced, kSamples), 0U);
+  // "replayed N messages: 16.00 s recorded in W s": W no less than 16/8.
+  const std::string log = read_file(dir + "/replay_paced.log");
+  const auto at = log.find(" s recorded in ");
+  ASSERT_NE(at, std::string::npos) << log;
+  const double wall_s = std::stod(log.substr(at + 15));
+  EXPECT_GE(wall_s, 0.95 * 16.0 / 8) << log;
 }
 
 }  // namespace

@@ -16,21 +16,41 @@ namespace {
 class Publisher {
  public:
   virtual ~Publisher() = default;
-  virtual bool publish(std::string_view cdr) = 0;
+  // False for bytes that are not the topic's type. A flow-controlled
+  // writer (--fast) waits here for its slowest reliable reader, until
+  // `stop`.
+  virtual bool publish(std::string_view cdr, const std::atomic<bool>& stop) = 0;
 };
 
 template <typename T>
 class TopicPublisher final : public Publisher {
  public:
-  TopicPublisher(dds::Participant& participant, const dds::TopicQos& qos, const std::string& partition)
-      : writer_(participant, dds::Topic<T>::name, qos, dds::WriterEvents{}, partition) {}
-  bool publish(std::string_view cdr) override {
+  TopicPublisher(dds::Participant& participant, const dds::TopicQos& qos, const std::string& partition,
+                 bool flow_control)
+      : flow_control_(flow_control), writer_(participant, dds::Topic<T>::name, qos, dds::WriterEvents{}, partition) {}
+  bool publish(std::string_view cdr, const std::atomic<bool>& stop) override {
     if (!recording::from_cdr(cdr, scratch_)) return false;
     writer_.write(scratch_);
+    // Flow control by hand: every kAckEvery samples, wait until each
+    // reliable reader has them all, so the writer's history (256, a
+    // lossless stream's) never drops one a reader still needs. Best-effort
+    // readers are not waited for. (Fast DDS's own, keep-all writers and
+    // readers, hung a replay here: the writer waited for acknowledgements
+    // that never came.)
+    if (flow_control_ && ++unacknowledged_ >= kAckEvery) {
+      unacknowledged_ = 0;
+      while (writer_.native().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 100'000'000)) !=
+                 ReturnCode_t::RETCODE_OK &&
+             !stop.load()) {
+      }
+    }
     return true;
   }
 
  private:
+  static constexpr int kAckEvery = 64;
+  bool flow_control_;
+  int unacknowledged_ = 0;
   T scratch_;
   dds::Writer<T, typename dds::Topic<T>::PubSub> writer_;
 };
@@ -68,9 +88,8 @@ std::unique_ptr<Publisher> make_publisher(dds::Participant& participant, const K
     if (key.first != dds::Topic<T>::name || out) return;
     auto timing = options.timing;
     timing.lossless_streams = timing.lossless_streams || options.fast;
-    auto qos = dds::Topic<T>::qos(timing);
-    if (qos.kind == dds::TopicQos::Kind::kStream && options.fast) qos.with_depth(256);
-    out = std::make_unique<TopicPublisher<T>>(participant, qos, key.second);
+    const auto qos = dds::Topic<T>::qos(timing);
+    out = std::make_unique<TopicPublisher<T>>(participant, qos, key.second, options.fast);
   });
   return out;
 }
@@ -118,7 +137,7 @@ ReplayResult replay(dds::Participant& participant, const std::string& path, cons
       std::this_thread::sleep_until(due);
     }
     const auto it = publishers.find({topic, partition_for(topic, m.data)});
-    if (it == publishers.end() || !it->second->publish(m.data)) {
+    if (it == publishers.end() || !it->second->publish(m.data, stop)) {
       bad = topic;
       return false;
     }
