@@ -56,6 +56,21 @@ monitor = open(os.path.join(out, "monitor.txt")).read()
 assert "corner" in monitor and "FL" in monitor, "the monitor joined: %s" % monitor
 print("PASS: demo report, summary, plots and monitor")
 PY
+# The run's bus, as every MCAP reader reads it (tests/recording/check_mcap.mjs):
+# finished, every message decoded, the corners' streams there.
+node "$src/tests/recording/check_mcap.mjs" "$out/bus.mcap" > "$work/bus.check.json" || {
+  cat "$work/bus.check.json"; fail "the demo's recording $out/bus.mcap has problems"; }
+/usr/bin/python3 - "$work/bus.check.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["complete"], j
+c = j["channels"]
+# 8 s at 1 kHz, four corners; the recorder joins while the services discover.
+assert c["suspension/sensor_sample"]["count"] > 0.8 * 4 * 8000, c["suspension/sensor_sample"]["count"]
+assert c["suspension/damper_command"]["count"] > 0.5 * 4 * 8000, c["suspension/damper_command"]["count"]
+assert c["suspension/corner_fault"]["count"] >= 4 and c["suspension/vehicle_fault_state"]["count"] >= 1, c
+print("PASS: demo recording, %d messages" % j["messages"])
+PY
 
 # --- Ctrl-C and a crashed service: everything stops --------------------------
 left_running() { pgrep -f -- "$1" || true; }

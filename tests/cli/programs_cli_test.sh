@@ -13,6 +13,8 @@ corner=$build/services/corner/suspension-corner
 supervisor=$build/services/supervisor/suspension-supervisor
 monitor=$build/tools/monitor/suspension-monitor
 sim=$build/tools/sim/suspension-sim
+record=$build/tools/record/suspension-record
+replay=$build/tools/replay/suspension-replay
 config=$deploy/config/sedan.pb.txt
 
 # expect CODE NEEDLE PROGRAM ARGS...: exits CODE, its output holds NEEDLE.
@@ -28,7 +30,7 @@ expect() {
 }
 
 version=$(sed -n 's/^project(mechatronic_suspension VERSION \([0-9.]*\).*/\1/p' "$deploy/../CMakeLists.txt")
-for p in "$corner" "$supervisor" "$monitor" "$sim"; do
+for p in "$corner" "$supervisor" "$monitor" "$sim" "$record" "$replay"; do
   name=$(basename "$p")
   expect 0 "$name $version (git " "$p" --version
   expect 0 "Exit codes:" "$p" --help
@@ -67,4 +69,12 @@ expect 2 "--lockstep-timeout-ms" "$sim" --config="$config" --scenario="$deploy/s
 expect 2 "command" "$sim" simulate --config="$config" --scenario="$deploy/scenarios/iso_b_10mps.pb.txt"
 expect 2 "--dds runs one scenario" "$sim" conflict --dds --config="$config" \
   --scenario="$deploy/scenarios/iso_b_10mps.pb.txt"
-echo "PASS: --version, --help with exit codes, usage errors and --opt=value on all four programs"
+# The recorder and the replay (issue 26).
+expect 2 "--out is required" "$record" --config="$config"
+expect 2 "--split-size" "$record" --out="$out/x.mcap" --split-size=0
+expect 2 "unknown topic 'nope'" "$record" --out="$out/x.mcap" --topics=nope
+expect 2 "--rerun-corner needs --config" "$replay" "$out/run.json" --rerun-corner=FL
+expect 2 "does not start with the MCAP magic" "$replay" "$out/run.json" --rerun-corner=FL --config="$config"
+expect 2 "--report" "$replay" "$out/run.json" --report="$out/r.json"
+expect 0 "  5  the re-run's commands differ" "$replay" --help
+echo "PASS: --version, --help with exit codes, usage errors and --opt=value on all six programs"
