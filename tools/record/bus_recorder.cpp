@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <thread>
 
 namespace suspension::record {
 namespace {
@@ -59,6 +60,10 @@ void BusRecorder::run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     wakeup_.wait_for(std::chrono::milliseconds(100));
     drain_all();
+    // In batches: woken for every arrival (8600 a second from the sedan),
+    // the thread took 26-29 % of a core looking into twenty readers each
+    // time. What arrives meanwhile waits in the readers' histories.
+    std::this_thread::sleep_for(options_.batch_period);
     if (Clock::now() >= next_flush) {
       recording_.flush();
       next_flush = Clock::now() + options_.flush_period;

@@ -26,6 +26,7 @@ struct RecorderOptions {
   // Per instance and reader: what waits for the recording thread while it
   // is off the CPU.
   int history_depth = 2048;
+  std::chrono::milliseconds batch_period{10};    // the thread takes what arrived at most this often
   std::chrono::milliseconds flush_period{1000};  // the open chunk to the file at least this often
 };
 
