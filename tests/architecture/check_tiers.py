@@ -19,7 +19,7 @@ import re
 import subprocess
 import sys
 
-ALGORITHMS = ["suspension_bus", "suspension_files", "suspension_dynamics", "suspension_vehicle_params",
+ALGORITHMS = ["suspension_bus", "suspension_files", "suspension_mcap", "suspension_dynamics", "suspension_vehicle_params",
               "suspension_estimation", "suspension_control", "suspension_diagnosis"]
 CORES = ["suspension_corner_core", "suspension_supervisor_core"]
 PLAIN = ALGORITHMS + ["suspension_interfaces"] + CORES
