@@ -293,9 +293,8 @@ TEST(Recording, DdsReplayPublishesTheRecordingBackOnItsTopics) {
   for (const auto& [topic, channel] : original.check["channels"].items()) {
     EXPECT_EQ(count(fast, topic), channel["count"].get<std::uint64_t>()) << topic;
   }
-  // The same values: the field sums, and the first command field by field.
+  // The same values (the corners' streams interleave in another order).
   for (const auto& topic : {kSamples, kCommands, kSupervisor, kStates}) expect_same_sums(fast, original.check, topic);
-  EXPECT_EQ(fast["channels"][kCommands]["first"], original.check["channels"][kCommands]["first"]);
 
   const auto paced = record_replay("paced", {"--rate", "8"}, false);
   EXPECT_GT(count(paced, kSamples), 0U);

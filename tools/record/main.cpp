@@ -9,6 +9,7 @@
 #include "node_support/command_line.h"
 #include "node_support/crash_report.h"
 #include "node_support/node_options.h"
+#include "node_support/realtime.h"
 #include "record/bus_recorder.h"
 
 #include <spdlog/spdlog.h>
@@ -46,6 +47,10 @@ int main(int argc, char** argv) {
   app.add_option("--split-size", split_mb, "start a new file past this size")
       ->type_name("MB")
       ->check(CLI::PositiveNumber);
+  app.add_option("--rt-priority", common.rt_priority,
+                 "SCHED_FIFO priority 1..99 for the recorder's threads (0: off); below the loop's, so that the "
+                 "recorder never delays it but is not starved by it")
+      ->check(CLI::Range(0, 99));
   app.add_flag("--lossless", lossless,
                "reliable readers on the per-sample streams, for a lockstep vehicle (whose streams are reliable): "
                "nothing is lost on the way to the recorder; a real-time vehicle's best-effort writers do not match "
@@ -72,6 +77,8 @@ int main(int argc, char** argv) {
   rec.split_bytes = static_cast<std::uint64_t>(split_mb * 1e6);
   rec.metadata = {{"recorder", node::version_text("suspension-record")}};
   node::install_stop_handlers();
+  // Before the participant: Fast DDS's receive threads inherit it.
+  node::enter_realtime(common.rt_priority, "suspension-record");
   try {
     recording::BusRecording recording(rec);
     suspension::dds::Participant participant(node::participant_options(common, *vehicle, "suspension-record"));
