@@ -89,7 +89,7 @@ double numeric_value(const Message& message, const FieldDescriptor* fd, int inde
     case FieldDescriptor::CPPTYPE_DOUBLE:
       return rep ? r->GetRepeatedDouble(message, fd, index) : r->GetDouble(message, fd);
     case FieldDescriptor::CPPTYPE_FLOAT:
-      return rep ? r->GetRepeatedFloat(message, fd, index) : r->GetFloat(message, fd);
+      return static_cast<double>(rep ? r->GetRepeatedFloat(message, fd, index) : r->GetFloat(message, fd));
     case FieldDescriptor::CPPTYPE_INT32:
       return rep ? r->GetRepeatedInt32(message, fd, index) : r->GetInt32(message, fd);
     case FieldDescriptor::CPPTYPE_INT64:

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 namespace suspension::config {
@@ -50,8 +51,8 @@ void check_corners(Checker& checker, const Checker::Node& root, const VehicleCon
   std::map<std::string, int> seen;
   bool left = false;
   bool right = false;
-  double x_min = INFINITY;
-  double x_max = -INFINITY;
+  double x_min = std::numeric_limits<double>::infinity();
+  double x_max = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < config.corner_size(); ++i) {
     const Corner& corner = config.corner(i);
     const auto node = checker.child(root, "corner", i);
