@@ -1377,16 +1377,7 @@ TEST(Distributed, StoppedVehicleReportsWhatRanAndLeavesCleanly) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  for (int i = 1; i + 1 < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--bin")
-      suspension::test::g_bin = argv[++i];
-    else if (flag == "--deploy")
-      suspension::test::g_deploy = argv[++i];
-    else if (flag == "--out")
-      suspension::test::g_out = argv[++i];
-  }
-  if (suspension::test::g_bin.empty() || suspension::test::g_deploy.empty() || suspension::test::g_out.empty()) {
+  if (!suspension::test::take_vehicle_flags(argc, argv)) {
     std::fprintf(stderr, "usage: distributed_test --bin DIR --deploy DIR --out DIR [gtest flags]\n");
     return 2;
   }

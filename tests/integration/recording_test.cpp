@@ -311,20 +311,11 @@ TEST(Recording, DdsReplayPublishesTheRecordingBackOnItsTopics) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
+  const bool vehicle_flags = suspension::test::take_vehicle_flags(argc, argv);
   for (int i = 1; i + 1 < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--bin") {
-      suspension::test::g_bin = argv[++i];
-    } else if (flag == "--deploy") {
-      suspension::test::g_deploy = argv[++i];
-    } else if (flag == "--out") {
-      suspension::test::g_out = argv[++i];
-    } else if (flag == "--checker") {
-      suspension::test::g_checker = argv[++i];
-    }
+    if (std::string(argv[i]) == "--checker") suspension::test::g_checker = argv[++i];
   }
-  if (suspension::test::g_bin.empty() || suspension::test::g_deploy.empty() || suspension::test::g_out.empty() ||
-      suspension::test::g_checker.empty()) {
+  if (!vehicle_flags || suspension::test::g_checker.empty()) {
     std::fprintf(stderr, "usage: recording_test --bin DIR --deploy DIR --out DIR --checker FILE.mjs [gtest flags]\n");
     return 2;
   }

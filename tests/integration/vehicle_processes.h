@@ -27,6 +27,22 @@ using namespace std::chrono_literals;
 inline std::string g_bin, g_deploy, g_out;  // --bin, --deploy, --out
 inline const std::vector<std::string> kCorners = {"FL", "FR", "RL", "RR"};
 
+// --bin, --deploy and --out from a test's command line (other flags are
+// the caller's); false if one is missing.
+inline bool take_vehicle_flags(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--bin") {
+      g_bin = argv[++i];
+    } else if (flag == "--deploy") {
+      g_deploy = argv[++i];
+    } else if (flag == "--out") {
+      g_out = argv[++i];
+    }
+  }
+  return !g_bin.empty() && !g_deploy.empty() && !g_out.empty();
+}
+
 inline std::string config_path() {
   return g_deploy + "/config/sedan.pb.txt";
 }
