@@ -60,7 +60,7 @@ class FollowedStream {
       ++counters_.foreign_writer;
       return Admit::kForeignWriter;
     }
-    const bool new_writer = follow == Follow::kFirst || follow == Follow::kTakenOver;
+    const bool new_writer = follow != Follow::kFollowed;
     if (new_writer) {
       gate_.reset();
       ++counters_.new_writers;

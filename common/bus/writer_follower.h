@@ -10,6 +10,14 @@
 // service's own loss detection, the next writer heard is followed (a
 // restarted corner re-joins within that silence).
 //
+// The first writer stays the senior one: a newcomer only fills its silence.
+// When the senior writer speaks again (it was stalled, not gone: a host that
+// did not schedule it for longer than `silence_ns`), it is followed again at
+// once. Without this, a second writer answering every sample took a stream
+// over for good during one host stall of the real writer (a CI run: 171 real
+// FL commands refused as foreign). A restarted service's old writer never
+// speaks again, so it never comes back; `release()` forgets it.
+//
 // No DDS here: a writer is a 16-byte id (the RTPS GUID's bytes), so the
 // rule is tested and fuzzed without a participant.
 
@@ -33,6 +41,7 @@ enum class Follow : std::uint8_t {
   kFollowed,   // the writer followed
   kFirst,      // the first writer heard: followed from now on
   kTakenOver,  // the followed writer was silent long enough: this one is followed now
+  kReturned,   // the senior writer spoke again: followed again, the newcomer refused
   kRefused     // another writer while the followed one speaks
 };
 
@@ -44,11 +53,17 @@ class WriterFollower {
   Follow admit(const WriterId& writer, std::int64_t now_ns) {
     if (!following_) {
       follow(writer, now_ns);
+      senior_ = writer;
       return Follow::kFirst;
     }
     if (writer == followed_) {
       last_heard_ns_ = now_ns;
       return Follow::kFollowed;
+    }
+    if (writer == senior_) {
+      follow(writer, now_ns);
+      ++returns_;
+      return Follow::kReturned;
     }
     if (now_ns - last_heard_ns_ > silence_ns_) {
       follow(writer, now_ns);
@@ -60,13 +75,14 @@ class WriterFollower {
   }
 
   // The followed writer is known to be gone (unmatched, lease expired):
-  // the next writer heard is followed at once.
+  // the next writer heard is followed at once, and becomes the senior one.
   void release() { following_ = false; }
 
   bool following() const { return following_; }
   const WriterId& followed() const { return followed_; }
   std::uint64_t refused() const { return refused_; }
   std::uint64_t takeovers() const { return takeovers_; }
+  std::uint64_t returns() const { return returns_; }
 
  private:
   void follow(const WriterId& writer, std::int64_t now_ns) {
@@ -77,10 +93,12 @@ class WriterFollower {
 
   std::int64_t silence_ns_;
   WriterId followed_{};
+  WriterId senior_{};  // the first writer heard since the start or the last release()
   bool following_ = false;
   std::int64_t last_heard_ns_ = 0;
   std::uint64_t refused_ = 0;
   std::uint64_t takeovers_ = 0;
+  std::uint64_t returns_ = 0;
 };
 
 // Whether `writer` may speak for the service `owner` follows: a writer of

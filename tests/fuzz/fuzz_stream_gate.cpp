@@ -6,7 +6,8 @@
 //    forward by at most max_gap steps with a time that agrees, unless it
 //    completed a resync of resync_count agreeing items;
 //  - a writer other than the followed one is accepted only after the
-//    followed one was quiet for the takeover time;
+//    followed one was quiet for the takeover time, or if it is the senior
+//    writer (the first one followed) speaking again;
 //  - every item is counted exactly once (accepted or refused by why).
 
 #include "bus/followed_stream.h"
@@ -30,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::int64_t time = 0;
   std::uint64_t items = 0;
   bool have = false;
-  WriterId followed{};
+  WriterId followed{}, senior{};
   std::uint64_t last_seq = 0;
   std::int64_t last_time = 0, last_heard = 0;
   for (std::size_t at = 0; at + 12 <= size; at += 12) {
@@ -63,7 +64,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto resyncs_before = stream.counters().resyncs;
     const Admit a = stream.admit(writer, now, seq, time);
     ++items;
-    if (have && writer != followed && accepted(a) && now - last_heard <= kSilence) __builtin_trap();
+    if (have && writer != followed && writer != senior && accepted(a) && now - last_heard <= kSilence) {
+      __builtin_trap();
+    }
     if (accepted(a)) {
       const bool same = have && writer == followed && a == Admit::kAccepted;
       if (same && stream.counters().resyncs == resyncs_before) {
@@ -73,6 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const std::int64_t error = elapsed - static_cast<std::int64_t>(seq - last_seq) * p.period_ns;
         if (error > p.time_tolerance_ns || error < -p.time_tolerance_ns) __builtin_trap();
       }
+      if (!have) senior = writer;
       followed = writer;
       have = true;
       last_seq = seq;

@@ -48,8 +48,30 @@ TEST(WriterFollower, ARestartedServiceIsFollowedOnceTheOldOneIsQuiet) {
   f.admit(writer(1, 1), 0);
   EXPECT_EQ(f.admit(writer(3, 1), 200 * kMs), Follow::kRefused);  // the old one spoke 200 ms ago
   EXPECT_EQ(f.admit(writer(3, 1), 251 * kMs), Follow::kTakenOver);
-  EXPECT_EQ(f.admit(writer(1, 1), 252 * kMs), Follow::kRefused);  // and the old one cannot come back meanwhile
+  for (int k = 252; k < 2000; ++k) ASSERT_EQ(f.admit(writer(3, 1), k * kMs), Follow::kFollowed);
   EXPECT_EQ(f.takeovers(), 1u);
+  EXPECT_EQ(f.returns(), 0u);
+}
+
+TEST(WriterFollower, AStalledWriterIsFollowedAgainWhenItSpeaks) {
+  // A CI run: the real FL corner was not scheduled for longer than the
+  // silence while a peer answered every sample; the peer took the stream
+  // and the real commands were refused as foreign from then on.
+  WriterFollower f(250 * kMs);
+  f.admit(writer(1, 1), 0);
+  EXPECT_EQ(f.admit(writer(2, 1), 300 * kMs), Follow::kTakenOver);  // the peer fills the silence
+  EXPECT_EQ(f.admit(writer(2, 1), 301 * kMs), Follow::kFollowed);
+  EXPECT_EQ(f.admit(writer(1, 1), 302 * kMs), Follow::kReturned);  // the real one is back
+  for (int k = 303; k < 400; ++k) {
+    ASSERT_EQ(f.admit(writer(1, 1), k * kMs), Follow::kFollowed);
+    ASSERT_EQ(f.admit(writer(2, 1), k * kMs), Follow::kRefused);
+  }
+  EXPECT_EQ(f.returns(), 1u);
+  // After a release (the senior writer unmatched) the next one heard is the
+  // senior one.
+  f.release();
+  EXPECT_EQ(f.admit(writer(2, 1), 500 * kMs), Follow::kFirst);
+  EXPECT_EQ(f.admit(writer(1, 1), 501 * kMs), Follow::kRefused);
 }
 
 TEST(WriterFollower, ReleaseLetsTheNextWriterIn) {
