@@ -95,6 +95,7 @@ install(FILES deploy/systemd/suspension-corner@.service deploy/systemd/suspensio
               deploy/systemd/suspension-discovery-server.service
         DESTINATION lib/systemd/system)
 install(FILES deploy/systemd/suspension.default DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/systemd)
+install(FILES deploy/sysctl/90-suspension.conf DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/sysctl.d)
 install(DIRECTORY idl/dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/suspension/idl FILES_MATCHING PATTERN "*.idl")
 install(FILES README.md LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(DIRECTORY docs DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md")

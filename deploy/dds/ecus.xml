@@ -36,6 +36,13 @@
       <transport_descriptor>
         <transport_id>suspension_udp_vehicle_network</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MB per receiving socket (the kernel caps it at
+             net.core.rmem_max: deploy/sysctl/90-suspension.conf). With the
+             default 208 kB, a flood of 22 kHz on one corner's samples
+             overflowed its socket in a host stall: 196 datagrams dropped in
+             one run, real samples among them; none with 4 MB (docs/dds.md,
+             "Receive buffers"). -->
+        <receiveBufferSize>4194304</receiveBufferSize>
         <maxInitialPeersRange>4</maxInitialPeersRange>
         <interfaceWhiteList>
           <address>${SUSPENSION_DDS_INTERFACE}</address>

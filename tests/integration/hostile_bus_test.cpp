@@ -18,6 +18,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -44,9 +45,27 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
   return n;
 }
 
+// Datagrams the kernel dropped at a full socket receive buffer, summed over
+// this network namespace's UDP sockets (the test runs in its own,
+// tools/netns-run): where a flood costs the real samples, if anywhere.
+unsigned long long udp_receive_drops() {
+  std::ifstream in("/proc/net/udp");
+  std::string line;
+  std::getline(in, line);  // the header; `drops` is the last column
+  unsigned long long drops = 0;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);  // padded with spaces: the last field is the one before them
+    std::string field, last;
+    while (fields >> field) last = field;
+    drops += std::strtoull(last.c_str(), nullptr, 10);
+  }
+  return drops;
+}
+
 struct VehicleRun {
   report::RunReport report;
   std::string dir;
+  unsigned long long udp_drops = 0;
   std::string log(const std::string& name) const { return read_file(dir + "/" + name + ".log"); }
 };
 
@@ -84,6 +103,7 @@ VehicleRun run_vehicle(const std::string& name, const std::string& mode) {
   if (peer) {
     EXPECT_EQ(peer->wait(), 0) << read_file(run.dir + "/peer.log");
   }
+  run.udp_drops = udp_receive_drops();
   monitor.kill(SIGTERM);
   EXPECT_EQ(monitor.wait(), 0);
   for (auto& s : services) {
@@ -94,10 +114,10 @@ VehicleRun run_vehicle(const std::string& name, const std::string& mode) {
   const auto& l = run.report.loop();
   std::printf(
       "%-16s %llu of %llu commands in period, %llu from a second writer, %llu forged fault reports, "
-      "comfort %.4f safety %.4f\n",
+      "%llu datagrams dropped at full receive buffers, comfort %.4f safety %.4f\n",
       name.c_str(), static_cast<unsigned long long>(l.commands()), static_cast<unsigned long long>(l.samples()),
       static_cast<unsigned long long>(l.foreign_commands()), static_cast<unsigned long long>(l.foreign_fault_reports()),
-      run.report.vehicle().comfort(), run.report.vehicle().safety());
+      run.udp_drops, run.report.vehicle().comfort(), run.report.vehicle().safety());
   return run;
 }
 
