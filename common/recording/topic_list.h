@@ -5,6 +5,8 @@
 
 #include "dds/topic_catalog.h"
 
+#include <cstdint>
+
 namespace suspension::recording {
 
 // Calls visit.template operator()<T>(idl_file) for each topic type T.
@@ -22,37 +24,18 @@ void for_each_topic_type(Visitor&& visit) {
   visit.template operator()<FaultClearReply>("FaultClear");
 }
 
-// The vehicle time a message carries, as the recording's publish time (a
-// fault-clear request or reply carries none: `otherwise`).
-inline std::int64_t vehicle_time_ns(const SensorSample& m, std::int64_t) {
-  return m.sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const DamperCommand& m, std::int64_t) {
-  return m.answers_sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const CornerState& m, std::int64_t) {
-  return m.sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const CornerFault& m, std::int64_t) {
-  return m.sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const SupervisorCommand& m, std::int64_t) {
-  return m.sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const VehicleMotion& m, std::int64_t) {
-  return m.sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const BodyMotion& m, std::int64_t) {
-  return m.sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const VehicleFaultState& m, std::int64_t) {
-  return m.sample_time_ns();
-}
-inline std::int64_t vehicle_time_ns(const FaultClearRequest&, std::int64_t otherwise) {
-  return otherwise;
-}
-inline std::int64_t vehicle_time_ns(const FaultClearReply&, std::int64_t otherwise) {
-  return otherwise;
+// The vehicle time a message carries, as the recording's publish time: the
+// sample it belongs to (a DamperCommand: the sample it answers); a message
+// that carries none (a fault-clear request or reply) gets `otherwise`.
+template <typename T>
+std::int64_t vehicle_time_ns(const T& message, std::int64_t otherwise) {
+  if constexpr (requires { message.sample_time_ns(); }) {
+    return message.sample_time_ns();
+  } else if constexpr (requires { message.answers_sample_time_ns(); }) {
+    return message.answers_sample_time_ns();
+  } else {
+    return otherwise;
+  }
 }
 
 }  // namespace suspension::recording

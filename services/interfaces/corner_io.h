@@ -33,6 +33,19 @@ struct SupervisorDemand {
   bool fail_safe = false;
 };
 
+// Whether a supervisor demand computed at `demand_time_ns` acts on the
+// sample taken at `sample_time_ns`: computed before it, and at most five
+// supervisor periods older (a live supervisor on a loaded machine missed
+// three now and then); older, the supervisor is gone and the corner runs on
+// its local control. The corner node and the offline re-run of a recording
+// (tools/replay) hold inputs to samples by this one rule.
+inline constexpr std::int64_t kDemandLifetimeSupervisorPeriods = 5;
+inline bool demand_acts_on(std::int64_t demand_time_ns, std::int64_t sample_time_ns,
+                           std::int64_t supervisor_period_ns) {
+  return demand_time_ns < sample_time_ns &&
+         sample_time_ns - demand_time_ns <= kDemandLifetimeSupervisorPeriods * supervisor_period_ns;
+}
+
 // What the rest of the vehicle says about its motion (VehicleMotion):
 // speed gates the estimator, accelerations mark manoeuvres, whose load
 // transfer (FB in (3.1)) the corner's equations do not contain. NaN:

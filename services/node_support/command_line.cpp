@@ -122,6 +122,15 @@ CLI::Validator positive_count() {
       "N>0");
 }
 
+CLI::Validator one_of(bool (*known)(const std::string& name, std::string& why), const std::string& type_name) {
+  return CLI::Validator(
+      [known](std::string& text) {
+        std::string why;
+        return known(text, why) ? std::string() : why;
+      },
+      type_name);
+}
+
 void parse_or_exit(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

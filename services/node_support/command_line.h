@@ -43,6 +43,10 @@ void add_common_options(CLI::App& app, CommonOptions& options, bool config_requi
 CLI::Validator positive_seconds();
 CLI::Validator positive_count();
 
+// A check from a function that knows the valid names and says why a name
+// is not one (`known(name, why)`), e.g. recording::known_topic.
+CLI::Validator one_of(bool (*known)(const std::string& name, std::string& why), const std::string& type_name);
+
 // Parses; --help and --version print and exit 0; a usage error prints
 // "PROGRAM: what (run with --help for the options)" and exits 2.
 void parse_or_exit(CLI::App& app, int argc, char** argv);

@@ -107,7 +107,7 @@ endif()
 # each file read by tests/recording/check_mcap.mjs (Node.js and the npm
 # packages of tools/install-deps), an MCAP reader that is not ours.
 add_executable(recording_test recording_test.cpp process.cpp)
-target_link_libraries(recording_test PRIVATE suspension::sim GTest::gtest nlohmann_json::nlohmann_json)
+target_link_libraries(recording_test PRIVATE suspension::sim suspension::mcap GTest::gtest nlohmann_json::nlohmann_json)
 suspension_warnings(recording_test)
 add_dependencies(recording_test suspension-corner suspension-supervisor suspension-sim suspension-record
                  suspension-replay)

@@ -5,6 +5,7 @@
 // The cases named Dds* start DDS participants: their ctest entries run
 // them inside tools/netns-run.
 
+#include "mcap/mcap_writer.h"
 #include "process.h"
 #include "sim/report_json.h"
 
@@ -177,6 +178,11 @@ TEST(Recording, BadInputIsRefusedNamingWhat) {
   ChildProcess topics({record_bin(), "--out", dir + "/x.mcap", "--topics", "suspension/nope"}, dir + "/record.log");
   EXPECT_EQ(topics.wait(), 2);
   EXPECT_NE(read_file(dir + "/record.log").find("unknown topic 'suspension/nope'"), std::string::npos);
+  ChildProcess replay_topics({replay_bin(), dir + "/not.mcap", "--topics", "suspension/nope"},
+                             dir + "/replay_topics.log");
+  EXPECT_EQ(replay_topics.wait(), 2);
+  EXPECT_NE(read_file(dir + "/replay_topics.log").find("unknown topic 'suspension/nope'"), std::string::npos)
+      << read_file(dir + "/replay_topics.log");
   ChildProcess dds({sim_bin(), "--config", config_path(), "--scenario",
                     g_deploy + "/scenarios/distributed_check.pb.txt", "--dds", "--record", dir + "/y.mcap"},
                    dir + "/sim.log");
@@ -295,6 +301,23 @@ TEST(Recording, DdsReplayPublishesTheRecordingBackOnItsTopics) {
   }
   // The same values (the corners' streams interleave in another order).
   for (const auto& topic : {kSamples, kCommands, kSupervisor, kStates}) expect_same_sums(fast, original.check, topic);
+
+  // A recording with a channel of a topic this version does not have (a
+  // newer version's, another domain's) replays what it knows and names the
+  // rest.
+  {
+    mcap::Writer foreign(dir + "/foreign.mcap");
+    const auto schema = foreign.add_schema("other::Thing", "omgidl", "struct Thing { long x; };");
+    const auto channel = foreign.add_channel(schema, "other/thing", "cdr");
+    for (std::uint32_t k = 0; k < 3; ++k)
+      foreign.write(channel, k, 1000 + k, 1000 + k, std::string("\0\1\0\0\7\0\0\0", 8));
+    foreign.finish();
+  }
+  ChildProcess replay_foreign({replay_bin(), dir + "/foreign.mcap", "--fast", "--discovery-wait", "0"},
+                              dir + "/replay_foreign.log");
+  EXPECT_EQ(replay_foreign.wait(), 0) << read_file(dir + "/replay_foreign.log");
+  EXPECT_NE(read_file(dir + "/replay_foreign.log").find("3 messages of 'other/thing' not replayed"), std::string::npos)
+      << read_file(dir + "/replay_foreign.log");
 
   const auto paced = record_replay("paced", {"--rate", "8"}, false);
   EXPECT_GT(count(paced, kSamples), 0U);

@@ -37,7 +37,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", rec.path, "the MCAP file to write (FILE_0.mcap, FILE_1.mcap, ... with a split)")
       ->type_name("FILE.mcap")
       ->required();
-  app.add_option("--topics", rec.topics, "only these DDS topics (default: every one)")->type_name("TOPIC...");
+  app.add_option("--topics", rec.topics, "only these DDS topics (default: every one)")
+      ->type_name("TOPIC...")
+      ->check(node::one_of(recording::known_topic, "TOPIC"));
   app.add_option("--duration", duration_s, "stop after this long (default: at SIGINT or SIGTERM)")
       ->type_name("S")
       ->check(node::positive_seconds());
@@ -60,13 +62,6 @@ int main(int argc, char** argv) {
   if (common.config.empty() && !common.sets.empty()) {
     std::fprintf(stderr, "suspension-record: --set needs --config (run with --help for the options)\n");
     return node::kExitUsage;
-  }
-  for (const auto& t : rec.topics) {
-    std::string why;
-    if (!recording::known_topic(t, why)) {
-      std::fprintf(stderr, "suspension-record: --topics: %s\n", why.c_str());
-      return node::kExitUsage;
-    }
   }
   // The configuration gives the participant (profile, domain) and the
   // topics' timing; without one, the schema's defaults.

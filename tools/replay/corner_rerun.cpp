@@ -107,7 +107,9 @@ RerunResult rerun_corner(const std::string& recording_path, const config::Vehicl
       motion = motions[next_motion++];
     }
     corner::SupervisorDemand d{};
-    if (demand && reading.sample_time_ns - demand->time_ns <= 5 * supervisor_period_ns) d = demand->demand;
+    if (demand && corner::demand_acts_on(demand->time_ns, reading.sample_time_ns, supervisor_period_ns)) {
+      d = demand->demand;
+    }
     const corner::ActuatorCommand got = core.step(reading, d, motion ? motion->context : corner::VehicleContext{});
     ++r.samples;
     const auto it = recorded.find(reading.sequence_number);

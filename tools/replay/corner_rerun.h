@@ -11,8 +11,9 @@
 //
 // Inputs are matched to a sample as the corner node matches them
 // (services/corner/node/corner_node.cpp, demand_for and context_for): the
-// newest supervisor demand computed before the sample (none if older
-// than five supervisor periods), the newest VehicleMotion at or before it.
+// newest supervisor demand computed before the sample while it acts
+// (corner::demand_acts_on, services/interfaces/corner_io.h), the newest
+// VehicleMotion at or before it.
 
 #include "suspension/vehicle_config.pb.h"
 

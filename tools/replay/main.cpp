@@ -9,6 +9,7 @@
 #include "node_support/command_line.h"
 #include "node_support/crash_report.h"
 #include "node_support/node_options.h"
+#include "recording/bus_recording.h"
 #include "replay/corner_rerun.h"
 #include "replay/replay_publisher.h"
 
@@ -88,7 +89,9 @@ int main(int argc, char** argv) {
       ->type_name("N")
       ->check(CLI::PositiveNumber);
   app.add_flag("--fast", options.fast, "no pacing: as fast as the writers go (reliable streams)");
-  app.add_option("--topics", options.topics, "only these DDS topics (default: every one)")->type_name("TOPIC...");
+  app.add_option("--topics", options.topics, "only these DDS topics (default: every one)")
+      ->type_name("TOPIC...")
+      ->check(node::one_of(recording::known_topic, "TOPIC"));
   app.add_option("--discovery-wait", discovery_wait_s, "before the first message, for readers to match, s")
       ->type_name("S")
       ->check(CLI::NonNegativeNumber);
@@ -119,6 +122,9 @@ int main(int argc, char** argv) {
     if (!r.ok) {
       spdlog::error("suspension-replay: {}", r.error);
       return node::kExitUsage;
+    }
+    for (const auto& [topic, n] : r.skipped_topics) {
+      spdlog::warn("suspension-replay: {} messages of '{}' not replayed: not a topic of this version", n, topic);
     }
     spdlog::info("replayed {} messages: {:.2f} s recorded in {:.2f} s{}", r.published, r.recorded_s, r.wall_s,
                  r.interrupted ? " (interrupted)" : "");

@@ -32,8 +32,9 @@ struct ReplayResult {
   bool interrupted = false;
   std::uint64_t published = 0;
   std::map<std::string, std::uint64_t> per_topic;
-  double recorded_s = 0;  // log time from the first to the last message
-  double wall_s = 0;      // how long the publishing took
+  std::map<std::string, std::uint64_t> skipped_topics;  // channels of topics not in the catalog
+  double recorded_s = 0;                                // log time from the first to the last message
+  double wall_s = 0;                                    // how long the publishing took
 };
 
 ReplayResult replay(dds::Participant& participant, const std::string& path, const ReplayOptions& options,

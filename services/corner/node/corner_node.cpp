@@ -301,12 +301,10 @@ bool CornerNode::inputs_ready(const SensorReading& reading) const {
 }
 
 SupervisorDemand CornerNode::demand_for(std::int64_t time_ns) const {
+  // The newest demand computed before the sample, if it still acts on it.
   for (const auto& held : demands_) {
     if (held.time_ns < 0 || held.time_ns >= time_ns) continue;
-    // Older than five supervisor periods: the supervisor is gone (three
-    // were missed now and then by a live supervisor on a loaded machine).
-    if (time_ns - held.time_ns > 5 * supervisor_period_ns_) return {};
-    return held.demand;
+    return demand_acts_on(held.time_ns, time_ns, supervisor_period_ns_) ? held.demand : SupervisorDemand{};
   }
   return {};
 }
