@@ -7,8 +7,8 @@
 #include "recording/cdr.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
 #include <map>
 #include <vector>
 
@@ -21,8 +21,9 @@ struct Timed {
   corner::VehicleContext context;
 };
 
+// Equal to the bit (NaN payloads and the sign of zero included).
 bool same_bits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
 }  // namespace
