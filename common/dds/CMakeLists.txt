@@ -10,9 +10,11 @@ suspension_warnings(suspension_topics)
 add_library(suspension::topics ALIAS suspension_topics)
 
 # Participants from profiles, typed readers and writers.
-add_library(suspension_dds participant.cpp profile.cpp profile_text.cpp)
+find_package(OpenSSL REQUIRED)
+add_library(suspension_dds participant.cpp profile.cpp profile_text.cpp security_files.cpp)
 target_include_directories(suspension_dds PUBLIC "${PROJECT_SOURCE_DIR}/common")
-target_link_libraries(suspension_dds PUBLIC suspension::topics suspension::dds_types suspension::bus fastrtps fastcdr)
+target_link_libraries(suspension_dds PUBLIC suspension::topics suspension::dds_types suspension::bus fastrtps fastcdr
+                      PRIVATE OpenSSL::Crypto)
 target_compile_definitions(suspension_dds PRIVATE
   SUSPENSION_SOURCE_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy"
   SUSPENSION_INSTALL_DEPLOY_DIR="${CMAKE_INSTALL_FULL_DATADIR}/suspension")

@@ -2,6 +2,7 @@
 
 #include "dds/profile.h"
 #include "dds/profile_text.h"
+#include "dds/security_files.h"
 
 #include <fstream>
 #include <sstream>
@@ -15,9 +16,27 @@ namespace fdds = eprosima::fastdds::dds;
 
 class Participant::DiscoveryListener final : public fdds::DomainParticipantListener {
  public:
-  explicit DiscoveryListener(std::function<void(const std::string&, bool)> callback) : callback_(std::move(callback)) {}
+  DiscoveryListener(Participant& owner, std::function<void(const std::string&, bool)> callback)
+      : owner_(owner), callback_(std::move(callback)) {}
+  void on_publisher_discovery(fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
+    using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+    std::lock_guard lock(owner_.writers_mutex_);
+    switch (info.status) {
+      case Status::DISCOVERED_WRITER:
+      case Status::CHANGED_QOS_WRITER: {
+        std::vector<std::string> names;
+        for (const auto& name : info.info.m_qos.m_partition.names()) names.push_back(name);
+        owner_.writer_partitions_[info.info.guid()] = std::move(names);
+        break;
+      }
+      case Status::REMOVED_WRITER:
+        owner_.writer_partitions_.erase(info.info.guid());
+        break;
+    }
+  }
   void on_participant_discovery(fdds::DomainParticipant*,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    if (!callback_) return;
     using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
     const std::string name = info.info.m_participantName.to_string();
     switch (info.status) {
@@ -34,6 +53,7 @@ class Participant::DiscoveryListener final : public fdds::DomainParticipantListe
   }
 
  private:
+  Participant& owner_;
   std::function<void(const std::string&, bool)> callback_;
 };
 
@@ -49,8 +69,16 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   if (!in) throw DdsError("cannot read DDS profile file '" + options_.profile_file + "'");
   std::ostringstream text;
   text << in.rdbuf();
-  const ExpandedProfile profile =
-      expand_profile(text.str(), options_.profile_file, ProfileEnvironment::of_this_process());
+  ProfileEnvironment environment = ProfileEnvironment::of_this_process();
+  std::string identity = options_.identity;
+  if (identity.empty()) {
+    identity = environment.variable("SUSPENSION_IDENTITY").value_or("");
+  } else {
+    environment.variable = [base = environment.variable, identity](const std::string& name) {
+      return name == "SUSPENSION_IDENTITY" ? std::optional<std::string>(identity) : base(name);
+    };
+  }
+  const ExpandedProfile profile = expand_profile(text.str(), options_.profile_file, environment);
   if (!profile.ok()) throw DdsError(profile.error);
   if (factory->load_XML_profiles_string(profile.xml.data(), profile.xml.size()) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("cannot load DDS profiles from '" + options_.profile_file + "' (not valid Fast DDS XML)");
@@ -59,14 +87,16 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
   if (factory->get_participant_qos_from_profile(options_.profile_name, qos) != ReturnCode_t::RETCODE_OK) {
     throw DdsError("no participant profile '" + options_.profile_name + "' in '" + options_.profile_file + "'");
   }
-  if (!options_.name.empty()) qos.name(options_.name);
-  if (options_.on_participant) {
-    listener_ = std::make_unique<DiscoveryListener>(options_.on_participant);
-    fdds::StatusMask mask = fdds::StatusMask::none();
-    participant_ = factory->create_participant(options_.domain_id, qos, listener_.get(), mask);
-  } else {
-    participant_ = factory->create_participant(options_.domain_id, qos);
+  Properties properties;
+  for (const auto& p : qos.properties().properties()) properties.emplace_back(p.name(), p.value());
+  if (const std::string why = check_security_files(properties, identity); !why.empty()) {
+    throw DdsError("secured profile '" + options_.profile_file + "': " + why);
   }
+  if (!options_.name.empty()) qos.name(options_.name);
+  // Discovery callbacks come whatever the mask: participants (for
+  // on_participant) and writers (their partitions).
+  listener_ = std::make_unique<DiscoveryListener>(*this, options_.on_participant);
+  participant_ = factory->create_participant(options_.domain_id, qos, listener_.get(), fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw DdsError("cannot create a participant on domain " + std::to_string(options_.domain_id) + " with profile '" +
                    options_.profile_name + "'");
@@ -85,6 +115,14 @@ Participant::~Participant() {
   participant_->set_listener(nullptr);
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::optional<std::vector<std::string>> Participant::writer_partitions(
+    const eprosima::fastrtps::rtps::GUID_t& writer) const {
+  std::lock_guard lock(writers_mutex_);
+  const auto it = writer_partitions_.find(writer);
+  if (it == writer_partitions_.end()) return std::nullopt;
+  return it->second;
 }
 
 fdds::Topic* Participant::create_topic_locked(const std::string& name, fdds::TypeSupport& type) {

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -34,6 +35,11 @@ struct ParticipantOptions {
   std::string profile_name = "suspension";
   std::uint32_t domain_id = 0;
   std::string name{};  // participant name seen by other tools
+  // Who the program is on a secured bus (corner-FL, supervisor, vehicle,
+  // monitor, recorder): ${SUSPENSION_IDENTITY} in the profile, its folder
+  // of SUSPENSION_SECURITY_DIR, and the name its certificate must carry.
+  // Empty: taken from the environment, if set there.
+  std::string identity{};
   // Another participant appeared (true) or went away (false: removed, or
   // its lease expired), by its name. Runs on a Fast DDS thread.
   std::function<void(const std::string& name, bool alive)> on_participant{};
@@ -57,6 +63,13 @@ class Participant {
   }
 
   eprosima::fastdds::dds::DomainParticipant& native() { return *participant_; }
+
+  // The partitions a remote writer publishes in, as discovery announced
+  // them; nothing for a writer not (yet) discovered or of this participant.
+  // On the secured bus a writer's partitions are what its permissions
+  // allowed, so a reader of every corner's partition ("*") can tell whether
+  // a message's corner is its writer's (reader.h).
+  std::optional<std::vector<std::string>> writer_partitions(const eprosima::fastrtps::rtps::GUID_t& writer) const;
   // The publisher and subscriber of a partition (created on first use;
   // "" is the default partition, "*" on a subscriber matches every named
   // one). Per-corner topics put each corner in its own partition, so a
@@ -77,6 +90,8 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+  mutable std::mutex writers_mutex_;
+  std::map<eprosima::fastrtps::rtps::GUID_t, std::vector<std::string>> writer_partitions_;
   std::map<std::string, eprosima::fastdds::dds::Publisher*> partition_publishers_;
   std::map<std::string, eprosima::fastdds::dds::Subscriber*> partition_subscribers_;
 };

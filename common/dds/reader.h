@@ -76,6 +76,16 @@ struct ReaderEvents {
   // The instance (only its key fields are meaningful) whose deadline passed.
   std::function<void(const T& key, std::uint32_t total_count)> on_deadline_missed;
   std::function<void(const LivelinessChange&)> on_liveliness_changed;
+  // A sample refused before it was handed over (its corner is not its
+  // writer's partition), said in a sentence; called for the first ten and
+  // then every tenfold, with the count.
+  std::function<void(const std::string& why)> on_refused;
+
+  // The same events, refusals said through `report`.
+  ReaderEvents with_refusals(std::function<void(const std::string& why)> report) && {
+    on_refused = std::move(report);
+    return std::move(*this);
+  }
 
   // Every sample handed to `on_data` on the middleware's thread.
   static ReaderEvents delivering(std::function<void(const T&, const SampleMeta&)> on_data) {
@@ -128,13 +138,62 @@ class InstanceKeys {
   std::vector<std::pair<eprosima::fastrtps::rtps::InstanceHandle_t, T>> keys_;
 };
 
+// A reader of every corner's partition ("*") takes a corner's message only
+// from a writer in that corner's partition: a writer FR's permissions let
+// publish in FR only (docs/security.md) cannot speak for FL by naming FL in
+// the message. A writer not discovered yet (or of this participant) cannot
+// be told apart and is let through to the receivers' own rules.
+template <typename T>
+class CornerPartitionCheck {
+ public:
+  CornerPartitionCheck(const Participant& participant, const std::string& topic_name, bool enabled,
+                       std::function<void(const std::string&)> report)
+      : participant_(participant), topic_(topic_name), enabled_(enabled), report_(std::move(report)) {}
+
+  bool admits(const T& sample, const SampleMeta& meta) {
+    if constexpr (requires { sample.corner_id(); }) {
+      if (!enabled_) return true;
+      const auto partitions = participant_.writer_partitions(meta.writer);
+      if (!partitions) return true;
+      const std::string corner = sample.corner_id().to_string();
+      for (const auto& p : *partitions) {
+        if (p == corner) return true;
+      }
+      const std::uint64_t n = ++refused_;
+      if (report_ && (n <= 10 || is_power_of_ten(n))) {
+        std::string in;
+        for (const auto& p : *partitions) in += (in.empty() ? "" : ",") + (p.empty() ? std::string("<default>") : p);
+        report_(topic_ + " for " + corner + " from writer " + writer_name(writer_id(meta.writer)) + " in partition " +
+                (in.empty() ? std::string("<default>") : in) + ": refused, not that corner's partition (" +
+                std::to_string(n) + " so far)");
+      }
+      return false;
+    } else {
+      (void)sample, (void)meta;
+      return true;
+    }
+  }
+  std::uint64_t refused() const { return refused_.load(); }
+
+ private:
+  static bool is_power_of_ten(std::uint64_t n) {
+    while (n >= 10 && n % 10 == 0) n /= 10;
+    return n == 1;
+  }
+  const Participant& participant_;
+  std::string topic_;
+  bool enabled_;
+  std::function<void(const std::string&)> report_;
+  std::atomic<std::uint64_t> refused_{0};
+};
+
 template <typename T, typename PubSubType>
 class Reader {
  public:
   // `partition`: "" the default one, a corner's id, "*" every named one.
   Reader(Participant& participant, const std::string& topic_name, const TopicQos& qos, ReaderEvents<T> events = {},
          const std::string& partition = "")
-      : listener_(std::move(events)) {
+      : check_(participant, topic_name, partition == "*", events.on_refused), listener_(std::move(events), check_) {
     auto* topic = participant.template topic<PubSubType>(topic_name);
     subscriber_ = &participant.subscriber(partition);
     reader_ =
@@ -158,14 +217,18 @@ class Reader {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&scratch_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      const SampleMeta meta = to_meta(info);
+      if (!check_.admits(scratch_, meta)) continue;
       listener_.keys.remember(info.instance_handle, scratch_);
-      visit(static_cast<const T&>(scratch_), to_meta(info));
+      visit(static_cast<const T&>(scratch_), meta);
       ++count;
     }
     return count;
   }
 
   int matched_writers() const { return listener_.matched.load(); }
+  // Samples refused because their corner was not their writer's partition.
+  std::uint64_t refused_foreign_partition() const { return check_.refused(); }
 
   eprosima::fastdds::dds::DataReader& native() { return *reader_; }
 
@@ -180,7 +243,7 @@ class Reader {
 
   class Listener final : public eprosima::fastdds::dds::DataReaderListener {
    public:
-    explicit Listener(ReaderEvents<T> events) : events_(std::move(events)) {}
+    Listener(ReaderEvents<T> events, CornerPartitionCheck<T>& check) : events_(std::move(events)), check_(check) {}
 
     void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
       if (!events_.on_data) {  // the owner calls take()
@@ -190,8 +253,10 @@ class Reader {
       eprosima::fastdds::dds::SampleInfo info;
       while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
+        const SampleMeta meta = to_meta(info);
+        if (!check_.admits(sample_, meta)) continue;
         keys.remember(info.instance_handle, sample_);
-        events_.on_data(sample_, to_meta(info));
+        events_.on_data(sample_, meta);
       }
     }
     void on_subscription_matched(eprosima::fastdds::dds::DataReader*,
@@ -218,9 +283,11 @@ class Reader {
 
    private:
     ReaderEvents<T> events_;
+    CornerPartitionCheck<T>& check_;
     T sample_{};  // reused: no allocation per sample for bounded types
   };
 
+  CornerPartitionCheck<T> check_;
   Listener listener_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;

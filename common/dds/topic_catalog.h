@@ -61,7 +61,7 @@ struct Topic<suspension::SensorSample> {
 template <>
 struct Topic<suspension::DamperCommand> {
   using PubSub = suspension::DamperCommandPubSubType;
-  static constexpr bool per_corner_partition = false;
+  static constexpr bool per_corner_partition = true;
   static constexpr const char* name = "suspension/damper_command";
   static TopicQos qos(const TopicTiming& t) {
     return TopicQos::stream(detail::times(t.sample_period, t.sample_deadline_periods))
@@ -73,7 +73,7 @@ struct Topic<suspension::DamperCommand> {
 template <>
 struct Topic<suspension::CornerState> {
   using PubSub = suspension::CornerStatePubSubType;
-  static constexpr bool per_corner_partition = false;
+  static constexpr bool per_corner_partition = true;
   static constexpr const char* name = "suspension/corner_state";
   // Deadline ten periods: the supervisor takes a miss as a lost corner,
   // and three periods were missed by healthy corners under load.
@@ -87,7 +87,7 @@ struct Topic<suspension::CornerState> {
 template <>
 struct Topic<suspension::CornerFault> {
   using PubSub = suspension::CornerFaultPubSubType;
-  static constexpr bool per_corner_partition = false;
+  static constexpr bool per_corner_partition = true;
   static constexpr const char* name = "suspension/corner_fault";
   static TopicQos qos(const TopicTiming& t) { return TopicQos::latched(1).with_lease(t.liveliness_lease); }
 };

@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   node::enter_realtime(common.rt_priority, "suspension-corner");
   try {
     suspension::dds::Participant participant(
-        node::participant_options(common, *vehicle, "suspension-corner-" + corner_id));
+        node::participant_options(common, *vehicle, "suspension-corner-" + corner_id, "corner-" + corner_id));
     corner::CornerNode corner_node(*vehicle, index, participant, options);
     corner_node.run(node::stop_flag());
   } catch (const std::exception& error) {

@@ -71,14 +71,19 @@ bus::FollowedStream followed_stream(const config::VehicleConfig& vehicle, std::i
   return bus::FollowedStream(writer_takeover_ns(vehicle), stream_gate(vehicle, period_ns));
 }
 
+std::function<void(const std::string&)> refusal_log(const std::string& program) {
+  return [program](const std::string& why) { spdlog::warn("{}: {}", program, why); };
+}
+
 std::int64_t monotonic_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
 }
 
 dds::ParticipantOptions participant_options(const CommonOptions& options, const config::VehicleConfig& vehicle,
-                                            const std::string& name) {
+                                            const std::string& name, const std::string& identity) {
   dds::ParticipantOptions p;
+  p.identity = identity;
   p.profile_file = profile_file(options, vehicle);
   p.profile_name = vehicle.dds().participant_profile();
   p.domain_id = options.domain.value_or(vehicle.dds().domain_id());

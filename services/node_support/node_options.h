@@ -11,6 +11,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,9 +54,15 @@ bus::FollowedStream followed_stream(const config::VehicleConfig& vehicle, std::i
 std::int64_t monotonic_ns();
 
 // The participant of a process: profile file and name from the options and
-// the config, domain from --domain or the config, `name` as others see it.
+// the config, domain from --domain or the config, `name` as others see it,
+// `identity` its role on a secured bus (deploy/dds/secure.xml: corner-FL,
+// supervisor, vehicle, monitor, recorder; docs/security.md).
 dds::ParticipantOptions participant_options(const CommonOptions& options, const config::VehicleConfig& vehicle,
-                                            const std::string& name);
+                                            const std::string& name, const std::string& identity);
+
+// A reader's refusals (dds::ReaderEvents::with_refusals) as warnings
+// "PROGRAM: why".
+std::function<void(const std::string&)> refusal_log(const std::string& program);
 
 // For input a sender can flood us with: log the first occurrence and then
 // every 1000th (each one is counted anyway).

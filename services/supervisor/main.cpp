@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     // from reaching the node while, or after, it is destroyed.
     std::mutex node_mutex;
     supervisor::SupervisorNode* node_ptr = nullptr;
-    auto po = node::participant_options(common, *vehicle, "suspension-supervisor");
+    auto po = node::participant_options(common, *vehicle, "suspension-supervisor", "supervisor");
     po.on_participant = [&node_mutex, &node_ptr](const std::string& name, bool alive) {
       std::lock_guard lock(node_mutex);
       if (node_ptr != nullptr) node_ptr->on_participant(name, alive);

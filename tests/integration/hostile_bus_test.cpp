@@ -242,8 +242,11 @@ TEST_F(HostileBus, AFloodOfPlausibleSamplesStarvesNothing) {
 TEST_F(HostileBus, FlSamplesInPartitionRrAreNotTakenAsFls) {
   const VehicleRun run = run_vehicle("wrong_partition", "wrong-partition");
   expect_vehicle_unharmed(run, *baseline_);
-  EXPECT_NE(run.log("supervisor").find("SensorSample"), std::string::npos);
-  EXPECT_NE(run.log("supervisor").find("refused: from a second writer"), std::string::npos) << run.log("supervisor");
+  // Refused for its writer's partition before any other rule looks at it
+  // (the supervisor reads every corner's partition: dds/reader.h).
+  EXPECT_NE(run.log("supervisor").find("suspension/sensor_sample for FL from writer "), std::string::npos);
+  EXPECT_NE(run.log("supervisor").find(" in partition RR: refused, not that corner's partition"), std::string::npos)
+      << run.log("supervisor");
 }
 
 }  // namespace

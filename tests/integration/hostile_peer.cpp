@@ -178,7 +178,7 @@ int run(const std::string& mode, const std::string& profile, double seconds) {
     std::this_thread::sleep_until(until);
   } else if (mode == "damper-writer") {
     auto* t = peer.topic<suspension::DamperCommandPubSubType>(kCommands);
-    auto* writer = peer.publisher("")->create_datawriter(t, stream_writer_qos());
+    auto* writer = peer.publisher("FL")->create_datawriter(t, stream_writer_qos());
     std::uint64_t counter = 0, answered = 0;
     while (Clock::now() < until) {
       if (newest(reader, last) && last.sequence_number() != answered) {
@@ -207,7 +207,7 @@ int run(const std::string& mode, const std::string& profile, double seconds) {
     qos.history().depth = 1;
     qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(0, 500'000'000);
     qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 150'000'000);
-    auto* writer = peer.publisher("")->create_datawriter(t, qos);
+    auto* writer = peer.publisher("FL")->create_datawriter(t, qos);
     std::this_thread::sleep_for(std::chrono::milliseconds(500));
     // Counters far above the real ones, each a "change".
     for (std::uint64_t k = 0; k < 10 && Clock::now() < until; ++k) {

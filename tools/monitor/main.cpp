@@ -386,6 +386,7 @@ int clear_memories(suspension::dds::Participant& participant, const suspension::
   std::mutex mutex;
   std::set<std::string> expected;
   sd::ReaderEvents<CornerFault> fe;
+  fe.on_refused = suspension::node::refusal_log("suspension-monitor");
   fe.on_data = [&](const CornerFault& f, const sd::SampleMeta&) {
     std::lock_guard lock(mutex);
     const std::string id = f.corner_id().to_string();
@@ -404,7 +405,7 @@ int clear_memories(suspension::dds::Participant& participant, const suspension::
     if (r.request_id() == request_id && request_id != 0) replies[r.responder().to_string()] = r;
   };
   sd::TopicReader<CornerFault> faults(participant, sd::Topic<CornerFault>::name, sd::Topic<CornerFault>::qos(timing),
-                                      fe);
+                                      fe, "*");
   sd::TopicReader<VehicleFaultState> health(participant, sd::Topic<VehicleFaultState>::name,
                                             sd::Topic<VehicleFaultState>::qos(timing), he);
   sd::TopicReader<FaultClearReply> reply_reader(participant, sd::Topic<FaultClearReply>::name,
@@ -563,7 +564,7 @@ int main(int argc, char** argv) {
   if (!vehicle) return 2;
   node::install_stop_handlers();
   try {
-    const auto options = node::participant_options(common, *vehicle, "suspension-monitor");
+    const auto options = node::participant_options(common, *vehicle, "suspension-monitor", "monitor");
     suspension::dds::Participant participant(options);
     // Best-effort readers match lockstep (lossless) and real-time writers alike.
     const auto timing = node::topic_timing(*vehicle, node::Clock::kRealtime);
@@ -599,6 +600,7 @@ int main(int argc, char** argv) {
       if (view.json) view.print_json_health(s);
     };
     suspension::dds::ReaderEvents<CornerFault> fe;
+    fe.on_refused = node::refusal_log("suspension-monitor");
     fe.on_data = [&](const CornerFault& f, const suspension::dds::SampleMeta& meta) {
       std::lock_guard lock(view.mutex);
       const std::string id = f.corner_id().to_string();
@@ -612,6 +614,7 @@ int main(int argc, char** argv) {
       if (view.json) view.print_json_fault(f);
     };
     suspension::dds::ReaderEvents<CornerState> se;
+    se.on_refused = node::refusal_log("suspension-monitor");
     se.on_data = [&](const CornerState& s, const suspension::dds::SampleMeta& meta) {
       std::lock_guard lock(view.mutex);
       const std::string id = s.corner_id().to_string();
@@ -627,9 +630,9 @@ int main(int argc, char** argv) {
     suspension::dds::TopicReader<VehicleFaultState> health(participant, suspension::dds::Topic<VehicleFaultState>::name,
                                                            suspension::dds::Topic<VehicleFaultState>::qos(timing), he);
     suspension::dds::TopicReader<CornerFault> faults(participant, suspension::dds::Topic<CornerFault>::name,
-                                                     suspension::dds::Topic<CornerFault>::qos(timing), fe);
+                                                     suspension::dds::Topic<CornerFault>::qos(timing), fe, "*");
     suspension::dds::TopicReader<CornerState> states(participant, suspension::dds::Topic<CornerState>::name,
-                                                     suspension::dds::Topic<CornerState>::qos(timing), se);
+                                                     suspension::dds::Topic<CornerState>::qos(timing), se, "*");
     const auto give_up = Clock::now() + std::chrono::duration<double>(timeout_s);
     auto found = [&] {
       std::lock_guard lock(view.mutex);

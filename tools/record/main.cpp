@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
   node::enter_realtime(common.rt_priority, "suspension-record");
   try {
     recording::BusRecording recording(rec);
-    suspension::dds::Participant participant(node::participant_options(common, *vehicle, "suspension-record"));
+    suspension::dds::Participant participant(
+        node::participant_options(common, *vehicle, "suspension-record", "recorder"));
     record::RecorderOptions options;
     options.timing = node::topic_timing(*vehicle, lossless ? node::Clock::kLockstep : node::Clock::kRealtime);
     record::BusRecorder recorder(participant, recording, options);

@@ -117,7 +117,8 @@ int main(int argc, char** argv) {
   try {
     options.timing = node::topic_timing(*vehicle, node::Clock::kRealtime);
     options.discovery_wait = std::chrono::milliseconds(static_cast<std::int64_t>(discovery_wait_s * 1000));
-    suspension::dds::Participant participant(node::participant_options(common, *vehicle, "suspension-replay"));
+    suspension::dds::Participant participant(
+        node::participant_options(common, *vehicle, "suspension-replay", "replay"));
     const auto r = replay::replay(participant, path, options, node::stop_flag());
     if (!r.ok) {
       spdlog::error("suspension-replay: {}", r.error);

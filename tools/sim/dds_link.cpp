@@ -77,17 +77,19 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
                                                               dds::Topic<VehicleMotion>::qos(timing));
   commands_ = std::make_unique<dds::TopicReader<DamperCommand>>(
       *participant_, dds::Topic<DamperCommand>::name, dds::Topic<DamperCommand>::qos(timing).with_depth(16),
-      dds::ReaderEvents<DamperCommand>::waking([this] { take_commands(); }));
+      dds::ReaderEvents<DamperCommand>::waking([this] { take_commands(); }).with_refusals(node::refusal_log("sim")),
+      "*");
   commands_open_.store(true);
   states_reader_ = std::make_unique<dds::TopicReader<CornerState>>(
       *participant_, dds::Topic<CornerState>::name, dds::Topic<CornerState>::qos(timing),
-      dds::ReaderEvents<CornerState>::waking(wake(states_ready_)));
+      dds::ReaderEvents<CornerState>::waking(wake(states_ready_)).with_refusals(node::refusal_log("sim")), "*");
   faults_reader_ = std::make_unique<dds::TopicReader<CornerFault>>(
       *participant_, dds::Topic<CornerFault>::name, dds::Topic<CornerFault>::qos(timing),
-      dds::ReaderEvents<CornerFault>::waking(wake(faults_ready_)));
+      dds::ReaderEvents<CornerFault>::waking(wake(faults_ready_)).with_refusals(node::refusal_log("sim")), "*");
   supervisor_ = std::make_unique<dds::TopicReader<SupervisorCommand>>(
       *participant_, dds::Topic<SupervisorCommand>::name, dds::Topic<SupervisorCommand>::qos(timing).with_depth(8),
-      dds::ReaderEvents<SupervisorCommand>::waking(wake(supervisor_ready_)), "*");
+      dds::ReaderEvents<SupervisorCommand>::waking(wake(supervisor_ready_)).with_refusals(node::refusal_log("sim")),
+      "*");
   health_reader_ = std::make_unique<dds::TopicReader<VehicleFaultState>>(
       *participant_, dds::Topic<VehicleFaultState>::name, dds::Topic<VehicleFaultState>::qos(timing),
       dds::ReaderEvents<VehicleFaultState>::waking(wake(health_ready_)));
@@ -446,8 +448,10 @@ report::LoopReport DdsLink::loop_report() const {
   r.set_clock_slips(clock_slips_);
   r.set_clock_slip_ms(std::chrono::duration<double, std::milli>(clock_slip_).count());
   r.set_lockstep_waits_timed_out(static_cast<double>(lockstep_timeouts_));
-  r.set_foreign_commands(foreign_commands_);
-  r.set_foreign_fault_reports(foreign_faults_);
+  // A command or fault refused for its writer's partition is from a
+  // writer that is not the corner's as much as a second writer is.
+  r.set_foreign_commands(foreign_commands_ + (commands_ ? commands_->refused_foreign_partition() : 0));
+  r.set_foreign_fault_reports(foreign_faults_ + (faults_reader_ ? faults_reader_->refused_foreign_partition() : 0));
   return r;
 }
 

@@ -299,7 +299,7 @@ int run(const Args& args) {
       dds_options.expect_supervisor = args.with_supervisor;
       dds_options.discovery_timeout = std::chrono::seconds(args.discovery_timeout_s);
       dds_options.lockstep_timeout = std::chrono::milliseconds(args.lockstep_timeout_ms);
-      dds_options.participant = node::participant_options(args.common, vehicle.value, "suspension-sim");
+      dds_options.participant = node::participant_options(args.common, vehicle.value, "suspension-sim", "vehicle");
       dds_options.stop = &node::stop_flag();
       node::enter_realtime(args.common.rt_priority, "suspension-sim");
       link = std::make_unique<DdsLink>(vehicle.value, dds_options);

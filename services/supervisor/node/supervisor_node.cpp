@@ -35,7 +35,10 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
       lost_flags_(static_cast<std::size_t>(vehicle.corner_size())),
       samples_(participant, dds::Topic<SensorSample>::name,
                dds::Topic<SensorSample>::qos(node::topic_timing(vehicle, options_.clock)).with_depth(32),
-               dds::ReaderEvents<SensorSample>::waking([this] { wake(samples_ready_); }), "*"),
+               dds::ReaderEvents<SensorSample>::waking([this] {
+                 wake(samples_ready_);
+               }).with_refusals(node::refusal_log("supervisor")),
+               "*"),
       motion_(participant, dds::Topic<VehicleMotion>::name,
               dds::Topic<VehicleMotion>::qos(node::topic_timing(vehicle, options_.clock)),
               dds::ReaderEvents<VehicleMotion>::waking([this] { wake(motion_ready_); })),
@@ -47,13 +50,21 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
                                                    const int i = corner_of(key.corner_id().to_string());
                                                    if (i >= 0)
                                                      lost_flags_[static_cast<std::size_t>(i)].fetch_or(kLostByDeadline);
-                                                 })),
+                                                 })
+              .with_refusals(node::refusal_log("supervisor")),
+          "*"),
       faults_(participant, dds::Topic<CornerFault>::name,
               dds::Topic<CornerFault>::qos(node::topic_timing(vehicle, options_.clock)),
-              dds::ReaderEvents<CornerFault>::waking([this] { wake(faults_ready_); })),
+              dds::ReaderEvents<CornerFault>::waking([this] {
+                wake(faults_ready_);
+              }).with_refusals(node::refusal_log("supervisor")),
+              "*"),
       dampers_(participant, dds::Topic<DamperCommand>::name,
                dds::Topic<DamperCommand>::qos(node::topic_timing(vehicle, options_.clock)).with_depth(32),
-               dds::ReaderEvents<DamperCommand>::waking([this] { wake(dampers_ready_); })),
+               dds::ReaderEvents<DamperCommand>::waking([this] {
+                 wake(dampers_ready_);
+               }).with_refusals(node::refusal_log("supervisor")),
+               "*"),
       body_(participant, dds::Topic<BodyMotion>::name,
             dds::Topic<BodyMotion>::qos(node::topic_timing(vehicle, options_.clock))),
       health_(participant, dds::Topic<VehicleFaultState>::name,
