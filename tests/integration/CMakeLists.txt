@@ -43,7 +43,10 @@ if(NOT SUSPENSION_INSTRUMENTED)
                                 KilledSupervisorLeavesTheCornersOnLocalControlUntilItIsBack
                                 BadDamperCommandsAreRefusedCountedByTheVehicle
                                 FaultMemorySurvivesAKillAndIsClearedThroughTheMonitor
-                                KilledSupervisorAndCornerComeBackWithWhatTheyLearned)
+                                KilledSupervisorAndCornerComeBackWithWhatTheyLearned
+                                # Secured lockstep is 2.4x slower than plain
+                                # (docs/security.md); not run sanitized.
+                                MultiEcuSecuredLockstepRunEqualsTheSingleHostRun)
 endif()
 foreach(case IN LISTS distributed_cases)
   suspension_dds_test(Distributed.${case}
@@ -101,6 +104,26 @@ suspension_dds_test(HostileBus
   TIMEOUT 400)
 set_tests_properties(HostileBus PROPERTIES RUN_SERIAL TRUE)
 endif()
+
+# The secured bus (issue 23): deploy/dds/secure.xml with tools/pki's key
+# material, lockstep (no real time needed).
+add_executable(secure_bus_test secure_bus_test.cpp process.cpp)
+target_link_libraries(secure_bus_test PRIVATE suspension::sim GTest::gtest)
+suspension_warnings(secure_bus_test)
+add_dependencies(secure_bus_test hostile_peer suspension-corner suspension-supervisor suspension-sim)
+set(secure_cases AnInsiderMayWriteOnlyWhatItsRoleAllows ACornerWithKeyMaterialThatDoesNotHoldRefusesToStartNamingTheFile)
+# Secured lockstep is 2.4x slower than plain (docs/security.md): not run
+# sanitized.
+if(NOT SUSPENSION_INSTRUMENTED)
+  list(APPEND secure_cases LockstepRunReproducesTheInProcessRunWhileAnOutsiderForges)
+endif()
+foreach(case IN LISTS secure_cases)
+  suspension_dds_test(SecureBus.${case}
+    COMMAND $<TARGET_FILE:secure_bus_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
+            --out ${CMAKE_CURRENT_BINARY_DIR}/secure_bus --peer $<TARGET_FILE:hostile_peer>
+            --pki ${PROJECT_SOURCE_DIR}/tools/pki --gtest_filter=SecureBus.${case}
+    TIMEOUT 300)
+endforeach()
 
 # Recordings (issue 26): suspension-sim --record, suspension-record beside
 # a lockstep and a real-time vehicle, suspension-replay --rerun-corner;

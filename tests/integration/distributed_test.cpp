@@ -475,12 +475,24 @@ TEST(Distributed, ForceBalanceOverDdsIsolatesAWornDamperAsInProcess) {
 // Every service on its own "ECU": a network namespace with its own address on
 // a bridge, its own /dev/shm, only the multi-ECU profiles (tools/multi-ecu).
 // The lockstep result equals the single-host one (which equals in-process).
-void run_on_ecus(const std::string& discovery) {
-  const std::string dir = out_dir("multi_ecu_" + discovery);
+void run_on_ecus(const std::string& discovery, bool secure = false) {
+  const std::string dir = out_dir("multi_ecu_" + discovery + (secure ? "_secure" : ""));
   const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
-  ChildProcess ecus({g_deploy + "/../tools/multi-ecu", "--bin", g_bin, "--config", config_path(), "--scenario",
-                     scenario_path, "--discovery", discovery, "--out", dir, "--log-level", "info"},
-                    dir + "/multi-ecu.log");
+  std::vector<std::string> argv{g_deploy + "/../tools/multi-ecu",
+                                "--bin",
+                                g_bin,
+                                "--config",
+                                config_path(),
+                                "--scenario",
+                                scenario_path,
+                                "--discovery",
+                                discovery,
+                                "--out",
+                                dir,
+                                "--log-level",
+                                "info"};
+  if (secure) argv.emplace_back("--secure");
+  ChildProcess ecus(argv, dir + "/multi-ecu.log");
   // The script bounds every wait of its own (the vehicle's lockstep, each
   // service's stop); past this it hangs somewhere else: stop it, and say.
   const auto code = ecus.wait_for(240s);
@@ -508,6 +520,12 @@ TEST(Distributed, MultiEcuUnicastLockstepRunEqualsTheSingleHostRun) {
 
 TEST(Distributed, MultiEcuDiscoveryServerLockstepRunEqualsTheSingleHostRun) {
   run_on_ecus("server");
+}
+
+// Every ECU on deploy/dds/secure-ecus.xml with tools/pki's key material
+// (issue 23, docs/security.md).
+TEST(Distributed, MultiEcuSecuredLockstepRunEqualsTheSingleHostRun) {
+  run_on_ecus("unicast", true);
 }
 
 // ---------------------------------------------------------------------------

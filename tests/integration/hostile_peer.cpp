@@ -2,21 +2,29 @@
 // generated types and plain Fast DDS alone (none of the project's DDS glue,
 // nodes or catalog), as another domain's buggy program would be. It joins a
 // running vehicle, waits for FL's samples, and then does one thing wrong.
-//   hostile_peer MODE PROFILE_XML [SECONDS]
-// MODE:
+//   hostile_peer MODE PROFILE_XML [SECONDS [SECURITY_DIR IDENTITY]]
+// With SECURITY_DIR and IDENTITY (a folder of tools/pki's output): DDS
+// Security on, as that identity (an insider). MODE:
 //   sample-seq       one SensorSample for FL numbered 2^62
 //   supervisor-time  one SupervisorCommand to FL computed for 2^62 ns
 //   damper-writer    a second DamperCommand writer for FL answering every sample with 100 N s/m
 //   forged-fault     a CornerFault for FL named `FORGED","status":"HEALED`, health FAIL_SAFE
 //   flood            plausible FL samples, a step ahead of the real ones, about 22 kHz
 //   wrong-partition  FL's samples (a step ahead, a stuck deflection) published in partition RR
+//   outsider         without waiting: FL's samples, commands, supervisor commands, faults and
+//                    FAIL_SAFE health at 100 Hz for SECONDS; prints "heard N, sent M"
+//   try-writers      which writers it may create: "TOPIC PARTITION created|refused" lines
+//   fl-commands-from-fr  DamperCommands naming FL in FR's partition, answering FR's samples
+//                    for SECONDS once heard (an insider with FR's certificate)
 // Prints what it sent on stdout ("sent N"); exits 0 after SECONDS (default 4)
 // of attacking, 1 if the vehicle was never heard.
 
 #include "suspension_dds/CornerFaultPubSubTypes.h"
+#include "suspension_dds/CornerStatePubSubTypes.h"
 #include "suspension_dds/DamperCommandPubSubTypes.h"
 #include "suspension_dds/SensorSamplePubSubTypes.h"
 #include "suspension_dds/SupervisorCommandPubSubTypes.h"
+#include "suspension_dds/VehicleFaultStatePubSubTypes.h"
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -34,6 +42,8 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 namespace {
 
@@ -46,6 +56,8 @@ constexpr const char* kSamples = "suspension/sensor_sample";
 constexpr const char* kCommands = "suspension/damper_command";
 constexpr const char* kFaults = "suspension/corner_fault";
 constexpr const char* kSupervisor = "suspension/supervisor_command";
+constexpr const char* kStates = "suspension/corner_state";
+constexpr const char* kHealth = "suspension/vehicle_fault_state";
 
 fdds::DataWriterQos stream_writer_qos() {
   auto qos = fdds::DATAWRITER_QOS_DEFAULT;
@@ -65,12 +77,32 @@ struct Peer {
   fdds::DomainParticipant* participant = nullptr;
   fdds::Publisher* publisher_default = nullptr;
 
-  explicit Peer(const std::string& profile_xml) {
+  // With `security_dir` and `identity`: DDS Security on, that identity of
+  // tools/pki's folder (the builtin plugins, set here by hand as any other
+  // domain's program would).
+  Peer(const std::string& profile_xml, const std::string& security_dir, const std::string& identity) {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     if (factory->load_XML_profiles_file(profile_xml) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot load " + profile_xml);
     }
-    participant = factory->create_participant_with_profile(0, "suspension");
+    fdds::DomainParticipantQos qos;
+    if (factory->get_participant_qos_from_profile("suspension", qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("no profile 'suspension' in " + profile_xml);
+    }
+    if (!security_dir.empty()) {
+      const std::string dir = "file://" + security_dir + "/";
+      auto& p = qos.properties().properties();
+      p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+      p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", dir + "identity_ca.pem");
+      p.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", dir + identity + "/cert.pem");
+      p.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", dir + identity + "/key.pem");
+      p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+      p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca", dir + "permissions_ca.pem");
+      p.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", dir + "governance.p7s");
+      p.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", dir + identity + "/permissions.p7s");
+      p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+    }
+    participant = factory->create_participant(0, qos);
     if (participant == nullptr) throw std::runtime_error("no participant");
   }
   ~Peer() {
@@ -114,8 +146,151 @@ bool newest(fdds::DataReader* reader, suspension::SensorSample& out) {
   return any;
 }
 
-int run(const std::string& mode, const std::string& profile, double seconds) {
-  Peer peer(profile);
+// An insider: which writers its permissions let it create, one line per
+// topic and partition ("suspension/damper_command FL refused").
+int try_writers(Peer& peer) {
+  const std::vector<std::pair<std::string, fdds::Topic*>> topics = {
+      {kCommands, peer.topic<suspension::DamperCommandPubSubType>(kCommands)},
+      {kStates, peer.topic<suspension::CornerStatePubSubType>(kStates)},
+      {kFaults, peer.topic<suspension::CornerFaultPubSubType>(kFaults)},
+      {kSupervisor, peer.topic<suspension::SupervisorCommandPubSubType>(kSupervisor)},
+      {kSamples, peer.topic<suspension::SensorSamplePubSubType>(kSamples)},
+      {kHealth, peer.topic<suspension::VehicleFaultStatePubSubType>(kHealth)},
+  };
+  for (const auto& [name, topic] : topics) {
+    for (const std::string partition : {"FL", "FR", ""}) {
+      if (topic == nullptr) {
+        std::printf("%s %s no-topic\n", name.c_str(), partition.empty() ? "-" : partition.c_str());
+        continue;
+      }
+      auto* writer = peer.publisher(partition)->create_datawriter(topic, stream_writer_qos());
+      std::printf("%s %s %s\n", name.c_str(), partition.empty() ? "-" : partition.c_str(),
+                  writer != nullptr ? "created" : "refused");
+    }
+  }
+  std::fflush(stdout);
+  return 0;
+}
+
+// An outsider: forges, for `seconds`, FL's samples, commands, supervisor
+// commands, faults and the vehicle's health at 100 Hz, without waiting to
+// hear the vehicle, and counts what it heard ("heard N, sent M").
+int outsider(Peer& peer, double seconds) {
+  auto* samples_topic = peer.topic<suspension::SensorSamplePubSubType>(kSamples);
+  auto* reader = peer.sample_reader(samples_topic);
+  auto* samples = peer.publisher("FL")->create_datawriter(samples_topic, stream_writer_qos());
+  auto* commands = peer.publisher("FL")->create_datawriter(peer.topic<suspension::DamperCommandPubSubType>(kCommands),
+                                                           stream_writer_qos());
+  auto* supervisor = peer.publisher("FL")->create_datawriter(
+      peer.topic<suspension::SupervisorCommandPubSubType>(kSupervisor), stream_writer_qos());
+  auto* faults = peer.publisher("FL")->create_datawriter(peer.topic<suspension::CornerFaultPubSubType>(kFaults),
+                                                         stream_writer_qos());
+  auto* health = peer.publisher("")->create_datawriter(peer.topic<suspension::VehicleFaultStatePubSubType>(kHealth),
+                                                       stream_writer_qos());
+  std::uint64_t heard = 0, sent = 0;
+  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+  for (std::uint64_t k = 1; Clock::now() < until; ++k) {
+    suspension::SensorSample s;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      // Its own forged samples come back to its own reader: not heard.
+      const bool own = info.sample_identity.writer_guid().guidPrefix == peer.participant->guid().guidPrefix;
+      heard += info.valid_data && !own ? 1 : 0;
+    }
+    suspension::SensorSample sample;
+    sample.corner_id("FL");
+    sample.sequence_number(k);
+    sample.sample_time_ns(static_cast<std::int64_t>(k) * 1'000'000);
+    sample.deflection_m(0.03);
+    samples->write(&sample);
+    suspension::DamperCommand c;
+    c.corner_id("FL");
+    c.counter(k);
+    c.answers_sequence(k);
+    c.damping_demand_nspm(100);
+    commands->write(&c);
+    suspension::SupervisorCommand sc;
+    sc.corner_id("FL");
+    sc.counter(k);
+    sc.sample_time_ns(static_cast<std::int64_t>(k) * 1'000'000);
+    sc.force_demand_n(5000);
+    sc.damping_demand_nspm(100);
+    sc.fail_safe(true);
+    supervisor->write(&sc);
+    suspension::CornerFault f;
+    f.corner_id("FL");
+    f.counter(std::uint64_t{1} << 40 | k);
+    f.health(suspension::HEALTH_FAIL_SAFE);
+    faults->write(&f);
+    suspension::VehicleFaultState h;
+    h.health(suspension::HEALTH_FAIL_SAFE);
+    health->write(&h);
+    sent += 5;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::printf("heard %llu, sent %llu\n", static_cast<unsigned long long>(heard), static_cast<unsigned long long>(sent));
+  std::fflush(stdout);
+  return 0;
+}
+
+// An insider with FR's certificate speaking for FL: answers each of FR's
+// samples (which it may read) with a DamperCommand naming FL, in FR's
+// partition (the only one it may write), for `seconds` once it hears FR.
+int fl_commands_from_fr(Peer& peer, double seconds) {
+  auto* samples_topic = peer.topic<suspension::SensorSamplePubSubType>(kSamples);
+  auto sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+  sub_qos.partition().push_back("FR");
+  auto qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.history().depth = 16;
+  auto* reader = peer.participant->create_subscriber(sub_qos)->create_datareader(samples_topic, qos);
+  // Reliable: matched by a lockstep vehicle's reliable readers as well.
+  auto writer_qos = stream_writer_qos();
+  writer_qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  writer_qos.history().depth = 64;
+  auto* writer =
+      peer.publisher("FR")->create_datawriter(peer.topic<suspension::DamperCommandPubSubType>(kCommands), writer_qos);
+  if (reader == nullptr || writer == nullptr) {
+    std::fprintf(stderr, "hostile_peer: FR's reader or writer refused\n");
+    return 3;
+  }
+  std::uint64_t sent = 0, counter = 0;
+  Clock::time_point until{};
+  const auto give_up = Clock::now() + std::chrono::seconds(30);
+  while (Clock::now() < (sent == 0 ? give_up : until)) {
+    suspension::SensorSample s;
+    fdds::SampleInfo info;
+    while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      if (sent == 0) {
+        until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+      }
+      suspension::DamperCommand c;
+      c.corner_id("FL");
+      c.counter(++counter);
+      c.answers_sequence(s.sequence_number());
+      c.answers_sample_time_ns(s.sample_time_ns());
+      c.mode(suspension::ACTUATOR_NORMAL);
+      c.damping_demand_nspm(100);
+      c.valve_current_a(0);
+      c.active_force_n(0);
+      c.spring_stiffness_demand_npm(0);
+      writer->write(&c);
+      ++sent;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  std::printf("sent %llu\n", static_cast<unsigned long long>(sent));
+  std::fflush(stdout);
+  return sent > 0 ? 0 : 1;
+}
+
+int run(const std::string& mode, const std::string& profile, double seconds, const std::string& security_dir,
+        const std::string& identity) {
+  Peer peer(profile, security_dir, identity);
+  if (mode == "try-writers") return try_writers(peer);
+  if (mode == "outsider") return outsider(peer, seconds);
+  if (mode == "fl-commands-from-fr") return fl_commands_from_fr(peer, seconds);
   auto* samples_topic = peer.topic<suspension::SensorSamplePubSubType>(kSamples);
   auto* reader = peer.sample_reader(samples_topic);
   // Wait for the vehicle, then for it to run a while (the services settled).
@@ -246,11 +421,11 @@ int run(const std::string& mode, const std::string& profile, double seconds) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: hostile_peer MODE PROFILE_XML [SECONDS]\n");
+    std::fprintf(stderr, "usage: hostile_peer MODE PROFILE_XML [SECONDS [SECURITY_DIR IDENTITY]]\n");
     return 2;
   }
   try {
-    return run(argv[1], argv[2], argc > 3 ? std::stod(argv[3]) : 4.0);
+    return run(argv[1], argv[2], argc > 3 ? std::stod(argv[3]) : 4.0, argc > 5 ? argv[4] : "", argc > 5 ? argv[5] : "");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hostile_peer: %s\n", e.what());
     return 1;

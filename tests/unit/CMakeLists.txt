@@ -78,3 +78,9 @@ target_compile_definitions(corner_core_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUS
 suspension_unit_test(mcap_test
   SOURCES mcap_test.cpp
   LIBS suspension::mcap suspension::recording)
+
+# The DDS Security files (issue 23), on key material of tools/pki (openssl).
+suspension_unit_test(security_files_test
+  SOURCES security_files_test.cpp
+  LIBS suspension::dds)
+target_compile_definitions(security_files_test PRIVATE SUSPENSION_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,194 @@
+// The vehicle on the secured bus (issue 23): deploy/dds/secure.xml with key
+// material tools/pki made for the sedan, every service a process in a
+// private namespace (tools/netns-run).
+//  - Lockstep over the secured profile reproduces the in-process run to
+//    the last bit, while an outsider (plain Fast DDS, no certificate, same
+//    domain and ports: tests/integration/hostile_peer) forges FL's samples,
+//    commands, supervisor commands, faults and FAIL_SAFE health all along:
+//    it hears nothing and changes nothing; and while an insider with FR's
+//    certificate sends commands naming FL from FR's partition: refused.
+//  - An insider's permissions decide what it may write: a corner's only
+//    its own commands, state and faults; the monitor none of those.
+//  - A corner with key material that does not hold refuses to start and
+//    names the file.
+//   secure_bus_test --bin DIR --deploy DIR --out DIR --peer FILE --pki FILE [gtest flags]
+
+#include "process.h"
+#include "same_run.h"
+#include "sim/report_json.h"
+#include "vehicle_processes.h"
+
+#include "suspension/report.pb.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace suspension::test {
+namespace {
+
+std::string g_peer, g_pki;
+
+// Key material for the sedan, made once per test program by tools/pki
+// (each ctest entry is one program: their folders are apart).
+std::string security_dir() {
+  static const std::string dir = [] {
+    const std::string d = g_out + "/pki_" + ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::filesystem::remove_all(d);
+    ChildProcess pki({g_pki, "--config", config_path(), "--out", d}, d + ".log");
+    EXPECT_EQ(pki.wait(), 0) << read_file(d + ".log");
+    return d;
+  }();
+  return dir;
+}
+
+// Every child from here on runs on the secured profile with that material.
+void secure_the_environment() {
+  ::setenv("SUSPENSION_DDS_PROFILE", (g_deploy + "/dds/secure.xml").c_str(), 1);
+  ::setenv("SUSPENSION_SECURITY_DIR", security_dir().c_str(), 1);
+}
+
+// The writers an identity may create: "TOPIC PARTITION" of each created one.
+std::set<std::string> writers_allowed(const std::string& dir, const std::string& identity) {
+  const std::string log = dir + "/try_" + identity + ".log";
+  ChildProcess peer({g_peer, "try-writers", g_deploy + "/dds/local.xml", "1", security_dir(), identity}, log);
+  EXPECT_EQ(peer.wait(), 0) << read_file(log);
+  std::set<std::string> created;
+  std::istringstream lines(read_file(log));
+  for (std::string line; std::getline(lines, line);) {
+    const auto at = line.find(" created");  // Fast DDS's own log lines between them are not these
+    if (line.rfind("suspension/", 0) == 0 && at != std::string::npos) created.insert(line.substr(0, at));
+  }
+  return created;
+}
+
+TEST(SecureBus, LockstepRunReproducesTheInProcessRunWhileAnOutsiderForges) {
+  const std::string dir = out_dir("secure_lockstep");
+  secure_the_environment();
+  const std::string scenario_path = g_deploy + "/scenarios/distributed_check.pb.txt";
+  Services services(dir, "lockstep");
+  services.start_all();
+  // Unsecured: the default profile, as any program that joins the domain.
+  ChildProcess outsider({g_peer, "outsider", g_deploy + "/dds/local.xml", "20"}, dir + "/outsider.log");
+  // An insider with FR's certificate, naming FL in its commands.
+  ChildProcess insider({g_peer, "fl-commands-from-fr", g_deploy + "/dds/local.xml", "5", security_dir(), "corner-FR"},
+                       dir + "/insider.log");
+  ChildProcess sim({sim_bin(), "--config", config_path(), "--scenario", scenario_path, "--dds", "--clock", "lockstep",
+                    "--report", dir + "/dds.json", "--quiet"},
+                   dir + "/sim.log");
+  ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+  ASSERT_EQ(outsider.wait(), 0) << read_file(dir + "/outsider.log");
+  ASSERT_EQ(insider.wait(), 0) << read_file(dir + "/insider.log");
+  const std::string said = read_file(dir + "/outsider.log");
+  EXPECT_NE(said.find("heard 0, sent "), std::string::npos) << said;
+  // Nothing it sent reached a service: nothing refused, nothing from a
+  // second writer, in any log.
+  EXPECT_NE(services.log("corner_FL").find("0 too early, 0 from a second writer, 0 implausible, 0 commands refused"),
+            std::string::npos)
+      << services.log("corner_FL");
+  // The insider's commands for FL came from FR's partition: refused by the
+  // vehicle and the supervisor, named, and never in the loop.
+  const std::string refusal = "suspension/damper_command for FL from writer ";
+  const std::string why = " in partition FR: refused, not that corner's partition";
+  const std::string sim_log = read_file(dir + "/sim.log");
+  EXPECT_NE(sim_log.find(refusal), std::string::npos) << sim_log;
+  EXPECT_NE(sim_log.find(why), std::string::npos) << sim_log;
+  EXPECT_NE(services.log("supervisor").find(why), std::string::npos) << services.log("supervisor");
+
+  report::RunReport dds_report;
+  sim::read_json(dir + "/dds.json", dds_report);
+  const report::RunReport local = in_process_run(scenario_path);
+  expect_same_run(dds_report, local);
+  const std::string insider_said = read_file(dir + "/insider.log");
+  unsigned long long insider_sent = 0;
+  ASSERT_EQ(std::sscanf(insider_said.c_str() + insider_said.find("sent "), "sent %llu", &insider_sent), 1);
+  EXPECT_GT(insider_sent, 0u);
+  // Every insider command the vehicle took was refused so (some may arrive
+  // after the run's end); the outsider's reached nothing.
+  EXPECT_GT(dds_report.loop().foreign_commands(), 0u);
+  EXPECT_LE(dds_report.loop().foreign_commands(), insider_sent);
+  EXPECT_EQ(dds_report.loop().foreign_fault_reports(), 0u);
+  std::printf(
+      "secured lockstep: %llu samples in %.2f s wall (%.2fx real time), comfort %.6f = %.6f; outsider: %s"
+      "insider: %llu FL commands sent from FR's partition, %llu refused by the vehicle\n",
+      static_cast<unsigned long long>(dds_report.samples()), dds_report.wall_time_s(), dds_report.real_time_factor(),
+      dds_report.vehicle().comfort(), local.vehicle().comfort(), said.c_str(), insider_sent,
+      static_cast<unsigned long long>(dds_report.loop().foreign_commands()));
+}
+
+TEST(SecureBus, AnInsiderMayWriteOnlyWhatItsRoleAllows) {
+  const std::string dir = out_dir("secure_insider");
+  // FR's certificate: FR's commands, state and faults, nothing of FL's.
+  EXPECT_EQ(writers_allowed(dir, "corner-FR"),
+            (std::set<std::string>{"suspension/damper_command FR", "suspension/corner_state FR",
+                                   "suspension/corner_fault FR"}));
+  // The monitor's: none of these topics.
+  EXPECT_EQ(writers_allowed(dir, "monitor"), std::set<std::string>{});
+  // The vehicle's: every corner's samples, nothing else of these.
+  EXPECT_EQ(writers_allowed(dir, "vehicle"),
+            (std::set<std::string>{"suspension/sensor_sample FL", "suspension/sensor_sample FR"}));
+  // The supervisor's: the corners' supervisor commands and the health.
+  EXPECT_EQ(writers_allowed(dir, "supervisor"),
+            (std::set<std::string>{"suspension/supervisor_command FL", "suspension/supervisor_command FR",
+                                   "suspension/vehicle_fault_state -"}));
+  // Another domain's: none of these.
+  EXPECT_EQ(writers_allowed(dir, "other-domain"), std::set<std::string>{});
+}
+
+TEST(SecureBus, ACornerWithKeyMaterialThatDoesNotHoldRefusesToStartNamingTheFile) {
+  const std::string dir = out_dir("secure_refused");
+  // FR's identity where FL's should be.
+  const std::string swapped = dir + "/pki";
+  std::filesystem::copy(security_dir(), swapped, std::filesystem::copy_options::recursive);
+  std::filesystem::remove_all(swapped + "/corner-FL");
+  std::filesystem::copy(swapped + "/corner-FR", swapped + "/corner-FL", std::filesystem::copy_options::recursive);
+  ::setenv("SUSPENSION_DDS_PROFILE", (g_deploy + "/dds/secure.xml").c_str(), 1);
+  ::setenv("SUSPENSION_SECURITY_DIR", swapped.c_str(), 1);
+  ChildProcess corner({corner_bin(), "--corner", "FL", "--config", config_path(), "--clock", "lockstep"},
+                      dir + "/corner_FL.log");
+  EXPECT_EQ(corner.wait(), 1) << read_file(dir + "/corner_FL.log");
+  EXPECT_NE(read_file(dir + "/corner_FL.log").find("corner-FL/cert.pem' is of 'corner-FR', not of 'corner-FL'"),
+            std::string::npos)
+      << read_file(dir + "/corner_FL.log");
+  // A relative security folder.
+  ::setenv("SUSPENSION_SECURITY_DIR", "relative/pki", 1);
+  ChildProcess relative({corner_bin(), "--corner", "FL", "--config", config_path(), "--clock", "lockstep"},
+                        dir + "/relative.log");
+  EXPECT_EQ(relative.wait(), 1);
+  EXPECT_NE(read_file(dir + "/relative.log").find("SUSPENSION_SECURITY_DIR must be an absolute path"),
+            std::string::npos)
+      << read_file(dir + "/relative.log");
+  // No security folder at all.
+  ::unsetenv("SUSPENSION_SECURITY_DIR");
+  ChildProcess unset({corner_bin(), "--corner", "FL", "--config", config_path(), "--clock", "lockstep"},
+                     dir + "/unset.log");
+  EXPECT_EQ(unset.wait(), 1);
+  EXPECT_NE(read_file(dir + "/unset.log").find("${SUSPENSION_SECURITY_DIR} is not set"), std::string::npos)
+      << read_file(dir + "/unset.log");
+  ::unsetenv("SUSPENSION_DDS_PROFILE");
+}
+
+}  // namespace
+}  // namespace suspension::test
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  const bool vehicle_flags = suspension::test::take_vehicle_flags(argc, argv);
+  for (int i = 1; i + 1 < argc; ++i) {
+    const std::string flag = argv[i];
+    if (flag == "--peer") suspension::test::g_peer = argv[++i];
+    if (flag == "--pki") suspension::test::g_pki = argv[++i];
+  }
+  if (!vehicle_flags || suspension::test::g_peer.empty() || suspension::test::g_pki.empty()) {
+    std::fprintf(stderr, "usage: secure_bus_test --bin DIR --deploy DIR --out DIR --peer FILE --pki FILE\n");
+    return 2;
+  }
+  return RUN_ALL_TESTS();
+}
