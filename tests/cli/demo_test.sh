@@ -12,10 +12,25 @@ scenario=$src/deploy/scenarios/demo_short.pb.txt
 fail() { echo "FAIL: $*"; exit 1; }
 
 # --- the whole demo --------------------------------------------------------
-out=$work/run
-"$src/tools/demo" --bin "$build" --scenario "$scenario" --out "$out" > "$work/demo.out" 2>&1 || {
+# Started from another folder with relative paths, as a user would, into a
+# folder an earlier run left a (spoiled) snapshot in: everything lands in
+# the caller's folder, and the run starts fresh.
+caller=$work/caller
+mkdir -p "$caller/run"
+echo "an earlier run's snapshot" > "$caller/run/FR.snapshot"
+rel_scenario=$(cd "$caller" && /usr/bin/python3 -c 'import os, sys; print(os.path.relpath(sys.argv[1]))' "$scenario")
+rel_build=$(cd "$caller" && /usr/bin/python3 -c 'import os, sys; print(os.path.relpath(sys.argv[1]))' "$build")
+(cd "$caller" && "$src/tools/demo" --bin "$rel_build" --scenario "$rel_scenario" --out run) > "$work/demo.out" 2>&1 || {
   cat "$work/demo.out"; fail "tools/demo exited $?"; }
 cat "$work/demo.out"
+out=$caller/run
+[ -f "$out/report.json" ] || fail "the relative --out run was not written in the caller's folder"
+[ ! -e "$src/run" ] || fail "the relative --out run was written into the source tree"
+grep -q "demo: removed the previous run's" "$work/demo.out" || fail "the earlier run's files were not removed"
+if grep -q "snapshot.*ignored\|estimator restored" "$out/corner_FR.log"; then
+  cat "$out/corner_FR.log"; fail "FR met the earlier run's snapshot"
+fi
+grep -q "lower is better" "$work/demo.out" || fail "the summary does not say that lower is better"
 # Every process of the run left the bus cleanly (here: this test's private
 # /dev/shm, the run's namespace). One that crashed or was killed leaves its
 # segment and its references on its peers' ports; tools/demo names a
