@@ -117,12 +117,24 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
-std::optional<std::vector<std::string>> Participant::writer_partitions(
-    const eprosima::fastrtps::rtps::GUID_t& writer) const {
+std::optional<bool> Participant::writer_in_partition(const eprosima::fastrtps::rtps::GUID_t& writer,
+                                                     const std::string& partition) const {
   std::lock_guard lock(writers_mutex_);
   const auto it = writer_partitions_.find(writer);
   if (it == writer_partitions_.end()) return std::nullopt;
-  return it->second;
+  for (const auto& p : it->second) {
+    if (p == partition) return true;
+  }
+  return false;
+}
+
+std::string Participant::writer_partition_names(const eprosima::fastrtps::rtps::GUID_t& writer) const {
+  std::lock_guard lock(writers_mutex_);
+  const auto it = writer_partitions_.find(writer);
+  if (it == writer_partitions_.end()) return {};
+  std::string names;
+  for (const auto& p : it->second) names += (names.empty() ? "" : ",") + (p.empty() ? std::string("<default>") : p);
+  return names.empty() ? "<default>" : names;
 }
 
 fdds::Topic* Participant::create_topic_locked(const std::string& name, fdds::TypeSupport& type) {

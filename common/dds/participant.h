@@ -64,12 +64,16 @@ class Participant {
 
   eprosima::fastdds::dds::DomainParticipant& native() { return *participant_; }
 
-  // The partitions a remote writer publishes in, as discovery announced
-  // them; nothing for a writer not (yet) discovered or of this participant.
-  // On the secured bus a writer's partitions are what its permissions
-  // allowed, so a reader of every corner's partition ("*") can tell whether
-  // a message's corner is its writer's (reader.h).
-  std::optional<std::vector<std::string>> writer_partitions(const eprosima::fastrtps::rtps::GUID_t& writer) const;
+  // Whether a remote writer publishes in `partition`, as discovery
+  // announced its partitions; nothing for a writer not (yet) discovered or
+  // of this participant. No allocation: a reader of every corner's
+  // partition asks this for each sample (reader.h). On the secured bus a
+  // writer's partitions are what its permissions allowed.
+  std::optional<bool> writer_in_partition(const eprosima::fastrtps::rtps::GUID_t& writer,
+                                          const std::string& partition) const;
+  // The same writer's partitions, comma-separated ("<default>" for the
+  // empty one), for a log line; empty if unknown.
+  std::string writer_partition_names(const eprosima::fastrtps::rtps::GUID_t& writer) const;
   // The publisher and subscriber of a partition (created on first use;
   // "" is the default partition, "*" on a subscriber matches every named
   // one). Per-corner topics put each corner in its own partition, so a

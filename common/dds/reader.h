@@ -153,18 +153,12 @@ class CornerPartitionCheck {
   bool admits(const T& sample, const SampleMeta& meta) {
     if constexpr (requires { sample.corner_id(); }) {
       if (!enabled_) return true;
-      const auto partitions = participant_.writer_partitions(meta.writer);
-      if (!partitions) return true;
-      const std::string corner = sample.corner_id().to_string();
-      for (const auto& p : *partitions) {
-        if (p == corner) return true;
-      }
+      const std::string corner = sample.corner_id().to_string();  // a corner id: short-string buffer, no heap
+      if (participant_.writer_in_partition(meta.writer, corner).value_or(true)) return true;
       const std::uint64_t n = ++refused_;
       if (report_ && (n <= 10 || is_power_of_ten(n))) {
-        std::string in;
-        for (const auto& p : *partitions) in += (in.empty() ? "" : ",") + (p.empty() ? std::string("<default>") : p);
         report_(topic_ + " for " + corner + " from writer " + writer_name(writer_id(meta.writer)) + " in partition " +
-                (in.empty() ? std::string("<default>") : in) + ": refused, not that corner's partition (" +
+                participant_.writer_partition_names(meta.writer) + ": refused, not that corner's partition (" +
                 std::to_string(n) + " so far)");
       }
       return false;

@@ -132,6 +132,21 @@ struct Peer {
   }
 };
 
+// A plausible DamperCommand for FL (100 N s/m) answering `sample`.
+suspension::DamperCommand fl_command(std::uint64_t counter, const suspension::SensorSample& sample) {
+  suspension::DamperCommand c;
+  c.corner_id("FL");
+  c.counter(counter);
+  c.answers_sequence(sample.sequence_number());
+  c.answers_sample_time_ns(sample.sample_time_ns());
+  c.mode(suspension::ACTUATOR_NORMAL);
+  c.damping_demand_nspm(100);
+  c.valve_current_a(0);
+  c.active_force_n(0);
+  c.spring_stiffness_demand_npm(0);
+  return c;
+}
+
 // The newest FL sample the vehicle sent, taken from `reader`.
 bool newest(fdds::DataReader* reader, suspension::SensorSample& out) {
   suspension::SensorSample s;
@@ -265,16 +280,7 @@ int fl_commands_from_fr(Peer& peer, double seconds) {
       if (sent == 0) {
         until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
       }
-      suspension::DamperCommand c;
-      c.corner_id("FL");
-      c.counter(++counter);
-      c.answers_sequence(s.sequence_number());
-      c.answers_sample_time_ns(s.sample_time_ns());
-      c.mode(suspension::ACTUATOR_NORMAL);
-      c.damping_demand_nspm(100);
-      c.valve_current_a(0);
-      c.active_force_n(0);
-      c.spring_stiffness_demand_npm(0);
+      auto c = fl_command(++counter, s);
       writer->write(&c);
       ++sent;
     }
@@ -358,16 +364,7 @@ int run(const std::string& mode, const std::string& profile, double seconds, con
     while (Clock::now() < until) {
       if (newest(reader, last) && last.sequence_number() != answered) {
         answered = last.sequence_number();
-        suspension::DamperCommand c;
-        c.corner_id("FL");
-        c.counter(++counter);
-        c.answers_sequence(last.sequence_number());
-        c.answers_sample_time_ns(last.sample_time_ns());
-        c.mode(suspension::ACTUATOR_NORMAL);
-        c.damping_demand_nspm(100);
-        c.valve_current_a(0);
-        c.active_force_n(0);
-        c.spring_stiffness_demand_npm(0);
+        auto c = fl_command(++counter, last);
         writer->write(&c);
         ++sent;
       }

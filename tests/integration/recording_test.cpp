@@ -335,9 +335,7 @@ TEST(Recording, DdsReplayPublishesTheRecordingBackOnItsTopics) {
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   const bool vehicle_flags = suspension::test::take_vehicle_flags(argc, argv);
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::string(argv[i]) == "--checker") suspension::test::g_checker = argv[++i];
-  }
+  suspension::test::g_checker = suspension::test::flag_value(argc, argv, "--checker");
   if (!vehicle_flags || suspension::test::g_checker.empty()) {
     std::fprintf(stderr, "usage: recording_test --bin DIR --deploy DIR --out DIR --checker FILE.mjs [gtest flags]\n");
     return 2;

@@ -181,11 +181,8 @@ TEST(SecureBus, ACornerWithKeyMaterialThatDoesNotHoldRefusesToStartNamingTheFile
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   const bool vehicle_flags = suspension::test::take_vehicle_flags(argc, argv);
-  for (int i = 1; i + 1 < argc; ++i) {
-    const std::string flag = argv[i];
-    if (flag == "--peer") suspension::test::g_peer = argv[++i];
-    if (flag == "--pki") suspension::test::g_pki = argv[++i];
-  }
+  suspension::test::g_peer = suspension::test::flag_value(argc, argv, "--peer");
+  suspension::test::g_pki = suspension::test::flag_value(argc, argv, "--pki");
   if (!vehicle_flags || suspension::test::g_peer.empty() || suspension::test::g_pki.empty()) {
     std::fprintf(stderr, "usage: secure_bus_test --bin DIR --deploy DIR --out DIR --peer FILE --pki FILE\n");
     return 2;

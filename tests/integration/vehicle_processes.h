@@ -43,6 +43,14 @@ inline bool take_vehicle_flags(int argc, char** argv) {
   return !g_bin.empty() && !g_deploy.empty() && !g_out.empty();
 }
 
+// The value of `flag` on a test's command line ("" if absent).
+inline std::string flag_value(int argc, char** argv, const std::string& flag) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (argv[i] == flag) return argv[i + 1];
+  }
+  return {};
+}
+
 inline std::string config_path() {
   return g_deploy + "/config/sedan.pb.txt";
 }
