@@ -117,6 +117,11 @@ Participant::~Participant() {
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
 }
 
+std::chrono::nanoseconds Participant::lease_duration() const {
+  return std::chrono::nanoseconds(
+      participant_->get_qos().wire_protocol().builtin.discovery_config.leaseDuration.to_ns());
+}
+
 std::optional<bool> Participant::writer_in_partition(const eprosima::fastrtps::rtps::GUID_t& writer,
                                                      const std::string& partition) const {
   std::lock_guard lock(writers_mutex_);

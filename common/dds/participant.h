@@ -11,6 +11,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -81,6 +82,9 @@ class Participant {
   eprosima::fastdds::dds::Publisher& publisher(const std::string& partition = "");
   eprosima::fastdds::dds::Subscriber& subscriber(const std::string& partition = "");
   const ParticipantOptions& options() const { return options_; }
+  // How long a peer keeps this participant without hearing from it (the
+  // profile's leaseDuration): how late a peer's "left" may come at worst.
+  std::chrono::nanoseconds lease_duration() const;
 
  private:
   eprosima::fastdds::dds::Topic* create_topic_locked(const std::string& name,

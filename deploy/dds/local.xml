@@ -7,8 +7,12 @@
   maxInitialPeersRange 32 covers six corners, the supervisor, the simulator,
   monitors and test tools (an address-only initial peer reaches participant
   ids 0-3 only by default).
-  Participant lease 1 s, announced every 250 ms: a killed process is noticed
-  within about a second even without the per-topic deadlines.
+  Participant lease 3 s, announced every 250 ms (any message from a peer
+  renews it). A killed process is found by the per-topic deadlines long
+  before; the lease is the backstop, long enough that a process the host
+  holds for a second is not dropped: a peer that dropped a participant on
+  its side alone and found it again did not match its endpoints again
+  (docs/dds.md, "Participant lease").
 
   No shared-memory transport, on purpose. Fast DDS 2.9 guards each shared-
   memory port with a process-shared mutex that is not robust: a process
@@ -57,7 +61,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseDuration>
             <leaseAnnouncement>
               <sec>0</sec>

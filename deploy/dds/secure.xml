@@ -51,7 +51,7 @@
         <builtin>
           <discovery_config>
             <leaseDuration>
-              <sec>1</sec>
+              <sec>3</sec>
             </leaseDuration>
             <leaseAnnouncement>
               <sec>0</sec>

@@ -2,32 +2,36 @@
 
 #include "log/logging.h"
 
-#include <thread>
+#include <utility>
 
 namespace suspension::node {
 
-bool await_matched_readers(const std::vector<ReadersToMatch>& writers, std::chrono::milliseconds timeout,
-                           const std::string& who) {
-  using clock = std::chrono::steady_clock;
-  const auto start = clock::now();
-  auto missing = [&] {
-    std::string list;
-    for (const auto& w : writers) {
-      const int have = w.matched();
-      if (have < w.needed) list += " " + w.what + " " + std::to_string(have) + "/" + std::to_string(w.needed);
-    }
-    return list;
-  };
-  for (std::string m = missing(); !m.empty(); m = missing()) {
-    if (clock::now() - start > timeout) {
-      spdlog::warn("{}: lockstep start without every reader after {} ms, missing:{}", who, timeout.count(), m);
-      return false;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+LockstepStart::LockstepStart(std::vector<ReadersToMatch> writers, std::chrono::milliseconds timeout, std::string who)
+    : writers_(std::move(writers)), timeout_(timeout), who_(std::move(who)) {}
+
+std::string LockstepStart::missing() const {
+  std::string list;
+  for (const auto& w : writers_) {
+    const int have = w.matched();
+    if (have < w.needed) list += " " + w.what + " " + std::to_string(have) + "/" + std::to_string(w.needed);
   }
-  const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(clock::now() - start);
-  if (waited.count() > 0) spdlog::info("{}: every reader matched after {} ms more", who, waited.count());
-  return true;
+  return list;
+}
+
+bool LockstepStart::ready(Clock::time_point now) {
+  if (open_) return true;
+  if (!first_asked_) first_asked_ = now;
+  const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(now - *first_asked_);
+  const std::string still_missing = missing();
+  if (still_missing.empty()) {
+    if (waited.count() > 0) spdlog::info("{}: every reader matched after {} ms more", who_, waited.count());
+    open_ = true;
+  } else if (waited > timeout_) {
+    spdlog::warn("{}: lockstep start without every reader after {} ms, missing:{}", who_, timeout_.count(),
+                 still_missing);
+    open_ = true;
+  }
+  return open_;
 }
 
 }  // namespace suspension::node

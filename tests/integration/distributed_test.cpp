@@ -552,8 +552,10 @@ TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimate
       << "the supervisor never reported FL lost; its threads then:\n"
       << stacks_of(services.supervisor(), dir + "/supervisor_stacks.txt") << read_file(dir + "/supervisor.log");
   const double lost_after_ms = std::chrono::duration<double, std::milli>(Clock::now() - killed_at).count();
-  // Liveliness lease of the profile (1 s) plus 50 ms.
-  EXPECT_LE(lost_after_ms, 1050.0);
+  // The per-instance deadline or, at the latest, the participant lease of
+  // the profile, plus 50 ms.
+  const double lease_ms = std::chrono::duration<double, std::milli>(monitor.participant.lease_duration()).count();
+  EXPECT_LE(lost_after_ms, lease_ms + 50.0);
   EXPECT_EQ(monitor.vehicle_health(), HEALTH_DEGRADED);
   EXPECT_EQ(monitor.status("FL")->health(), HEALTH_LOST);
   // The others keep controlling: their states keep coming, in normal mode.
@@ -577,13 +579,13 @@ TEST(Distributed, KilledCornerIsLostDegradedFailsSafeAndComesBackWithItsEstimate
         participant_ms = log_delay_ms(log, "corner FL: its participant left or its lease ran out", wall_killed);
         return deadline_ms && participant_ms;
       },
-      3s))
+      std::chrono::duration_cast<std::chrono::milliseconds>(monitor.participant.lease_duration()) + 2s))
       << "a way of noticing never fired:\n"
       << services.log("supervisor");
   const auto deadline = dds::Topic<CornerState>::qos(dds::TopicTiming{}).deadline.value();
   const double deadline_period_ms = std::chrono::duration<double, std::milli>(deadline).count();
   EXPECT_LE(*deadline_ms, deadline_period_ms + 100.0);
-  EXPECT_LE(*participant_ms, 1050.0) << "participant lease 1 s (local.xml) plus 50 ms";
+  EXPECT_LE(*participant_ms, lease_ms + 50.0) << "the profile's participant lease plus 50 ms";
   for (const std::string c : {"FR", "RL", "RR"}) {
     EXPECT_EQ(services.log("supervisor").find("corner " + c + ": CornerState deadline missed"), std::string::npos) << c;
   }

@@ -54,6 +54,10 @@ suspension_unit_test(realtime_test
   SOURCES realtime_test.cpp
   LIBS suspension::node_support)
 
+suspension_unit_test(lockstep_start_test
+  SOURCES lockstep_start_test.cpp
+  LIBS suspension::node_support)
+
 suspension_unit_test(messages_test
   SOURCES messages_test.cpp
   LIBS suspension::messages)

@@ -1,7 +1,5 @@
 #include "corner/node/corner_node.h"
 
-#include "node_support/lockstep_start.h"
-
 #include "config/vehicle_config.h"
 #include "estimation/snapshot_file.h"
 #include "messages/messages.h"
@@ -144,6 +142,7 @@ void CornerNode::pump(const std::atomic<bool>* source) {
   drain_inputs(source);
   using clock = std::chrono::steady_clock;
   while (pending_count_ > 0) {
+    if (!lockstep_start_ready()) return;  // the sample waits; the next pump (the loop's, 20 ms) looks again
     const SensorReading& next = pending_[pending_head_];
     if (!inputs_ready(next)) {
       if (waiting_since_ == clock::time_point{}) waiting_since_ = clock::now();
@@ -159,6 +158,19 @@ void CornerNode::pump(const std::atomic<bool>* source) {
     --pending_count_;
     process(reading);
   }
+}
+
+bool CornerNode::lockstep_start_ready() {
+  if (options_.clock != node::Clock::kLockstep) return true;
+  if (!lockstep_start_) {
+    // Its command waits at the vehicle, its state at the supervisor and the vehicle.
+    lockstep_start_.emplace(
+        std::vector<node::ReadersToMatch>{
+            {"DamperCommand (the vehicle)", [this] { return commands_.matched_readers(); }, 1},
+            {"CornerState (supervisor, vehicle)", [this] { return states_.matched_readers(); }, 2}},
+        options_.lockstep_start_timeout, "corner " + corner_id_);
+  }
+  return lockstep_start_->ready(std::chrono::steady_clock::now());
 }
 
 void CornerNode::drain_inputs(const std::atomic<bool>* source) {
@@ -330,14 +342,6 @@ void CornerNode::process(const SensorReading& reading) {
                    reading.sequence_number, reading.sample_time_ns - last_sample_time_ns_, counters_.too_early);
     }
     return;
-  }
-  if (options_.clock == node::Clock::kLockstep && !readers_confirmed_) {
-    readers_confirmed_ = true;
-    // Its command waits at the vehicle, its state at the supervisor and the vehicle.
-    node::await_matched_readers(
-        {{"DamperCommand (the vehicle)", [this] { return commands_.matched_readers(); }, 1},
-         {"CornerState (supervisor, vehicle)", [this] { return states_.matched_readers(); }, 2}},
-        options_.lockstep_start_timeout, "corner " + corner_id_);
   }
   const SupervisorDemand demand = demand_for(reading.sample_time_ns);
   const ActuatorCommand command = core_.step(reading, demand, context_for(reading.sample_time_ns));

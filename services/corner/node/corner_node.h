@@ -17,6 +17,7 @@
 #include "dds/participant.h"
 #include "dds/topics.h"
 #include "node_support/fault_memory_store.h"
+#include "node_support/lockstep_start.h"
 #include "node_support/node_options.h"
 #include "node_support/service_manager.h"
 
@@ -28,6 +29,7 @@
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,6 +85,9 @@ class CornerNode {
   void drain_motion();
   void drain_supervisor();
   void drain_samples();
+  // Lockstep: whether the first answer may go (its writers' readers are
+  // matched); always true in real time.
+  bool lockstep_start_ready();
   bool inputs_ready(const SensorReading& reading) const;
   void process(const SensorReading& reading);
   SupervisorDemand demand_for(std::int64_t time_ns) const;
@@ -107,7 +112,7 @@ class CornerNode {
   std::mutex mutex_;  // the core and everything below; taken by whichever thread delivers
   bool closing_ = false;
   bool started_ = false;
-  bool readers_confirmed_ = false;  // lockstep: the first answer waited for every reader
+  std::optional<node::LockstepStart> lockstep_start_;  // lockstep: the first answer held for every reader
   std::atomic<bool> samples_ready_{true}, supervisor_ready_{true}, motion_ready_{true};
   // Set by the SupervisorCommand reader's deadline callback, without the
   // lock: declared before the readers so it outlives them.

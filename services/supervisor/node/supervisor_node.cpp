@@ -1,7 +1,6 @@
 #include "supervisor/node/supervisor_node.h"
 
 #include "files/message_file.h"
-#include "node_support/lockstep_start.h"
 
 #include "config/vehicle_config.h"
 #include "interfaces/corner_exchange.h"
@@ -221,9 +220,24 @@ void SupervisorNode::pump(const std::atomic<bool>* source) {
     }
   }
   while (row_ready(rows_[next_sequence_ % kRing])) {
+    if (!lockstep_start_ready()) return;  // the row waits; the loop's next pump (1 ms) looks again
     process(rows_[next_sequence_ % kRing]);
     feed_reports();
   }
+}
+
+bool SupervisorNode::lockstep_start_ready() {
+  if (options_.clock != node::Clock::kLockstep) return true;
+  if (!lockstep_start_) {
+    // Each corner's demand waits at that corner and at the vehicle.
+    std::vector<node::ReadersToMatch> writers;
+    for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+      writers.push_back({"SupervisorCommand " + corner_ids_[i] + " (corner, vehicle)",
+                         [this, i] { return commands_[i]->matched_readers(); }, 2});
+    }
+    lockstep_start_.emplace(std::move(writers), options_.lockstep_start_timeout, "supervisor");
+  }
+  return lockstep_start_->ready(std::chrono::steady_clock::now());
 }
 
 void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
@@ -509,16 +523,6 @@ void SupervisorNode::process(Row& row) {
 
 void SupervisorNode::publish_tick(std::int64_t time_ns) {
   ++counters_.ticks;
-  if (options_.clock == node::Clock::kLockstep && !readers_confirmed_) {
-    readers_confirmed_ = true;
-    // Each corner's demand waits at that corner and at the vehicle.
-    std::vector<node::ReadersToMatch> writers;
-    for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
-      writers.push_back({"SupervisorCommand " + corner_ids_[i] + " (corner, vehicle)",
-                         [this, i] { return commands_[i]->matched_readers(); }, 2});
-    }
-    node::await_matched_readers(writers, options_.lockstep_start_timeout, "supervisor");
-  }
   const auto& demands = core_.step_demands();
   const auto& health = core_.health();
   for (std::size_t i = 0; i < corner_ids_.size(); ++i) {

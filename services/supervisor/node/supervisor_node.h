@@ -22,6 +22,7 @@
 #include "dds/topics.h"
 #include "interfaces/corner_io.h"
 #include "node_support/fault_memory_store.h"
+#include "node_support/lockstep_start.h"
 #include "node_support/node_options.h"
 #include "node_support/service_manager.h"
 #include "supervisor/core/supervisor_core.h"
@@ -34,6 +35,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -101,6 +103,9 @@ class SupervisorNode {
   void drain_samples();
   void drain_states();
   void drain_faults();
+  // Lockstep: whether the first tick may go (its writers' readers are
+  // matched); always true in real time.
+  bool lockstep_start_ready();
   bool row_ready(const Row& row) const;
   bool reports_ready(std::uint64_t k) const;
   void feed_reports();
@@ -124,8 +129,8 @@ class SupervisorNode {
 
   std::mutex mutex_;  // everything below; taken by whichever thread delivers
   bool closing_ = false;
-  bool started_ = false;            // set at the end of the constructor: readers deliver before that
-  bool readers_confirmed_ = false;  // lockstep: the first tick waited for every reader
+  bool started_ = false;                               // set at the end of the constructor: readers deliver before that
+  std::optional<node::LockstepStart> lockstep_start_;  // lockstep: the first tick held for every reader
   std::atomic<bool> samples_ready_{true}, motion_ready_{true}, states_ready_{true}, faults_ready_{true},
       dampers_ready_{true};
   // Why a corner was taken for lost since the last look, set from the
