@@ -293,16 +293,32 @@ TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
   report::RunReport r;
   sim::read_json(dir + "/rt.json", r);
   const auto& l = r.loop();
-  // Each sample and each command crosses the wire once: about
-  // (1 - loss)^2 of the samples are answered.
   const double answered = static_cast<double>(l.commands() + l.late_commands()) / static_cast<double>(l.samples());
-  EXPECT_GT(answered, 0.9 * (1 - loss / 100.0) * (1 - loss / 100.0)) << answered;
+  // Each sample and each command crosses the wire once: about
+  // (1 - loss)^2 of the samples are answered, from when the corner's
+  // command writer has matched the vehicle's reader. Before that (discovery
+  // runs each way on its own, and under loss its repair waits for Fast
+  // DDS's builtin heartbeat) a corner is unanswered: that start is
+  // reported, and bounded, on its own.
+  ASSERT_EQ(l.corners_size(), static_cast<int>(kCorners.size()));
+  std::uint64_t after_first = 0, answered_after_first = 0;
+  std::string starts;
+  for (const auto& c : l.corners()) {
+    ASSERT_LT(c.samples_before_first_answer(), c.samples()) << "corner " << c.corner_id() << " never answered";
+    after_first += c.samples() - c.samples_before_first_answer();
+    answered_after_first += c.answered();
+    starts += " " + c.corner_id() + " " + std::to_string(c.first_answer_s()).substr(0, 5) + " s";
+    EXPECT_LT(c.first_answer_s(), 6.0) << "corner " << c.corner_id() << " first answered half way through the drive";
+  }
+  const double answered_once_matched = static_cast<double>(answered_after_first) / static_cast<double>(after_first);
+  EXPECT_GT(answered_once_matched, 0.9 * (1 - loss / 100.0) * (1 - loss / 100.0)) << answered_once_matched;
   EXPECT_EQ(r.false_alarms_size(), 0) << "first: " << r.false_alarms(0).corner() << " " << r.false_alarms(0).type();
   std::printf(
       "real time at %d %% loss: %llu datagrams dropped, %.1f %% of the samples answered (%.1f %% within the "
-      "period), %d corners declared lost during the drive\n",
+      "period, %.1f %% once each corner's first command came; first commands at:%s), %d corners declared lost "
+      "during the drive\n",
       loss, static_cast<unsigned long long>(datagrams_dropped()), 100 * answered, 100 * l.within_period_share(),
-      lost_during_drive);
+      100 * answered_once_matched, starts.c_str(), lost_during_drive);
 }
 
 // A corner that stops answering in lockstep: the vehicle gives the run up

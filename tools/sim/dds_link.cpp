@@ -38,6 +38,7 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   last_fault_counter_.assign(n, 0);
   last_command_counter_.assign(n, 0);
   command_writers_.assign(n, bus::WriterFollower(node::writer_takeover_ns(vehicle)));
+  corner_loops_.assign(n, CornerLoop{});
   fault_writers_.assign(n, bus::WriterId{});
   auto participant_options = options_.participant;
   if (participant_options.name.empty()) participant_options.name = "suspension-sim";
@@ -259,6 +260,14 @@ void DdsLink::accept_command(const ArrivedCommand& arrived, std::uint64_t sequen
   }
   const auto k = static_cast<std::size_t>(i);
   last_command_counter_[k] = c.counter();
+  auto& loop = corner_loops_[k];
+  ++loop.answered;  // in time or late
+  if (loop.first_answer_ns < 0) {
+    // The sample it answers (sequence numbers count the vehicle's samples from 1).
+    loop.first_answer_ns = c.answers_sample_time_ns();
+    loop.samples_before_first_answer =
+        c.answers_sequence() == 0 ? 0 : std::min<std::uint64_t>(c.answers_sequence() - 1, loop.samples);
+  }
   if (c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns) {
     ++late_;  // its sample's period is over: the actuator already moved on
     return;
@@ -351,6 +360,7 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
     if (!(*sample.published)[i]) continue;
     samples_[i]->write(messages::to_wire(corner_ids_[i], (*sample.readings)[i]));
     ++published_;
+    ++corner_loops_[i].samples;
   }
   last_sequence_ = sequence;
   last_time_ns_ = sample.time_ns;
@@ -448,6 +458,15 @@ report::LoopReport DdsLink::loop_report() const {
   r.set_clock_slips(clock_slips_);
   r.set_clock_slip_ms(std::chrono::duration<double, std::milli>(clock_slip_).count());
   r.set_lockstep_waits_timed_out(static_cast<double>(lockstep_timeouts_));
+  for (std::size_t i = 0; i < corner_loops_.size(); ++i) {
+    const CornerLoop& loop = corner_loops_[i];
+    auto* c = r.add_corners();
+    c->set_corner_id(corner_ids_[i]);
+    c->set_samples(loop.samples);
+    c->set_answered(loop.answered);
+    c->set_samples_before_first_answer(loop.first_answer_ns < 0 ? loop.samples : loop.samples_before_first_answer);
+    if (loop.first_answer_ns >= 0) c->set_first_answer_s(static_cast<double>(loop.first_answer_ns) * 1e-9);
+  }
   // A command or fault refused for its writer's partition is from a
   // writer that is not the corner's as much as a second writer is.
   r.set_foreign_commands(foreign_commands_ + (commands_ ? commands_->refused_foreign_partition() : 0));

@@ -152,6 +152,11 @@ class DdsLink final : public ServiceLink {
   std::chrono::steady_clock::time_point start_{};
   LatencyHistogram latencies_us_;
   std::uint64_t published_ = 0, answered_ = 0, within_period_ = 0, late_ = 0, stale_ = 0, rejected_ = 0;
+  struct CornerLoop {
+    std::uint64_t samples = 0, answered = 0, samples_before_first_answer = 0;
+    std::int64_t first_answer_ns = -1;
+  };
+  std::vector<CornerLoop> corner_loops_;  // per corner
   std::uint64_t overruns_ = 0, lockstep_timeouts_ = 0, clock_slips_ = 0;
   int lockstep_timeouts_in_a_row_ = 0;
   std::uint64_t first_unanswered_sequence_ = 0;  // of the timeouts in a row
