@@ -256,11 +256,15 @@ TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
   // Healthy: every corner running and heard, by this monitor and by the
   // supervisor. (Under loss the matching at the start takes longer than
   // the supervisor's corner timeout: a corner not yet heard is counted
-  // lost then; docs/robustness.md, "Open".)
+  // lost then; docs/robustness.md, "Open".) The supervisor calls a corner
+  // it has not heard yet alive until its corner timeout from the first
+  // tick, so only a health said after that timeout tells.
+  const double heard_by_s = load_vehicle().supervisor().corner_timeout_s() + 0.05;
   ASSERT_TRUE(wait_until(
       [&] {
         std::lock_guard lock(monitor.mutex);
         if (monitor.states.size() < kCorners.size() || !monitor.health) return false;
+        if (1e-9 * static_cast<double>(monitor.health->sample_time_ns()) < heard_by_s) return false;
         for (const auto& c : monitor.health->corners()) {
           if (!c.alive()) return false;
         }
@@ -315,10 +319,10 @@ TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
   EXPECT_EQ(r.false_alarms_size(), 0) << "first: " << r.false_alarms(0).corner() << " " << r.false_alarms(0).type();
   std::printf(
       "real time at %d %% loss: %llu datagrams dropped, %.1f %% of the samples answered (%.1f %% within the "
-      "period, %.1f %% once each corner's first command came; first commands at:%s), %d corners declared lost "
-      "during the drive\n",
+      "period, %.1f %% once each corner's first command came; first commands at:%s), every corner heard by the "
+      "supervisor from %.3f s, %d corners declared lost during the drive after that\n",
       loss, static_cast<unsigned long long>(datagrams_dropped()), 100 * answered, 100 * l.within_period_share(),
-      100 * answered_once_matched, starts.c_str(), lost_during_drive);
+      100 * answered_once_matched, starts.c_str(), healthy_from_s, lost_during_drive);
 }
 
 // A corner that stops answering in lockstep: the vehicle gives the run up
