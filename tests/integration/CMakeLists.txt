@@ -111,7 +111,7 @@ add_executable(secure_bus_test secure_bus_test.cpp process.cpp)
 target_link_libraries(secure_bus_test PRIVATE suspension::sim GTest::gtest)
 suspension_warnings(secure_bus_test)
 add_dependencies(secure_bus_test hostile_peer suspension-corner suspension-supervisor suspension-sim)
-set(secure_cases AnInsiderMayWriteOnlyWhatItsRoleAllows ACornerWithKeyMaterialThatDoesNotHoldRefusesToStartNamingTheFile)
+set(secure_cases AnInsiderMayWriteAndReadOnlyWhatItsRoleAllows ACornerWithKeyMaterialThatDoesNotHoldRefusesToStartNamingTheFile)
 # Secured lockstep is 2.4x slower than plain (docs/security.md): not run
 # sanitized.
 if(NOT SUSPENSION_INSTRUMENTED)

@@ -13,7 +13,8 @@
 //   wrong-partition  FL's samples (a step ahead, a stuck deflection) published in partition RR
 //   outsider         without waiting: FL's samples, commands, supervisor commands, faults and
 //                    FAIL_SAFE health at 100 Hz for SECONDS; prints "heard N, sent M"
-//   try-writers      which writers it may create: "TOPIC PARTITION created|refused" lines
+//   try-endpoints    which writers and readers it may create: "TOPIC PARTITION writer|reader
+//                    created|refused" lines (readers also in partition "*")
 //   fl-commands-from-fr  DamperCommands naming FL in FR's partition, answering FR's samples
 //                    for SECONDS once heard (an insider with FR's certificate)
 // Prints what it sent on stdout ("sent N"); exits 0 after SECONDS (default 4)
@@ -121,6 +122,11 @@ struct Peer {
     if (!partition.empty()) qos.partition().push_back(partition.c_str());
     return participant->create_publisher(qos);
   }
+  fdds::Subscriber* subscriber(const std::string& partition) {
+    auto qos = fdds::SUBSCRIBER_QOS_DEFAULT;
+    if (!partition.empty()) qos.partition().push_back(partition.c_str());
+    return participant->create_subscriber(qos);
+  }
   fdds::DataReader* sample_reader(fdds::Topic* t) {
     auto sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
     sub_qos.partition().push_back("FL");
@@ -161,9 +167,11 @@ bool newest(fdds::DataReader* reader, suspension::SensorSample& out) {
   return any;
 }
 
-// An insider: which writers its permissions let it create, one line per
-// topic and partition ("suspension/damper_command FL refused").
-int try_writers(Peer& peer) {
+// An insider: which writers and readers its permissions let it create,
+// one line per topic, partition and kind ("suspension/damper_command FL
+// writer refused"). Readers are also tried in partition "*" (every named
+// partition), which is how the supervisor and the vehicle read.
+int try_endpoints(Peer& peer) {
   const std::vector<std::pair<std::string, fdds::Topic*>> topics = {
       {kCommands, peer.topic<suspension::DamperCommandPubSubType>(kCommands)},
       {kStates, peer.topic<suspension::CornerStatePubSubType>(kStates)},
@@ -172,15 +180,21 @@ int try_writers(Peer& peer) {
       {kSamples, peer.topic<suspension::SensorSamplePubSubType>(kSamples)},
       {kHealth, peer.topic<suspension::VehicleFaultStatePubSubType>(kHealth)},
   };
+  auto reader_qos = fdds::DATAREADER_QOS_DEFAULT;
+  reader_qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   for (const auto& [name, topic] : topics) {
-    for (const std::string partition : {"FL", "FR", ""}) {
+    for (const std::string partition : {"FL", "FR", "", "*"}) {
+      const char* shown = partition.empty() ? "-" : partition.c_str();
       if (topic == nullptr) {
-        std::printf("%s %s no-topic\n", name.c_str(), partition.empty() ? "-" : partition.c_str());
+        std::printf("%s %s no-topic\n", name.c_str(), shown);
         continue;
       }
-      auto* writer = peer.publisher(partition)->create_datawriter(topic, stream_writer_qos());
-      std::printf("%s %s %s\n", name.c_str(), partition.empty() ? "-" : partition.c_str(),
-                  writer != nullptr ? "created" : "refused");
+      if (partition != "*") {
+        auto* writer = peer.publisher(partition)->create_datawriter(topic, stream_writer_qos());
+        std::printf("%s %s writer %s\n", name.c_str(), shown, writer != nullptr ? "created" : "refused");
+      }
+      auto* reader = peer.subscriber(partition)->create_datareader(topic, reader_qos);
+      std::printf("%s %s reader %s\n", name.c_str(), shown, reader != nullptr ? "created" : "refused");
     }
   }
   std::fflush(stdout);
@@ -294,7 +308,7 @@ int fl_commands_from_fr(Peer& peer, double seconds) {
 int run(const std::string& mode, const std::string& profile, double seconds, const std::string& security_dir,
         const std::string& identity) {
   Peer peer(profile, security_dir, identity);
-  if (mode == "try-writers") return try_writers(peer);
+  if (mode == "try-endpoints") return try_endpoints(peer);
   if (mode == "outsider") return outsider(peer, seconds);
   if (mode == "fl-commands-from-fr") return fl_commands_from_fr(peer, seconds);
   auto* samples_topic = peer.topic<suspension::SensorSamplePubSubType>(kSamples);

@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <initializer_list>
 #include <set>
 #include <sstream>
 #include <string>
@@ -55,17 +56,25 @@ void secure_the_environment() {
 }
 
 // The writers an identity may create: "TOPIC PARTITION" of each created one.
-std::set<std::string> writers_allowed(const std::string& dir, const std::string& identity) {
+// What a peer with `identity`'s certificate may create: "TOPIC PARTITION"
+// of each writer (or reader) its permissions let it create.
+struct Allowed {
+  std::set<std::string> writers, readers;
+};
+Allowed endpoints_allowed(const std::string& dir, const std::string& identity) {
   const std::string log = dir + "/try_" + identity + ".log";
-  ChildProcess peer({g_peer, "try-writers", g_deploy + "/dds/local.xml", "1", security_dir(), identity}, log);
+  ChildProcess peer({g_peer, "try-endpoints", g_deploy + "/dds/local.xml", "1", security_dir(), identity}, log);
   EXPECT_EQ(peer.wait(), 0) << read_file(log);
-  std::set<std::string> created;
+  Allowed allowed;
   std::istringstream lines(read_file(log));
   for (std::string line; std::getline(lines, line);) {
-    const auto at = line.find(" created");  // Fast DDS's own log lines between them are not these
-    if (line.rfind("suspension/", 0) == 0 && at != std::string::npos) created.insert(line.substr(0, at));
+    if (line.rfind("suspension/", 0) != 0) continue;  // Fast DDS's own log lines between them are not these
+    for (auto [kind, set] : {std::pair{" writer created", &allowed.writers}, {" reader created", &allowed.readers}}) {
+      const auto at = line.find(kind);
+      if (at != std::string::npos) set->insert(line.substr(0, at));
+    }
   }
-  return created;
+  return allowed;
 }
 
 TEST(SecureBus, LockstepRunReproducesTheInProcessRunWhileAnOutsiderForges) {
@@ -123,23 +132,57 @@ TEST(SecureBus, LockstepRunReproducesTheInProcessRunWhileAnOutsiderForges) {
       static_cast<unsigned long long>(dds_report.loop().foreign_commands()));
 }
 
-TEST(SecureBus, AnInsiderMayWriteOnlyWhatItsRoleAllows) {
+// A grant of partition "*" names every partition: a reader of that topic
+// may be created in FL's, FR's, the default one or "*".
+std::set<std::string> in_every_partition(std::initializer_list<const char*> topics) {
+  std::set<std::string> all;
+  for (const char* topic : topics) {
+    for (const char* partition : {"FL", "FR", "-", "*"}) all.insert(std::string(topic) + " " + partition);
+  }
+  return all;
+}
+
+std::set<std::string> joined(std::set<std::string> a, const std::set<std::string>& b) {
+  a.insert(b.begin(), b.end());
+  return a;
+}
+
+TEST(SecureBus, AnInsiderMayWriteAndReadOnlyWhatItsRoleAllows) {
   const std::string dir = out_dir("secure_insider");
-  // FR's certificate: FR's commands, state and faults, nothing of FL's.
-  EXPECT_EQ(writers_allowed(dir, "corner-FR"),
-            (std::set<std::string>{"suspension/damper_command FR", "suspension/corner_state FR",
-                                   "suspension/corner_fault FR"}));
-  // The monitor's: none of these topics.
-  EXPECT_EQ(writers_allowed(dir, "monitor"), std::set<std::string>{});
-  // The vehicle's: every corner's samples, nothing else of these.
-  EXPECT_EQ(writers_allowed(dir, "vehicle"),
-            (std::set<std::string>{"suspension/sensor_sample FL", "suspension/sensor_sample FR"}));
-  // The supervisor's: the corners' supervisor commands and the health.
-  EXPECT_EQ(writers_allowed(dir, "supervisor"),
+  // FR's certificate: FR's commands, state and faults, nothing of FL's;
+  // it reads FR's samples and supervisor commands only: not FL's, and not
+  // through "*" either (every partition, FL's among them).
+  const Allowed fr = endpoints_allowed(dir, "corner-FR");
+  EXPECT_EQ(fr.writers, (std::set<std::string>{"suspension/damper_command FR", "suspension/corner_state FR",
+                                               "suspension/corner_fault FR"}));
+  EXPECT_EQ(fr.readers, (std::set<std::string>{"suspension/sensor_sample FR", "suspension/supervisor_command FR"}));
+  // The monitor's: it writes none of these; it reads every corner's state
+  // and faults, and the health.
+  const Allowed monitor = endpoints_allowed(dir, "monitor");
+  EXPECT_EQ(monitor.writers, std::set<std::string>{});
+  EXPECT_EQ(monitor.readers, joined(in_every_partition({"suspension/corner_state", "suspension/corner_fault"}),
+                                    {"suspension/vehicle_fault_state -"}));
+  // The vehicle's: every corner's samples; it reads commands, states,
+  // faults and supervisor commands of every corner, and the health.
+  const Allowed vehicle = endpoints_allowed(dir, "vehicle");
+  EXPECT_EQ(vehicle.writers, (std::set<std::string>{"suspension/sensor_sample FL", "suspension/sensor_sample FR"}));
+  EXPECT_EQ(vehicle.readers, joined(in_every_partition({"suspension/damper_command", "suspension/corner_state",
+                                                        "suspension/corner_fault", "suspension/supervisor_command"}),
+                                    {"suspension/vehicle_fault_state -"}));
+  // The supervisor's: the corners' supervisor commands and the health; it
+  // reads every corner's samples, commands, states and faults, and not
+  // its own supervisor commands or the health.
+  const Allowed supervisor = endpoints_allowed(dir, "supervisor");
+  EXPECT_EQ(supervisor.writers,
             (std::set<std::string>{"suspension/supervisor_command FL", "suspension/supervisor_command FR",
                                    "suspension/vehicle_fault_state -"}));
-  // Another domain's: none of these.
-  EXPECT_EQ(writers_allowed(dir, "other-domain"), std::set<std::string>{});
+  EXPECT_EQ(supervisor.readers, in_every_partition({"suspension/sensor_sample", "suspension/damper_command",
+                                                    "suspension/corner_state", "suspension/corner_fault"}));
+  // Another domain's: writes none of these; reads the faults and the health.
+  const Allowed other = endpoints_allowed(dir, "other-domain");
+  EXPECT_EQ(other.writers, std::set<std::string>{});
+  EXPECT_EQ(other.readers,
+            joined(in_every_partition({"suspension/corner_fault"}), {"suspension/vehicle_fault_state -"}));
 }
 
 TEST(SecureBus, ACornerWithKeyMaterialThatDoesNotHoldRefusesToStartNamingTheFile) {
