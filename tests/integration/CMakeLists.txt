@@ -59,10 +59,16 @@ endforeach()
 
 # The bus under loss (issue 22): tools/netns-run drops the share given in
 # SUSPENSION_LOSS_PERCENT of the UDP datagrams on the namespace's loopback.
-# Real time at 10 %. Lockstep under loss is measured by hand
-# (docs/robustness.md, "Open"): at 1 % it is exact but 10x slower than real
-# time, at 5 % participants are dropped at the start.
+# Real time at 10 %; lockstep at 5 % (bit-exact, about 24 s; 1, 10 and 20 %
+# by hand: docs/robustness.md, "Loss").
 if(NOT SUSPENSION_INSTRUMENTED)
+  suspension_dds_test(Distributed.LockstepUnder5PercentLoss
+    COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
+            --out ${CMAKE_CURRENT_BINARY_DIR}/distributed
+            --gtest_filter=Distributed.LockstepUnderLossReproducesTheInProcessRun
+    TIMEOUT 300)
+  set_tests_properties(Distributed.LockstepUnder5PercentLoss PROPERTIES
+    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_LOSS_PERCENT=5")
   suspension_dds_test(Distributed.RealTimeUnder10PercentLoss
     COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
             --out ${CMAKE_CURRENT_BINARY_DIR}/distributed

@@ -209,10 +209,10 @@ int loss_percent() {
 
 // Lockstep: every lost sample, command, state and acknowledgement is
 // repaired (reliable streams, a 2 ms heartbeat: qos.cpp), and the run
-// equals the in-process one to the last bit. Not a ctest entry: run by hand
-// (docs/robustness.md, "Open": exact at 1 %, but 10x slower than real time;
-// at 5 % participants are dropped at the start), as
-//   SUSPENSION_LOSS_PERCENT=1 tools/netns-run build/default/tests/integration/distributed_test
+// equals the in-process one to the last bit. ctest runs it at 5 %
+// (Distributed.LockstepUnder5PercentLoss); other shares by hand
+// (docs/robustness.md, "Loss"), as
+//   SUSPENSION_LOSS_PERCENT=20 tools/netns-run build/default/tests/integration/distributed_test
 //     --bin build/default --deploy deploy --out /tmp/loss
 //     --gtest_filter=Distributed.LockstepUnderLossReproducesTheInProcessRun
 TEST(Distributed, LockstepUnderLossReproducesTheInProcessRun) {
