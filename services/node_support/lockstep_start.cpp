@@ -24,7 +24,12 @@ bool LockstepStart::ready(Clock::time_point now) {
   const auto waited = std::chrono::duration_cast<std::chrono::milliseconds>(now - *first_asked_);
   const std::string still_missing = missing();
   if (still_missing.empty()) {
-    if (waited.count() > 0) spdlog::info("{}: every reader matched after {} ms more", who_, waited.count());
+    // The counts, not only "matched": a writer with more readers than it
+    // needs (a recorder, a monitor) may open before the one that matters.
+    std::string counts;
+    for (const auto& w : writers_)
+      counts += " " + w.what + " " + std::to_string(w.matched()) + "/" + std::to_string(w.needed);
+    spdlog::info("{}: every reader matched after {} ms more:{}", who_, waited.count(), counts);
     open_ = true;
   } else if (waited > timeout_) {
     spdlog::warn("{}: lockstep start without every reader after {} ms, missing:{}", who_, timeout_.count(),

@@ -357,6 +357,7 @@ void SupervisorNode::drain_samples() {
 
 void SupervisorNode::drain_states() {
   states_.take([&](const CornerState& s, const dds::SampleMeta& meta) {
+    ++counters_.states_taken;
     const int i = corner_of(s.corner_id().to_string());
     if (i < 0) return;
     const bus::WriterId writer = dds::writer_id(meta.writer);
@@ -556,11 +557,15 @@ void SupervisorNode::publish_health(std::int64_t time_ns) {
     if (health.corners[i].alive != logged_alive_[i]) {
       if (!health.corners[i].alive) {
         const unsigned why = lost_reasons_logged_[i];
-        spdlog::warn("supervisor: corner {} lost ({})", corner_ids_[i],
+        // What the reader had then tells a corner that went quiet from one
+        // whose writer never matched this reader (an intermittent lockstep
+        // stall in CI had every corner lost at 0.21 s: docs/dds.md).
+        spdlog::warn("supervisor: corner {} lost ({}; CornerState writers matched {}, states taken {})", corner_ids_[i],
                      why == 0                    ? "no CornerState for the corner timeout of vehicle time"
                      : why == kLostByDeadline    ? "deadline"
                      : why == kLostByParticipant ? "participant"
-                                                 : "deadline and participant");
+                                                 : "deadline and participant",
+                     states_.matched_writers(), counters_.states_taken);
       } else {
         spdlog::info("supervisor: corner {} alive", corner_ids_[i]);
         lost_reasons_logged_[i] = 0;

@@ -64,6 +64,7 @@ struct SupervisorNodeCounters {
   std::uint64_t foreign_samples = 0, implausible_samples = 0, foreign_damper_commands = 0, foreign_states = 0,
                 foreign_faults = 0;
   std::uint64_t clear_requests = 0, rejected_clear_requests = 0;
+  std::uint64_t states_taken = 0;  // CornerStates taken from the reader, every corner
 };
 
 class SupervisorNode {
