@@ -9,13 +9,18 @@ namespace suspension::node {
 LockstepStart::LockstepStart(std::vector<ReadersToMatch> writers, std::chrono::milliseconds timeout, std::string who)
     : writers_(std::move(writers)), timeout_(timeout), who_(std::move(who)) {}
 
-std::string LockstepStart::missing() const {
+std::string LockstepStart::counts(bool only_missing) const {
   std::string list;
   for (const auto& w : writers_) {
     const int have = w.matched();
-    if (have < w.needed) list += " " + w.what + " " + std::to_string(have) + "/" + std::to_string(w.needed);
+    if (only_missing && have >= w.needed) continue;
+    list += " " + w.what + " " + std::to_string(have) + "/" + std::to_string(w.needed);
   }
   return list;
+}
+
+std::string LockstepStart::missing() const {
+  return counts(true);
 }
 
 bool LockstepStart::ready(Clock::time_point now) {
@@ -26,10 +31,7 @@ bool LockstepStart::ready(Clock::time_point now) {
   if (still_missing.empty()) {
     // The counts, not only "matched": a writer with more readers than it
     // needs (a recorder, a monitor) may open before the one that matters.
-    std::string counts;
-    for (const auto& w : writers_)
-      counts += " " + w.what + " " + std::to_string(w.matched()) + "/" + std::to_string(w.needed);
-    spdlog::info("{}: every reader matched after {} ms more:{}", who_, waited.count(), counts);
+    spdlog::info("{}: every reader matched after {} ms more:{}", who_, waited.count(), counts(false));
     open_ = true;
   } else if (waited > timeout_) {
     spdlog::warn("{}: lockstep start without every reader after {} ms, missing:{}", who_, timeout_.count(),

@@ -50,6 +50,9 @@ class LockstepStart {
   std::string missing() const;
 
  private:
+  // " WHAT have/needed" per writer: every one, or only those still short.
+  std::string counts(bool only_missing) const;
+
   std::vector<ReadersToMatch> writers_;
   std::chrono::milliseconds timeout_;
   std::string who_;

@@ -311,7 +311,9 @@ TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
     ASSERT_LT(c.samples_before_first_answer(), c.samples()) << "corner " << c.corner_id() << " never answered";
     after_first += c.samples() - c.samples_before_first_answer();
     answered_after_first += c.answered();
-    starts += " " + c.corner_id() + " " + std::to_string(c.first_answer_s()).substr(0, 5) + " s";
+    char at[32];
+    std::snprintf(at, sizeof at, " %.3f s", c.first_answer_s());
+    starts += " " + c.corner_id() + at;
     EXPECT_LT(c.first_answer_s(), 6.0) << "corner " << c.corner_id() << " first answered half way through the drive";
   }
   const double answered_once_matched = static_cast<double>(answered_after_first) / static_cast<double>(after_first);

@@ -127,10 +127,9 @@ struct Peer {
     if (!partition.empty()) qos.partition().push_back(partition.c_str());
     return participant->create_subscriber(qos);
   }
-  fdds::DataReader* sample_reader(fdds::Topic* t) {
-    auto sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-    sub_qos.partition().push_back("FL");
-    auto* sub = participant->create_subscriber(sub_qos);
+  // Best effort, 16 deep, in `partition` (a corner's).
+  fdds::DataReader* sample_reader(fdds::Topic* t, const std::string& partition = "FL") {
+    auto* sub = subscriber(partition);
     auto qos = fdds::DATAREADER_QOS_DEFAULT;
     qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
     qos.history().depth = 16;
@@ -267,12 +266,7 @@ int outsider(Peer& peer, double seconds) {
 // partition (the only one it may write), for `seconds` once it hears FR.
 int fl_commands_from_fr(Peer& peer, double seconds) {
   auto* samples_topic = peer.topic<suspension::SensorSamplePubSubType>(kSamples);
-  auto sub_qos = fdds::SUBSCRIBER_QOS_DEFAULT;
-  sub_qos.partition().push_back("FR");
-  auto qos = fdds::DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
-  qos.history().depth = 16;
-  auto* reader = peer.participant->create_subscriber(sub_qos)->create_datareader(samples_topic, qos);
+  auto* reader = peer.sample_reader(samples_topic, "FR");
   // Reliable: matched by a lockstep vehicle's reliable readers as well.
   auto writer_qos = stream_writer_qos();
   writer_qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;

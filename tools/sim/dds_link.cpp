@@ -260,20 +260,23 @@ void DdsLink::accept_command(const ArrivedCommand& arrived, std::uint64_t sequen
   }
   const auto k = static_cast<std::size_t>(i);
   last_command_counter_[k] = c.counter();
+  // Past the checks above it answers this sample or an earlier one.
+  const bool for_an_earlier_sample = c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns;
+  if (!for_an_earlier_sample && commands[k].received) {
+    ++stale_;  // a second answer to this sample
+    return;
+  }
+  // Counted as the loop counts it: answered, in time or late (not stale).
   auto& loop = corner_loops_[k];
-  ++loop.answered;  // in time or late
+  ++loop.answered;
   if (loop.first_answer_ns < 0) {
     // The sample it answers (sequence numbers count the vehicle's samples from 1).
     loop.first_answer_ns = c.answers_sample_time_ns();
     loop.samples_before_first_answer =
         c.answers_sequence() == 0 ? 0 : std::min<std::uint64_t>(c.answers_sequence() - 1, loop.samples);
   }
-  if (c.answers_sequence() < sequence || c.answers_sample_time_ns() != time_ns) {
+  if (for_an_earlier_sample) {
     ++late_;  // its sample's period is over: the actuator already moved on
-    return;
-  }
-  if (commands[k].received) {
-    ++stale_;
     return;
   }
   // From the middleware's reception time where it has one, else from when
