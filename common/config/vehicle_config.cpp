@@ -150,6 +150,15 @@ void check_controller(Checker& checker, const Checker::Node& root, const Vehicle
   }
 }
 
+void check_supervisor(Checker& checker, const Checker::Node& root, const VehicleConfig& config) {
+  const auto& s = config.supervisor();
+  if (s.accel_consistency_max_threshold_mps2() < s.accel_consistency_threshold_mps2()) {
+    checker.fail(checker.child(root, "supervisor"), "accel_consistency_max_threshold_mps2",
+                 "must be at least accel_consistency_threshold_mps2 (" +
+                     std::to_string(s.accel_consistency_threshold_mps2()) + "), the floor it raises");
+  }
+}
+
 void check_dds(Checker& checker, const Checker::Node& root, VehicleConfig& config, const std::string& base_dir) {
   if (!config.dds().has_profile_file() || config.dds().profile_file().empty()) return;
   std::filesystem::path profile(config.dds().profile_file());
@@ -191,6 +200,7 @@ Loaded<VehicleConfig> parse_vehicle_config(const std::string& text, const std::s
                                         check_corners(checker, root, config);
                                         check_estimator(checker, root, config);
                                         check_controller(checker, root, config);
+                                        check_supervisor(checker, root, config);
                                         check_dds(checker, root, config, base_dir);
                                       });
 }

@@ -42,6 +42,7 @@ bool BodyModes::set_usable(const std::vector<bool>& usable) {
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(projector);
     null_basis_ = eig.eigenvectors().rightCols(redundant);
   }
+  coordinates_ = Eigen::VectorXd::Zero(null_basis_.cols());
   return determined();
 }
 
@@ -65,6 +66,14 @@ void BodyModes::redundant(const double* corner_values, double* out) const {
     }
     out[k] = sum;
   }
+}
+
+void BodyModes::redundant_part(const double* corner_values, double* out) const {
+  for (Eigen::Index i = 0; i < scratch_.size(); ++i) {
+    scratch_[i] = usable_[static_cast<std::size_t>(i)] ? corner_values[i] : 0.0;
+  }
+  coordinates_.noalias() = null_basis_.transpose() * scratch_;
+  for (Eigen::Index i = 0; i < scratch_.size(); ++i) out[i] = null_basis_.row(i).dot(coordinates_);
 }
 
 }  // namespace suspension::control

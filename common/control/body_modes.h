@@ -50,6 +50,14 @@ class BodyModes {
   // over the usable corners; N_usable - 3 of them (none with 3 corners).
   int redundant_count() const { return static_cast<int>(null_basis_.cols()); }
   void redundant(const double* corner_values, double* out) const;
+  // The same in corner coordinates, N (N^T u): per corner, what of its
+  // value no rigid motion of the usable corners explains (its norm is the
+  // norm of redundant(); zero at unusable corners).
+  void redundant_part(const double* corner_values, double* out) const;
+  // How much of a value at corner i is redundant, (N N^T)_ii in [0, 1]: an
+  // error d there shows in redundant_part with norm d sqrt(share); 0 for a
+  // corner no combination sees.
+  double redundant_share(int corner) const { return null_basis_.row(corner).squaredNorm(); }
 
  private:
   std::vector<CornerPosition> corners_;
@@ -59,7 +67,7 @@ class BodyModes {
   Eigen::MatrixXd allocation_;  // N x 3: B (B^T B)^+
   Eigen::MatrixXd null_basis_;  // N x (N_usable - 3)
   int rank_ = 0;
-  mutable Eigen::VectorXd scratch_;
+  mutable Eigen::VectorXd scratch_, coordinates_;
 };
 
 }  // namespace suspension::control

@@ -437,7 +437,7 @@ TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) 
   refused(s, "force balance", "parameters, the force balance");
   s = l.supervisor;
   s.mutable_accel_consistency()->set_threshold_mps2(std::numeric_limits<double>::infinity());
-  refused(s, "accelerometer check", "is not finite or below the floor");
+  refused(s, "accelerometer check", "is not finite or outside the configured");
   s = l.supervisor;
   s.clear_force_balance();
   refused(s, "force balance", "not in the snapshot");

@@ -53,6 +53,22 @@ TEST(BodyModes, AnOffsetAtOneCornerShowsInTheRedundantCombination) {
   EXPECT_NEAR(std::abs(r), 0.75, 1e-9);
 }
 
+TEST(BodyModes, TheRedundantPartInCornerCoordinatesHasTheCombinationsNorm) {
+  control::BodyModes modes(kSedan);
+  auto u = rigid({0.1, 0.01, -0.02}, kSedan);
+  u[2] += 1.5;
+  double r = 0;
+  modes.redundant(u.data(), &r);
+  std::array<double, 4> part{};
+  modes.redundant_part(u.data(), part.data());
+  double norm_sq = 0;
+  for (double p : part) norm_sq += p * p;
+  EXPECT_NEAR(std::sqrt(norm_sq), std::abs(r), 1e-12);
+  // Each corner of a rectangle carries a quarter of the one combination.
+  for (int i = 0; i < 4; ++i) EXPECT_NEAR(modes.redundant_share(i), 0.25, 1e-12);
+  EXPECT_NEAR(part[2] / std::sqrt(modes.redundant_share(2)), 0.75, 1e-9);  // RL's error times its weight
+}
+
 TEST(BodyModes, AllocationMakesTheWrenchWithTheLeastForceAndWithoutALostCorner) {
   control::BodyModes modes(kSedan);
   const Eigen::Vector3d wrench(200, 1500, -3000);  // N, N m (pitch), N m (roll)
@@ -436,6 +452,7 @@ struct CheckRun {
   static supervisor::AccelConsistencyParams params(double learn_s) {
     supervisor::AccelConsistencyParams p;
     p.learn_period_s = learn_s;
+    p.redundant_share.assign(4, 0.25);  // the combination's weights, 0.5 each, squared
     return p;
   }
   // Runs `seconds`; returns the first time `done` held at a tick (NaN: never).
@@ -445,7 +462,11 @@ struct CheckRun {
     for (int k = 0; k < n; ++k) {
       t += 1e-3;
       const auto a = plate.read(t);
-      check.observe(0.5 * (a[0] - a[1] - a[2] + a[3]), a.data(), t);
+      // The redundant part per corner: the combination r times its weights
+      // (0.5, -0.5, -0.5, 0.5).
+      const double r = 0.5 * (a[0] - a[1] - a[2] + a[3]);
+      const std::array<double, 4> part{0.5 * r, -0.5 * r, -0.5 * r, 0.5 * r};
+      check.observe(part.data(), a.data(), t);
       if (k % 10 == 0) {
         check.evaluate(t, -1);
         if (done && std::isnan(first) && done(check)) first = t;
@@ -507,6 +528,108 @@ TEST(AccelConsistency, AFaultDuringLearningIsNotLearnedAsNormal) {
   EXPECT_TRUE(r.check.fault().active());
   EXPECT_EQ(r.check.corner(), 0);
   EXPECT_EQ(r.check.kind(), config::BODY_ACCEL_OFFSET);
+}
+
+// From the first sample, the filtered combination rises through every
+// threshold it could learn: learning may raise the threshold only to the
+// configured budget (max_threshold_mps2, 0.1), so a sensor faulty at the
+// start is found, not learned (unbounded, the threshold followed the rise
+// to 0.5-1.8 m/s^2 in the simulator and the fault was never found).
+TEST(AccelConsistency, AnOffsetPresentFromTheStartIsFoundAndIsolated) {
+  CheckRun r(5.0);
+  r.plate.offset[2] = 0.6;  // RL
+  const double found = r.run(1.0, detected);
+  ASSERT_FALSE(std::isnan(found));
+  EXPECT_LE(found, 0.05);
+  r.run(9.0);
+  EXPECT_TRUE(r.check.learned());
+  EXPECT_LE(r.check.threshold_mps2(), 0.1);
+  EXPECT_EQ(r.check.corner(), 2);
+  EXPECT_EQ(r.check.kind(), config::BODY_ACCEL_OFFSET);
+}
+
+TEST(AccelConsistency, AGainErrorPresentFromTheStartIsFoundAndIsolated) {
+  CheckRun r(5.0);
+  r.plate.gain[1] = 1.2;  // FR +20 %
+  const double found = r.run(3.0, detected);
+  ASSERT_FALSE(std::isnan(found));
+  r.run(7.0);
+  EXPECT_LE(r.check.threshold_mps2(), 0.1);
+  EXPECT_EQ(r.check.corner(), 1);
+  EXPECT_EQ(r.check.kind(), config::BODY_ACCEL_GAIN);
+}
+
+TEST(AccelConsistency, ARestoredThresholdBeyondTheBudgetIsRefused) {
+  supervisor::AccelConsistencyCheck check(CheckRun::params(5.0), 4);
+  supervisor::AccelConsistencyReferences saved;
+  saved.set_sample_period_s(1e-3);
+  saved.set_threshold_mps2(1.8);  // what an unbounded learning made of an offset
+  std::string why;
+  EXPECT_FALSE(check.restore_references(saved, why));
+  EXPECT_NE(why.find("outside the configured"), std::string::npos) << why;
+  saved.set_threshold_mps2(0.08);
+  EXPECT_TRUE(check.restore_references(saved, why)) << why;
+  EXPECT_DOUBLE_EQ(check.threshold_mps2(), 0.08);
+}
+
+// Six accelerometers on a plate of three axles (a six-wheeler: x = 1.8,
+// 0, -1.6 m): three redundant combinations. The check reads them all, so
+// a middle-axle sensor is seen and named like any other (with the first
+// combination alone, ML's offset and gain on the shipped van6 went
+// unnoticed).
+struct SixCornerRun {
+  std::vector<control::CornerPosition> positions{{1.8, 0.9}, {1.8, -0.9}, {0, 0.9},
+                                                 {0, -0.9},  {-1.6, 0.9}, {-1.6, -0.9}};
+  control::BodyModes modes{positions};
+  supervisor::AccelConsistencyCheck check{params(modes), 6};
+  std::mt19937 noise_source{11};
+  std::normal_distribution<double> noise{0.0, 0.02};
+  double offset[6] = {}, gain[6] = {1, 1, 1, 1, 1, 1};
+  double t = 0;
+
+  static supervisor::AccelConsistencyParams params(const control::BodyModes& m) {
+    supervisor::AccelConsistencyParams p;
+    p.learn_period_s = 5;
+    for (int i = 0; i < m.corner_count(); ++i) p.redundant_share.push_back(m.redundant_share(i));
+    return p;
+  }
+  void run(double seconds) {
+    std::array<double, 6> a{}, part{};
+    for (int k = 0; k < static_cast<int>(std::lround(seconds * 1000)); ++k) {
+      t += 1e-3;
+      const double pi2 = 2 * M_PI;
+      const double heave = 0.8 * std::sin(pi2 * 1.3 * t) + 0.3 * std::sin(pi2 * 7.0 * t);
+      const double pitch = 0.5 * std::sin(pi2 * 1.7 * t + 1.0), roll = 0.6 * std::sin(pi2 * 2.1 * t + 2.0);
+      for (std::size_t i = 0; i < 6; ++i) {
+        const auto& c = positions[i];
+        a[i] = gain[i] * (heave - c.x_m * pitch + c.y_m * roll) + offset[i] + noise(noise_source);
+      }
+      modes.redundant_part(a.data(), part.data());
+      check.observe(part.data(), a.data(), t);
+      if (k % 10 == 0) check.evaluate(t, -1);
+    }
+  }
+};
+
+TEST(AccelConsistency, EveryCombinationCountsOnSixCorners) {
+  for (int corner : {2, 3, 5}) {
+    SixCornerRun offset_run;
+    offset_run.run(10.0);
+    EXPECT_FALSE(offset_run.check.fault().active());
+    offset_run.offset[corner] = 0.6;
+    offset_run.run(2.0);
+    EXPECT_TRUE(offset_run.check.fault().active()) << corner;
+    EXPECT_EQ(offset_run.check.corner(), corner);
+    EXPECT_EQ(offset_run.check.kind(), config::BODY_ACCEL_OFFSET);
+
+    SixCornerRun gain_run;
+    gain_run.run(10.0);
+    gain_run.gain[corner] = 1.2;
+    gain_run.run(3.0);
+    EXPECT_TRUE(gain_run.check.fault().active()) << corner;
+    EXPECT_EQ(gain_run.check.corner(), corner);
+    EXPECT_EQ(gain_run.check.kind(), config::BODY_ACCEL_GAIN);
+  }
 }
 
 TEST(AccelConsistency, RemovedFaultHeals) {

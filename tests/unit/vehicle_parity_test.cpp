@@ -31,6 +31,7 @@ VehicleParityParams sedan_params() {
   p.model.dt_s = kDt;
   p.model.min_speed_mps = 2;
   p.valves.assign(4, VehicleParityParams::Valve{100, 5000, 0.008, 0.002, 1500});
+  p.nominal_friction_n.assign(4, 0.0);  // the rigid body's dampers have none
   p.nominal_body_mass_kg = 1400;
   p.learn_period_s = 20;
   return p;
@@ -96,11 +97,14 @@ struct Outcome {
   int corner = -1;
   config::FaultType kind = config::FAULT_NONE;
   double confirmed_at_s = -1;
+  std::vector<VehicleParity::Refusal> refusals;
+  Eigen::VectorXd reference;
 };
 
-// 20 s learning, the fault at 30 s, 30 s more; the supervisor ticks at 100 Hz.
+// 20 s learning (refined to 30 s), the fault at 30 s unless said, 30 s
+// more; the supervisor ticks at 100 Hz.
 template <typename Inject>
-Outcome run(Inject inject, VehicleParityParams params = sedan_params()) {
+Outcome run(Inject inject, VehicleParityParams params = sedan_params(), int inject_at_sample = 30000) {
   params.model.cog_height_m = 0.0;  // the rigid body here has no manoeuvre and no gravity moment
   VehicleParity parity(params);
   RigidBody body;
@@ -113,7 +117,7 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params()) {
   std::normal_distribution<double> accel_noise(0.0, 0.02), deflection_noise(0.0, 0.0002);
   for (int k = 0; k < 60000; ++k) {
     const double t = k * kDt;
-    if (k == 30000) inject(body);
+    if (k == inject_at_sample) inject(body);
     body.sample(t, accel, deflection);
     for (std::size_t i = 0; i < 4; ++i) {
       accel[i] += accel_noise(rng);
@@ -138,6 +142,8 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params()) {
     }
   }
   EXPECT_TRUE(parity.learned());
+  out.refusals = parity.refusals();
+  out.reference = parity.reference();
   return out;
 }
 
@@ -153,6 +159,106 @@ TEST(VehicleParity, AWornDamperIsFoundAtItsCorner) {
   EXPECT_EQ(out.corner, 1);
   EXPECT_EQ(out.kind, config::DAMPING_CHANGE);
   EXPECT_LT(out.confirmed_at_s, 50.0);
+}
+
+// The configuration is the nominal model: a part outside its tolerance
+// from the first sample is not learned as the car but found against the
+// configured value, once the first learning period (20 s here) is over.
+TEST(VehicleParity, AWornDamperPresentFromTheStartIsFoundAgainstTheConfiguration) {
+  const auto out = run([](RigidBody& b) { b.damping_scale[1] = 0.7; }, sedan_params(), 0);
+  EXPECT_EQ(out.corner, 1);
+  EXPECT_EQ(out.kind, config::DAMPING_CHANGE);
+  EXPECT_GT(out.confirmed_at_s, 20.0);
+  EXPECT_LT(out.confirmed_at_s, 25.0);
+  ASSERT_EQ(out.refusals.size(), 1u);
+  EXPECT_EQ(out.refusals[0].corner, 1);
+  EXPECT_EQ(out.refusals[0].kind, ParityKind::kDamping);
+  EXPECT_NEAR(out.refusals[0].fitted, 0.7, 0.02);
+  EXPECT_EQ(out.reference[6 + 2 * 1], 1.0);  // the nominal scale stays the reference
+}
+
+TEST(VehicleParity, FrictionPresentFromTheStartIsFoundAgainstTheConfiguration) {
+  const auto out = run([](RigidBody& b) { b.friction_n[3] = 100; }, sedan_params(), 0);
+  EXPECT_EQ(out.corner, 3);
+  EXPECT_EQ(out.kind, config::FRICTION_INCREASE);
+  ASSERT_EQ(out.refusals.size(), 1u);
+  EXPECT_EQ(out.refusals[0].kind, ParityKind::kFriction);
+  EXPECT_NEAR(out.refusals[0].fitted, 100, 10);
+}
+
+TEST(VehicleParity, APartWithinItsToleranceIsLearnedAsTheCar) {
+  // 6 % less damping at FR and 25 N of friction at RR from the start:
+  // within the default tolerance (12 %, 40 N), so the car, not a fault.
+  const auto out = run(
+      [](RigidBody& b) {
+        b.damping_scale[1] = 0.94;
+        b.friction_n[3] = 25;
+      },
+      sedan_params(), 0);
+  EXPECT_FALSE(out.symptom_before);
+  EXPECT_FALSE(out.detected);
+  EXPECT_EQ(out.corner, -1) << config::FaultType_Name(out.kind);
+  EXPECT_TRUE(out.refusals.empty());
+  EXPECT_NEAR(out.reference[6 + 2 * 1], 0.94, 0.02);  // the sign model of the tanh friction costs ~1 %
+  EXPECT_NEAR(out.reference[6 + 2 * 3 + 1], 25, 3);
+}
+
+TEST(VehicleParity, ARestoredReferenceOutsideTheToleranceIsNotTaken) {
+  // A file learned before the budget existed (or with a wider one) holds a
+  // worn damper as its reference: the configured value replaces it.
+  VehicleParityParams p = sedan_params();
+  p.model.cog_height_m = 0.0;
+  VehicleParity source(p);
+  RigidBody body;
+  std::array<double, 4> accel{}, deflection{}, demand{};
+  demand.fill(1500);
+  for (int k = 0; k < 21000; ++k) {
+    body.sample(k * kDt, accel, deflection);
+    source.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, k * kDt);
+  }
+  ForceBalanceReferences saved;
+  ASSERT_TRUE(source.save_references(saved));
+  ASSERT_EQ(saved.theta_size(), 6 + 2 * 4);
+  saved.set_theta(6 + 2 * 1, 0.65);  // FR's damper scale
+  VehicleParity restored(p);
+  std::string why;
+  ASSERT_TRUE(restored.restore_references(saved, why)) << why;
+  EXPECT_EQ(restored.reference()[6 + 2 * 1], 1.0);
+  ASSERT_EQ(restored.refusals().size(), 1u);
+  EXPECT_EQ(restored.refusals()[0].corner, 1);
+  EXPECT_EQ(restored.refusals()[0].kind, ParityKind::kDamping);
+  EXPECT_EQ(restored.refusals()[0].fitted, 0.65);
+}
+
+TEST(VehicleParity, AConfirmedFaultStaysWhileTheEquationsCannotBeTested) {
+  // A worn damper at FR from the start, confirmed after the learning; then
+  // 10 s held (a corner out, its sensor not the car's): the fault stays
+  // confirmed and isolated (heal time 5 s), and is still there after.
+  VehicleParityParams p = sedan_params();
+  p.model.cog_height_m = 0.0;
+  VehicleParity parity(p);
+  RigidBody body;
+  body.damping_scale[1] = 0.7;
+  std::array<double, 4> accel{}, deflection{}, demand{};
+  demand.fill(1500);
+  const auto drive = [&](int from, int to, bool hold) {
+    for (int k = from; k < to; ++k) {
+      const double t = k * kDt;
+      body.sample(t, accel, deflection);
+      parity.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, hold, t);
+      if (k % 10 == 0) parity.evaluate(t);
+    }
+  };
+  drive(0, 25000, false);
+  ASSERT_TRUE(parity.fault().active());
+  ASSERT_EQ(parity.corner(), 1);
+  drive(25000, 35000, true);
+  EXPECT_EQ(parity.fault().phase(), diagnosis::FaultPhase::kConfirmed);
+  EXPECT_EQ(parity.corner(), 1);
+  EXPECT_EQ(parity.kind(), config::DAMPING_CHANGE);
+  drive(35000, 40000, false);
+  EXPECT_TRUE(parity.fault().active());
+  EXPECT_EQ(parity.corner(), 1);
 }
 
 TEST(VehicleParity, AForceNoCornerMakesIsDetectedAndUnknown) {

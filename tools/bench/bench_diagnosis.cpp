@@ -68,13 +68,17 @@ void BM_CornerDiagnosisUpdate(benchmark::State& state) {
 BENCHMARK(BM_CornerDiagnosisUpdate);
 
 void BM_AccelConsistencyObserve(benchmark::State& state) {
-  supervisor::AccelConsistencyCheck check(supervisor::AccelConsistencyParams{}, 4);
+  supervisor::AccelConsistencyParams params;
+  params.redundant_share.assign(4, 0.25);  // a rectangle of four: one combination, weights 0.5
+  supervisor::AccelConsistencyCheck check(params, 4);
   Signals s;
   long k = 0;
   for (auto _ : state) {
     const auto [d, a] = s.next();
     const std::array<double, 4> accel{a, 0.9 * a, 1.1 * a + d, a - d};
-    check.observe(0.5 * (accel[0] - accel[1] - accel[2] + accel[3]), accel.data(), s.t);
+    const double r = 0.5 * (accel[0] - accel[1] - accel[2] + accel[3]);
+    const std::array<double, 4> part{0.5 * r, -0.5 * r, -0.5 * r, 0.5 * r};
+    check.observe(part.data(), accel.data(), s.t);
     if (++k % 10 == 0) check.evaluate(s.t, -1);  // the supervisor's tick
     benchmark::DoNotOptimize(check);
   }

@@ -33,8 +33,13 @@ AccelConsistencyCheck::AccelConsistencyCheck(const AccelConsistencyParams& param
       sum_a_(static_cast<std::size_t>(corners), 0.0),
       sum_aa_(static_cast<std::size_t>(corners), 0.0),
       sum_ra_(static_cast<std::size_t>(corners), 0.0),
+      sum_r_(static_cast<std::size_t>(corners), 0.0),
+      sum_rr_(static_cast<std::size_t>(corners), 0.0),
       mean_(static_cast<std::size_t>(corners), 0.0),
-      correlation_(static_cast<std::size_t>(corners), 0.0) {}
+      correlation_(static_cast<std::size_t>(corners), 0.0),
+      filtered_(static_cast<std::size_t>(corners), 0.0) {
+  params_.redundant_share.resize(static_cast<std::size_t>(corners), 0.0);
+}
 
 bool AccelConsistencyCheck::save_references(AccelConsistencyReferences& out) const {
   if (!learned()) return false;
@@ -49,8 +54,10 @@ bool AccelConsistencyCheck::restore_references(const AccelConsistencyReferences&
     why = "learned at a sample period of " + std::to_string(in.sample_period_s()) + " s";
     return false;
   }
-  if (!std::isfinite(in.threshold_mps2()) || in.threshold_mps2() < params_.floor_mps2) {
-    why = "threshold " + std::to_string(in.threshold_mps2()) + " m/s^2 is not finite or below the floor";
+  if (!std::isfinite(in.threshold_mps2()) || in.threshold_mps2() < params_.floor_mps2 ||
+      in.threshold_mps2() > std::max(params_.floor_mps2, params_.max_threshold_mps2)) {
+    why = "threshold " + std::to_string(in.threshold_mps2()) + " m/s^2 is not finite or outside the configured " +
+          std::to_string(params_.floor_mps2) + " to " + std::to_string(params_.max_threshold_mps2);
     return false;
   }
   threshold_ = in.threshold_mps2();
@@ -59,35 +66,49 @@ bool AccelConsistencyCheck::restore_references(const AccelConsistencyReferences&
   return true;
 }
 
-void AccelConsistencyCheck::observe(double redundant_mps2, const double* accel_mps2, double t_s) {
+void AccelConsistencyCheck::observe(const double* redundant_mps2, const double* accel_mps2, double t_s) {
   if (!params_.enabled) return;
-  residual_ += alpha_ * (redundant_mps2 - residual_);
-  mean_square_ += rms_alpha_ * (residual_ * residual_ - mean_square_);
+  // The redundant part filtered per corner; its norm is the filtered
+  // combinations' (orthonormal), so every combination counts, not one:
+  // with six corners the first alone did not see the middle axle.
+  double norm_sq = 0;
+  for (std::size_t i = 0; i < filtered_.size(); ++i) {
+    filtered_[i] += alpha_ * (redundant_mps2[i] - filtered_[i]);
+    norm_sq += filtered_[i] * filtered_[i];
+  }
+  residual_ = std::sqrt(norm_sq);
+  mean_square_ += rms_alpha_ * (norm_sq - mean_square_);
   if (learned_s_ < params_.learn_period_s) {
     // The filtered combination's RMS about zero (a rigid body puts no mean
     // in it), over fault-free driving. What is over the threshold is not
     // learned as normal (a fault during learning stays a fault); the
     // threshold still grows to a noisier car's spread, sample by sample.
     learned_s_ += params_.dt_s;
-    if (std::abs(residual_) <= threshold_) {
-      sum_sq_ += residual_ * residual_;
+    if (residual_ <= threshold_) {
+      sum_sq_ += norm_sq;
       ++learned_count_;
     }
   }
   if (learned_count_ > 0 && learned_s_ <= params_.learn_period_s) {
-    threshold_ = std::max(params_.floor_mps2,
-                          params_.threshold_sigma * std::sqrt(sum_sq_ / static_cast<double>(learned_count_)));
+    threshold_ = std::clamp(params_.threshold_sigma * std::sqrt(sum_sq_ / static_cast<double>(learned_count_)),
+                            params_.floor_mps2, std::max(params_.floor_mps2, params_.max_threshold_mps2));
   }
-  const bool symptom = std::abs(residual_) > threshold_ || mean_square_ > threshold_ * threshold_;
+  const bool symptom = residual_ > threshold_ || mean_square_ > threshold_ * threshold_;
   if (!isolating_ && symptom && !fault_.active()) start_isolation(t_s);
   if (!isolating_) return;
   ++samples_;
-  sum_r_ += redundant_mps2;
-  sum_rr_ += redundant_mps2 * redundant_mps2;
   for (std::size_t i = 0; i < sum_a_.size(); ++i) {
+    // What corner i's own error would put in the redundant part, per unit
+    // of that error: its column of N N^T, whose component here is the
+    // part at i over sqrt(share_i) (with one combination: the combination,
+    // up to its sign).
+    const double share = params_.redundant_share[i];
+    const double r = share > 1e-9 ? redundant_mps2[i] / std::sqrt(share) : 0.0;
+    sum_r_[i] += r;
+    sum_rr_[i] += r * r;
     sum_a_[i] += accel_mps2[i];
     sum_aa_[i] += accel_mps2[i] * accel_mps2[i];
-    sum_ra_[i] += redundant_mps2 * accel_mps2[i];
+    sum_ra_[i] += r * accel_mps2[i];
   }
 }
 
@@ -95,8 +116,8 @@ void AccelConsistencyCheck::start_isolation(double t_s) {
   isolating_ = true;
   onset_s_ = t_s;
   samples_ = 0;
-  sum_r_ = 0;
-  sum_rr_ = 0;
+  std::fill(sum_r_.begin(), sum_r_.end(), 0.0);
+  std::fill(sum_rr_.begin(), sum_rr_.end(), 0.0);
   std::fill(sum_a_.begin(), sum_a_.end(), 0.0);
   std::fill(sum_aa_.begin(), sum_aa_.end(), 0.0);
   std::fill(sum_ra_.begin(), sum_ra_.end(), 0.0);
@@ -110,13 +131,24 @@ void AccelConsistencyCheck::try_isolation(double t_s) {
   auto& correlation = correlation_;
   // Correlation about the means: an offset moves a mean and the
   // combination's level, and must not pass for a waveform that matches.
-  const double mean_r = sum_r_ / n;
-  const double var_r = sum_rr_ / n - mean_r * mean_r;
+  // The redundant part's variance over every corner (about its means),
+  // and per corner the share of it that its own reading, along its own
+  // column, explains: for the faulty sensor nearly all of it; for another
+  // one only what its column shares with the faulty one's. (With one
+  // combination this is the correlation with the combination; a
+  // correlation along each column alone named a neighbour of the faulty
+  // sensor on a six-wheeler, whose column carries part of its error.)
+  double var_total = 0;
   for (std::size_t i = 0; i < sum_a_.size(); ++i) {
+    const double mean_r = sum_r_[i] / n;
+    var_total += params_.redundant_share[i] * (sum_rr_[i] / n - mean_r * mean_r);
+  }
+  for (std::size_t i = 0; i < sum_a_.size(); ++i) {
+    const double mean_r = sum_r_[i] / n;
     mean[i] = sum_a_[i] / n;
     const double var_a = sum_aa_[i] / n - mean[i] * mean[i];
     const double covariance = sum_ra_[i] / n - mean_r * mean[i];
-    correlation[i] = var_a > 0 && var_r > 0 ? covariance / std::sqrt(var_a * var_r) : 0.0;
+    correlation[i] = var_a > 0 && var_total > 0 ? covariance / std::sqrt(var_a * var_total) : 0.0;
   }
   const auto [m1, m2] = two_largest(mean);
   const double mean1 = std::abs(mean[static_cast<std::size_t>(m1)]),
@@ -141,7 +173,7 @@ void AccelConsistencyCheck::try_isolation(double t_s) {
 
 bool AccelConsistencyCheck::evaluate(double t_s, int hint) {
   if (!params_.enabled) return false;
-  const bool symptom = std::abs(residual_) > threshold_ || mean_square_ > threshold_ * threshold_;
+  const bool symptom = residual_ > threshold_ || mean_square_ > threshold_ * threshold_;
   bool changed = fault_.update(symptom, t_s);
   if (fault_.phase() == diagnosis::FaultPhase::kNone || fault_.phase() == diagnosis::FaultPhase::kHealed) {
     // At rest: the next onset starts a new isolation.

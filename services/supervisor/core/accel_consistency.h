@@ -2,22 +2,27 @@
 // The vehicle-level accelerometer check (section 6, analytic redundancy
 // across corners): the body accelerometers of all corners sit on one rigid
 // body, so with N >= 4 of them N - 3 combinations of their readings are
-// zero whatever the body does (control/body_modes.h). A faulty sensor shows
-// in the first of them as w_k * (its error), w_k its weight.
+// zero whatever the body does (control/body_modes.h). The check reads all
+// of them, as the redundant part of the readings in corner coordinates
+// (its norm is theirs): a faulty sensor k shows in it as its error times
+// column k of the projector N N^T. (The first combination alone did not
+// see the middle axle of a six-wheeler.)
 //
-// Detection: the combination, low-passed (time constant), and its RMS over
-// ten time constants (a gain error is zero-mean: it shows in the RMS, not
-// the mean), against the larger of a floor and threshold_sigma times its
-// spread learned over the fault-free learning period; debounced by the
-// fault state machine.
-// One combination cannot say which sensor (four corners, one relation), so
-// isolation uses what the faulty sensor's error looks like, from the onset:
+// Detection: the redundant part, low-passed (time constant), its norm and
+// its RMS over ten time constants (a gain error is zero-mean: it shows in
+// the RMS, not the mean), against the larger of a floor and
+// threshold_sigma times its spread learned over the fault-free learning
+// period, but never above max_threshold (a fault present from the start
+// must not become the reference); debounced by the fault state machine.
+// The redundant part cannot say which sensor by itself (four corners, one
+// relation), so isolation uses what the faulty sensor's error looks like,
+// from the onset:
 // - an offset d moves that sensor's mean by d, while a body's acceleration
 //   averages out (its velocity stays bounded): the corner whose mean since
 //   the onset stands out;
-// - a gain error g makes the combination w_k g a_k(t), the waveform of the
-//   faulty sensor itself: the corner whose reading correlates (about the
-//   means) with the combination clearly best.
+// - a gain error g puts g a_k(t) along corner k's column, the waveform of
+//   the faulty sensor itself: the corner whose reading correlates (about
+//   the means) clearly best with the redundant part along its own column.
 // Both are tried at every tick from isolate_after_s on: the longer the
 // window, the closer a healthy sensor's mean is to zero.
 // Until then the corner's own residuals may name it (the supervisor's hint).
@@ -40,6 +45,9 @@ struct AccelConsistencyParams {
   double dt_s = 0.001;
   double time_constant_s = 0.02;
   double floor_mps2 = 0.05;
+  // Learning raises the threshold at most to this (the model-uncertainty
+  // budget over the floor, which is the nominal rigid body's).
+  double max_threshold_mps2 = 0.1;
   double learn_period_s = 30;
   double threshold_sigma = 6;
   double confirm_time_s = 0.02;
@@ -48,6 +56,9 @@ struct AccelConsistencyParams {
   // it is this many times the next one and over twice the floor, a
   // correlation when it is at least 0.8 and this much above the next.
   double isolate_after_s = 0.5;
+  // Per corner, the share of its reading that is redundant
+  // (control::BodyModes::redundant_share); 0 for a corner not given one.
+  std::vector<double> redundant_share;
   double mean_ratio = 3;
   double correlation_margin = 0.15;
 };
@@ -56,13 +67,15 @@ class AccelConsistencyCheck {
  public:
   AccelConsistencyCheck(const AccelConsistencyParams& params, int corners);
 
-  // One sample with every accelerometer usable: the first redundant
-  // combination and each corner's reading.
-  void observe(double redundant_mps2, const double* accel_mps2, double t_s);
+  // One sample with every accelerometer usable: the redundant part of the
+  // readings per corner (control::BodyModes::redundant_part) and each
+  // corner's reading.
+  void observe(const double* redundant_mps2, const double* accel_mps2, double t_s);
   // At a supervisor tick; `hint` a corner whose own diagnosis suspects its
   // accelerometer (-1: none). Returns true when anything changed.
   bool evaluate(double t_s, int hint);
 
+  // The filtered redundant part's norm (every combination's).
   double residual_mps2() const { return residual_; }
   double residual_rms_mps2() const { return std::sqrt(mean_square_); }
   double threshold_mps2() const { return threshold_; }
@@ -105,9 +118,9 @@ class AccelConsistencyCheck {
   bool isolating_ = false;
   double onset_s_ = 0;
   long samples_ = 0;
-  std::vector<double> sum_a_, sum_aa_, sum_ra_;
-  std::vector<double> mean_, correlation_;  // scratch of try_isolation
-  double sum_r_ = 0, sum_rr_ = 0;
+  std::vector<double> sum_a_, sum_aa_, sum_ra_, sum_r_, sum_rr_;  // sum_r_: the part along each corner's error
+  std::vector<double> mean_, correlation_;                        // scratch of try_isolation
+  std::vector<double> filtered_;                                  // the redundant part, low-passed, per corner
   int corner_ = -1;
   config::FaultType kind_ = config::FAULT_NONE;
   double isolated_at_s_ = 0;

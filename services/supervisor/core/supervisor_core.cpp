@@ -66,6 +66,9 @@ AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) 
   p.dt_s = 1.0 / vehicle.sample_rate_hz();
   p.time_constant_s = vehicle.supervisor().accel_consistency_time_constant_s();
   p.floor_mps2 = vehicle.supervisor().accel_consistency_threshold_mps2();
+  p.max_threshold_mps2 = vehicle.supervisor().accel_consistency_max_threshold_mps2();
+  const control::BodyModes modes(positions(vehicle));
+  for (int i = 0; i < vehicle.corner_size(); ++i) p.redundant_share.push_back(modes.redundant_share(i));
   p.learn_period_s = vehicle.diagnosis().learn_period_s();
   p.threshold_sigma = vehicle.diagnosis().threshold_sigma();
   p.confirm_time_s = vehicle.diagnosis().confirm_time_s();
@@ -115,9 +118,15 @@ VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle) 
     }
     p.valves.push_back({a.damping_min_nspm(), a.damping_max_nspm(), a.time_constant_s(), a.dead_time_s(),
                         vehicle.controller().passive_damping_nspm()});
+    p.nominal_friction_n.push_back(0.5 * (c.damper().friction_compression_n() + c.damper().friction_rebound_n()));
   }
   p.nominal_body_mass_kg = vehicle.body().mass_kg();
-  p.learn_period_s = vehicle.diagnosis().learn_period_s();
+  const auto& tolerance = vehicle.diagnosis().tolerance();
+  p.min_damping_change = tolerance.damping();
+  p.min_friction_n = tolerance.friction_n();
+  p.min_spring_change = tolerance.spring();
+  p.learn_period_s = vehicle.diagnosis().force_balance_learn_period_s();
+  p.refine_period_s = vehicle.diagnosis().learn_period_s();
   p.heal_time_s = vehicle.diagnosis().heal_time_s();
   return p;
 }
@@ -144,6 +153,7 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       demands_(static_cast<std::size_t>(vehicle.corner_size())),
       scratch_accel_(static_cast<std::size_t>(vehicle.corner_size())),
       scratch_forces_(static_cast<std::size_t>(vehicle.corner_size())),
+      redundant_scratch_(static_cast<std::size_t>(vehicle.corner_size())),
       usable_(static_cast<std::size_t>(vehicle.corner_size()), true),
       vehicle_estimator_(vehicle_estimator_params(vehicle)),
       nominal_corner_masses_kg_(dynamics::corner_sprung_masses_kg(vehicle)),
@@ -200,11 +210,17 @@ void SupervisorCore::observe_samples(const double* body_accel_mps2, const double
   const auto accel_phase = consistency_.fault().phase();
   const bool accel_suspect =
       accel_phase != diagnosis::FaultPhase::kNone && accel_phase != diagnosis::FaultPhase::kHealed;
+  // Nor while a corner is in fail-safe (its own signal checks found a
+  // sensor faulty) or lost: its deflection or acceleration is not the car's.
+  bool corner_out = false;
+  for (const auto& c : health_.corners)
+    corner_out = corner_out || c.health == Health::kFailSafe || c.health == Health::kLost;
   const double since_s =
       motion_.valid ? std::clamp(t_s - 1e-9 * static_cast<double>(motion_.sample_time_ns), 0.0, 0.1) : 0.0;
   parity_.observe(body_accel_mps2, deflection_m, damping_demand_nspm_.data(),
                   motion_.longitudinal_accel_mps2 + motion_slope_[0] * since_s,
-                  motion_.lateral_accel_mps2 + motion_slope_[1] * since_s, motion_.speed_mps, accel_suspect, t_s);
+                  motion_.lateral_accel_mps2 + motion_slope_[1] * since_s, motion_.speed_mps,
+                  accel_suspect || corner_out, t_s);
 }
 
 void SupervisorCore::observe_damping_demands(const double* damping_nspm) {
@@ -223,9 +239,8 @@ void SupervisorCore::update_modes(const double* body_accel_mps2, const double* d
     usable_[i] = finite && static_cast<int>(i) != faulty;
   }
   if (all && redundancy_modes_.redundant_count() > 0) {
-    double redundant[16] = {};
-    redundancy_modes_.redundant(body_accel_mps2, redundant);
-    consistency_.observe(redundant[0], body_accel_mps2, t_s_);
+    redundancy_modes_.redundant_part(body_accel_mps2, redundant_scratch_.data());
+    consistency_.observe(redundant_scratch_.data(), body_accel_mps2, t_s_);
     body_.accel_consistency_residual_mps2 = consistency_.residual_mps2();
   }
   if (!sensor_modes_.set_usable(usable_)) return;  // fewer than three corners: hold the last estimate

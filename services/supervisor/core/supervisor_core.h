@@ -166,7 +166,7 @@ class SupervisorCore {
   VehicleHealthOut health_, next_health_;
   bool health_changed_ = false;
   std::vector<CornerDemandOut> demands_;
-  std::vector<double> scratch_accel_, scratch_forces_;
+  std::vector<double> scratch_accel_, scratch_forces_, redundant_scratch_;
   std::vector<bool> usable_;
   double t_s_ = 0;
   double first_tick_s_ = -1;

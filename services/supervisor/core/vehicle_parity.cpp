@@ -68,6 +68,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     offset_pattern_.col(i) = levers_ * force;
   }
   params_.valves.resize(static_cast<std::size_t>(n));  // a corner not given one has the default valve
+  params_.nominal_friction_n.resize(static_cast<std::size_t>(n), 40.0);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& v = params_.valves[static_cast<std::size_t>(i)];
     valve_delay_.emplace_back(v.dead_time_s, m.dt_s, v.initial_nspm);
@@ -107,6 +108,7 @@ void VehicleParity::start_learning() {
   yy_.setZero();
   learned_count_ = 0;
   learned_ = false;
+  refining_ = false;
   std::fill(s_.begin(), s_.end(), 0.0);
   std::fill(q_.begin(), q_.end(), 0.0);
   load_s_.setZero();
@@ -158,8 +160,18 @@ void VehicleParity::learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, c
   warp_sum_ += warp_;
   warp_sum_sq_ += warp_ * warp_;
   ++learned_count_;
-  if (static_cast<double>(learned_count_) * params_.model.dt_s < params_.learn_period_s) return;
-  // Once, at the end of the learning period (this allocates, no sample does).
+  const double learned_s = static_cast<double>(learned_count_) * params_.model.dt_s;
+  // Tested from the first period on, identified again with everything
+  // learned by the second (the noise levels of a few seconds of road are
+  // a small sample: after a load, a lane change 140 s later exceeded the
+  // levels of 5 s and not those of 30 s).
+  const bool first = !learned_ && learned_s >= params_.learn_period_s;
+  const bool last = learned_s >= std::max(params_.learn_period_s, params_.refine_period_s);
+  if (first || last) identify(last);
+}
+
+void VehicleParity::identify(bool last) {
+  // At the end of each learning period (this allocates, no sample does).
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(theta_.size(), theta_.size());
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(theta_.size());
   for (int r = 0; r < 3; ++r) {
@@ -169,7 +181,8 @@ void VehicleParity::learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, c
   const Eigen::LDLT<Eigen::MatrixXd> ldlt(normal);
   const Eigen::VectorXd theta = ldlt.solve(rhs);
   if (ldlt.info() != Eigen::Success || !theta.allFinite() || theta[0] <= 0 || theta[1] <= 0 || theta[2] <= 0) {
-    start_learning();  // not identifiable from this stretch: learn on
+    if (!learned_) start_learning();  // not identifiable from this stretch: learn on
+    refining_ = false;                // (or keep what the first period identified)
     return;
   }
   theta_ = theta;
@@ -179,12 +192,34 @@ void VehicleParity::learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, c
     const double sse = yy_[r] - 2.0 * theta_.dot(rhs_rows_.col(r)) + theta_.dot(a * theta_);
     noise_var_[r] = std::max(sse / count, 1e-6);
   }
+  // The noise is the fitted model's (what the car does when nothing is
+  // wrong); only then the configuration has its say on the parts.
+  admit_nominal();
   warp_mean_ = warp_sum_ / count;
   noise_var_[3] =
       std::max(warp_sum_sq_ / count - warp_mean_ * warp_mean_, params_.min_warp_spread_m * params_.min_warp_spread_m);
   learned_ = true;
+  refining_ = !last;
   noise_now_ = noise_var_;
   next_test_s_ = t_s_;
+}
+
+void VehicleParity::admit_nominal() {
+  ++identifications_;
+  refusals_.clear();
+  for (int i = 0; i < n_; ++i) {
+    const int k = kBody + kPerCorner * i;
+    const double scale = theta_[k], friction = theta_[k + 1];
+    const double nominal_friction = params_.nominal_friction_n[static_cast<std::size_t>(i)];
+    if (!(std::abs(scale - 1.0) <= params_.min_damping_change)) {
+      refusals_.push_back({i, ParityKind::kDamping, scale, 1.0, params_.min_damping_change});
+      theta_[k] = 1.0;
+    }
+    if (!(std::abs(friction - nominal_friction) <= params_.min_friction_n)) {
+      refusals_.push_back({i, ParityKind::kFriction, friction, nominal_friction, params_.min_friction_n});
+      theta_[k + 1] = nominal_friction;
+    }
+  }
 }
 
 std::vector<double> VehicleParity::configuration() const {
@@ -238,6 +273,7 @@ bool VehicleParity::restore_references(const ForceBalanceReferences& in, std::st
   }
   start_learning();
   theta_ = theta;
+  admit_nominal();  // what an older file absorbed, or another tolerance allowed, is not taken either
   noise_var_ = noise;
   noise_now_ = noise_var_;
   warp_mean_ = in.warp_mean_m();
@@ -261,6 +297,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // accelerometer's fault, seen before its own check spoke: an offset
   // present at a start with restored references raised VEHICLE_PARITY
   // 1 s later and UNKNOWN_FAULT 10 s after that, on the van).
+  held_ = hold;
   if (hold) {
     symptom_ = candidate_ = false;
     candidate_since_s_ = -1;
@@ -332,9 +369,15 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     learn(phi_, y_);
     return;
   }
-  if (hold || !moving || t_s < next_test_s_ || t_s < test_from_s_) return;
-  next_test_s_ = t_s + params_.decimation_s;
+  // Identified, and refined on the samples the tests find quiet until the
+  // second learning period is full.
+  const bool refine = refining_ && quiet_ && !hold && moving;
+  const bool tested = !hold && moving && t_s >= next_test_s_ && t_s >= test_from_s_;
+  if (!refine && !tested) return;
   rows(modal, phi_, y_);
+  if (refine) learn(phi_, y_);
+  if (!tested) return;
+  next_test_s_ = t_s + params_.decimation_s;
   residual_ = y_ - phi_ * theta_;
   test();
 }
@@ -506,6 +549,17 @@ void VehicleParity::decide(const HypothesisScores& faults, const LoadScore& load
 
 bool VehicleParity::evaluate(double t_s) {
   if (!params_.enabled) return false;
+  // A confirmed fault stays as it is while the equations cannot be tested
+  // (held: a sensor or a corner out, see observe(); a static force still
+  // moving, when nothing is decided): not that something is wrong, nor
+  // that it is right. (A worn damper found at 6 s healed at 28 s once a
+  // stuck deflection sensor at another corner spoilt the equations from
+  // 15 s.) A suspicion is withdrawn, as before.
+  const auto phase = fault_.phase();
+  if ((held_ || settling_) &&
+      (phase == diagnosis::FaultPhase::kConfirmed || phase == diagnosis::FaultPhase::kLatched)) {
+    return false;
+  }
   bool changed = fault_.update(symptom_, t_s);
   if (fault_.phase() == diagnosis::FaultPhase::kNone || fault_.phase() == diagnosis::FaultPhase::kHealed) {
     if (corner_ >= 0) changed = true;

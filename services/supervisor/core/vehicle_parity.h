@@ -17,8 +17,14 @@
 // Identification (the fault-free state): theta = [M, Iyy, Ixx, F0, M0_pitch,
 // M0_roll, (s_i, Fgl_i) per corner] by least squares over the learning
 // period, the spring and bar rates known from configuration (as (4.1) takes
-// cB as known); then frozen. Residual e = (modelled force) - (what the body
-// says), per row.
+// cB as known: with every force's scale free, the body's mass and the
+// forces could scale together unseen); then frozen. The configuration is
+// the nominal model: a corner's s_i (nominal 1) or Fgl_i (nominal: its
+// configured friction) fitted outside the configured tolerance is not
+// taken, the nominal value is (a part worn from the start is a fault, and the tests below find it
+// against the configuration, as Table 4 compares estimates with nominal
+// values); the body's parameters are a load and are taken whatever they
+// are. Residual e = (modelled force) - (what the body says), per row.
 //
 // Detection and isolation in one step (generalised likelihood ratios):
 // each fault at each corner changes e along a regressor of its own,
@@ -83,12 +89,21 @@ struct VehicleParityParams {
     double initial_nspm = 1500;
   };
   std::vector<Valve> valves;
-  double learn_period_s = 30;
+  // Each corner's configured friction (the mean of its compression and
+  // rebound friction): the nominal Fgl_i. A corner not given one has 40 N.
+  std::vector<double> nominal_friction_n;
+  // Tested after learn_period_s of moving samples; identified again over
+  // refine_period_s (the quiet samples since the start), tests running.
+  double learn_period_s = 5;
+  double refine_period_s = 30;
   double memory_s = 4;         // of the fault tests
   double decimation_s = 0.02;  // a test sample every this long (the 15 Hz filter's correlation)
   double threshold = 60;       // on T (chi-square, one degree of freedom, of decimated samples)
   double isolation_margin = 25;
-  // A fault must be at least this large to be one.
+  // A fault must be at least this large to be one. For a damper scale, a
+  // friction and a spring rate these are also the configured tolerance
+  // (diagnosis.tolerance): what learning may absorb of a part's
+  // difference from its nominal value.
   double min_offset_m = 0.002;
   double min_gain = 0.08;
   double min_damping_change = 0.12;
@@ -202,8 +217,9 @@ class VehicleParity {
 
   // One sample of every corner (configuration order): body accelerations,
   // deflections, the damping each corner's valve was last told, and the
-  // manoeuvre (VehicleMotion). `hold`: the accelerometers are suspect (the
-  // vehicle check has a symptom): no learning, no test.
+  // manoeuvre (VehicleMotion). `hold`: the inputs are not to be trusted
+  // (the accelerometer check has a symptom, a corner is in fail-safe or
+  // lost): no learning, no test, and a confirmed fault stays as it is.
   void observe(const double* body_accel_mps2, const double* deflection_m, const double* damping_demand_nspm,
                double longitudinal_accel_mps2, double lateral_accel_mps2, double speed_mps, bool hold, double t_s);
   // At a supervisor tick: the fault states. Returns true when anything changed.
@@ -216,6 +232,17 @@ class VehicleParity {
   const Eigen::Vector3d& residual() const { return residual_; }
   // The body and damper parameters identified for the fault-free state.
   const Eigen::VectorXd& reference() const { return theta_; }
+  // A corner parameter the last identification (or restore) fitted outside
+  // its tolerance and replaced by its nominal value.
+  struct Refusal {
+    int corner = -1;
+    ParityKind kind = ParityKind::kDamping;         // kDamping (a scale) or kFriction (N)
+    double fitted = 0, nominal = 0, tolerance = 0;  // tolerance: as diagnosis.tolerance gives it
+  };
+  const std::vector<Refusal>& refusals() const { return refusals_; }
+  // How many times the references were identified (or restored): each
+  // time refusals() is new.
+  std::uint32_t identifications() const { return identifications_; }
 
   const diagnosis::FaultState& fault() const { return fault_; }
   // After isolation: the corner and what, else -1 / FAULT_NONE.
@@ -244,6 +271,12 @@ class VehicleParity {
   void rows(const Eigen::Vector3d& modal_accel, Eigen::Matrix<double, 3, Eigen::Dynamic>& phi,
             Eigen::Vector3d& y) const;
   void learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, const Eigen::Vector3d& y);
+  // Replaces in theta_ each corner parameter outside its tolerance by its
+  // nominal value, listing what it replaced in refusals_.
+  void admit_nominal();
+  // Solves the normal equations learned so far: the references, the
+  // noise levels. `last`: no refinement follows.
+  void identify(bool last);
   // One test of the learned model, every test period: the rows the tests
   // read and their noise; each fault hypothesis' likelihood ratio; the
   // load's; then what they say (a fault candidate, a load, a symptom).
@@ -288,9 +321,12 @@ class VehicleParity {
   Eigen::Matrix<double, Eigen::Dynamic, 3> rhs_rows_;
   std::vector<Eigen::MatrixXd> normal_rows_;
   Eigen::VectorXd theta_;
+  std::vector<Refusal> refusals_;
+  std::uint32_t identifications_ = 0;
   Row4 noise_var_ = Row4::Ones();
   long learned_count_ = 0;
   bool learned_ = false;
+  bool refining_ = false;  // identified once, learning on to refine_period_s
   std::uint32_t relearns_ = 0;
   Eigen::Matrix<double, 3, Eigen::Dynamic> phi_;
   Eigen::VectorXd row_;
@@ -323,6 +359,7 @@ class VehicleParity {
   bool restored_ = false;    // references restored, the first sample not yet seen
   double test_from_s_ = 0;   // after a restore: no test before
   bool symptom_ = false, candidate_ = false;
+  bool held_ = false;  // the last sample was held: nothing tested
   bool quiet_ = true;  // the last test saw nothing: the noise level may learn
   int candidate_corner_ = -1;
   ParityKind candidate_kind_ = ParityKind::kDeflectionOffset;

@@ -517,6 +517,7 @@ void SupervisorNode::process(Row& row) {
   if (k % supervisor_every_ == 0) {
     core_.step(t_s);
     publish_tick(row.time_ns);
+    log_identification(t_s);
   }
   row.sequence = 0;
   ++next_sequence_;
@@ -534,6 +535,27 @@ void SupervisorNode::publish_tick(std::int64_t time_ns) {
   last_tick_ns_ = time_ns;
   if (core_.health_changed() || health_counter_ == 0 || now - last_health_publish_ > std::chrono::seconds(1)) {
     publish_health(time_ns);
+  }
+}
+
+void SupervisorNode::log_identification(double t_s) {
+  const auto& parity = core_.vehicle_parity();
+  if (parity.identifications() == logged_identifications_) return;
+  logged_identifications_ = parity.identifications();
+  const auto& theta = parity.reference();
+  spdlog::info(
+      "supervisor: force balance identified the vehicle at {:.3f} s: mass {:.0f} kg, pitch inertia {:.0f}, "
+      "roll inertia {:.0f} kg m^2",
+      t_s, theta[0], theta[1], theta[2]);
+  // A part outside its tolerance from the start is a finding: the tests
+  // report it against the configured value in the next seconds.
+  for (const auto& r : parity.refusals()) {
+    const bool damper = r.kind == ParityKind::kDamping;
+    spdlog::warn(
+        "supervisor: corner {}: {} fitted at {:.3f}{}, outside the configured {}{:g}{} of {:g}: the "
+        "configured value stays the reference",
+        corner_ids_[static_cast<std::size_t>(r.corner)], damper ? "damper scale" : "friction", r.fitted,
+        damper ? "" : " N", "+-", damper ? 100 * r.tolerance : r.tolerance, damper ? " %" : " N", r.nominal);
   }
 }
 

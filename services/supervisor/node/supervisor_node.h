@@ -113,6 +113,9 @@ class SupervisorNode {
   void process(Row& row);
   void publish_tick(std::int64_t time_ns);
   void publish_health(std::int64_t time_ns);
+  // A line when the force balance has identified the vehicle, and one per
+  // part it found outside its tolerance.
+  void log_identification(double t_s);
   void on_clear_request(const FaultClearRequest& request, const dds::SampleMeta& meta);
   void restore_snapshot();
   void save_snapshot();
@@ -186,6 +189,7 @@ class SupervisorNode {
   std::vector<unsigned> lost_reasons_logged_;
   std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
   std::chrono::steady_clock::time_point last_health_publish_{};
+  std::uint32_t logged_identifications_ = 0;
   SupervisorNodeCounters counters_;
   Health logged_health_ = Health::kOk;
   std::vector<bool> logged_alive_;
