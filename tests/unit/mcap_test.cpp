@@ -154,7 +154,7 @@ TEST(BusRecording, TopicsAreChannelsWithTheirIdlAndMessagesDecodeBack) {
     for (int i = 0; i < 100; ++i) {
       SensorSample s;
       s.corner_id(i % 2 == 0 ? "FL" : "RR");
-      s.sequence_number(static_cast<std::uint64_t>(i / 2 + 1));
+      s.sequence_number(static_cast<std::uint64_t>(i) / 2 + 1);
       s.sample_time_ns(1'000'000LL * i);
       s.body_accel_mps2(0.25 * i);
       s.deflection_m(-0.001 * i);

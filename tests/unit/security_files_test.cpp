@@ -46,7 +46,7 @@ class SecurityFiles : public ::testing::Test {
 
   // A copy of the vehicle's material to spoil.
   fs::path copy(const std::string& name) {
-    const fs::path dir = root_ / name;
+    fs::path dir = root_ / name;
     fs::remove_all(dir);
     fs::copy(root_ / "vehicle", dir, fs::copy_options::recursive);
     return dir;
