@@ -75,8 +75,9 @@ TEST(AccelerometerDiagnosis, GainOfTwentyPercentFoundWithin3s) {
 TEST(AccelerometerDiagnosis, QuietOnFaultFreeDrivingWithManoeuvresBoardsAndALoad) {
   // Lane changes, braking, boards and a load change: the rigid-body check
   // must not mistake any of them for a sensor.
+  // (The demo's worn damper, fault[1], made a healthy one.)
   const auto r = run("demo.pb.txt", {"fault[0].type=BODY_MASS_CHANGE", "fault[0].corner=RR", "fault[0].magnitude=100",
-                                     "fault[0].ramp_s=2"});
+                                     "fault[0].ramp_s=2", "fault[1].magnitude=1"});
   EXPECT_FALSE(accelerometer_alarm(r));
   for (const auto& e : r.diagnosis_events()) EXPECT_NE(e.corner(), "vehicle") << e.type() << " at " << e.at_s();
 }

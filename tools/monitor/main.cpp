@@ -263,7 +263,8 @@ struct View {
                 {"health", health_name(s.health())},
                 {"level", level_name(s.health())},
                 {"corners", corners},
-                {"faults", faults_out}});
+                {"faults", faults_out},
+                {"memory", memory_json(s.memory())}});
   }
   void print_json_fault(const CornerFault& f) {
     Json faults_out = Json::array();
@@ -357,20 +358,27 @@ struct View {
         "\nfault memory (ISO 14229-1 status: TF testFailed, TC ..ThisOperationCycle, PD pending, CD confirmed,\n"
         "  NC testNotCompletedSinceLastClear, FS testFailedSinceLastClear, NT ..NotCompletedThisCycle, WI warning)\n";
     bool stored = false;
+    const auto print_record = [&](const std::string& id, const StoredFault& m) {
+      stored = true;
+      const auto& ff = m.freeze_frame();
+      std::snprintf(line, sizeof line,
+                    "  %-5s %5u %-24s 0x%02X %s  x%-3u first %u:%.2f s last %u:%.2f s aged %u\n"
+                    "        freeze frame: D %.4f m, Ddot %.3f m/s, zB'' %.2f m/s^2, command %.0f Ns/m, %.1f m/s\n",
+                    id.c_str(), m.code(), fault_name(m).c_str(), m.status(), status_letters(m.status()).c_str(),
+                    m.occurrences(), m.first_cycle(), static_cast<double>(m.first_ns()) * 1e-9, m.last_cycle(),
+                    static_cast<double>(m.last_ns()) * 1e-9, m.passed_cycles(), ff.deflection_m(),
+                    ff.deflection_velocity_mps(), ff.body_accel_mps2(), ff.damping_command_nspm(),
+                    ff.vehicle_speed_mps());
+      out += line;
+    };
     for (const auto& [id, f] : faults) {
-      for (const auto& m : f.memory()) {
-        stored = true;
-        const auto& ff = m.freeze_frame();
-        std::snprintf(line, sizeof line,
-                      "  %-5s %5u %-24s 0x%02X %s  x%-3u first %u:%.2f s last %u:%.2f s aged %u\n"
-                      "        freeze frame: D %.4f m, Ddot %.3f m/s, zB'' %.2f m/s^2, command %.0f Ns/m, %.1f m/s\n",
-                      printable(id).c_str(), m.code(), fault_name(m).c_str(), m.status(),
-                      status_letters(m.status()).c_str(), m.occurrences(), m.first_cycle(),
-                      static_cast<double>(m.first_ns()) * 1e-9, m.last_cycle(), static_cast<double>(m.last_ns()) * 1e-9,
-                      m.passed_cycles(), ff.deflection_m(), ff.deflection_velocity_mps(), ff.body_accel_mps2(),
-                      ff.damping_command_nspm(), ff.vehicle_speed_mps());
-        out += line;
-      }
+      for (const auto& m : f.memory()) print_record(printable(id), m);
+    }
+    // The supervisor's own memory (what its vehicle-level checks confirmed:
+    // a worn damper, an accelerometer), its codes by the corner's place
+    // (1xx the front left, ...; docs/diagnosis.md).
+    if (health) {
+      for (const auto& m : health->memory()) print_record("(sup)", m);
     }
     if (!stored) out += "  empty\n";
     return out;
