@@ -279,12 +279,25 @@ TEST_F(RestartedDiagnosis, AFaultPresentFromTheStartIsIsolatedAsItself) {
     EXPECT_LE(f.isolated_at_s() - f.injected_at_s(), 20.0) << c.type;
     for (const auto& a : restored.false_alarms())
       ADD_FAILURE() << "restored, " << c.type << ": " << a.corner() << " " << a.type() << " at " << a.at_s();
-    // A first start learns the fault as normal and finds nothing.
+    // A first start finds a damper or friction outside its tolerance
+    // against the configuration once the force balance has identified the
+    // body (diagnosis.force_balance_learn_period_s, 5 s). A spring it does
+    // not identify: from the start it is found only sometimes
+    // (docs/diagnosis.md, "Nominal references"), so it is not held here.
     const auto first = drive(text, "");
     ASSERT_EQ(first.faults_size(), 1);
-    EXPECT_FALSE(first.faults(0).has_isolated_at_s()) << "a first start found " << c.type << "?";
-    std::printf("%s %s at RR from 1 s: isolated after %.1f s with the restored references, never at a first start\n",
-                c.type, c.magnitude, f.isolated_at_s() - f.injected_at_s());
+    const auto& g = first.faults(0);
+    const bool identified_part = std::string(c.type) != "SPRING_STIFFNESS_CHANGE";
+    if (identified_part) {
+      EXPECT_EQ(g.isolated_as(), c.type) << "first start, " << c.type;
+      ASSERT_TRUE(g.has_isolated_at_s()) << "first start, " << c.type;
+      EXPECT_LE(g.isolated_at_s() - 5.0, 5.0) << c.type;
+      for (const auto& a : first.false_alarms())
+        ADD_FAILURE() << "first start, " << c.type << ": " << a.corner() << " " << a.type() << " at " << a.at_s();
+    }
+    std::printf("%s %s at RR from 1 s: isolated after %.1f s with the restored references; at a first start %s%.1f s\n",
+                c.type, c.magnitude, f.isolated_at_s() - f.injected_at_s(), g.has_isolated_at_s() ? "at " : "never, ",
+                g.has_isolated_at_s() ? g.isolated_at_s() : 0.0);
   }
 }
 

@@ -108,6 +108,25 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   last_snapshot_ = std::chrono::steady_clock::now();
   std::lock_guard lock(mutex_);
   started_ = true;
+  // What came before the start waited in its readers (pump() returned),
+  // and a reader is drained when its own data comes: a stream's next
+  // sample takes the earlier ones along, but a corner's first CornerFault
+  // (its report at start, transient-local) may be the only one for the
+  // whole drive. Left in the reader, a lockstep supervisor waited for that
+  // report with every CornerState: it fed none, took every corner for lost
+  // at 0.21 s and crawled at one row per wait (fresh-clone CI, 4 times,
+  // with "CornerState writers matched 4, states taken 40"): the readers
+  // matched before this constructor had finished, on a loaded host. Taken
+  // here once, from this thread: a take waits for a reader's lock at most
+  // its max_blocking_time (Fast DDS 2.9 DataReaderImpl::read_or_take), so
+  // a delivering thread holding it while it waits for ours cannot block
+  // this; it then drains the reader itself.
+  drain_faults();
+  drain_states();
+  drain_motion();
+  drain_dampers();
+  drain_samples();
+  feed_reports();
 }
 
 void SupervisorNode::restore_snapshot() {
@@ -492,6 +511,19 @@ void SupervisorNode::process(Row& row) {
       spdlog::warn("supervisor: lockstep row {} incomplete after {} ms: going on without the missing corners",
                    row.sequence, options_.lockstep_timeout.count());
     }
+  }
+  if (options_.clock == node::Clock::kLockstep && k % supervisor_every_ == 0 && !reports_ready(k) &&
+      node::worth_logging(++counters_.reports_timeouts)) {
+    // A state waits for the fault report it names; one that never comes
+    // costs every tick the lockstep timeout.
+    std::string waiting;
+    for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
+      const auto* reports = owner_reports(i);
+      waiting += " " + corner_ids_[i] + ": " + std::to_string(waiting_states_[i].size()) + " states wait, " +
+                 std::to_string(reports != nullptr ? reports->size() : 0) + " reports";
+    }
+    spdlog::warn("supervisor: lockstep tick at row {} went on without the corners' reports after {} ms ({} so far;{})",
+                 row.sequence, options_.lockstep_timeout.count(), counters_.reports_timeouts, waiting);
   }
   // The motion at or before this sample (the newest held otherwise).
   for (const auto& m : motions_) {

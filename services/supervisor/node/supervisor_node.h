@@ -58,7 +58,7 @@ struct SupervisorNodeOptions {
 struct SupervisorNodeCounters {
   std::uint64_t rows = 0, incomplete_rows = 0, ticks = 0, unknown_corner = 0, rejected_motion = 0,
                 motion_fields_dropped = 0, rejected_damper_commands = 0;
-  std::uint64_t stale_samples = 0, lockstep_timeouts = 0, corners_lost = 0;
+  std::uint64_t stale_samples = 0, lockstep_timeouts = 0, reports_timeouts = 0, corners_lost = 0;
   // Refused by the bus rules (common/bus): from a writer that is not the
   // one followed for that corner, or a sample the stream cannot have.
   std::uint64_t foreign_samples = 0, implausible_samples = 0, foreign_damper_commands = 0, foreign_states = 0,
