@@ -114,13 +114,13 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   // (its report at start, transient-local) may be the only one for the
   // whole drive. Left in the reader, a lockstep supervisor waited for that
   // report with every CornerState: it fed none, took every corner for lost
-  // at 0.21 s and crawled at one row per wait (fresh-clone CI, 4 times,
-  // with "CornerState writers matched 4, states taken 40"): the readers
-  // matched before this constructor had finished, on a loaded host. Taken
-  // here once, from this thread: a take waits for a reader's lock at most
-  // its max_blocking_time (Fast DDS 2.9 DataReaderImpl::read_or_take), so
-  // a delivering thread holding it while it waits for ours cannot block
-  // this; it then drains the reader itself.
+  // at 0.21 s and crawled at one row per wait (3 of 7 fresh-clone CIs; a
+  // full local run said "CornerState writers matched 4, states taken 40"):
+  // the readers matched before this constructor had finished, on a loaded
+  // host. Taken here once, from this thread: a take waits for a reader's
+  // lock at most its max_blocking_time (Fast DDS 2.9
+  // DataReaderImpl::read_or_take), so a delivering thread holding it while
+  // it waits for ours cannot block this; it then drains the reader itself.
   drain_faults();
   drain_states();
   drain_motion();
