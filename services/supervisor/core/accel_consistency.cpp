@@ -39,6 +39,8 @@ AccelConsistencyCheck::AccelConsistencyCheck(const AccelConsistencyParams& param
       correlation_(static_cast<std::size_t>(corners), 0.0),
       filtered_(static_cast<std::size_t>(corners), 0.0) {
   params_.redundant_share.resize(static_cast<std::size_t>(corners), 0.0);
+  for (const double share : params_.redundant_share)
+    column_scale_.push_back(share > 1e-9 ? 1.0 / std::sqrt(share) : 0.0);
 }
 
 bool AccelConsistencyCheck::save_references(AccelConsistencyReferences& out) const {
@@ -102,8 +104,7 @@ void AccelConsistencyCheck::observe(const double* redundant_mps2, const double* 
     // of that error: its column of N N^T, whose component here is the
     // part at i over sqrt(share_i) (with one combination: the combination,
     // up to its sign).
-    const double share = params_.redundant_share[i];
-    const double r = share > 1e-9 ? redundant_mps2[i] / std::sqrt(share) : 0.0;
+    const double r = redundant_mps2[i] * column_scale_[i];
     sum_r_[i] += r;
     sum_rr_[i] += r * r;
     sum_a_[i] += accel_mps2[i];

@@ -121,6 +121,7 @@ class AccelConsistencyCheck {
   std::vector<double> sum_a_, sum_aa_, sum_ra_, sum_r_, sum_rr_;  // sum_r_: the part along each corner's error
   std::vector<double> mean_, correlation_;                        // scratch of try_isolation
   std::vector<double> filtered_;                                  // the redundant part, low-passed, per corner
+  std::vector<double> column_scale_;  // 1 / sqrt(redundant_share), 0 for a corner no combination sees
   int corner_ = -1;
   config::FaultType kind_ = config::FAULT_NONE;
   double isolated_at_s_ = 0;

@@ -60,15 +60,14 @@ ManoeuvrePreviewParams preview_params(const config::VehicleConfig& vehicle) {
   return p;
 }
 
-AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle) {
+AccelConsistencyParams consistency_params(const config::VehicleConfig& vehicle, const control::BodyModes& modes) {
   AccelConsistencyParams p;
   p.enabled = vehicle.diagnosis().enabled();
   p.dt_s = 1.0 / vehicle.sample_rate_hz();
   p.time_constant_s = vehicle.supervisor().accel_consistency_time_constant_s();
   p.floor_mps2 = vehicle.supervisor().accel_consistency_threshold_mps2();
   p.max_threshold_mps2 = vehicle.supervisor().accel_consistency_max_threshold_mps2();
-  const control::BodyModes modes(positions(vehicle));
-  for (int i = 0; i < vehicle.corner_size(); ++i) p.redundant_share.push_back(modes.redundant_share(i));
+  for (int i = 0; i < modes.corner_count(); ++i) p.redundant_share.push_back(modes.redundant_share(i));
   p.learn_period_s = vehicle.diagnosis().learn_period_s();
   p.threshold_sigma = vehicle.diagnosis().threshold_sigma();
   p.confirm_time_s = vehicle.diagnosis().confirm_time_s();
@@ -143,7 +142,7 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       redundancy_modes_(positions(vehicle)),
       actuator_modes_(positions(vehicle)),
       velocity_leak_(std::exp(-dt_s_ / vehicle.supervisor().modal_velocity_time_constant_s())),
-      consistency_(consistency_params(vehicle), vehicle.corner_size()),
+      consistency_(consistency_params(vehicle, redundancy_modes_), vehicle.corner_size()),  // declared after it
       parity_(vehicle_parity_params(vehicle)),
       memory_(diagnosis::fault_memory_params(vehicle.diagnosis()), memory_codes(vehicle)),
       last_accel_mps2_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
