@@ -114,6 +114,7 @@ struct Harness {
   double t_s = 0;
   std::uint64_t sequence = 0;
   std::vector<bool> reporting = std::vector<bool>(4, true);
+  std::array<bool, 4> lost{};  // a corner's sample did not arrive (its values NaN)
   std::vector<diagnosis::CornerFaultReport> reports = std::vector<diagnosis::CornerFaultReport>(4);
 
   explicit Harness(config::VehicleConfig v) : vehicle(std::move(v)), core(vehicle) {}
@@ -131,7 +132,7 @@ struct Harness {
         m.sample_time_ns = static_cast<std::int64_t>(sequence - 1) * 1'000'000;
         core.observe_motion(m);
       }
-      core.observe_samples(accel.data(), deflection.data(), t_s);
+      core.observe_samples(accel.data(), deflection.data(), lost.data(), t_s);
       if (sequence % 20 == 0) {
         for (int i = 0; i < 4; ++i) {
           if (!reporting[static_cast<std::size_t>(i)]) continue;
@@ -384,6 +385,40 @@ TEST(SupervisorCore, CornersMarkedLostAreLostWithoutATickAndTheNextTickAgrees) {
   h.run(0.1);
   EXPECT_EQ(h.core.health().health, diagnosis::Health::kOk);
   for (const auto& c : h.core.health().corners) EXPECT_TRUE(c.alive);
+}
+
+// A sample lost on the way holds the corner's last value for five samples
+// (the force balance's filters keep their time axis: skipped, at 10 % loss
+// they read the dampers a quarter weak); one the sensor calls invalid is
+// never held, nor is anything across it.
+TEST(SupervisorCore, ALostSampleHoldsTheCornersLastValueForFiveSamplesAnInvalidOneNever) {
+  Harness h(sedan());
+  h.accel.assign(4, 0.1);
+  h.deflection.assign(4, 0.002);
+  h.run(0.01);
+  ASSERT_EQ(h.core.held_samples(), 0U);
+  auto lose = [&](int corner, bool lost, double seconds) {
+    const auto k = static_cast<std::size_t>(corner);
+    h.lost[k] = lost;
+    h.accel[k] = h.deflection[k] = std::nan("");
+    h.run(seconds);
+    h.lost[k] = false;
+    h.accel[k] = 0.1;
+    h.deflection[k] = 0.002;
+  };
+  lose(2, true, 0.008);  // eight lost in a row: five held, then none
+  EXPECT_EQ(h.core.held_samples(), 5U);
+  h.run(0.001);  // one arrives: the count starts again
+  lose(2, true, 0.003);
+  EXPECT_EQ(h.core.held_samples(), 8U);
+  h.run(0.001);
+  lose(1, false, 0.004);  // invalid: not held
+  EXPECT_EQ(h.core.held_samples(), 8U);
+  lose(1, true, 0.002);  // lost right after the invalid ones: nothing to hold
+  EXPECT_EQ(h.core.held_samples(), 8U);
+  h.run(0.001);
+  lose(0, true, 0.001);  // and after a valid one again, held
+  EXPECT_EQ(h.core.held_samples(), 9U);
 }
 
 TEST(SupervisorCore, AnInconsistentAccelerometerIsAVehicleFaultIsolatedWithTheCornersResidual) {

@@ -39,7 +39,12 @@ BusRecorder::BusRecorder(dds::Participant& participant, recording::BusRecording&
   recording::for_each_topic_type([&]<typename T>(const char*) {
     if (!recording_.records(dds::Topic<T>::name)) return;
     auto qos = dds::Topic<T>::qos(options_.timing);
-    if (qos.kind == dds::TopicQos::Kind::kStream) qos.with_depth(options_.history_depth);
+    // Every message, not the newest: a latched topic's reader kept one
+    // (its writers' depth) and lost a VehicleFaultState that came before
+    // the recorder had taken the one before it (a fast replay, 18 of 19 in
+    // a CI run). History depth is not matched QoS; a late joiner still gets
+    // what the writer keeps (one per instance). Keep-all readers stay so.
+    if (qos.kind != dds::TopicQos::Kind::kReliable || qos.depth > 0) qos.with_depth(options_.history_depth);
     // The default partition (most topics) and every named one (the
     // per-corner streams).
     for (const char* partition : {"", "*"}) {

@@ -40,7 +40,11 @@ class TopicPublisher final : public Publisher {
  public:
   TopicPublisher(dds::Participant& participant, const dds::TopicQos& qos, const std::set<std::string>& partitions,
                  bool flow_control)
-      : flow_control_(flow_control) {
+      : flow_control_(flow_control),
+        // A latched writer keeps one sample per instance: the next write
+        // replaces one not yet acknowledged, so it is waited for each time
+        // (they are few: a state change, a fault report).
+        ack_every_(qos.kind == dds::TopicQos::Kind::kStream ? kAckEvery : 1) {
     for (const auto& partition : partitions) {
       writers_.emplace(partition, std::make_unique<PartitionWriter>(participant, qos, partition));
     }
@@ -57,7 +61,7 @@ class TopicPublisher final : public Publisher {
     // readers are not waited for. (Fast DDS's own, keep-all writers and
     // readers, hung a replay here: the writer waited for acknowledgements
     // that never came.)
-    if (flow_control_ && ++w.unacknowledged >= kAckEvery) {
+    if (flow_control_ && ++w.unacknowledged >= ack_every_) {
       w.unacknowledged = 0;
       while (w.writer.native().wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 100'000'000)) !=
                  ReturnCode_t::RETCODE_OK &&
@@ -76,6 +80,7 @@ class TopicPublisher final : public Publisher {
     int unacknowledged = 0;
   };
   bool flow_control_;
+  int ack_every_;
   T scratch_;
   std::map<std::string, std::unique_ptr<PartitionWriter>> writers_;
 };

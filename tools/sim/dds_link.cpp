@@ -47,7 +47,7 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
     if (alive) {
       seen_names_.insert(name);
     } else {
-      seen_names_.erase(name);
+      if (const auto it = seen_names_.find(name); it != seen_names_.end()) seen_names_.erase(it);
       // Services only: a monitor joins and leaves as it likes.
       if (name.rfind("suspension-corner", 0) == 0 || name.rfind("suspension-supervisor", 0) == 0) {
         spdlog::info("sim: participant '{}' left (or its lease ran out)", name);
@@ -135,6 +135,26 @@ void DdsLink::wait_for_services() {
                           (missing.empty() ? std::string(" (participants seen, topics not matched)") : missing));
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  // A recorder on the bus before the run records it from its first sample:
+  // the streams are volatile, and a recorder whose readers matched after
+  // the first sample had 15999 of 16000 samples of each corner (a lockstep
+  // recording, 1 of 3 runs on a loaded host). Bounded: a recorder told to
+  // take other topics has no sample reader to match.
+  std::size_t recorders = 0;
+  {
+    std::lock_guard lock(seen_mutex_);
+    recorders = seen_names_.count("suspension-record");
+  }
+  const auto recorder_deadline = clock::now() + kRecorderMatchWait;
+  while (recorders > 0 && samples_matched() < 1 + supervisors + static_cast<int>(recorders) && !stopping() &&
+         clock::now() < recorder_deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (recorders > 0 && samples_matched() < 1 + supervisors + static_cast<int>(recorders)) {
+    spdlog::info("sim: {} suspension-record participant(s) seen whose SensorSample readers did not all match within "
+                 "{} ms: they record from when they do",
+                 recorders, kRecorderMatchWait.count());
   }
   // Matching is seen from this side first; give the other side the same.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));

@@ -100,7 +100,8 @@ class DdsLink final : public ServiceLink {
   // Participants seen, by name, for "who is missing" at start-up (set by
   // the participant's listener; declared first, so it outlives it).
   std::mutex seen_mutex_;
-  std::set<std::string> seen_names_;
+  std::multiset<std::string> seen_names_;  // participants on the bus, by name (several monitors, recorders)
+  static constexpr std::chrono::milliseconds kRecorderMatchWait{3000};
   std::unique_ptr<dds::Participant> participant_;
   dds::Wakeup wakeup_;
   std::atomic<bool> health_ready_{true};

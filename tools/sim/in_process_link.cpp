@@ -25,6 +25,7 @@ InProcessLink::InProcessLink(const config::VehicleConfig& vehicle)
   states_.assign(n, std::nullopt);
   accel_.assign(n, 0.0);
   deflection_.assign(n, 0.0);
+  lost_ = std::make_unique<bool[]>(n);
   damping_demand_.assign(n, std::nan(""));
 }
 
@@ -68,8 +69,9 @@ void InProcessLink::exchange(const SampleExchange& sample, std::vector<CommandSl
                        (readings[i].validity & corner::kDeflectionValid) != 0;
     accel_[i] = valid ? readings[i].body_accel_mps2 : std::nan("");
     deflection_[i] = valid ? readings[i].deflection_m : std::nan("");
+    lost_[i] = !published[i];  // as the node has it: a sample not sent never arrives
   }
-  supervisor_.observe_samples(accel_.data(), deflection_.data(), t_s);
+  supervisor_.observe_samples(accel_.data(), deflection_.data(), lost_.get(), t_s);
   // What the valves were told answering this sample acts from the next on
   // (the supervisor reads DamperCommand as the actuators do).
   for (std::size_t i = 0; i < commands.size(); ++i) {

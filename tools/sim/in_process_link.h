@@ -11,6 +11,7 @@
 
 #include "suspension/vehicle_config.pb.h"
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,7 @@ class InProcessLink final : public ServiceLink {
   std::vector<std::optional<corner::CornerStateOut>> states_;
   std::vector<std::pair<int, diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<double> accel_, deflection_, damping_demand_;
+  std::unique_ptr<bool[]> lost_;  // per corner: its sample was not sent
   BusTap* tap_ = nullptr;
 };
 

@@ -49,7 +49,18 @@ class SupervisorCore {
 
   // Every sample, in order: the corners' body accelerations and deflections
   // in configuration order, NaN where a corner's sample is missing or invalid.
-  void observe_samples(const double* body_accel_mps2, const double* deflection_m, double t_s);
+  // `lost` (one per corner, or null for none): the corner's sample did not
+  // arrive (the network, or a sensor that sent nothing), as against one
+  // that arrived saying its value is invalid. A lost sample holds the
+  // corner's last value for a few samples (kMaxHeldSamples): the filters
+  // behind the force balance and the vehicle estimator then keep their
+  // time axis. Skipped instead, at 10 % loss per datagram a third of the
+  // rows missed a corner and every derivative came a third too large: the
+  // force balance read the dampers a quarter weak and confirmed
+  // VEHICLE_PARITY on a healthy car (2 of 3 runs).
+  void observe_samples(const double* body_accel_mps2, const double* deflection_m, const bool* lost, double t_s);
+  // How many corner values observe_samples held for a lost sample.
+  std::uint64_t held_samples() const { return held_samples_; }
   // The damping each corner last asked of its valve (DamperCommand), in
   // configuration order; NaN where not known. Held until the next.
   void observe_damping_demands(const double* damping_nspm);
@@ -159,6 +170,15 @@ class SupervisorCore {
   diagnosis::FaultMemory memory_;
   bool memory_changed_ = false;                              // by a clear, published at the next tick
   std::vector<double> last_accel_mps2_, last_deflection_m_;  // for freeze frames
+  // The longest run of lost samples a corner's last value stands in for: a
+  // hold's error grows with its length (a deflection moving 0.1 m/s is
+  // 0.5 mm off after 5 ms, the sensor's noise is 0.2 mm); a longer gap is
+  // what it is, a corner without data, and skipped as an invalid sample is.
+  static constexpr int kMaxHeldSamples = 5;
+  std::vector<double> held_accel_mps2_, held_deflection_m_;  // the last values that arrived
+  std::vector<int> held_run_;                                // lost samples held in a row
+  std::vector<double> filled_accel_mps2_, filled_deflection_m_;
+  std::uint64_t held_samples_ = 0;
   std::vector<double> damping_demand_nspm_;
   VehicleMotionIn motion_;
   double motion_slope_[2] = {0, 0};  // d/dt of ax, ay between the last two

@@ -93,6 +93,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   fed_.resize(n);
   damping_.assign(n, {});
   damping_scratch_.assign(n, std::nan(""));
+  lost_scratch_ = std::make_unique<bool[]>(n);
   logged_alive_.assign(n, true);
   for (auto& flag : lost_flags_) flag.store(0);
   lost_reasons_logged_.assign(n, 0);
@@ -545,7 +546,10 @@ void SupervisorNode::process(Row& row) {
     }
   }
   core_.observe_damping_demands(damping_scratch_.data());
-  core_.observe_samples(row.accel.data(), row.deflection.data(), t_s);
+  // A corner whose sample did not come (lost on the way, or given up on
+  // after the wait): the core holds its last value for a few samples.
+  for (std::size_t i = 0; i < corner_ids_.size(); ++i) lost_scratch_[i] = !row.have[i];
+  core_.observe_samples(row.accel.data(), row.deflection.data(), lost_scratch_.get(), t_s);
   if (k % supervisor_every_ == 0) {
     core_.step(t_s);
     publish_tick(row.time_ns);
@@ -682,8 +686,10 @@ void SupervisorNode::run(const std::atomic<bool>& stop) {
   memory_store_.flush();
   save_snapshot();
   std::lock_guard lock(mutex_);
-  spdlog::info("supervisor: stopped after {} rows ({} incomplete), {} ticks, {} unknown-corner samples", counters_.rows,
-               counters_.incomplete_rows, counters_.ticks, counters_.unknown_corner);
+  spdlog::info(
+      "supervisor: stopped after {} rows ({} incomplete, {} lost corner values held), {} ticks, {} "
+      "unknown-corner samples",
+      counters_.rows, counters_.incomplete_rows, core_.held_samples(), counters_.ticks, counters_.unknown_corner);
 }
 
 }  // namespace suspension::supervisor
