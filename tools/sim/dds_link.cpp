@@ -152,9 +152,10 @@ void DdsLink::wait_for_services() {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   if (recorders > 0 && samples_matched() < 1 + supervisors + static_cast<int>(recorders)) {
-    spdlog::info("sim: {} suspension-record participant(s) seen whose SensorSample readers did not all match within "
-                 "{} ms: they record from when they do",
-                 recorders, kRecorderMatchWait.count());
+    spdlog::info(
+        "sim: {} suspension-record participant(s) seen whose SensorSample readers did not all match within "
+        "{} ms: they record from when they do",
+        recorders, kRecorderMatchWait.count());
   }
   // Matching is seen from this side first; give the other side the same.
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
