@@ -47,6 +47,7 @@ struct RigidBody {
   double spring_scale[4] = {1, 1, 1, 1};
   double deflection_offset_m[4] = {0, 0, 0, 0};
   double deflection_gain[4] = {1, 1, 1, 1};
+  double accel_offset_mps2[4] = {0, 0, 0, 0};
   double damping_nspm = 1500;
   double extra_heave_n = 0;  // an outside force no corner makes (3 Hz)
 
@@ -84,7 +85,7 @@ struct RigidBody {
     heave += extra_heave_n * std::sin(2 * kPi * 3.0 * t);
     const double zc = heave / 1400, th = pitch / 2100, ph = roll / 500;
     for (std::size_t i = 0; i < 4; ++i) {
-      accel[i] = zc - p.model.corners[i].x_m * th + p.model.corners[i].y_m * ph;
+      accel[i] = zc - p.model.corners[i].x_m * th + p.model.corners[i].y_m * ph + accel_offset_mps2[i];
       measured[i] = deflection_gain[i] * d[i] + deflection_offset_m[i];
     }
   }
@@ -97,6 +98,8 @@ struct Outcome {
   int corner = -1;
   config::FaultType kind = config::FAULT_NONE;
   double confirmed_at_s = -1;
+  int second_corner = -1;  // a second fault isolated while the first stands
+  config::FaultType second_kind = config::FAULT_NONE;
   std::vector<VehicleParity::Refusal> refusals;
   Eigen::VectorXd reference;
 };
@@ -104,7 +107,10 @@ struct Outcome {
 // 20 s learning (refined to 30 s), the fault at 30 s unless said, 30 s
 // more; the supervisor ticks at 100 Hz.
 template <typename Inject>
-Outcome run(Inject inject, VehicleParityParams params = sedan_params(), int inject_at_sample = 30000) {
+// `faulty_accel_corner`: the accelerometer check's isolation, 0.5 s after
+// the injection (as it isolates an offset on the full car).
+Outcome run(Inject inject, VehicleParityParams params = sedan_params(), int inject_at_sample = 30000,
+            int faulty_accel_corner = -1) {
   params.model.cog_height_m = 0.0;  // the rigid body here has no manoeuvre and no gravity moment
   VehicleParity parity(params);
   RigidBody body;
@@ -118,12 +124,15 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params(), int inje
   for (int k = 0; k < 60000; ++k) {
     const double t = k * kDt;
     if (k == inject_at_sample) inject(body);
+    if (k == inject_at_sample + 500) parity.set_faulty_accelerometer(faulty_accel_corner);
     body.sample(t, accel, deflection);
     for (std::size_t i = 0; i < 4; ++i) {
       accel[i] += accel_noise(rng);
       deflection[i] += deflection_noise(rng);
     }
-    parity.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, t);
+    // Until the accelerometer check isolates, the supervisor holds the balance.
+    const bool suspect = faulty_accel_corner >= 0 && k >= inject_at_sample && k < inject_at_sample + 500;
+    parity.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, suspect, t);
     if (k % 10 == 0) {
       parity.evaluate(t);
       if (t < 30 && parity.fault().phase() != diagnosis::FaultPhase::kNone) out.symptom_before = true;
@@ -138,6 +147,10 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params(), int inje
         out.corner = parity.corner();
         out.kind = parity.kind();
         out.confirmed_at_s = t;
+      }
+      if (out.second_corner < 0 && parity.second_corner() >= 0) {
+        out.second_corner = parity.second_corner();
+        out.second_kind = parity.second_kind();
       }
     }
   }
@@ -159,6 +172,56 @@ TEST(VehicleParity, AWornDamperIsFoundAtItsCorner) {
   EXPECT_EQ(out.corner, 1);
   EXPECT_EQ(out.kind, config::DAMPING_CHANGE);
   EXPECT_LT(out.confirmed_at_s, 50.0);
+  EXPECT_EQ(out.second_corner, -1) << "one fault, one isolation: " << config::FaultType_Name(out.second_kind);
+}
+
+// Two faults at once, at two corners: the first isolated as before, the
+// second fitted together with it (alone, its pattern is partly the
+// first's, and the two competed until neither won).
+TEST(VehicleParity, TwoFaultsAtOnceAreEachFoundAtTheirCorner) {
+  const auto out = run([](RigidBody& b) {
+    b.damping_scale[0] = 0.7;
+    b.friction_n[3] = 100;
+  });
+  EXPECT_FALSE(out.symptom_before);
+  ASSERT_GE(out.corner, 0);
+  ASSERT_GE(out.second_corner, 0);
+  const bool damper_first = out.corner == 0;
+  EXPECT_EQ(damper_first ? out.kind : out.second_kind, config::DAMPING_CHANGE);
+  EXPECT_EQ(damper_first ? out.second_kind : out.kind, config::FRICTION_INCREASE);
+  EXPECT_EQ(damper_first ? out.second_corner : out.corner, 3);
+}
+
+// An accelerometer the vehicle's own check has isolated leaves the body's
+// accelerations to the other three: the force balance goes on and finds a
+// worn damper elsewhere, with nothing unknown (held instead, it never did).
+TEST(VehicleParity, WithoutAFaultyAccelerometerAWornDamperIsStillFound) {
+  const auto out = run(
+      [](RigidBody& b) {
+        b.accel_offset_mps2[0] = 0.6;
+        b.damping_scale[2] = 0.7;
+      },
+      sedan_params(), 30000, 0);
+  EXPECT_EQ(out.corner, 2);
+  EXPECT_EQ(out.kind, config::DAMPING_CHANGE);
+  EXPECT_EQ(out.second_corner, -1);
+  EXPECT_FALSE(out.unknown);
+  // The offset alone, once left out: nothing at all.
+  const auto alone = run([](RigidBody& b) { b.accel_offset_mps2[0] = 0.6; }, sedan_params(), 30000, 0);
+  EXPECT_EQ(alone.corner, -1) << config::FaultType_Name(alone.kind);
+  EXPECT_FALSE(alone.unknown);
+}
+
+TEST(VehicleParity, TwoWornDampersPresentFromTheStartAreBothFound) {
+  const auto out = run(
+      [](RigidBody& b) {
+        b.damping_scale[1] = 0.7;
+        b.damping_scale[2] = 0.7;
+      },
+      sedan_params(), 0);
+  EXPECT_EQ(out.kind, config::DAMPING_CHANGE);
+  EXPECT_EQ(out.second_kind, config::DAMPING_CHANGE);
+  EXPECT_EQ(out.corner + out.second_corner, 3) << out.corner << " and " << out.second_corner;
 }
 
 // The configuration is the nominal model: a part outside its tolerance

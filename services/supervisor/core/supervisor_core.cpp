@@ -229,11 +229,14 @@ void SupervisorCore::observe_samples(const double* received_accel_mps2, const do
   }
   vehicle_estimator_.step(body_accel_mps2, deflection_m, motion_.longitudinal_accel_mps2, motion_.lateral_accel_mps2,
                           motion_.speed_mps, t_s);
-  // While the accelerometer check sees something, the force balance's
-  // inertia side is not to be trusted.
+  // While the accelerometer check sees something it has not yet put at a
+  // corner, the force balance's inertia side is not to be trusted; once it
+  // has, the balance goes on without that accelerometer.
   const auto accel_phase = consistency_.fault().phase();
+  const int faulty_accel = consistency_.faulty_corner();
   const bool accel_suspect =
-      accel_phase != diagnosis::FaultPhase::kNone && accel_phase != diagnosis::FaultPhase::kHealed;
+      accel_phase != diagnosis::FaultPhase::kNone && accel_phase != diagnosis::FaultPhase::kHealed && faulty_accel < 0;
+  parity_.set_faulty_accelerometer(faulty_accel);
   // Nor while a corner is in fail-safe (its own signal checks found a
   // sensor faulty) or lost: its deflection or acceleration is not the car's.
   bool corner_out = false;
@@ -463,7 +466,8 @@ void SupervisorCore::coordinate() {
   // told to fail-safe (the reaction to a faulty sensor, fault_state.h), and
   // leaves the allocation as a corner in fail-safe does.
   // So is one whose deflection sensor the force balance isolated.
-  for (const int faulty : {consistency_.faulty_corner(), parity_.faulty_sensor_corner()}) {
+  const auto deflection_faulty = parity_.faulty_sensor_corners();
+  for (const int faulty : {consistency_.faulty_corner(), deflection_faulty[0], deflection_faulty[1]}) {
     if (faulty < 0) continue;
     demands_[static_cast<std::size_t>(faulty)].fail_safe = true;
     usable_[static_cast<std::size_t>(faulty)] = false;

@@ -35,7 +35,8 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
       n_(static_cast<int>(params.model.corners.size())),
       fault_(config::VEHICLE_PARITY, params.detect_confirm_s, params.heal_time_s),
       isolated_fault_(config::VEHICLE_PARITY, 0.0, params.heal_time_s),
-      unknown_fault_(config::UNKNOWN_FAULT, 0.0, params.heal_time_s) {
+      unknown_fault_(config::UNKNOWN_FAULT, 0.0, params.heal_time_s),
+      second_fault_(config::VEHICLE_PARITY, 0.0, params.heal_time_s) {
   const auto& m = params_.model;
   const Eigen::Index n = n_;
   const Eigen::Index p = kBody + kPerCorner * n;
@@ -50,6 +51,13 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     lever_roll += c.y_m * c.y_m / static_cast<double>(n);
   }
   accel_fit_ = geometry.completeOrthogonalDecomposition().pseudoInverse();
+  // The same fit without each corner's accelerometer, for one known faulty
+  // (none with three corners: the modes would no longer be determined).
+  for (Eigen::Index i = 0; n > 3 && i < n; ++i) {
+    Eigen::MatrixXd without = geometry;
+    without.row(i).setZero();
+    accel_fit_without_.push_back(without.completeOrthogonalDecomposition().pseudoInverse());
+  }
   // The first combination of corner values no rigid motion makes (for the
   // sedan 0.5 (FL - FR - RL + RR)); none with three corners.
   warp_weights_ = Eigen::VectorXd::Zero(n);
@@ -91,8 +99,12 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   row_ = Eigen::VectorXd::Zero(p);
   s_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   q_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
+  patterns_ = Eigen::MatrixXd::Zero(4, n * kParityKinds);
+  cross_ = Eigen::MatrixXd::Zero(n * kParityKinds, n * kParityKinds);
   lambda_ = std::exp(-params_.decimation_s / params_.memory_s);
   pitch_ = roll_ = ComplementaryAngle(3, m.dt_s);
+  pitch_without_.assign(accel_fit_without_.size(), pitch_);
+  roll_without_.assign(accel_fit_without_.size(), roll_);
   roll_pattern_.resize(static_cast<std::size_t>(n * kParityKinds));
   pitch_pattern_.resize(static_cast<std::size_t>(n * kParityKinds));
   jumps_.assign(static_cast<std::size_t>(n), Jump{});
@@ -109,11 +121,17 @@ void VehicleParity::start_learning() {
   learned_count_ = 0;
   learned_ = false;
   refining_ = false;
+  warp_sum_ = warp_sum_sq_ = 0;
+  reset_tests();
+}
+
+void VehicleParity::reset_tests(bool prime) {
+  prime_ = prime;
   std::fill(s_.begin(), s_.end(), 0.0);
   std::fill(q_.begin(), q_.end(), 0.0);
+  cross_.setZero();
   load_s_.setZero();
   load_q_.setZero();
-  warp_sum_ = warp_sum_sq_ = 0;
   roll_residual_ = pitch_residual_ = HighPass(params_.angle_highpass_hz, params_.decimation_s);
   std::fill(roll_pattern_.begin(), roll_pattern_.end(), roll_residual_);
   std::fill(pitch_pattern_.begin(), pitch_pattern_.end(), roll_residual_);
@@ -122,9 +140,9 @@ void VehicleParity::start_learning() {
   heave_fast_ = heave_slow_ = 0;
   settling_ = false;
   energy_.setZero();
-  symptom_ = candidate_ = false;
+  symptom_ = candidate_ = symptom2_ = candidate2_ = false;
   quiet_ = true;
-  candidate_since_s_ = -1;
+  candidate_since_s_ = candidate2_since_s_ = -1;
 }
 
 void VehicleParity::rows(const Eigen::Vector3d& modal, Eigen::Matrix<double, 3, Eigen::Dynamic>& phi,
@@ -299,8 +317,8 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // 1 s later and UNKNOWN_FAULT 10 s after that, on the van).
   held_ = hold;
   if (hold) {
-    symptom_ = candidate_ = false;
-    candidate_since_s_ = -1;
+    symptom_ = candidate_ = symptom2_ = candidate2_ = false;
+    candidate_since_s_ = candidate2_since_s_ = -1;
   }
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -347,19 +365,61 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   estimation::spring_and_bar_forces(params_.model, d_, spring_force_);
   warp_ = warp_weights_.dot(d_);
   // The body's angles for the gravity terms: relative to the wheels
-  // (D = zW - zB) and from the angular accelerations.
-  const Eigen::Vector3d modal = accel_fit_ * accel_;
+  // (D = zW - zB) and from the angular accelerations; of every corner's
+  // accelerometer, and (four corners or more) of all but each one, so that
+  // the angles without a faulty one are at hand, clean, when it is found:
+  // reset from the deflections instead, they came back biased by 50-90 N m
+  // of roll for seconds and raised VEHICLE_PARITY.
   const Eigen::Vector3d relative = -(accel_fit_ * d_);
   if (restored_) {
     // From the raw deflections: the filtered ones are still rising from rest.
     const Eigen::Vector3d at_rest = -(accel_fit_ * Eigen::Map<const Eigen::VectorXd>(deflection_m, n_));
     pitch_.reset(at_rest[1]);
     roll_.reset(at_rest[2]);
+    for (auto& a : pitch_without_) a.reset(at_rest[1]);
+    for (auto& a : roll_without_) a.reset(at_rest[2]);
     test_from_s_ = t_s + params_.restart_settle_s;
     restored_ = false;
   }
+  Eigen::Vector3d modal = accel_fit_ * accel_;
   pitch_rad_ = pitch_.step(modal[1], relative[1]);
   roll_rad_ = roll_.step(modal[2], relative[2]);
+  for (std::size_t i = 0; i < accel_fit_without_.size(); ++i) {
+    const Eigen::Vector3d modal_without = accel_fit_without_[i] * accel_;
+    const double pitch = pitch_without_[i].step(modal_without[1], relative[1]);
+    const double roll = roll_without_[i].step(modal_without[2], relative[2]);
+    if (static_cast<int>(i) == faulty_accel_corner_) {
+      modal = modal_without;
+      pitch_rad_ = pitch;
+      roll_rad_ = roll;
+    }
+  }
+  const int fit_without =
+      static_cast<std::size_t>(faulty_accel_corner_) < accel_fit_without_.size() ? faulty_accel_corner_ : -1;
+  if (fit_without != fit_without_in_use_) {
+    // Back to every accelerometer: the angles of all of them carried the
+    // faulty one; those without it go on.
+    if (fit_without < 0) {
+      pitch_ = pitch_without_[static_cast<std::size_t>(fit_without_in_use_)];
+      roll_ = roll_without_[static_cast<std::size_t>(fit_without_in_use_)];
+    }
+    // The tests' memories hold residuals of the other fit, and the faulty
+    // accelerometer's first samples, before its own check held this one (an
+    // offset's onset alone raised VEHICLE_PARITY as the tests resumed, and
+    // UNKNOWN_FAULT 10 s later, in 24 of 60 runs): they start again, after
+    // a settling time.
+    test_from_s_ = std::max(test_from_s_, t_s + params_.restart_settle_s);
+    reset_tests(/*prime=*/true);
+    // Three accelerometers average less than four: the residual's noise
+    // now starts from the bound the fits give (the accelerometers' share
+    // of each row as if it were all of it) and learns down from there.
+    const auto& before = fit_without_in_use_ < 0 ? accel_fit_ : fit_for(fit_without_in_use_);
+    const auto& after = fit_without < 0 ? accel_fit_ : fit_for(fit_without);
+    const Eigen::Vector3d gain =
+        (after * after.transpose()).diagonal().cwiseQuotient((before * before.transpose()).diagonal());
+    noise_now_.head<3>() = noise_now_.head<3>().cwiseProduct(gain).cwiseMax(noise_var_.head<3>());
+    fit_without_in_use_ = fit_without;
+  }
   // The equations themselves only where they are used: every sample while
   // learning, every decimation_s after.
   const bool moving = !std::isfinite(speed_mps) || speed_mps >= params_.model.min_speed_mps;
@@ -387,6 +447,8 @@ void VehicleParity::test() {
   const HypothesisScores faults = score_hypotheses(rows);
   const LoadScore load = score_load(rows);
   decide(faults, load, rows.energy_ratio);
+  decide_second(score_second(rows));
+  prime_ = false;
 }
 
 VehicleParity::TestRows VehicleParity::test_rows() {
@@ -399,6 +461,11 @@ VehicleParity::TestRows VehicleParity::test_rows() {
   // learned mean, where a deflection offset shows and a load (a rigid body
   // on its springs) does not.
   Row4& e = rows.e;
+  if (prime_) {
+    pitch_residual_.prime(residual_[1]);
+    roll_residual_.prime(residual_[2]);
+    heave_fast_ = heave_slow_ = residual_[0];
+  }
   e << residual_[0], pitch_residual_.step(residual_[1]), roll_residual_.step(residual_[2]), warp_ - warp_mean_;
   // A static force still moving (a load being placed, the first seconds
   // of an offset): what it is is decided once it has settled.
@@ -432,11 +499,6 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
   const double ratio = rows.noise_ratio;
   const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,
                                         params_.min_friction_n, params_.min_spring_change};
-  // Beyond these a hypothesis no longer means what it says (a spring at
-  // half its rate is broken, not changed; a load sinking a corner reads as
-  // its spring going soft by 100 %).
-  const double maximum[kParityKinds] = {params_.max_offset_m, params_.max_gain, params_.max_damping_change,
-                                        params_.max_friction_n, params_.max_spring_change};
   const double penalty = params_.penalty_per_parameter;
   for (int i = 0; i < n_; ++i) {
     const double scale = theta_[kBody + kPerCorner * i];
@@ -451,26 +513,20 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
     };
     for (int k = 0; k < kParityKinds; ++k) {
       const auto h = static_cast<std::size_t>(hypothesis(i, static_cast<ParityKind>(k)));
+      if (prime_) {
+        pitch_pattern_[h].prime(force_pattern[k][1]);
+        roll_pattern_[h].prime(force_pattern[k][2]);
+      }
       Row4 pattern;
       pattern << force_pattern[k][0], pitch_pattern_[h].step(force_pattern[k][1]),
           roll_pattern_[h].step(force_pattern[k][2]),
           k == static_cast<int>(ParityKind::kDeflectionOffset) ? warp_weights_[i] : 0.0;
+      patterns_.col(static_cast<Eigen::Index>(h)) = pattern;
       s_[h] = lambda_ * s_[h] + pattern.dot(we);
       q_[h] = lambda_ * q_[h] + pattern.dot(w.cwiseProduct(pattern));
       const double t = q_[h] > 0 ? s_[h] * s_[h] / q_[h] / ratio : 0.0;
       const double magnitude = q_[h] > 0 ? s_[h] / q_[h] : 0.0;
-      // What the evidence rules out does not compete: a magnitude the
-      // hypothesis cannot mean, an offset without its step (its corner's
-      // deflection jumped, with the same sign, faster than any suspension
-      // moves).
-      bool admissible = std::abs(magnitude) < maximum[k];
-      if (k == static_cast<int>(ParityKind::kDeflectionOffset)) {
-        const auto& jump = jumps_[static_cast<std::size_t>(i)];
-        const bool isolated_here = corner_ == i && kind_ == ParityKind::kDeflectionOffset;
-        admissible =
-            admissible && (t_s_ - jump.at_s <= params_.jump_memory_s || isolated_here) && jump.size_m * magnitude > 0;
-      }
-      if (!admissible) continue;
+      if (!admissible(i, static_cast<ParityKind>(k), magnitude)) continue;
       const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
       out.any = out.any || significant;
       const double score = t - penalty;
@@ -486,6 +542,81 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
   return out;
 }
 
+bool VehicleParity::admissible(int corner, ParityKind kind, double magnitude) const {
+  // Beyond these a hypothesis no longer means what it says (a spring at
+  // half its rate is broken, not changed; a load sinking a corner reads as
+  // its spring going soft by 100 %).
+  const double maximum[kParityKinds] = {params_.max_offset_m, params_.max_gain, params_.max_damping_change,
+                                        params_.max_friction_n, params_.max_spring_change};
+  // What the evidence rules out does not compete: a magnitude the
+  // hypothesis cannot mean, an offset without its step (its corner's
+  // deflection jumped, with the same sign, faster than any suspension
+  // moves).
+  if (std::abs(magnitude) >= maximum[static_cast<int>(kind)]) return false;
+  if (kind != ParityKind::kDeflectionOffset) return true;
+  const auto& jump = jumps_[static_cast<std::size_t>(corner)];
+  const bool isolated_here = (corner_ == corner && kind_ == ParityKind::kDeflectionOffset) ||
+                             (corner2_ == corner && kind2_ == ParityKind::kDeflectionOffset);
+  return (t_s_ - jump.at_s <= params_.jump_memory_s || isolated_here) && jump.size_m * magnitude > 0;
+}
+
+VehicleParity::HypothesisScores VehicleParity::score_second(const TestRows& rows) {
+  // The cross products over the memory, every pair (the patterns of this
+  // test are score_hypotheses' own).
+  cross_ = lambda_ * cross_ + patterns_.transpose() * rows.w.asDiagonal() * patterns_;
+  HypothesisScores out;
+  if (corner_ < 0 || !isolated_fault_.active()) return out;
+  const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,
+                                        params_.min_friction_n, params_.min_spring_change};
+  const int first = hypothesis(corner_, kind_);
+  const auto f = static_cast<std::size_t>(first);
+  const double q1 = cross_(first, first);
+  if (!(q1 > 0)) return out;
+  for (int i = 0; i < n_; ++i) {
+    // At the first one's own corner its fit leaves what its pattern does
+    // not quite make (a friction is not exactly sign(Ddot) through the
+    // filters), which the corner's other patterns partly fit.
+    if (i == corner_) continue;
+    for (int k = 0; k < kParityKinds; ++k) {
+      const int h = hypothesis(i, static_cast<ParityKind>(k));
+      const auto hh = static_cast<std::size_t>(h);
+      // Both magnitudes at once: [q1 c; c q][a1; a] = [s1; s]. The
+      // statistic of the second is what it adds to the first's fit.
+      const double c = cross_(h, first);
+      const double conditional_q = cross_(h, h) - c * c / q1;
+      if (!(conditional_q > 1e-12 * cross_(h, h))) continue;  // the same pattern as the first
+      const double conditional_s = s_[hh] - c * s_[f] / q1;
+      const double magnitude = conditional_s / conditional_q;
+      const double t = conditional_s * conditional_s / conditional_q / rows.noise_ratio;
+      if (!admissible(i, static_cast<ParityKind>(k), magnitude)) continue;
+      const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
+      out.any = out.any || significant;
+      const double score = t - params_.penalty_per_parameter;
+      if (significant && score > out.best) {
+        out.second = std::max(out.second, out.best);
+        out.best = score;
+        out.hypothesis = h;
+      } else {
+        out.second = std::max(out.second, score);
+      }
+    }
+  }
+  return out;
+}
+
+void VehicleParity::decide_second(const HypothesisScores& second) {
+  const int best_corner = second.hypothesis >= 0 ? second.hypothesis / kParityKinds : -1;
+  const auto best_kind = second.hypothesis >= 0 ? static_cast<ParityKind>(second.hypothesis % kParityKinds)
+                                                : ParityKind::kDeflectionOffset;
+  symptom2_ = second.any && !settling_;
+  candidate2_ = second.hypothesis >= 0 && !settling_ && second.best - second.second >= params_.isolation_margin;
+  if (!candidate2_ || best_corner != candidate2_corner_ || best_kind != candidate2_kind_) {
+    candidate2_since_s_ = candidate2_ ? t_s_ : -1;
+    candidate2_corner_ = candidate2_ ? best_corner : -1;
+    candidate2_kind_ = best_kind;
+  }
+}
+
 VehicleParity::LoadScore VehicleParity::score_load(const TestRows& rows) {
   const Row4& w = rows.w;
   const Row4& we = rows.we;
@@ -497,6 +628,10 @@ VehicleParity::LoadScore VehicleParity::score_load(const TestRows& rows) {
   Eigen::Matrix<double, 4, kLoad> body = Eigen::Matrix<double, 4, kLoad>::Zero();
   body.topRows<3>() = phi_.leftCols<kLoad>();
   for (int j = 0; j < kLoad; ++j) {
+    if (prime_) {
+      pitch_load_[static_cast<std::size_t>(j)].prime(body(1, j));
+      roll_load_[static_cast<std::size_t>(j)].prime(body(2, j));
+    }
     body(1, j) = pitch_load_[static_cast<std::size_t>(j)].step(body(1, j));
     body(2, j) = roll_load_[static_cast<std::size_t>(j)].step(body(2, j));
   }
@@ -562,8 +697,8 @@ bool VehicleParity::evaluate(double t_s) {
   }
   bool changed = fault_.update(symptom_, t_s);
   if (fault_.phase() == diagnosis::FaultPhase::kNone || fault_.phase() == diagnosis::FaultPhase::kHealed) {
-    if (corner_ >= 0) changed = true;
-    corner_ = -1;
+    if (corner_ >= 0 || corner2_ >= 0) changed = true;
+    corner_ = corner2_ = -1;
     return changed;
   }
   const bool held = candidate_ && candidate_since_s_ >= 0 && t_s - candidate_since_s_ >= params_.confirm_time_s;
@@ -574,6 +709,23 @@ bool VehicleParity::evaluate(double t_s) {
     changed = true;
   }
   if (corner_ >= 0) changed = isolated_fault_.update(symptom_ || fault_.active(), t_s) || changed;
+  // A second fault at another corner, fitted with the first (score_second),
+  // isolated as the first is; it heals on its own, when what it adds to the
+  // first's fit is no longer significant.
+  const bool held2 = candidate2_ && candidate2_since_s_ >= 0 && t_s - candidate2_since_s_ >= params_.confirm_time_s;
+  if (corner2_ < 0 && held2 && corner_ >= 0 && isolated_fault_.active()) {
+    corner2_ = candidate2_corner_;
+    kind2_ = candidate2_kind_;
+    second_fault_ = diagnosis::FaultState(fault_type(kind2_), 0.0, params_.heal_time_s);
+    changed = true;
+  }
+  if (corner2_ >= 0) {
+    changed = second_fault_.update(symptom2_, t_s) || changed;
+    if (second_fault_.phase() == diagnosis::FaultPhase::kHealed) {
+      corner2_ = -1;
+      changed = true;
+    }
+  }
   // Detected, and no hypothesis has won for this long: unknown (a fault
   // none of the patterns is, or two at once).
   const bool unknown = corner_ < 0 && fault_.active() && t_s - fault_.confirmed_at_s() >= params_.unknown_after_s;
@@ -581,9 +733,12 @@ bool VehicleParity::evaluate(double t_s) {
   return changed;
 }
 
-int VehicleParity::faulty_sensor_corner() const {
-  if (corner_ < 0 || !isolated_fault_.active()) return -1;
-  return kind_ == ParityKind::kDeflectionOffset || kind_ == ParityKind::kDeflectionGain ? corner_ : -1;
+std::array<int, 2> VehicleParity::faulty_sensor_corners() const {
+  auto sensor = [](int corner, ParityKind kind, const diagnosis::FaultState& state) {
+    const bool deflection = kind == ParityKind::kDeflectionOffset || kind == ParityKind::kDeflectionGain;
+    return corner >= 0 && state.active() && deflection ? corner : -1;
+  };
+  return {sensor(corner_, kind_, isolated_fault_), sensor(corner2_, kind2_, second_fault_)};
 }
 
 void VehicleParity::append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const {
@@ -595,6 +750,7 @@ void VehicleParity::append_entries(std::vector<std::pair<int, diagnosis::FaultEn
   };
   out.emplace_back(corner_, entry(fault_, corner_));
   if (corner_ >= 0) out.emplace_back(corner_, entry(isolated_fault_, corner_));
+  if (corner2_ >= 0) out.emplace_back(corner2_, entry(second_fault_, corner2_));
   const auto unknown = unknown_fault_.phase();
   if (unknown != diagnosis::FaultPhase::kNone && unknown != diagnosis::FaultPhase::kHealed) {
     out.emplace_back(-1, entry(unknown_fault_, -1));

@@ -206,6 +206,8 @@ class HighPass {
     low_ += alpha_ * (x - low_);
     return x - low_;
   }
+  // As if x had always been the input: its output starts at 0.
+  void prime(double x) { low_ = x; }
 
  private:
   double alpha_ = 1.0, low_ = 0.0;
@@ -222,6 +224,12 @@ class VehicleParity {
   // lost): no learning, no test, and a confirmed fault stays as it is.
   void observe(const double* body_accel_mps2, const double* deflection_m, const double* damping_demand_nspm,
                double longitudinal_accel_mps2, double lateral_accel_mps2, double speed_mps, bool hold, double t_s);
+  // A corner whose body accelerometer is known faulty (the accelerometer
+  // check isolated it), -1 for none: from the next sample the body's
+  // accelerations come from the others, and the force balance goes on
+  // testing the parts (held instead, a worn damper beside a faulty
+  // accelerometer was never found). Ignored with three corners.
+  void set_faulty_accelerometer(int corner) { faulty_accel_corner_ = corner; }
   // At a supervisor tick: the fault states. Returns true when anything changed.
   bool evaluate(double t_s);
 
@@ -248,8 +256,13 @@ class VehicleParity {
   // After isolation: the corner and what, else -1 / FAULT_NONE.
   int corner() const { return corner_; }
   config::FaultType kind() const { return corner_ >= 0 ? fault_type(kind_) : config::FAULT_NONE; }
-  // A corner whose deflection sensor is known faulty (fail-safe), else -1.
-  int faulty_sensor_corner() const;
+  // A second fault, isolated at another corner while the first stands
+  // (two faults at once): its corner and what, else -1 / FAULT_NONE.
+  int second_corner() const { return corner2_; }
+  config::FaultType second_kind() const { return corner2_ >= 0 ? fault_type(kind2_) : config::FAULT_NONE; }
+  // The corners whose deflection sensor is known faulty (fail-safe), -1
+  // where none: the first isolation's, the second's.
+  std::array<int, 2> faulty_sensor_corners() const;
   // Entries for VehicleFaultState, appended to `out` (as accel_consistency.h).
   void append_entries(std::vector<std::pair<int, diagnosis::FaultEntry>>& out) const;
 
@@ -297,14 +310,36 @@ class VehicleParity {
   void test();
   TestRows test_rows();
   HypothesisScores score_hypotheses(const TestRows& rows);
+  // With a fault isolated: each hypothesis at another corner fitted
+  // together with it (its pattern and the isolated one's, jointly), so
+  // that a second fault is not hidden behind the first, nor the first's
+  // fit taken for a second.
+  HypothesisScores score_second(const TestRows& rows);
+  // A hypothesis' magnitude can mean what it says (below its maximum; an
+  // offset only with its step).
+  bool admissible(int corner, ParityKind kind, double magnitude) const;
   LoadScore score_load(const TestRows& rows);
   void decide(const HypothesisScores& faults, const LoadScore& load, double energy_ratio);
+  void decide_second(const HypothesisScores& second);
   void start_learning();
+  // The tests' memories (hypotheses, load, energy, their filters) empty.
+  // `prime`: the slow parts the filters remove start from the next test's
+  // values, not from 0 (a change of the accelerometers used, whose residual
+  // has its slow part already: from 0 it passed, 290 N m of roll decaying
+  // over seconds, and raised VEHICLE_PARITY).
+  void reset_tests(bool prime = false);
+  bool prime_ = false;  // the next test primes the filters reset_tests emptied
 
   VehicleParityParams params_;
   int n_;
   Eigen::Matrix<double, 3, Eigen::Dynamic> levers_;  // 3 x N: 1, -x_i, y_i
   Eigen::Matrix<double, 3, Eigen::Dynamic> accel_fit_;
+  std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> accel_fit_without_;  // per corner: without its accelerometer
+  int faulty_accel_corner_ = -1;
+  int fit_without_in_use_ = -1;  // the accelerometer the last sample's fit left out
+  const Eigen::Matrix<double, 3, Eigen::Dynamic>& fit_for(int without) const {
+    return accel_fit_without_[static_cast<std::size_t>(without)];
+  }
   Eigen::Matrix<double, 3, Eigen::Dynamic> offset_pattern_;  // g_i per unit D
   std::vector<dynamics::DeadTime> valve_delay_;
   std::vector<dynamics::FirstOrderLag> valve_lag_;
@@ -314,6 +349,7 @@ class VehicleParity {
   std::vector<estimation::StateVariableFilter> filters_;
   Eigen::VectorXd d_, damper_, sign_, accel_, spring_force_;
   ComplementaryAngle pitch_, roll_;
+  std::vector<ComplementaryAngle> pitch_without_, roll_without_;  // per corner: without its accelerometer
   double pitch_rad_ = 0, roll_rad_ = 0;
   double ax_ = 0, ay_ = 0;
   // Learning: normal equations of each row, weighed together at the end.
@@ -334,6 +370,9 @@ class VehicleParity {
   // Tests.
   double next_test_s_ = 0, lambda_ = 1;
   std::vector<double> s_, q_;  // per hypothesis
+  // Each hypothesis' pattern at this test (4 x H) and the weighted cross
+  // products of every two over the memory (H x H; q_ is its diagonal).
+  Eigen::MatrixXd patterns_, cross_;
   Eigen::Matrix<double, kLoad, 1> load_s_ = Eigen::Matrix<double, kLoad, 1>::Zero();
   Eigen::Matrix<double, kLoad, kLoad> load_q_ = Eigen::Matrix<double, kLoad, kLoad>::Zero();
   Row4 noise_now_ = Row4::Zero();
@@ -364,10 +403,15 @@ class VehicleParity {
   int candidate_corner_ = -1;
   ParityKind candidate_kind_ = ParityKind::kDeflectionOffset;
   double candidate_since_s_ = -1;
+  // The second fault's candidate, as the first's.
+  bool symptom2_ = false, candidate2_ = false;
+  int candidate2_corner_ = -1;
+  ParityKind candidate2_kind_ = ParityKind::kDeflectionOffset;
+  double candidate2_since_s_ = -1;
   // Fault states.
-  diagnosis::FaultState fault_, isolated_fault_, unknown_fault_;
-  int corner_ = -1;
-  ParityKind kind_ = ParityKind::kDeflectionOffset;
+  diagnosis::FaultState fault_, isolated_fault_, unknown_fault_, second_fault_;
+  int corner_ = -1, corner2_ = -1;
+  ParityKind kind_ = ParityKind::kDeflectionOffset, kind2_ = ParityKind::kDeflectionOffset;
   double t_s_ = 0;
 };
 
