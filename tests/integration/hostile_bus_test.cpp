@@ -39,10 +39,24 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-std::size_t count_of(const std::string& text, const std::string& needle) {
-  std::size_t n = 0;
-  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
-  return n;
+// A corner's losses of the supervisor's demand ("no supervisor demand at
+// T s: local control only"): how many from `from_s` of vehicle time on,
+// and whether the last one was followed by "supervisor demands again".
+struct DemandLosses {
+  int after = 0;
+  bool recovered = true;
+};
+DemandLosses demand_losses(const std::string& log, double from_s) {
+  DemandLosses out;
+  const std::string lost = "no supervisor demand at ";
+  std::size_t last_loss = std::string::npos;
+  for (auto at = log.find(lost); at != std::string::npos; at = log.find(lost, at + 1)) {
+    if (std::strtod(log.c_str() + at + lost.size(), nullptr) >= from_s) ++out.after;
+    last_loss = at;
+  }
+  if (last_loss != std::string::npos)
+    out.recovered = log.find("supervisor demands again", last_loss) != std::string::npos;
+  return out;
 }
 
 // Datagrams the kernel dropped at a full socket receive buffer, summed over
@@ -213,8 +227,15 @@ TEST_F(HostileBus, ASupervisorCommandFor2To62NsIsRefusedAndTheRealOnesAct) {
   EXPECT_NE(fl.find("SupervisorCommand refused: computed for 4611686018427387904 ns, ahead of the newest sample"),
             std::string::npos)
       << fl;
-  // The real supervisor's commands still act: FL never ran on local control.
-  EXPECT_EQ(count_of(fl, "local control only"), count_of(baseline_->log("corner_FL"), "local control only"));
+  // The real supervisor's commands still act: FL did not lose them (a
+  // refused forgery that was taken as the newest would have FL refuse every
+  // later real command: a loss never recovered). Counted from 0.5 s, after
+  // the start, where a real-time start may or may not lose the first
+  // demands once (a CI run: once in the baseline, never with the peer; the
+  // peer sends 0.5 s after it has heard the vehicle).
+  const DemandLosses attacked = demand_losses(fl, 0.5), baseline = demand_losses(baseline_->log("corner_FL"), 0.5);
+  EXPECT_TRUE(attacked.recovered) << fl;
+  EXPECT_LE(attacked.after, baseline.after) << fl;
 }
 
 TEST_F(HostileBus, ASecondDamperCommandWriterIsRefusedAndNamed) {
