@@ -64,6 +64,13 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
   // memory as restored.
   publish_faults(0);
   started_ = true;
+  // What came before the start waited in its readers and would wait for
+  // that reader's next sample; in lockstep the vehicle's first sample has
+  // none until it is answered. Taken once here, as the supervisor does
+  // (supervisor_node.cpp says why this take cannot deadlock).
+  drain_motion();
+  drain_supervisor();
+  drain_samples();
 }
 
 CornerNode::~CornerNode() {
