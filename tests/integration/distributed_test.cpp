@@ -477,7 +477,33 @@ TEST(Distributed, ForceBalanceOverDdsIsolatesAWornDamperAsInProcess) {
   for (const auto& set : sets) argv.insert(argv.end(), {"--set", set});
   ChildProcess sim(argv, dir + "/sim.log");
   ASSERT_EQ(sim.wait(), 0) << read_file(dir + "/sim.log");
+  // What the supervisor confirmed is the operator's to see: the worn damper
+  // in its fault memory, a "(sup)" row of the monitor's text view and the
+  // memory of --json's vehicle_fault_state (the demo's damper was once
+  // active but missing from the memory the monitor showed). The vehicle has
+  // stopped: --once says so in its exit code, and still prints the view.
+  const std::string monitor_bin = g_bin + "/tools/monitor/suspension-monitor";
+  ChildProcess text({monitor_bin, "--config", config_path(), "--once"}, dir + "/monitor.txt");
+  ASSERT_TRUE(text.wait_for(30s).has_value());
+  ChildProcess json({monitor_bin, "--config", config_path(), "--once", "--json"}, dir + "/monitor.json");
+  ASSERT_TRUE(json.wait_for(30s).has_value());
   EXPECT_TRUE(services.stop()) << "a service did not shut down cleanly";
+  const std::string shown = read_file(dir + "/monitor.txt");
+  bool sup_row = false;
+  std::istringstream text_lines(shown);
+  for (std::string line; std::getline(text_lines, line);) {
+    sup_row = sup_row || (line.rfind("  (sup)", 0) == 0 && line.find("DAMPING_CHANGE") != std::string::npos);
+  }
+  EXPECT_TRUE(sup_row) << shown;
+  bool in_memory = false;
+  std::istringstream json_lines(read_file(dir + "/monitor.json"));
+  for (std::string line; std::getline(json_lines, line);) {
+    if (line.find("\"event\":\"vehicle_fault_state\"") == std::string::npos) continue;
+    const auto memory = line.find("\"memory\":[");
+    in_memory = in_memory ||
+                (memory != std::string::npos && line.find("\"type\":\"DAMPING_CHANGE\"", memory) != std::string::npos);
+  }
+  EXPECT_TRUE(in_memory) << read_file(dir + "/monitor.json");
   report::RunReport dds_report;
   sim::read_json(dir + "/dds.json", dds_report);
   const report::RunReport local = in_process_run(scenario_path, sets);
