@@ -206,7 +206,8 @@ void SupervisorCore::observe_samples(const double* received_accel_mps2, const do
       held_accel_mps2_[i] = received_accel_mps2[i];
       held_deflection_m_[i] = received_deflection_m[i];
       held_run_[i] = 0;
-    } else if (lost != nullptr && lost[i] && held_run_[i] < kMaxHeldSamples && std::isfinite(held_accel_mps2_[i])) {
+    } else if (lost != nullptr && lost[i] && held_run_[i] < kMaxHeldSamples &&
+               std::isfinite(held_accel_mps2_[i])) {
       ++held_run_[i];
       ++held_samples_;
     } else {
