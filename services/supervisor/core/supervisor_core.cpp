@@ -150,6 +150,8 @@ SupervisorCore::SupervisorCore(const config::VehicleConfig& vehicle)
       held_accel_mps2_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       held_deflection_m_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       held_run_(static_cast<std::size_t>(vehicle.corner_size()), 0),
+      filled_accel_mps2_(static_cast<std::size_t>(vehicle.corner_size())),
+      filled_deflection_m_(static_cast<std::size_t>(vehicle.corner_size())),
       damping_demand_nspm_(static_cast<std::size_t>(vehicle.corner_size()), std::nan("")),
       preview_(preview_params(vehicle)),
       demands_(static_cast<std::size_t>(vehicle.corner_size())),
@@ -199,25 +201,25 @@ void SupervisorCore::observe_samples(const double* received_accel_mps2, const do
   t_s_ = t_s;
   std::copy(received_accel_mps2, received_accel_mps2 + last_accel_mps2_.size(), last_accel_mps2_.begin());
   std::copy(received_deflection_m, received_deflection_m + last_deflection_m_.size(), last_deflection_m_.begin());
-  // held_*: what the filters see, the value that arrived or the one held.
   for (std::size_t i = 0; i < held_run_.size(); ++i) {
     const bool arrived = std::isfinite(received_accel_mps2[i]) && std::isfinite(received_deflection_m[i]);
     if (arrived) {
-      held_accel_mps2_[i] = received_accel_mps2[i];
-      held_deflection_m_[i] = received_deflection_m[i];
+      held_accel_mps2_[i] = filled_accel_mps2_[i] = received_accel_mps2[i];
+      held_deflection_m_[i] = filled_deflection_m_[i] = received_deflection_m[i];
       held_run_[i] = 0;
-    } else if (lost != nullptr && lost[i] && held_run_[i] < kMaxHeldSamples &&
-               std::isfinite(held_accel_mps2_[i])) {
+    } else if (lost != nullptr && lost[i] && held_run_[i] < kMaxHeldSamples && std::isfinite(held_accel_mps2_[i])) {
+      filled_accel_mps2_[i] = held_accel_mps2_[i];
+      filled_deflection_m_[i] = held_deflection_m_[i];
       ++held_run_[i];
       ++held_samples_;
     } else {
       // Invalid (the sensor says so), or lost for too long: no value, and
       // none held across it.
-      held_accel_mps2_[i] = held_deflection_m_[i] = std::nan("");
+      filled_accel_mps2_[i] = filled_deflection_m_[i] = held_accel_mps2_[i] = held_deflection_m_[i] = std::nan("");
     }
   }
-  const double* body_accel_mps2 = held_accel_mps2_.data();
-  const double* deflection_m = held_deflection_m_.data();
+  const double* body_accel_mps2 = filled_accel_mps2_.data();
+  const double* deflection_m = filled_deflection_m_.data();
   update_modes(body_accel_mps2, deflection_m);
   for (int i = 0; i < vehicle_estimator_.corner_count(); ++i) {
     if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;

@@ -175,8 +175,9 @@ class SupervisorCore {
   // 0.5 mm off after 5 ms, the sensor's noise is 0.2 mm); a longer gap is
   // what it is, a corner without data, and skipped as an invalid sample is.
   static constexpr int kMaxHeldSamples = 5;
-  std::vector<double> held_accel_mps2_, held_deflection_m_;  // the last values that arrived (NaN: none)
+  std::vector<double> held_accel_mps2_, held_deflection_m_;  // the last values that arrived
   std::vector<int> held_run_;                                // lost samples held in a row
+  std::vector<double> filled_accel_mps2_, filled_deflection_m_;
   std::uint64_t held_samples_ = 0;
   std::vector<double> damping_demand_nspm_;
   VehicleMotionIn motion_;

@@ -98,6 +98,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   theta_ = Eigen::VectorXd::Zero(p);
   row_ = Eigen::VectorXd::Zero(p);
   s_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
+  q_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   patterns_ = Eigen::MatrixXd::Zero(4, n * kParityKinds);
   cross_ = Eigen::MatrixXd::Zero(n * kParityKinds, n * kParityKinds);
   lambda_ = std::exp(-params_.decimation_s / params_.memory_s);
@@ -127,6 +128,7 @@ void VehicleParity::start_learning() {
 void VehicleParity::reset_tests(bool prime) {
   prime_ = prime;
   std::fill(s_.begin(), s_.end(), 0.0);
+  std::fill(q_.begin(), q_.end(), 0.0);
   cross_.setZero();
   load_s_.setZero();
   load_q_.setZero();
@@ -521,28 +523,20 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
           k == static_cast<int>(ParityKind::kDeflectionOffset) ? warp_weights_[i] : 0.0;
       patterns_.col(static_cast<Eigen::Index>(h)) = pattern;
       s_[h] = lambda_ * s_[h] + pattern.dot(we);
-    }
-  }
-  // The weighted products of every two patterns over the memory: the
-  // diagonal scores each hypothesis alone, the rest the second one fitted
-  // with an isolated first (score_second).
-  cross_ = lambda_ * cross_ + patterns_.transpose() * w.asDiagonal() * patterns_;
-  for (int h = 0; h < n_ * kParityKinds; ++h) {
-    const auto hh = static_cast<std::size_t>(h);
-    const int i = h / kParityKinds, k = h % kParityKinds;
-    const double q = cross_(h, h);
-    const double t = q > 0 ? s_[hh] * s_[hh] / q / ratio : 0.0;
-    const double magnitude = q > 0 ? s_[hh] / q : 0.0;
-    if (!admissible(i, static_cast<ParityKind>(k), magnitude)) continue;
-    const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
-    out.any = out.any || significant;
-    const double score = t - penalty;
-    if (significant && score > out.best) {
-      out.second = std::max(out.second, out.best);
-      out.best = score;
-      out.hypothesis = h;
-    } else {
-      out.second = std::max(out.second, score);
+      q_[h] = lambda_ * q_[h] + pattern.dot(w.cwiseProduct(pattern));
+      const double t = q_[h] > 0 ? s_[h] * s_[h] / q_[h] / ratio : 0.0;
+      const double magnitude = q_[h] > 0 ? s_[h] / q_[h] : 0.0;
+      if (!admissible(i, static_cast<ParityKind>(k), magnitude)) continue;
+      const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
+      out.any = out.any || significant;
+      const double score = t - penalty;
+      if (significant && score > out.best) {
+        out.second = std::max(out.second, out.best);
+        out.best = score;
+        out.hypothesis = static_cast<int>(h);
+      } else {
+        out.second = std::max(out.second, score);
+      }
     }
   }
   return out;
@@ -567,6 +561,9 @@ bool VehicleParity::admissible(int corner, ParityKind kind, double magnitude) co
 }
 
 VehicleParity::HypothesisScores VehicleParity::score_second(const TestRows& rows) {
+  // The cross products over the memory, every pair (the patterns of this
+  // test are score_hypotheses' own).
+  cross_ = lambda_ * cross_ + patterns_.transpose() * rows.w.asDiagonal() * patterns_;
   HypothesisScores out;
   if (corner_ < 0 || !isolated_fault_.active()) return out;
   const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,

@@ -369,9 +369,9 @@ class VehicleParity {
   Eigen::Vector3d y_ = Eigen::Vector3d::Zero(), residual_ = Eigen::Vector3d::Zero();
   // Tests.
   double next_test_s_ = 0, lambda_ = 1;
-  std::vector<double> s_;  // per hypothesis: its pattern against the residual over the memory
-  // Each hypothesis' pattern at this test (4 x H) and the weighted products
-  // of every two over the memory (H x H; the diagonal: each one's own).
+  std::vector<double> s_, q_;  // per hypothesis
+  // Each hypothesis' pattern at this test (4 x H) and the weighted cross
+  // products of every two over the memory (H x H; q_ is its diagonal).
   Eigen::MatrixXd patterns_, cross_;
   Eigen::Matrix<double, kLoad, 1> load_s_ = Eigen::Matrix<double, kLoad, 1>::Zero();
   Eigen::Matrix<double, kLoad, kLoad> load_q_ = Eigen::Matrix<double, kLoad, kLoad>::Zero();
