@@ -167,6 +167,97 @@ TEST_F(ControlQuality, ActiveSuspensionBeatsSemiActiveAndReportsItsPower) {
   EXPECT_EQ(total_violations(active), 0.0);
 }
 
+// Both readings of every controller against the one passive curve. The
+// comfort gain at equal safety alone ranks SKYHOOK and HYBRID above LQ,
+// though they buy it with 34-49 % of safety (the sweeps, 60 s); the smaller
+// reading, the ranking measure, puts the LQ pair first.
+TEST_F(ControlQuality, EveryControllerGetsBothReadingsAndTradingSafetyDoesNotRank) {
+  std::vector<std::pair<std::string, report::RunReport>> runs;
+  for (const char* kind : {"SKYHOOK", "SKYHOOK_ON_OFF", "GROUNDHOOK", "HYBRID", "LQ", "ADAPTIVE_LQ"}) {
+    runs.emplace_back(kind, against_passive(sedan({std::string("controller.kind=") + kind})));
+  }
+  for (const auto& [kind, r] : runs) {
+    std::printf(
+        "%-14s comfort %.4f safety %.4f: %+6.1f %% at equal safety, %+6.1f %% at equal comfort, gain %+6.1f %%%s%s\n",
+        kind.c_str(), r.vehicle().comfort(), r.vehicle().safety(), 100 * r.comfort_improvement_at_equal_safety(),
+        100 * r.safety_improvement_at_equal_comfort(), 100 * r.gain_over_passive_curve(),
+        r.safety_below_passive_curve() ? ", below in safety" : "",
+        r.comfort_beyond_passive_curve() ? ", beyond in comfort" : "");
+    ASSERT_TRUE(r.has_gain_over_passive_curve()) << kind;
+    EXPECT_DOUBLE_EQ(r.gain_over_passive_curve(),
+                     std::min(r.comfort_improvement_at_equal_safety(), r.safety_improvement_at_equal_comfort()))
+        << kind;
+    EXPECT_EQ(r.safety_below_passive_curve(), r.safety_improvement_at_equal_comfort() < 0) << kind;
+    EXPECT_EQ(r.comfort_below_passive_curve(), r.comfort_improvement_at_equal_safety() < 0) << kind;
+  }
+  const auto& skyhook = runs[0].second;
+  const auto& hybrid = runs[3].second;
+  const auto& lq = runs[4].second;
+  // The old reading's wrong order, and the flag that says why.
+  EXPECT_GT(skyhook.comfort_improvement_at_equal_safety(), lq.comfort_improvement_at_equal_safety());
+  for (const auto* traded : {&skyhook, &hybrid}) {
+    EXPECT_TRUE(traded->safety_below_passive_curve());
+    EXPECT_LT(traded->safety_improvement_at_equal_comfort(), -0.2);
+    EXPECT_LT(traded->gain_over_passive_curve(), lq.gain_over_passive_curve() - 0.2);
+  }
+  std::vector<std::pair<double, std::string>> ranked;
+  ranked.reserve(runs.size());
+  for (const auto& [kind, r] : runs) ranked.emplace_back(r.gain_over_passive_curve(), kind);
+  std::sort(ranked.rbegin(), ranked.rend());
+  const std::vector<std::string> top = {ranked[0].second, ranked[1].second};
+  EXPECT_NE(std::find(top.begin(), top.end(), "LQ"), top.end());
+  EXPECT_NE(std::find(top.begin(), top.end(), "ADAPTIVE_LQ"), top.end());
+}
+
+// A curve measured on a stiffer passive car (800-5000 Ns/m: every setting
+// is at least as safe as the softest's 0.25) and the full-range SKYHOOK,
+// 0.37 in safety, placed on it: no passive setting is as unsafe.
+TEST(ConflictFlags, AControllerLessSafeThanEveryPassiveSettingIsFlagged) {
+  const auto stiff = sedan(with({"controller.kind=PASSIVE"}, per_corner("damper_actuator.damping_min_nspm", "800")));
+  const auto curve = sim::passive_conflict_curve(stiff, class_c(stiff));
+  const auto skyhook = sedan({"controller.kind=SKYHOOK"});
+  const auto r =
+      sim::controlled_against(skyhook, class_c(skyhook), {curve.passive_curve().begin(), curve.passive_curve().end()});
+  double least_safe = 0;
+  for (const auto& p : curve.passive_curve()) least_safe = std::max(least_safe, p.safety());
+  std::printf(
+      "SKYHOOK safety %.4f against the stiff curve's least safe %.4f: %+.1f %% at equal safety, gain %+.1f %%\n",
+      r.vehicle().safety(), least_safe, 100 * r.comfort_improvement_at_equal_safety(),
+      100 * r.gain_over_passive_curve());
+  ASSERT_GT(r.vehicle().safety(), least_safe);
+  EXPECT_TRUE(r.less_safe_than_every_passive_setting());
+  EXPECT_TRUE(r.safety_below_passive_curve());
+  EXPECT_FALSE(r.safety_beyond_passive_curve());
+  EXPECT_LT(r.gain_over_passive_curve(), 0.0);
+}
+
+// The flags on a curve drawn by hand: comfort falls and safety rises with
+// damping, as on the stiff branch.
+TEST(ConflictFlags, ReadEachSideOfAHandDrawnCurve) {
+  std::vector<report::PassivePoint> curve(3);
+  const double comfort[] = {0.10, 0.15, 0.20}, safety[] = {0.30, 0.25, 0.20};
+  for (int k = 0; k < 3; ++k) {
+    curve[static_cast<std::size_t>(k)].set_comfort(comfort[k]);
+    curve[static_cast<std::size_t>(k)].set_safety(safety[k]);
+  }
+  const auto on = sim::compare_with_passive(curve, 0.15, 0.25);
+  EXPECT_NEAR(on.gain(), 0.0, 1e-12);
+  EXPECT_FALSE(on.less_safe_than_every_setting);
+  const auto above = sim::compare_with_passive(curve, 0.12, 0.22);  // better in both
+  EXPECT_GT(above.comfort_improvement, 0);
+  EXPECT_GT(above.safety_improvement, 0);
+  EXPECT_FALSE(above.safety_below_curve());
+  const auto below = sim::compare_with_passive(curve, 0.18, 0.28);  // worse in both
+  EXPECT_TRUE(below.safety_below_curve());
+  EXPECT_TRUE(below.comfort_below_curve());
+  const auto unsafe = sim::compare_with_passive(curve, 0.05, 0.40);  // beyond in comfort, bought with safety
+  EXPECT_TRUE(unsafe.comfort_beyond_curve);
+  EXPECT_TRUE(unsafe.less_safe_than_every_setting);
+  EXPECT_GT(unsafe.comfort_improvement, 0.4);  // 1 - 0.05 / 0.10
+  EXPECT_NEAR(unsafe.safety_improvement, 1 - 0.40 / 0.30, 1e-12);
+  EXPECT_NEAR(unsafe.gain(), unsafe.safety_improvement, 1e-12);
+}
+
 TEST(ControlAdaptation, TracksTheBodyMassAndKeepsItsGain) {
   // +30 % body mass at 10 s, metrics from 20 s; each run is judged
   // against the passive curve of the car as it is after the change.

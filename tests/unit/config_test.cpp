@@ -48,7 +48,7 @@ void expect_single_error(const Loaded<VehicleConfig>& loaded, int line, const st
 }
 
 TEST(VehicleConfig, ShippedFilesLoad) {
-  for (const char* name : {"sedan.pb.txt", "van6.pb.txt"}) {
+  for (const char* name : {"sedan.pb.txt", "suv.pb.txt", "van6.pb.txt"}) {
     const auto loaded = load_vehicle_config(kDeploy + "/config/" + name);
     EXPECT_TRUE(loaded.ok()) << name << ":\n" << to_string(loaded.errors);
   }

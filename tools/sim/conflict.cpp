@@ -101,6 +101,8 @@ PassiveComparison compare_with_passive(const std::vector<report::PassivePoint>& 
                                           [](const auto& a, const auto& b) { return a.comfort() < b.comfort(); });
     out.passive_safety_at_comfort = softest->safety();
   }
+  out.less_safe_than_every_setting =
+      std::all_of(curve.begin(), curve.end(), [&](const report::PassivePoint& p) { return p.safety() < safety; });
   out.comfort_improvement = 1.0 - comfort / out.passive_comfort_at_safety;
   out.safety_improvement = 1.0 - safety / out.passive_safety_at_comfort;
   return out;
@@ -138,6 +140,11 @@ void judge_controlled(report::RunReport& result) {
   result.set_comfort_improvement_at_equal_safety(c.comfort_improvement);
   result.set_safety_improvement_at_equal_comfort(c.safety_improvement);
   result.set_safety_beyond_passive_curve(c.safety_beyond_curve);
+  result.set_comfort_beyond_passive_curve(c.comfort_beyond_curve);
+  result.set_safety_below_passive_curve(c.safety_below_curve());
+  result.set_comfort_below_passive_curve(c.comfort_below_curve());
+  result.set_less_safe_than_every_passive_setting(c.less_safe_than_every_setting);
+  result.set_gain_over_passive_curve(c.gain());
 }
 
 report::RunReport passive_conflict_curve(const config::VehicleConfig& vehicle, const config::Scenario& scenario,

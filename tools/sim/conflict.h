@@ -8,6 +8,7 @@
 #include "suspension/scenario.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
+#include <algorithm>
 #include <vector>
 
 namespace suspension::sim {
@@ -36,6 +37,12 @@ struct PassiveComparison {
   double safety_improvement = 0;      // 1 - safety / passive_safety_at_comfort
   bool safety_beyond_curve = false;   // no passive setting is this safe
   bool comfort_beyond_curve = false;  // no passive setting is this comfortable
+  bool less_safe_than_every_setting = false;
+  // Below the curve: worse than what passive reaches at the other figure.
+  bool safety_below_curve() const { return safety_improvement < 0; }
+  bool comfort_below_curve() const { return comfort_improvement < 0; }
+  // The ranking measure: the smaller reading (RunReport.gain_over_passive_curve).
+  double gain() const { return std::min(comfort_improvement, safety_improvement); }
 };
 PassiveComparison compare_with_passive(const std::vector<report::PassivePoint>& curve, double comfort, double safety);
 

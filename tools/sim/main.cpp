@@ -181,6 +181,21 @@ void print_summary(const report::RunReport& r) {
   }
 }
 
+// Both readings against the passive curve, what each flag says, and the
+// smaller reading the controllers are ranked by.
+void print_controlled(const report::RunReport& r) {
+  std::fprintf(stderr, "  %s: comfort %.4f, safety %.4f\n", r.controlled().controller().c_str(),
+               r.controlled().comfort(), r.controlled().safety());
+  std::fprintf(stderr, "    comfort %+.1f %% at equal safety%s\n", 100 * r.comfort_improvement_at_equal_safety(),
+               r.less_safe_than_every_passive_setting() ? " (less safe than every passive setting: no equal safety)"
+               : r.safety_beyond_passive_curve()        ? " (safer than any passive setting)"
+                                                        : "");
+  std::fprintf(stderr, "    safety  %+.1f %% at equal comfort%s\n", 100 * r.safety_improvement_at_equal_comfort(),
+               r.comfort_beyond_passive_curve() ? " (more comfortable than any passive setting)" : "");
+  std::fprintf(stderr, "    gain over the passive curve %+.1f %% (the smaller of the two)%s\n",
+               100 * r.gain_over_passive_curve(), r.safety_below_passive_curve() ? ": BELOW the curve in safety" : "");
+}
+
 int run(const Args& args) {
   const auto logger = log::init("sim", "", *log::parse_level(args.common.log_level));
   const auto vehicle = config::load_vehicle_config(args.common.config, args.common.sets);
@@ -233,15 +248,7 @@ int run(const Args& args) {
         std::fprintf(stderr, "  damping %7.0f Ns/m: comfort %.4f, safety %.4f\n", p.damping_nspm(), p.comfort(),
                      p.safety());
       }
-      if (result.has_controlled()) {
-        std::fprintf(
-            stderr,
-            "  %s: comfort %.4f, safety %.4f: comfort %+.1f %% at equal safety%s, safety %+.1f %% at equal comfort\n",
-            result.controlled().controller().c_str(), result.controlled().comfort(), result.controlled().safety(),
-            100 * result.comfort_improvement_at_equal_safety(),
-            result.safety_beyond_passive_curve() ? " (safer than any passive setting)" : "",
-            100 * result.safety_improvement_at_equal_comfort());
-      }
+      if (result.has_controlled()) print_controlled(result);
     }
   } else {
     SimOptions options;
