@@ -35,6 +35,11 @@ std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::Estim
   }
 }
 
+StandstillExcitationParams standstill_excitation_params(const config::EstimatorConfig& c) {
+  return {c.standstill_speed_mps(), c.standstill_settle_s(),      c.rig_band_cutoff_hz(),
+          c.excitation_window_s(),  c.min_rig_deflection_std_m(), c.min_rig_band_share()};
+}
+
 CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
     : params_(params),
       estimator_(make_parameter_estimator(params.config, params.spring_stiffness_npm, params.dt_s)),
@@ -43,9 +48,10 @@ CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
       wheel_filter_(params.config.derivative_cutoff_hz(), params.dt_s),
       state_deflection_(params.config.filter_cutoff_hz(), params.dt_s),
       state_body_(params.config.filter_cutoff_hz(), params.dt_s),
-      excitation_({params.config.min_speed_mps(), params.config.excitation_window_s(),
-                   params.config.min_body_accel_std_mps2(), params.config.min_deflection_std_m()},
-                  params.dt_s),
+      excitation_(
+          {params.config.min_speed_mps(), params.config.excitation_window_s(), params.config.min_body_accel_std_mps2(),
+           params.config.min_deflection_std_m(), standstill_excitation_params(params.config)},
+          params.dt_s),
       body_velocity_(params.config.body_velocity_time_constant_s(), params.dt_s),
       static_mass_(params.nominal_body_mass_kg, params.spring_stiffness_npm,
                    params.config.static_mass_time_constant_s(), params.dt_s),

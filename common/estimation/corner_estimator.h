@@ -54,6 +54,10 @@ struct CornerEstimates {
   double body_velocity_mps = 0;  // drift-free integral of the raw zB''
 };
 
+// The rig gate's settings from the estimator's configuration (the corner's
+// excitation indicator and the supervisor's vehicle estimator share them).
+StandstillExcitationParams standstill_excitation_params(const config::EstimatorConfig& c);
+
 class CornerEstimator {
  public:
   explicit CornerEstimator(const CornerEstimatorParams& params);
@@ -68,6 +72,7 @@ class CornerEstimator {
   // The algorithm itself, for what is not needed every sample (its
   // condition number, at the state rate).
   const ParameterEstimator& estimator() const { return *estimator_; }
+  const ExcitationIndicator& excitation() const { return excitation_; }
 
   EstimatorSnapshot snapshot(double t_s) const;
   // Restores a snapshot if it matches this estimator; otherwise says why

@@ -21,6 +21,7 @@ VehicleEstimator::VehicleEstimator(const VehicleEstimatorParams& params)
   for (Eigen::Index i = 0; i < n; ++i) {
     fast_deflection_.emplace_back(params_.derivative_cutoff_hz, params_.dt_s);
     fast_accel_.emplace_back(params_.derivative_cutoff_hz, params_.dt_s);
+    standstill_.emplace_back(params_.standstill, params_.dt_s);
   }
   column_filters_.assign(static_cast<std::size_t>(3 * p), StateVariableFilter(params_.filter_cutoff_hz, params_.dt_s));
   output_filters_.assign(3, StateVariableFilter(params_.filter_cutoff_hz, params_.dt_s));
@@ -35,13 +36,14 @@ void VehicleEstimator::step(const double* body_accel_mps2, const double* deflect
                             double speed_mps, double t_s) {
   const auto n = static_cast<Eigen::Index>(params_.corners.size());
   const Eigen::Index p = kBodyParams + kCornerParams * n;
-  bool sticking = false;
+  bool sticking = false, on_rig = false;
   for (Eigen::Index i = 0; i < n; ++i) {
     auto& fd = fast_deflection_[static_cast<std::size_t>(i)];
     auto& fa = fast_accel_[static_cast<std::size_t>(i)];
     fd.step(deflection_m[i]);
     fa.step(body_accel_mps2[i]);
     deflection_[i] = fd.value();
+    if (standstill_[static_cast<std::size_t>(i)].update(speed_mps, deflection_[i])) on_rig = true;
     velocity_[i] = fd.derivative();
     accel_[i] = fa.value();
     if (std::abs(velocity_[i]) < params_.stick_velocity_mps) sticking = true;
@@ -85,7 +87,7 @@ void VehicleEstimator::step(const double* body_accel_mps2, const double* deflect
     outputs_[r] = output_filters_[static_cast<std::size_t>(r)].value();
   }
 
-  const bool slow = std::isfinite(speed_mps) && speed_mps < params_.min_speed_mps;
+  const bool slow = std::isfinite(speed_mps) && speed_mps < params_.min_speed_mps && !on_rig;
   if (!slow && t_s - last_stick_s_ >= params_.stick_hold_s) {
     const double forgetting = dsfi_.min_information_diagonal() < params_.min_information ? 1.0 : params_.forgetting;
     for (int r = 0; r < 3; ++r) {

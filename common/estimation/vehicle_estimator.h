@@ -24,6 +24,7 @@
 // withheld while any corner sticks. Bounded time, no allocation per sample.
 
 #include "estimation/dsfi.h"
+#include "estimation/standstill_excitation.h"
 #include "estimation/state_variable_filter.h"
 
 #include <Eigen/Core>
@@ -53,6 +54,9 @@ struct VehicleEstimatorParams {
   double stick_hold_s = 0.02;
   double min_speed_mps = 2;
   double min_information = 1.0;
+  // Below min_speed_mps, a standing car is estimated while any corner is
+  // moved from below (a rig, standstill_excitation.h).
+  StandstillExcitationParams standstill;
 };
 
 struct VehicleEstimates {
@@ -104,6 +108,7 @@ class VehicleEstimator {
   std::vector<StateVariableFilter> fast_deflection_, fast_accel_;
   std::vector<StateVariableFilter> column_filters_;  // 3 rows x P columns
   std::vector<StateVariableFilter> output_filters_;  // 3 rows
+  std::vector<StandstillExcitation> standstill_;     // one per corner
   Dsfi<Eigen::Dynamic> dsfi_;
   Eigen::VectorXd deflection_, velocity_, accel_, known_force_, modal_accel_;
   Eigen::MatrixXd rows_;  // 3 x P, filtered

@@ -7,6 +7,9 @@
 //    (4.1) per corner, soft and medium within 5 % of truth from 2.5 s after
 //    the first board, the three settings clearly apart.
 //  - No wind-up: a minute standing after convergence leaves the estimates.
+//  - A rig: the shipped prbs_rig (a standing car, every wheel moved from
+//    below) is estimated, at the corners and at the vehicle level; a load
+//    put into the standing car is not taken for excitation.
 
 #include "config/scenario_config.h"
 #include "config/vehicle_config.h"
@@ -18,8 +21,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 namespace suspension {
 namespace {
@@ -260,6 +265,86 @@ TEST(EstimationQuality, VehicleLevelTracksAHundredKilogramLoadWithinTenSeconds) 
     std::printf("  %s: %.1f kg (truth %.1f)\n", c.id().c_str(), c.vehicle_estimate().body_mass_kg(),
                 c.truth().body_mass_kg());
     EXPECT_NEAR(c.vehicle_estimate().body_mass_kg() / c.truth().body_mass_kg(), 1.0, 0.03) << c.id();
+  }
+}
+
+// The shipped rig scenario, the valve held (the paper's rig experiments fix
+// the current; while the valve moves the corner's (4.1) waits, docs/control.md).
+// The speed gate no longer keeps a standing car out when its wheels are moved
+// from below (standstill_excitation.h). Measured: corner damping within
+// 3-9 %, masses within 3-5 %; vehicle level within 1 %, body mass 0.2 %.
+TEST(EstimationQuality, ShippedRigIsEstimatedStanding) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt", {"controller.kind=PASSIVE"});
+  ASSERT_TRUE(vehicle.ok());
+  auto scenario = config::load_scenario(kDeploy + "/scenarios/prbs_rig.pb.txt", {}, &vehicle.value);
+  ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+  ASSERT_EQ(scenario.value.speed_mps(), 0.0);
+  sim::Simulation simulation(vehicle.value, scenario.value);
+  while (simulation.step()) {
+  }
+  for (int i = 0; i < 4; ++i) {
+    const auto& standstill = simulation.corner_core(i).estimator().excitation().standstill();
+    std::printf("  corner %d: wheel band %.2f mm of %.2f mm\n", i, 1000 * standstill.band_std_m(),
+                1000 * standstill.all_std_m());
+    EXPECT_TRUE(standstill.excited()) << i;
+  }
+  const auto r = simulation.report();
+  const auto& v = r.vehicle();
+  std::printf("prbs_rig, vehicle level: mass %.0f kg (truth %.0f), Iyy %.0f (%.0f)\n", v.body_mass_estimate_kg(),
+              v.body_mass_truth_kg(), v.pitch_inertia_estimate_kgm2(), v.pitch_inertia_truth_kgm2());
+  EXPECT_NEAR(v.body_mass_estimate_kg() / v.body_mass_truth_kg(), 1.0, 0.03);
+  EXPECT_NEAR(v.pitch_inertia_estimate_kgm2() / v.pitch_inertia_truth_kgm2(), 1.0, 0.05);
+  for (const auto& c : r.corners()) {
+    const auto& e = c.estimate();
+    const auto& t = c.truth();
+    std::printf(
+        "  %s: %.0f%% of samples updated; corner %.0f/%.0f Ns/m, %.1f kg; vehicle level %.0f/%.0f Ns/m, "
+        "%.1f kg (truth %.0f Ns/m, %.1f kg)\n",
+        c.id().c_str(), 100 * c.estimator_updates_share(), e.damping_compression_nspm(), e.damping_rebound_nspm(),
+        e.body_mass_kg(), c.vehicle_estimate().damping_compression_nspm(), c.vehicle_estimate().damping_rebound_nspm(),
+        c.vehicle_estimate().body_mass_kg(), t.damping_compression_nspm(), t.body_mass_kg());
+    EXPECT_GT(c.estimator_updates_share(), 0.3) << c.id();
+    EXPECT_NEAR(e.damping_compression_nspm() / t.damping_compression_nspm(), 1.0, 0.12) << c.id();
+    EXPECT_NEAR(e.damping_rebound_nspm() / t.damping_rebound_nspm(), 1.0, 0.12) << c.id();
+    EXPECT_NEAR(e.body_mass_kg() / t.body_mass_kg(), 1.0, 0.07) << c.id();
+    EXPECT_NEAR(c.vehicle_estimate().damping_compression_nspm() / t.damping_compression_nspm(), 1.0, 0.03) << c.id();
+    EXPECT_NEAR(c.vehicle_estimate().damping_rebound_nspm() / t.damping_rebound_nspm(), 1.0, 0.03) << c.id();
+    EXPECT_NEAR(c.vehicle_estimate().body_mass_kg() / t.body_mass_kg(), 1.0, 0.03) << c.id();
+  }
+}
+
+// People getting into a standing car: the body is pushed from above, which
+// neither model holds. Over a few seconds (the realistic load) and at once
+// (a step no real load makes, the hardest jolt), at one corner and at all:
+// neither the corners nor the vehicle level update.
+TEST(EstimationQuality, ALoadIntoAStandingCarIsNotTakenForARig) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt", {"controller.kind=PASSIVE"});
+  ASSERT_TRUE(vehicle.ok());
+  for (const char* ramp : {"2", "0.5", "0"}) {
+    std::string text = "name: \"standing_load\" duration_s: 20 speed_mps: 0\n";
+    for (const char* corner : {"FL", "FR", "RL", "RR"}) {
+      text += std::string("fault { corner: \"") + corner +
+              "\" type: BODY_MASS_CHANGE start_s: 5 magnitude: 80 ramp_s: " + ramp + " }\n";
+    }
+    text += "fault { corner: \"FL\" type: BODY_MASS_CHANGE start_s: 12 magnitude: 120 ramp_s: " + std::string(ramp) +
+            " }\n";
+    auto scenario = config::parse_scenario(text, "standing_load.pb.txt", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    sim::Simulation simulation(vehicle.value, scenario.value);
+    double widest_band_m = 0, widest_share = 0;
+    while (simulation.step()) {
+      for (int i = 0; i < 4; ++i) {
+        const auto& standstill = simulation.corner_core(i).estimator().excitation().standstill();
+        widest_band_m = std::max(widest_band_m, standstill.band_std_m());
+        if (standstill.all_std_m() > 0.001)
+          widest_share = std::max(widest_share, standstill.band_std_m() / standstill.all_std_m());
+      }
+    }
+    const auto r = simulation.report();
+    std::printf("load over %s s into the standing car: widest wheel-band deviation %.2f mm, largest share %.2f\n", ramp,
+                1000 * widest_band_m, widest_share);
+    for (const auto& c : r.corners()) EXPECT_EQ(c.estimator_updates_share(), 0.0) << c.id() << ", ramp " << ramp;
+    EXPECT_EQ(simulation.in_process().supervisor().vehicle_estimates().updates, 0u) << "ramp " << ramp;
   }
 }
 

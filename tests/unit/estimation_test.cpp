@@ -10,6 +10,7 @@
 #include "estimation/regressors.h"
 #include "estimation/rls.h"
 #include "estimation/snapshot_file.h"
+#include "estimation/standstill_excitation.h"
 #include "estimation/state_variable_filter.h"
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@
 #include <Eigen/Dense>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -294,7 +296,7 @@ TEST(Filters, BodyVelocityIntegratesWithoutDrift) {
 }
 
 TEST(Excitation, GatesOnQuietSignalsAndLowSpeed) {
-  ExcitationIndicator indicator({2.0, 0.5, 0.1, 0.001}, 0.001);
+  ExcitationIndicator indicator({2.0, 0.5, 0.1, 0.001, {}}, 0.001);
   std::mt19937_64 rng(3);
   std::normal_distribution<double> normal(0.0, 1.0);
   for (int k = 0; k < 2000; ++k) indicator.update(0.001 * normal(rng), 1e-5 * normal(rng), 20.0);
@@ -305,6 +307,46 @@ TEST(Excitation, GatesOnQuietSignalsAndLowSpeed) {
   EXPECT_EQ(indicator.update(1.0, 0.01, 1.0), Excitation::kBlocked);
   EXPECT_EQ(indicator.update(1.0 * normal(rng), 0.01 * normal(rng), NAN), Excitation::kOk);  // speed unknown
   EXPECT_EQ(indicator.update(1.0, 0.01, 20.0, true), Excitation::kBlocked);
+}
+
+// A standing car moved from below at 10 Hz (a rig's wheel band) is let
+// through after the settle time; the same motion while driving slowly, a
+// load settling into the car (a ramp and the body mode ringing) and a gate
+// turned off are not.
+TEST(StandstillExcitation, LetsARigThroughAndKeepsLoadsAndSlowDrivingOut) {
+  const double dt = 0.001;
+  auto rig = [](double t) { return 0.004 * std::sin(2 * M_PI * 10 * t) + 0.002 * std::sin(2 * M_PI * 1.2 * t); };
+  StandstillExcitation standing({}, dt);
+  bool early = false;
+  for (int k = 0; k < 900; ++k) early |= standing.update(0.0, rig(k * dt));
+  EXPECT_FALSE(early);  // within settle_s of stopping
+  for (int k = 900; k < 3000; ++k) standing.update(0.0, rig(k * dt));
+  EXPECT_TRUE(standing.excited());
+  EXPECT_GT(standing.band_std_m(), 0.5 * standing.all_std_m());
+  EXPECT_FALSE(standing.update(0.5, rig(3000 * dt)));  // it drives off
+
+  StandstillExcitation creeping({}, dt);
+  bool slow = false;
+  for (int k = 0; k < 3000; ++k) slow |= creeping.update(1.0, rig(k * dt));
+  EXPECT_FALSE(slow);
+
+  StandstillExcitation loaded({}, dt);
+  bool load = false;
+  for (int k = 0; k < 8000; ++k) {
+    const double t = k * dt, since = std::max(0.0, t - 3.0);
+    const double level = 0.04 * std::min(1.0, since / 0.5);  // 40 mm over 0.5 s
+    const double ring = since > 0 ? 0.01 * std::exp(-since / 0.4) * std::sin(2 * M_PI * 1.2 * since) : 0.0;
+    load |= loaded.update(0.0, level + ring);
+  }
+  EXPECT_FALSE(load);
+  EXPECT_LT(loaded.band_std_m(), 0.001);
+
+  StandstillExcitationParams off;
+  off.standstill_speed_mps = 0;
+  StandstillExcitation never(off, dt);
+  bool opened = false;
+  for (int k = 0; k < 3000; ++k) opened |= never.update(0.0, rig(k * dt));
+  EXPECT_FALSE(opened);
 }
 
 // --- snapshots ---------------------------------------------------------------------
