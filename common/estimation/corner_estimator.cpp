@@ -63,6 +63,11 @@ CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
       side_half_window_(static_cast<int>(std::lround(params.config.side_velocity_half_window_s() / params.dt_s))),
       recent_(static_cast<std::size_t>(2 * side_half_window_)),
       error_alpha_(1.0 - std::exp(-params.dt_s / 2.0)) {
+  // The delay line (excitation_lookahead_s) and the side window, and ten
+  // time constants of the regression filter for it to forget a stale state.
+  idle_after_samples_ = std::lround(params.config.excitation_lookahead_s() / params.dt_s) + 2 * side_half_window_ + 1;
+  warmup_samples_ = std::lround(10.0 / (2.0 * M_PI * params.config.filter_cutoff_hz()) / params.dt_s);
+  warm_samples_ = warmup_samples_;  // at the start the filters start with the signals, as they always did
   double sum_k2 = 0;
   for (int k = -side_half_window_; k <= side_half_window_; ++k) sum_k2 += static_cast<double>(k) * k;
   slope_norm_ = sum_k2 > 0 ? 1.0 / (sum_k2 * params.dt_s) : 0.0;
@@ -119,7 +124,13 @@ void CornerEstimator::step(double body_accel_mps2, double wheel_accel_mps2, doub
   const bool filled = centre_sample(fast, s);
   if (std::abs(s.side_velocity()) < c.stick_velocity_mps()) last_stick_s_ = t_s;
   const bool sticking = t_s - last_stick_s_ < c.stick_hold_s();
-  estimator_->filter(s, filled && !sticking && !blocked);
+  blocked_samples_ = blocked ? blocked_samples_ + 1 : 0;
+  if (blocked_samples_ > idle_after_samples_) {
+    warm_samples_ = 0;  // idle: every sample in the line is withheld already
+  } else {
+    if (warm_samples_ < warmup_samples_) ++warm_samples_;
+    estimator_->filter(s, filled && !sticking && !blocked && warm_samples_ >= warmup_samples_);
+  }
   out_.excitation = excitation_.update(state_body_.value(), state_deflection_.value(), speed_mps, blocked);
   out_.excited = excitation_.excited();
   // The excitation now, the sample's own flags from when it was taken

@@ -21,6 +21,7 @@
 #include "suspension/estimator_snapshot.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -103,6 +104,16 @@ class CornerEstimator {
   double error_variance_ = 0;
   double last_stick_s_ = -1e9;  // last time |Ddot| was in the stick band
   double error_alpha_;
+  // Withheld from outside for longer than the delay line holds, the
+  // parameter estimator's per-sample work (regressor, regression filters,
+  // noise moments: most of a corner's step) is skipped; resumed, its first
+  // warmup_samples_ settle the filters and the noise moments and teach
+  // nothing. The default controllers move the valve, so this is the
+  // corner's usual state.
+  std::int64_t blocked_samples_ = 0;
+  std::int64_t idle_after_samples_ = 0;
+  std::int64_t warmup_samples_ = 0;
+  std::int64_t warm_samples_ = 0;
   CornerEstimates out_;
 };
 

@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
@@ -84,8 +85,14 @@ void BM_ObserverDesign(benchmark::State& state) {
 }
 BENCHMARK(BM_ObserverDesign);
 
+// Arg 0: the shipped sedan (ADAPTIVE_LQ moves the valve, so the corner's
+// (4.1) estimator is withheld and idle); arg 1: a passive damper, the
+// estimator filtering and updating every sample it may.
 void BM_CornerCoreStep(benchmark::State& state) {
-  const auto vehicle = config::load_vehicle_config(std::string(SUSPENSION_DEPLOY_DIR) + "/config/sedan.pb.txt");
+  std::vector<std::string> overrides;
+  if (state.range(0) == 1) overrides.emplace_back("controller.kind=PASSIVE");
+  const auto vehicle =
+      config::load_vehicle_config(std::string(SUSPENSION_DEPLOY_DIR) + "/config/sedan.pb.txt", overrides);
   if (!vehicle.ok()) {
     state.SkipWithError("cannot load sedan.pb.txt");
     return;
@@ -105,8 +112,9 @@ void BM_CornerCoreStep(benchmark::State& state) {
     benchmark::DoNotOptimize(core.step(r, demand, {20.0, 0.0, 0.0}));
   }
   state.SetItemsProcessed(state.iterations());
+  state.SetLabel(state.range(0) == 1 ? "passive, estimator updating" : "ADAPTIVE_LQ, estimator idle");
 }
-BENCHMARK(BM_CornerCoreStep);
+BENCHMARK(BM_CornerCoreStep)->Arg(0)->Arg(1);
 
 }  // namespace
 
