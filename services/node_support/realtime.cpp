@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -36,6 +37,17 @@ RealtimeOutcome enter_realtime(int priority, const std::string& program, bool lo
   if (!lock_memory) {
     outcome.detail += std::string(outcome.detail.empty() ? "" : "; ") + "memory not locked (not asked to)";
   } else if (unlimited || geteuid() == 0) {
+    // Every thread made from now on (the middleware's) gets a stack of
+    // kThreadStackBytes: with MCL_FUTURE each stack is locked and resident
+    // whole, and glibc's default (RLIMIT_STACK, 8 MiB) made 40 of a corner's
+    // 62 MB.
+    pthread_attr_t attr;
+    if (pthread_getattr_default_np(&attr) == 0) {
+      if (pthread_attr_setstacksize(&attr, kThreadStackBytes) != 0 || pthread_setattr_default_np(&attr) != 0) {
+        outcome.detail += std::string(outcome.detail.empty() ? "" : "; ") + "thread stack size not set";
+      }
+      pthread_attr_destroy(&attr);
+    }
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       outcome.memory_locked = true;
     } else {

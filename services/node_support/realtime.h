@@ -21,6 +21,7 @@
 // with the normal policy and says so: real-time scheduling is an
 // improvement, never a reason not to start.
 
+#include <cstddef>
 #include <string>
 
 namespace suspension::node {
@@ -32,6 +33,12 @@ struct RealtimeOutcome {
 };
 
 inline constexpr int kMaxRtPriority = 99;
+// The stack of every thread started after enter_realtime locked memory.
+// In a real-time run (plain profile) the deepest thread of a corner, the
+// supervisor and the simulator touched 20 kB of its 8 MiB default stack
+// (smaps, docs/benchmarks.md); 1 MiB leaves room for deeper paths (the
+// secured profile's handshakes were not measured).
+inline constexpr std::size_t kThreadStackBytes = std::size_t{1} << 20;
 
 // Parses a --rt-priority value: 0 (off) or 1..99; nothing when malformed.
 bool parse_rt_priority(const std::string& value, int& priority);

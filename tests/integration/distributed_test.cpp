@@ -316,15 +316,22 @@ TEST(Distributed, RealTimeUnderLossDeclaresNoHealthyCornerLost) {
     starts += " " + c.corner_id() + at;
     EXPECT_LT(c.first_answer_s(), 6.0) << "corner " << c.corner_id() << " first answered half way through the drive";
   }
+  // The latency to the vehicle thread's take counts every answered command,
+  // late ones too (all but any answering a sample more than 256 back).
+  EXPECT_GE(l.taken_latency_commands(), answered_after_first - answered_after_first / 1000);
+  EXPECT_LE(l.taken_latency_commands(), answered_after_first);
+  EXPECT_GE(l.taken_latency_p99_us(), l.latency_p50_us());
   const double answered_once_matched = static_cast<double>(answered_after_first) / static_cast<double>(after_first);
   EXPECT_GT(answered_once_matched, 0.9 * (1 - loss / 100.0) * (1 - loss / 100.0)) << answered_once_matched;
   EXPECT_EQ(r.false_alarms_size(), 0) << "first: " << r.false_alarms(0).corner() << " " << r.false_alarms(0).type();
   std::printf(
       "real time at %d %% loss: %llu datagrams dropped, %.1f %% of the samples answered (%.1f %% within the "
       "period, %.1f %% once each corner's first command came; first commands at:%s), every corner heard by the "
-      "supervisor from %.3f s, %d corners declared lost during the drive after that\n",
+      "supervisor from %.3f s, %d corners declared lost during the drive after that; latency p50/p99 %.0f/%.0f us, "
+      "to the take %.0f/%.0f us\n",
       loss, static_cast<unsigned long long>(datagrams_dropped()), 100 * answered, 100 * l.within_period_share(),
-      100 * answered_once_matched, starts.c_str(), healthy_from_s, lost_during_drive);
+      100 * answered_once_matched, starts.c_str(), healthy_from_s, lost_during_drive, l.latency_p50_us(),
+      l.latency_p99_us(), l.taken_latency_p50_us(), l.taken_latency_p99_us());
 }
 
 // A corner that stops answering in lockstep: the vehicle gives the run up

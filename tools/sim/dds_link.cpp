@@ -290,6 +290,11 @@ void DdsLink::accept_command(const ArrivedCommand& arrived, std::uint64_t sequen
   // Counted as the loop counts it: answered, in time or late (not stale).
   auto& loop = corner_loops_[k];
   ++loop.answered;
+  if (c.answers_sequence() > 0 && sequence - c.answers_sequence() < kWrittenRing) {
+    taken_latencies_us_.add(
+        std::chrono::duration<double, std::micro>(arrived.taken_at - written_at_[c.answers_sequence() % kWrittenRing])
+            .count());
+  }
   if (loop.first_answer_ns < 0) {
     // The sample it answers (sequence numbers count the vehicle's samples from 1).
     loop.first_answer_ns = c.answers_sample_time_ns();
@@ -380,6 +385,7 @@ void DdsLink::exchange(const SampleExchange& sample, std::vector<CommandSlot>& c
   answers_arrived_.store(0);
   awaited_sequence_.store(sequence);
   const auto published_at = clock::now();
+  written_at_[sequence % kWrittenRing] = published_at;
   for (std::size_t i = 0; i < corner_ids_.size(); ++i) {
     if (!(*sample.published)[i]) continue;
     samples_[i]->write(messages::to_wire(corner_ids_[i], (*sample.readings)[i]));
@@ -475,6 +481,12 @@ report::LoopReport DdsLink::loop_report() const {
   r.set_latency_p50_us(latencies_us_.percentile(0.5));
   r.set_latency_p99_us(latencies_us_.percentile(0.99));
   r.set_latency_max_us(latencies_us_.max());
+  if (!taken_latencies_us_.empty()) {
+    r.set_taken_latency_p50_us(taken_latencies_us_.percentile(0.5));
+    r.set_taken_latency_p99_us(taken_latencies_us_.percentile(0.99));
+    r.set_taken_latency_max_us(taken_latencies_us_.max());
+    r.set_taken_latency_commands(taken_latencies_us_.count());
+  }
   r.set_late_commands(late_);
   r.set_stale_commands(stale_);
   r.set_rejected_commands(rejected_);

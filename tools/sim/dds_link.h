@@ -152,6 +152,14 @@ class DdsLink final : public ServiceLink {
   // Real time.
   std::chrono::steady_clock::time_point start_{};
   LatencyHistogram latencies_us_;
+  // Sample written -> its command taken by this (the vehicle's) thread,
+  // every answered command, late ones too: the figure that includes the
+  // wake-up, as dds_pingpong's round trip does. The write times of the
+  // last kWrittenRing samples, by sequence.
+  static constexpr std::size_t kWrittenRing = 256;
+  std::vector<std::chrono::steady_clock::time_point> written_at_ =
+      std::vector<std::chrono::steady_clock::time_point>(kWrittenRing);
+  LatencyHistogram taken_latencies_us_;
   std::uint64_t published_ = 0, answered_ = 0, within_period_ = 0, late_ = 0, stale_ = 0, rejected_ = 0;
   struct CornerLoop {
     std::uint64_t samples = 0, answered = 0, samples_before_first_answer = 0;
