@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <thread>
+#include <utility>
 
 namespace suspension::corner {
 namespace {}  // namespace
@@ -59,18 +60,21 @@ CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, d
   restore_snapshot();
   memory_store_.restore(core_.fault_memory_to_restore());
   last_snapshot_ = std::chrono::steady_clock::now();
-  std::lock_guard lock(mutex_);
-  // The state a late subscriber finds before the first sample: the fault
-  // memory as restored.
-  publish_faults(0);
-  started_ = true;
+  {
+    std::lock_guard lock(mutex_);
+    // The state a late subscriber finds before the first sample: the fault
+    // memory as restored.
+    publish_faults(0);
+    started_ = true;
+  }
   // What came before the start waited in its readers and would wait for
   // that reader's next sample; in lockstep the vehicle's first sample has
-  // none until it is answered. Taken once here, as the supervisor does
-  // (supervisor_node.cpp says why this take cannot deadlock).
-  drain_motion();
-  drain_supervisor();
-  drain_samples();
+  // none until it is answered. Taken once here, with mutex_ free while each
+  // reader is taken, as the supervisor does (supervisor_node.cpp says why:
+  // holding it here deadlocked against a delivering thread).
+  drain_motion(Lock::kTakeThenLock);
+  drain_supervisor(Lock::kTakeThenLock);
+  drain_samples(Lock::kTakeThenLock);
 }
 
 CornerNode::~CornerNode() {
@@ -180,6 +184,20 @@ bool CornerNode::lockstep_start_ready() {
   return lockstep_start_->ready(std::chrono::steady_clock::now());
 }
 
+template <typename T, typename R, typename Visit>
+void CornerNode::take_each(R& reader, Lock lock, Visit&& visit) {
+  if (lock == Lock::kHeld) {
+    reader.take(visit);
+    return;
+  }
+  std::vector<std::pair<T, dds::SampleMeta>> taken;
+  reader.take([&](const T& sample, const dds::SampleMeta& meta) { taken.emplace_back(sample, meta); });
+  if (taken.empty()) return;
+  std::lock_guard guard(mutex_);
+  if (closing_) return;
+  for (const auto& [sample, meta] : taken) visit(sample, meta);
+}
+
 void CornerNode::drain_inputs(const std::atomic<bool>* source) {
   // Only the reader whose thread this is: taking from another reader here
   // could wait for that reader's lock while its own thread, holding it,
@@ -189,8 +207,8 @@ void CornerNode::drain_inputs(const std::atomic<bool>* source) {
   if (source == &samples_ready_) drain_samples();
 }
 
-void CornerNode::drain_motion() {
-  motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
+void CornerNode::drain_motion(Lock lock) {
+  take_each<VehicleMotion>(motion_, lock, [&](const VehicleMotion& m, const dds::SampleMeta&) {
     interfaces::VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
@@ -205,8 +223,8 @@ void CornerNode::drain_motion() {
   });
 }
 
-void CornerNode::drain_supervisor() {
-  supervisor_.take([&](const SupervisorCommand& c, const dds::SampleMeta& meta) {
+void CornerNode::drain_supervisor(Lock lock) {
+  take_each<SupervisorCommand>(supervisor_, lock, [&](const SupervisorCommand& c, const dds::SampleMeta& meta) {
     std::string why;
     SupervisorDemand demand;
     if (c.corner_id() != corner_id_) {
@@ -276,8 +294,8 @@ void CornerNode::drain_supervisor() {
   });
 }
 
-void CornerNode::drain_samples() {
-  samples_.take([&](const SensorSample& s, const dds::SampleMeta& meta) {
+void CornerNode::drain_samples(Lock lock) {
+  take_each<SensorSample>(samples_, lock, [&](const SensorSample& s, const dds::SampleMeta& meta) {
     if (s.corner_id() != corner_id_) return;  // another corner's (the supervisor counts unknown ones)
     // One vehicle is followed, and its numbering moves only as far as the
     // rate allows: one sample numbered 2^62 silenced the corner before.

@@ -82,9 +82,15 @@ class CornerNode {
   // sample whose inputs are there.
   void pump(const std::atomic<bool>* source);
   void drain_inputs(const std::atomic<bool>* source);
-  void drain_motion();
-  void drain_supervisor();
-  void drain_samples();
+  // How a drain meets mutex_ (supervisor_node.h says why): held by the
+  // reader's own delivering thread, or free, the samples taken first and
+  // processed under it after.
+  enum class Lock { kHeld, kTakeThenLock };
+  template <typename T, typename R, typename Visit>
+  void take_each(R& reader, Lock lock, Visit&& visit);
+  void drain_motion(Lock lock = Lock::kHeld);
+  void drain_supervisor(Lock lock = Lock::kHeld);
+  void drain_samples(Lock lock = Lock::kHeld);
   // Lockstep: whether the first answer may go (its writers' readers are
   // matched); always true in real time.
   bool lockstep_start_ready();

@@ -107,8 +107,10 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   memory_store_.restore(core_.fault_memory_to_restore());
   restore_snapshot();
   last_snapshot_ = std::chrono::steady_clock::now();
-  std::lock_guard lock(mutex_);
-  started_ = true;
+  {
+    std::lock_guard lock(mutex_);
+    started_ = true;
+  }
   // What came before the start waited in its readers (pump() returned),
   // and a reader is drained when its own data comes: a stream's next
   // sample takes the earlier ones along, but a corner's first CornerFault
@@ -118,15 +120,19 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   // at 0.21 s and crawled at one row per wait (3 of 7 fresh-clone CIs; a
   // full local run said "CornerState writers matched 4, states taken 40"):
   // the readers matched before this constructor had finished, on a loaded
-  // host. Taken here once, from this thread: a take waits for a reader's
-  // lock at most its max_blocking_time (Fast DDS 2.9
-  // DataReaderImpl::read_or_take), so a delivering thread holding it while
-  // it waits for ours cannot block this; it then drains the reader itself.
-  drain_faults();
-  drain_states();
-  drain_motion();
-  drain_dampers();
-  drain_samples();
+  // host. Taken here once, from this thread, with mutex_ free while each
+  // reader is taken (Lock::kTakeThenLock): a delivering thread holds its
+  // reader's lock while it waits for mutex_, and Fast DDS 2.9's
+  // take_next_sample waits for the reader's lock without a bound (the
+  // bounded waits are HAVE_STRICT_REALTIME only). A sample its delivering
+  // thread took in between is processed first; ours is then refused as old,
+  // and counted.
+  drain_faults(Lock::kTakeThenLock);
+  drain_states(Lock::kTakeThenLock);
+  drain_motion(Lock::kTakeThenLock);
+  drain_dampers(Lock::kTakeThenLock);
+  drain_samples(Lock::kTakeThenLock);
+  std::lock_guard lock(mutex_);
   feed_reports();
 }
 
@@ -260,6 +266,20 @@ bool SupervisorNode::lockstep_start_ready() {
   return lockstep_start_->ready(std::chrono::steady_clock::now());
 }
 
+template <typename T, typename R, typename Visit>
+void SupervisorNode::take_each(R& reader, Lock lock, Visit&& visit) {
+  if (lock == Lock::kHeld) {
+    reader.take(visit);
+    return;
+  }
+  std::vector<std::pair<T, dds::SampleMeta>> taken;
+  reader.take([&](const T& sample, const dds::SampleMeta& meta) { taken.emplace_back(sample, meta); });
+  if (taken.empty()) return;
+  std::lock_guard guard(mutex_);
+  if (closing_) return;
+  for (const auto& [sample, meta] : taken) visit(sample, meta);
+}
+
 void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
   // Only the reader whose thread this is (corner_node.cpp says why).
   if (source == &motion_ready_) drain_motion();
@@ -269,8 +289,8 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
   if (source == &faults_ready_) drain_faults();
 }
 
-void SupervisorNode::drain_motion() {
-  motion_.take([&](const VehicleMotion& m, const dds::SampleMeta&) {
+void SupervisorNode::drain_motion(Lock lock) {
+  take_each<VehicleMotion>(motion_, lock, [&](const VehicleMotion& m, const dds::SampleMeta&) {
     VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
@@ -285,8 +305,8 @@ void SupervisorNode::drain_motion() {
   });
 }
 
-void SupervisorNode::drain_dampers() {
-  dampers_.take([&](const DamperCommand& c, const dds::SampleMeta& meta) {
+void SupervisorNode::drain_dampers(Lock lock) {
+  take_each<DamperCommand>(dampers_, lock, [&](const DamperCommand& c, const dds::SampleMeta& meta) {
     const int i = corner_of(c.corner_id().to_string());
     if (i >= 0) {
       const bus::WriterId writer = dds::writer_id(meta.writer);
@@ -320,8 +340,8 @@ void SupervisorNode::drain_dampers() {
   });
 }
 
-void SupervisorNode::drain_samples() {
-  samples_.take([&](const SensorSample& s, const dds::SampleMeta& meta) {
+void SupervisorNode::drain_samples(Lock lock) {
+  take_each<SensorSample>(samples_, lock, [&](const SensorSample& s, const dds::SampleMeta& meta) {
     const int i = corner_of(s.corner_id().to_string());
     if (i < 0) {
       if (node::worth_logging(++counters_.unknown_corner)) {
@@ -375,8 +395,8 @@ void SupervisorNode::drain_samples() {
   });
 }
 
-void SupervisorNode::drain_states() {
-  states_.take([&](const CornerState& s, const dds::SampleMeta& meta) {
+void SupervisorNode::drain_states(Lock lock) {
+  take_each<CornerState>(states_, lock, [&](const CornerState& s, const dds::SampleMeta& meta) {
     ++counters_.states_taken;
     const int i = corner_of(s.corner_id().to_string());
     if (i < 0) return;
@@ -394,8 +414,8 @@ void SupervisorNode::drain_states() {
   });
 }
 
-void SupervisorNode::drain_faults() {
-  faults_.take([&](const CornerFault& f, const dds::SampleMeta& meta) {
+void SupervisorNode::drain_faults(Lock lock) {
+  take_each<CornerFault>(faults_, lock, [&](const CornerFault& f, const dds::SampleMeta& meta) {
     const int i = corner_of(f.corner_id().to_string());
     if (i < 0) return;
     const auto k = static_cast<std::size_t>(i);

@@ -99,11 +99,21 @@ class SupervisorNode {
   void pump(const std::atomic<bool>* source);
   void drain_inputs(const std::atomic<bool>* source);
   // One per reader, each on its reader's thread.
-  void drain_motion();
-  void drain_dampers();
-  void drain_samples();
-  void drain_states();
-  void drain_faults();
+  // How a drain meets mutex_. kHeld: the caller holds it (a reader's own
+  // delivering thread, which holds that reader's lock already). kTakeThenLock:
+  // it is free; the samples are taken first and processed under it after, the
+  // order a delivering thread takes the two locks in. Taking a reader's lock
+  // while holding mutex_ from any other thread deadlocks against that
+  // reader's delivering thread (it did: the restarted supervisor of
+  // KilledSupervisorAndCornerComeBackWithWhatTheyLearned never ran).
+  enum class Lock { kHeld, kTakeThenLock };
+  template <typename T, typename R, typename Visit>
+  void take_each(R& reader, Lock lock, Visit&& visit);
+  void drain_motion(Lock lock = Lock::kHeld);
+  void drain_dampers(Lock lock = Lock::kHeld);
+  void drain_samples(Lock lock = Lock::kHeld);
+  void drain_states(Lock lock = Lock::kHeld);
+  void drain_faults(Lock lock = Lock::kHeld);
   // Lockstep: whether the first tick may go (its writers' readers are
   // matched); always true in real time.
   bool lockstep_start_ready();
