@@ -4,6 +4,7 @@
 // deviations of zB'' and D over a sliding window (exponentially weighted,
 // time constant = the window), and reports why it gates.
 
+#include "estimation/exponential_moments.h"
 #include "estimation/standstill_excitation.h"
 
 #include <cmath>
@@ -60,20 +61,10 @@ class ExcitationIndicator {
   double deflection_std() const { return deflection_.std(); }
 
  private:
-  struct Moments {
-    double mean = 0, variance = 0;
-    void add(double x, double alpha) {
-      const double d = x - mean;
-      mean += alpha * d;
-      variance = (1.0 - alpha) * (variance + alpha * d * d);
-    }
-    double std() const { return std::sqrt(variance); }
-  };
-
   ExcitationParams params_;
   StandstillExcitation standstill_;
   double alpha_ = 1.0;
-  Moments accel_, deflection_;
+  ExponentialMoments accel_, deflection_;
   Excitation state_ = Excitation::kLow;
   bool excited_ = false;
 };

@@ -16,6 +16,8 @@
 // `band_cutoff_hz` has a standard deviation of at least `min_std_m` over
 // `window_s`, and at least `min_band_share` of the whole deviation.
 
+#include "estimation/exponential_moments.h"
+
 #include <cmath>
 
 namespace suspension::estimation {
@@ -69,21 +71,11 @@ class StandstillExcitation {
   double all_std_m() const { return all_.std(); }
 
  private:
-  struct Moments {  // exponentially weighted mean and variance
-    double mean = 0, variance = 0;
-    void add(double x, double alpha) {
-      const double d = x - mean;
-      mean += alpha * d;
-      variance = (1.0 - alpha) * (variance + alpha * d * d);
-    }
-    double std() const { return std::sqrt(variance); }
-  };
-
   StandstillExcitationParams params_;
   double dt_s_ = 0.001;
   double low_alpha_ = 1.0, low1_ = 0, low2_ = 0;
   double alpha_ = 1.0;
-  Moments band_, all_;
+  ExponentialMoments band_, all_;
   double standing_s_ = 0;
   bool primed_ = false;
   bool excited_ = false;

@@ -184,20 +184,6 @@ bool CornerNode::lockstep_start_ready() {
   return lockstep_start_->ready(std::chrono::steady_clock::now());
 }
 
-template <typename T, typename R, typename Visit>
-void CornerNode::take_each(R& reader, Lock lock, Visit&& visit) {
-  if (lock == Lock::kHeld) {
-    reader.take(visit);
-    return;
-  }
-  std::vector<std::pair<T, dds::SampleMeta>> taken;
-  reader.take([&](const T& sample, const dds::SampleMeta& meta) { taken.emplace_back(sample, meta); });
-  if (taken.empty()) return;
-  std::lock_guard guard(mutex_);
-  if (closing_) return;
-  for (const auto& [sample, meta] : taken) visit(sample, meta);
-}
-
 void CornerNode::drain_inputs(const std::atomic<bool>* source) {
   // Only the reader whose thread this is: taking from another reader here
   // could wait for that reader's lock while its own thread, holding it,
@@ -208,7 +194,7 @@ void CornerNode::drain_inputs(const std::atomic<bool>* source) {
 }
 
 void CornerNode::drain_motion(Lock lock) {
-  take_each<VehicleMotion>(motion_, lock, [&](const VehicleMotion& m, const dds::SampleMeta&) {
+  node::drain<VehicleMotion>(motion_, lock, mutex_, closing_, [&](const VehicleMotion& m, const dds::SampleMeta&) {
     interfaces::VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
@@ -224,78 +210,80 @@ void CornerNode::drain_motion(Lock lock) {
 }
 
 void CornerNode::drain_supervisor(Lock lock) {
-  take_each<SupervisorCommand>(supervisor_, lock, [&](const SupervisorCommand& c, const dds::SampleMeta& meta) {
-    std::string why;
-    SupervisorDemand demand;
-    if (c.corner_id() != corner_id_) {
-      // In this corner's partition but addressed to another: a writer that
-      // has its partitions wrong. Refused, counted, and it does not take
-      // over as the supervisor's writer.
-      if (node::worth_logging(++counters_.rejected_commands)) {
-        spdlog::warn("corner {}: SupervisorCommand refused: addressed to corner '{}'", corner_id_,
-                     c.corner_id().to_string());
-      }
-      return;
-    }
-    // A command answers a sample the vehicle has sent: one far ahead of the
-    // newest sample here (vehicle time 0 before the first) is no
-    // supervisor's, and must not move the stream (a command "computed for
-    // 2^62 ns" silenced the corner's supervisor input before).
-    const std::int64_t max_ahead_ns = 2 * supervisor_period_ns_ + 16 * period_ns_;
-    const std::int64_t newest_ns =
-        last_sample_time_ns_ == std::numeric_limits<std::int64_t>::min() ? 0 : last_sample_time_ns_;
-    const bus::WriterId writer = dds::writer_id(meta.writer);
-    std::int64_t ahead_ns = 0;
-    if (__builtin_sub_overflow(c.sample_time_ns(), newest_ns, &ahead_ns) || ahead_ns > max_ahead_ns) {
-      if (node::worth_logging(++counters_.rejected_commands)) {
-        spdlog::warn(
-            "corner {}: SupervisorCommand refused: computed for {} ns, ahead of the newest sample at {} ns (writer "
-            "{}; {} refused so far)",
-            corner_id_, c.sample_time_ns(), newest_ns, dds::writer_name(writer), counters_.rejected_commands);
-      }
-      return;
-    }
-    // One supervisor is followed; its ticks move forward at its rate.
-    const auto ticks =
-        static_cast<std::uint64_t>(std::max<std::int64_t>(0, c.sample_time_ns()) / supervisor_period_ns_);
-    const bus::Admit admit = supervisor_stream_.admit(writer, node::monotonic_ns(), ticks, c.sample_time_ns());
-    if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
-      if (node::worth_logging(++counters_.rejected_commands)) {
-        spdlog::warn("corner {}: SupervisorCommand refused: {} (writer {}, computed for {} ns; {} refused so far)",
-                     corner_id_, bus::admit_name(admit), dds::writer_name(writer), c.sample_time_ns(),
-                     counters_.rejected_commands);
-      }
-      return;
-    }
-    // Counters are per writer: a restarted (or standby) supervisor starts
-    // its own. Vehicle time must still move forward.
-    if (admit == bus::Admit::kNewWriter) {
-      if (last_supervisor_counter_ != 0) {
-        spdlog::info("corner {}: supervisor commands from a new writer {}", corner_id_, dds::writer_name(writer));
-      }
-      last_supervisor_counter_ = 0;
-    }
-    if (c.counter() <= last_supervisor_counter_) {
-      why = "counter " + std::to_string(c.counter()) + " is not newer than " + std::to_string(last_supervisor_counter_);
-    } else if (c.sample_time_ns() <= demands_[0].time_ns) {
-      why = "computed for " + std::to_string(c.sample_time_ns()) + " ns, not after the one held";
-    } else if (!messages::from_wire(c, demand, why)) {
-    }
-    if (!why.empty()) {
-      if (node::worth_logging(++counters_.rejected_commands)) {
-        spdlog::warn("corner {}: SupervisorCommand refused: {}", corner_id_, why);
-      }
-      return;
-    }
-    last_supervisor_counter_ = c.counter();
-    std::rotate(demands_.rbegin(), demands_.rbegin() + 1, demands_.rend());
-    demands_[0].time_ns = c.sample_time_ns();
-    demands_[0].demand = demand;
-  });
+  node::drain<SupervisorCommand>(
+      supervisor_, lock, mutex_, closing_, [&](const SupervisorCommand& c, const dds::SampleMeta& meta) {
+        std::string why;
+        SupervisorDemand demand;
+        if (c.corner_id() != corner_id_) {
+          // In this corner's partition but addressed to another: a writer that
+          // has its partitions wrong. Refused, counted, and it does not take
+          // over as the supervisor's writer.
+          if (node::worth_logging(++counters_.rejected_commands)) {
+            spdlog::warn("corner {}: SupervisorCommand refused: addressed to corner '{}'", corner_id_,
+                         c.corner_id().to_string());
+          }
+          return;
+        }
+        // A command answers a sample the vehicle has sent: one far ahead of the
+        // newest sample here (vehicle time 0 before the first) is no
+        // supervisor's, and must not move the stream (a command "computed for
+        // 2^62 ns" silenced the corner's supervisor input before).
+        const std::int64_t max_ahead_ns = 2 * supervisor_period_ns_ + 16 * period_ns_;
+        const std::int64_t newest_ns =
+            last_sample_time_ns_ == std::numeric_limits<std::int64_t>::min() ? 0 : last_sample_time_ns_;
+        const bus::WriterId writer = dds::writer_id(meta.writer);
+        std::int64_t ahead_ns = 0;
+        if (__builtin_sub_overflow(c.sample_time_ns(), newest_ns, &ahead_ns) || ahead_ns > max_ahead_ns) {
+          if (node::worth_logging(++counters_.rejected_commands)) {
+            spdlog::warn(
+                "corner {}: SupervisorCommand refused: computed for {} ns, ahead of the newest sample at {} ns (writer "
+                "{}; {} refused so far)",
+                corner_id_, c.sample_time_ns(), newest_ns, dds::writer_name(writer), counters_.rejected_commands);
+          }
+          return;
+        }
+        // One supervisor is followed; its ticks move forward at its rate.
+        const auto ticks =
+            static_cast<std::uint64_t>(std::max<std::int64_t>(0, c.sample_time_ns()) / supervisor_period_ns_);
+        const bus::Admit admit = supervisor_stream_.admit(writer, node::monotonic_ns(), ticks, c.sample_time_ns());
+        if (admit == bus::Admit::kForeignWriter || admit == bus::Admit::kImplausible) {
+          if (node::worth_logging(++counters_.rejected_commands)) {
+            spdlog::warn("corner {}: SupervisorCommand refused: {} (writer {}, computed for {} ns; {} refused so far)",
+                         corner_id_, bus::admit_name(admit), dds::writer_name(writer), c.sample_time_ns(),
+                         counters_.rejected_commands);
+          }
+          return;
+        }
+        // Counters are per writer: a restarted (or standby) supervisor starts
+        // its own. Vehicle time must still move forward.
+        if (admit == bus::Admit::kNewWriter) {
+          if (last_supervisor_counter_ != 0) {
+            spdlog::info("corner {}: supervisor commands from a new writer {}", corner_id_, dds::writer_name(writer));
+          }
+          last_supervisor_counter_ = 0;
+        }
+        if (c.counter() <= last_supervisor_counter_) {
+          why = "counter " + std::to_string(c.counter()) + " is not newer than " +
+                std::to_string(last_supervisor_counter_);
+        } else if (c.sample_time_ns() <= demands_[0].time_ns) {
+          why = "computed for " + std::to_string(c.sample_time_ns()) + " ns, not after the one held";
+        } else if (!messages::from_wire(c, demand, why)) {
+        }
+        if (!why.empty()) {
+          if (node::worth_logging(++counters_.rejected_commands)) {
+            spdlog::warn("corner {}: SupervisorCommand refused: {}", corner_id_, why);
+          }
+          return;
+        }
+        last_supervisor_counter_ = c.counter();
+        std::rotate(demands_.rbegin(), demands_.rbegin() + 1, demands_.rend());
+        demands_[0].time_ns = c.sample_time_ns();
+        demands_[0].demand = demand;
+      });
 }
 
 void CornerNode::drain_samples(Lock lock) {
-  take_each<SensorSample>(samples_, lock, [&](const SensorSample& s, const dds::SampleMeta& meta) {
+  node::drain<SensorSample>(samples_, lock, mutex_, closing_, [&](const SensorSample& s, const dds::SampleMeta& meta) {
     if (s.corner_id() != corner_id_) return;  // another corner's (the supervisor counts unknown ones)
     // One vehicle is followed, and its numbering moves only as far as the
     // rate allows: one sample numbered 2^62 silenced the corner before.

@@ -16,6 +16,7 @@
 #include "corner/core/corner_core.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
+#include "node_support/drain.h"
 #include "node_support/fault_memory_store.h"
 #include "node_support/lockstep_start.h"
 #include "node_support/node_options.h"
@@ -82,12 +83,8 @@ class CornerNode {
   // sample whose inputs are there.
   void pump(const std::atomic<bool>* source);
   void drain_inputs(const std::atomic<bool>* source);
-  // How a drain meets mutex_ (supervisor_node.h says why): held by the
-  // reader's own delivering thread, or free, the samples taken first and
-  // processed under it after.
-  enum class Lock { kHeld, kTakeThenLock };
-  template <typename T, typename R, typename Visit>
-  void take_each(R& reader, Lock lock, Visit&& visit);
+  // kTakeThenLock from any thread but the reader's own (node_support/drain.h).
+  using Lock = node::DrainLock;
   void drain_motion(Lock lock = Lock::kHeld);
   void drain_supervisor(Lock lock = Lock::kHeld);
   void drain_samples(Lock lock = Lock::kHeld);

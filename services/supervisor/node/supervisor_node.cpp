@@ -121,10 +121,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   // full local run said "CornerState writers matched 4, states taken 40"):
   // the readers matched before this constructor had finished, on a loaded
   // host. Taken here once, from this thread, with mutex_ free while each
-  // reader is taken (Lock::kTakeThenLock): a delivering thread holds its
-  // reader's lock while it waits for mutex_, and Fast DDS 2.9's
-  // take_next_sample waits for the reader's lock without a bound (the
-  // bounded waits are HAVE_STRICT_REALTIME only). A sample its delivering
+  // reader is taken (node_support/drain.h says why). A sample its delivering
   // thread took in between is processed first; ours is then refused as old,
   // and counted.
   drain_faults(Lock::kTakeThenLock);
@@ -266,20 +263,6 @@ bool SupervisorNode::lockstep_start_ready() {
   return lockstep_start_->ready(std::chrono::steady_clock::now());
 }
 
-template <typename T, typename R, typename Visit>
-void SupervisorNode::take_each(R& reader, Lock lock, Visit&& visit) {
-  if (lock == Lock::kHeld) {
-    reader.take(visit);
-    return;
-  }
-  std::vector<std::pair<T, dds::SampleMeta>> taken;
-  reader.take([&](const T& sample, const dds::SampleMeta& meta) { taken.emplace_back(sample, meta); });
-  if (taken.empty()) return;
-  std::lock_guard guard(mutex_);
-  if (closing_) return;
-  for (const auto& [sample, meta] : taken) visit(sample, meta);
-}
-
 void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
   // Only the reader whose thread this is (corner_node.cpp says why).
   if (source == &motion_ready_) drain_motion();
@@ -290,7 +273,7 @@ void SupervisorNode::drain_inputs(const std::atomic<bool>* source) {
 }
 
 void SupervisorNode::drain_motion(Lock lock) {
-  take_each<VehicleMotion>(motion_, lock, [&](const VehicleMotion& m, const dds::SampleMeta&) {
+  node::drain<VehicleMotion>(motion_, lock, mutex_, closing_, [&](const VehicleMotion& m, const dds::SampleMeta&) {
     VehicleMotionIn in;
     std::string why;
     if (!messages::from_wire(m, in, why)) {
@@ -306,42 +289,44 @@ void SupervisorNode::drain_motion(Lock lock) {
 }
 
 void SupervisorNode::drain_dampers(Lock lock) {
-  take_each<DamperCommand>(dampers_, lock, [&](const DamperCommand& c, const dds::SampleMeta& meta) {
-    const int i = corner_of(c.corner_id().to_string());
-    if (i >= 0) {
-      const bus::WriterId writer = dds::writer_id(meta.writer);
-      if (damper_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) == bus::Follow::kRefused) {
-        if (node::worth_logging(++counters_.foreign_damper_commands)) {
-          spdlog::warn("supervisor: DamperCommand of {} from a second writer {} refused ({} so far)",
-                       corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer),
-                       counters_.foreign_damper_commands);
+  node::drain<DamperCommand>(
+      dampers_, lock, mutex_, closing_, [&](const DamperCommand& c, const dds::SampleMeta& meta) {
+        const int i = corner_of(c.corner_id().to_string());
+        if (i >= 0) {
+          const bus::WriterId writer = dds::writer_id(meta.writer);
+          if (damper_writers_[static_cast<std::size_t>(i)].admit(writer, node::monotonic_ns()) ==
+              bus::Follow::kRefused) {
+            if (node::worth_logging(++counters_.foreign_damper_commands)) {
+              spdlog::warn("supervisor: DamperCommand of {} from a second writer {} refused ({} so far)",
+                           corner_ids_[static_cast<std::size_t>(i)], dds::writer_name(writer),
+                           counters_.foreign_damper_commands);
+            }
+            return;
+          }
         }
-        return;
-      }
-    }
-    // The same content checks as the vehicle's (messages), and a sample
-    // to answer: the force balance models the valve from it.
-    corner::ActuatorCommand command;
-    std::string why;  // from_wire says why it refuses; empty: taken
-    if (i < 0) {
-      why = "unknown corner";
-    } else if (messages::from_wire(c, command, why) && command.answers_sequence == 0) {
-      why = "answers no sample";
-    }
-    if (!why.empty()) {
-      if (node::worth_logging(++counters_.rejected_damper_commands)) {
-        spdlog::warn("supervisor: DamperCommand of '{}' for sample {} refused: {}", c.corner_id().to_string(),
-                     c.answers_sequence(), why);
-      }
-      return;
-    }
-    damping_[static_cast<std::size_t>(i)][command.answers_sequence % kDampingRing] = {command.answers_sequence,
-                                                                                      command.damping_demand_nspm};
-  });
+        // The same content checks as the vehicle's (messages), and a sample
+        // to answer: the force balance models the valve from it.
+        corner::ActuatorCommand command;
+        std::string why;  // from_wire says why it refuses; empty: taken
+        if (i < 0) {
+          why = "unknown corner";
+        } else if (messages::from_wire(c, command, why) && command.answers_sequence == 0) {
+          why = "answers no sample";
+        }
+        if (!why.empty()) {
+          if (node::worth_logging(++counters_.rejected_damper_commands)) {
+            spdlog::warn("supervisor: DamperCommand of '{}' for sample {} refused: {}", c.corner_id().to_string(),
+                         c.answers_sequence(), why);
+          }
+          return;
+        }
+        damping_[static_cast<std::size_t>(i)][command.answers_sequence % kDampingRing] = {command.answers_sequence,
+                                                                                          command.damping_demand_nspm};
+      });
 }
 
 void SupervisorNode::drain_samples(Lock lock) {
-  take_each<SensorSample>(samples_, lock, [&](const SensorSample& s, const dds::SampleMeta& meta) {
+  node::drain<SensorSample>(samples_, lock, mutex_, closing_, [&](const SensorSample& s, const dds::SampleMeta& meta) {
     const int i = corner_of(s.corner_id().to_string());
     if (i < 0) {
       if (node::worth_logging(++counters_.unknown_corner)) {
@@ -396,7 +381,7 @@ void SupervisorNode::drain_samples(Lock lock) {
 }
 
 void SupervisorNode::drain_states(Lock lock) {
-  take_each<CornerState>(states_, lock, [&](const CornerState& s, const dds::SampleMeta& meta) {
+  node::drain<CornerState>(states_, lock, mutex_, closing_, [&](const CornerState& s, const dds::SampleMeta& meta) {
     ++counters_.states_taken;
     const int i = corner_of(s.corner_id().to_string());
     if (i < 0) return;
@@ -415,7 +400,7 @@ void SupervisorNode::drain_states(Lock lock) {
 }
 
 void SupervisorNode::drain_faults(Lock lock) {
-  take_each<CornerFault>(faults_, lock, [&](const CornerFault& f, const dds::SampleMeta& meta) {
+  node::drain<CornerFault>(faults_, lock, mutex_, closing_, [&](const CornerFault& f, const dds::SampleMeta& meta) {
     const int i = corner_of(f.corner_id().to_string());
     if (i < 0) return;
     const auto k = static_cast<std::size_t>(i);

@@ -21,6 +21,7 @@
 #include "dds/participant.h"
 #include "dds/topics.h"
 #include "interfaces/corner_io.h"
+#include "node_support/drain.h"
 #include "node_support/fault_memory_store.h"
 #include "node_support/lockstep_start.h"
 #include "node_support/node_options.h"
@@ -99,16 +100,8 @@ class SupervisorNode {
   void pump(const std::atomic<bool>* source);
   void drain_inputs(const std::atomic<bool>* source);
   // One per reader, each on its reader's thread.
-  // How a drain meets mutex_. kHeld: the caller holds it (a reader's own
-  // delivering thread, which holds that reader's lock already). kTakeThenLock:
-  // it is free; the samples are taken first and processed under it after, the
-  // order a delivering thread takes the two locks in. Taking a reader's lock
-  // while holding mutex_ from any other thread deadlocks against that
-  // reader's delivering thread (it did: the restarted supervisor of
-  // KilledSupervisorAndCornerComeBackWithWhatTheyLearned never ran).
-  enum class Lock { kHeld, kTakeThenLock };
-  template <typename T, typename R, typename Visit>
-  void take_each(R& reader, Lock lock, Visit&& visit);
+  // kTakeThenLock from any thread but the reader's own (node_support/drain.h).
+  using Lock = node::DrainLock;
   void drain_motion(Lock lock = Lock::kHeld);
   void drain_dampers(Lock lock = Lock::kHeld);
   void drain_samples(Lock lock = Lock::kHeld);
