@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -291,6 +292,48 @@ TEST(VehicleParity, ARestoredReferenceOutsideTheToleranceIsNotTaken) {
   EXPECT_EQ(restored.refusals()[0].corner, 1);
   EXPECT_EQ(restored.refusals()[0].kind, ParityKind::kDamping);
   EXPECT_EQ(restored.refusals()[0].fitted, 0.65);
+}
+
+TEST(VehicleParity, ARestartIsNoPassUntilTheTestsHaveDecided) {
+  // References learned on the sound car, restored into a fresh check (a
+  // restart) while FR's damper is worn (x0.7): until the tests' memory is
+  // full again and the fault is isolated, no part reads as sound; a fault
+  // memory that counted those seconds as a pass counted the fault twice.
+  VehicleParityParams p = sedan_params();
+  p.model.cog_height_m = 0.0;
+  VehicleParity source(p);
+  RigidBody body;
+  std::array<double, 4> accel{}, deflection{}, demand{};
+  demand.fill(1500);
+  for (int k = 0; k < 21000; ++k) {
+    body.sample(k * kDt, accel, deflection);
+    source.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, k * kDt);
+  }
+  ASSERT_TRUE(source.learned());
+  EXPECT_FALSE(source.conclusive()) << "the tests started with the learning, their memory is not full yet";
+  ForceBalanceReferences saved;
+  ASSERT_TRUE(source.save_references(saved));
+  VehicleParity restored(p);
+  std::string why;
+  ASSERT_TRUE(restored.restore_references(saved, why)) << why;
+  body.damping_scale[1] = 0.7;
+  double conclusive_from = -1, isolated_at = -1;
+  for (int k = 21000; k < 41000; ++k) {
+    const double t = k * kDt;
+    body.sample(t, accel, deflection);
+    restored.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, t);
+    if (k % 10 != 0) continue;
+    restored.evaluate(t);
+    if (isolated_at < 0 && restored.corner() >= 0) isolated_at = t;
+    if (conclusive_from < 0 && restored.conclusive()) conclusive_from = t;
+  }
+  ASSERT_EQ(restored.corner(), 1);
+  EXPECT_EQ(restored.kind(), config::DAMPING_CHANGE);
+  ASSERT_GT(conclusive_from, 0);
+  EXPECT_GE(conclusive_from - 21.0, p.restart_settle_s + p.memory_s - 1e-9);
+  EXPECT_GE(conclusive_from, isolated_at) << "a part read as sound before the fault was named";
+  std::printf("restored at 21 s: worn damper isolated at %.2f s, conclusive from %.2f s\n", isolated_at,
+              conclusive_from);
 }
 
 TEST(VehicleParity, AConfirmedFaultStaysWhileTheEquationsCannotBeTested) {

@@ -429,7 +429,7 @@ bool SupervisorCore::record_faults(double t_s) {
     }
     const bool accel_check =
         r.type == config::ACCEL_CONSISTENCY || r.type == config::BODY_ACCEL_OFFSET || r.type == config::BODY_ACCEL_GAIN;
-    const bool tested = accel_check ? consistency_.learned() : parity_.learned();
+    const bool tested = accel_check ? consistency_.learned() : parity_.conclusive();
     diagnosis::TestResult result = tested ? diagnosis::TestResult::kClean : diagnosis::TestResult::kNotRun;
     if (entry != nullptr) {
       result = entry->phase == diagnosis::FaultPhase::kConfirmed || entry->phase == diagnosis::FaultPhase::kLatched

@@ -120,13 +120,14 @@ void VehicleParity::start_learning() {
   yy_.setZero();
   learned_count_ = 0;
   learned_ = false;
+  last_test_s_ = -1;
   refining_ = false;
   warp_sum_ = warp_sum_sq_ = 0;
   reset_tests();
 }
 
 void VehicleParity::reset_tests(bool prime) {
-  prime_ = prime;
+  prime_ = prime_heave_ = prime;
   std::fill(s_.begin(), s_.end(), 0.0);
   std::fill(q_.begin(), q_.end(), 0.0);
   cross_.setZero();
@@ -216,6 +217,7 @@ void VehicleParity::identify(bool last) {
   warp_mean_ = warp_sum_ / count;
   noise_var_[3] =
       std::max(warp_sum_sq_ / count - warp_mean_ * warp_mean_, params_.min_warp_spread_m * params_.min_warp_spread_m);
+  if (!learned_) conclusive_from_s_ = t_s_ + params_.memory_s;  // the tests start now
   learned_ = true;
   refining_ = !last;
   noise_now_ = noise_var_;
@@ -379,6 +381,16 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     for (auto& a : pitch_without_) a.reset(at_rest[1]);
     for (auto& a : roll_without_) a.reset(at_rest[2]);
     test_from_s_ = t_s + params_.restart_settle_s;
+    conclusive_from_s_ = test_from_s_ + params_.memory_s;
+    // The first test starts the angle rows' high-pass filters at the slow
+    // parts they remove: from zero, the road's grade and cross-slope at
+    // the restart rose as a step and decayed over seconds, a static moment
+    // that a load explained better than the worn damper there (learned
+    // again, 1 of 20 restarts). The heave's settling filters stay at zero,
+    // the restored model's mean: started at one sample's noise (100-300 N)
+    // they took 5 s and more to agree within settling_n, and nothing was
+    // decided meanwhile (3 of 12 restarts).
+    prime_ = true;
     restored_ = false;
   }
   Eigen::Vector3d modal = accel_fit_ * accel_;
@@ -410,6 +422,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     // a settling time.
     test_from_s_ = std::max(test_from_s_, t_s + params_.restart_settle_s);
     reset_tests(/*prime=*/true);
+    conclusive_from_s_ = test_from_s_ + params_.memory_s;
     // Three accelerometers average less than four: the residual's noise
     // now starts from the bound the fits give (the accelerometers' share
     // of each row as if it were all of it) and learns down from there.
@@ -438,8 +451,17 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   if (refine) learn(phi_, y_);
   if (!tested) return;
   next_test_s_ = t_s + params_.decimation_s;
+  last_test_s_ = t_s;
   residual_ = y_ - phi_ * theta_;
   test();
+}
+
+bool VehicleParity::conclusive() const {
+  if (!params_.enabled || !learned_ || held_ || settling_) return false;
+  if (last_test_s_ < 0 || t_s_ - last_test_s_ > 0.1 || last_test_s_ < conclusive_from_s_) return false;
+  const auto phase = fault_.phase();
+  const bool suspected = phase != diagnosis::FaultPhase::kNone && phase != diagnosis::FaultPhase::kHealed;
+  return !suspected || corner_ >= 0;
 }
 
 void VehicleParity::test() {
@@ -448,7 +470,7 @@ void VehicleParity::test() {
   const LoadScore load = score_load(rows);
   decide(faults, load, rows.energy_ratio);
   decide_second(score_second(rows));
-  prime_ = false;
+  prime_ = prime_heave_ = false;
 }
 
 VehicleParity::TestRows VehicleParity::test_rows() {
@@ -464,7 +486,7 @@ VehicleParity::TestRows VehicleParity::test_rows() {
   if (prime_) {
     pitch_residual_.prime(residual_[1]);
     roll_residual_.prime(residual_[2]);
-    heave_fast_ = heave_slow_ = residual_[0];
+    if (prime_heave_) heave_fast_ = heave_slow_ = residual_[0];
   }
   e << residual_[0], pitch_residual_.step(residual_[1]), roll_residual_.step(residual_[2]), warp_ - warp_mean_;
   // A static force still moving (a load being placed, the first seconds
@@ -659,7 +681,10 @@ void VehicleParity::decide(const HypothesisScores& faults, const LoadScore& load
   const int best_corner = faults.hypothesis >= 0 ? faults.hypothesis / kParityKinds : -1;
   const auto best_kind = faults.hypothesis >= 0 ? static_cast<ParityKind>(faults.hypothesis % kParityKinds)
                                                 : ParityKind::kDeflectionOffset;
-  if (load.significant && !settling_ && load.score - std::max(faults.best, faults.second) >= params_.isolation_margin) {
+  // Decided on a full memory only (conclusive_from_s_): in the tests'
+  // first seconds the filters' start explains as much as any load does.
+  if (load.significant && !settling_ && t_s_ >= conclusive_from_s_ &&
+      load.score - std::max(faults.best, faults.second) >= params_.isolation_margin) {
     // A load (placed, moved or taken off) explains it better than any
     // fault: the fault-free state changed. Learn it again once it has
     // settled; faults keep their states.

@@ -235,6 +235,14 @@ class VehicleParity {
 
   bool enabled() const { return params_.enabled; }
   bool learned() const { return learned_; }
+  // Whether a part the tests have not named is known sound now: learned,
+  // tested within the last tenth of a second (moving, not held, no static
+  // force still moving), the tests' memory (memory_s) filled since they
+  // last started, and nothing suspected that no isolation explains. Only
+  // then a fault memory counts a part's test as passed: the seconds after
+  // a restart, while the memory fills again, are no pass (a worn damper
+  // restored as confirmed passed there and was counted twice).
+  bool conclusive() const;
   std::uint32_t relearns() const { return relearns_; }
   // Residual at the last test: heave (N), pitch and roll (N m).
   const Eigen::Vector3d& residual() const { return residual_; }
@@ -328,7 +336,8 @@ class VehicleParity {
   // has its slow part already: from 0 it passed, 290 N m of roll decaying
   // over seconds, and raised VEHICLE_PARITY).
   void reset_tests(bool prime = false);
-  bool prime_ = false;  // the next test primes the filters reset_tests emptied
+  bool prime_ = false;        // the next test primes the filters reset_tests emptied
+  bool prime_heave_ = false;  // and the heave's settling filters, at its residual
 
   VehicleParityParams params_;
   int n_;
@@ -397,6 +406,8 @@ class VehicleParity {
   double learn_from_s_ = 0;  // a load settles before the references are learned again
   bool restored_ = false;    // references restored, the first sample not yet seen
   double test_from_s_ = 0;   // after a restore: no test before
+  // The tests' memory full from then on (conclusive()); when the last ran.
+  double conclusive_from_s_ = 0, last_test_s_ = -1;
   bool symptom_ = false, candidate_ = false;
   bool held_ = false;  // the last sample was held: nothing tested
   bool quiet_ = true;  // the last test saw nothing: the noise level may learn
