@@ -148,6 +148,7 @@ void SupervisorNode::restore_snapshot() {
   }
   std::lock_guard lock(mutex_);
   const auto restored = core_.restore(snapshot);
+  logged_relearns_ = core_.vehicle_parity().relearns();  // those of earlier cycles
   const auto say = [&](const char* what, bool ok, const std::string& reason) {
     if (ok) {
       spdlog::info("supervisor: {} references restored from '{}': testing at full sensitivity", what,
@@ -581,6 +582,13 @@ void SupervisorNode::publish_tick(std::int64_t time_ns) {
 
 void SupervisorNode::log_identification(double t_s) {
   const auto& parity = core_.vehicle_parity();
+  if (parity.relearns() != logged_relearns_) {
+    // A load placed or taken off: the car it learned is not the car now.
+    logged_relearns_ = parity.relearns();
+    spdlog::info(
+        "supervisor: force balance took a load at {:.3f} s (the {}. since it learned): learning the vehicle again", t_s,
+        logged_relearns_);
+  }
   if (parity.identifications() == logged_identifications_) return;
   logged_identifications_ = parity.identifications();
   const auto& theta = parity.reference();

@@ -193,7 +193,7 @@ class SupervisorNode {
   std::vector<unsigned> lost_reasons_logged_;
   std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
   std::chrono::steady_clock::time_point last_health_publish_{};
-  std::uint32_t logged_identifications_ = 0;
+  std::uint32_t logged_identifications_ = 0, logged_relearns_ = 0;
   SupervisorNodeCounters counters_;
   Health logged_health_ = Health::kOk;
   std::vector<bool> logged_alive_;
