@@ -13,6 +13,7 @@
 #include "dds/qos.h"
 
 #include "bus/writer_follower.h"
+#include "log/log_throttle.h"
 
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -156,7 +157,7 @@ class CornerPartitionCheck {
       const std::string corner = sample.corner_id().to_string();  // a corner id: short-string buffer, no heap
       if (participant_.writer_in_partition(meta.writer, corner).value_or(true)) return true;
       const std::uint64_t n = ++refused_;
-      if (report_ && (n <= 10 || is_power_of_ten(n))) {
+      if (report_ && log::worth_logging(n)) {
         report_(topic_ + " for " + corner + " from writer " + writer_name(writer_id(meta.writer)) + " in partition " +
                 participant_.writer_partition_names(meta.writer) + ": refused, not that corner's partition (" +
                 std::to_string(n) + " so far)");
@@ -170,10 +171,6 @@ class CornerPartitionCheck {
   std::uint64_t refused() const { return refused_.load(); }
 
  private:
-  static bool is_power_of_ten(std::uint64_t n) {
-    while (n >= 10 && n % 10 == 0) n /= 10;
-    return n == 1;
-  }
   const Participant& participant_;
   std::string topic_;
   bool enabled_;

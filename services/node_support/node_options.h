@@ -6,6 +6,7 @@
 #include "bus/followed_stream.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
+#include "log/log_throttle.h"
 
 #include "suspension/vehicle_config.pb.h"
 
@@ -64,11 +65,8 @@ dds::ParticipantOptions participant_options(const CommonOptions& options, const 
 // "PROGRAM: why".
 std::function<void(const std::string&)> refusal_log(const std::string& program);
 
-// For input a sender can flood us with: log the first occurrence and then
-// every 1000th (each one is counted anyway).
-inline bool worth_logging(std::uint64_t count) {
-  return count == 1 || count % 1000 == 0;
-}
+// For input a sender can flood us with (log/log_throttle.h).
+using log::worth_logging;
 
 void install_stop_handlers();
 bool stop_requested();
