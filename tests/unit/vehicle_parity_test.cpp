@@ -267,19 +267,26 @@ TEST(VehicleParity, APartWithinItsToleranceIsLearnedAsTheCar) {
   EXPECT_NEAR(out.reference[6 + 2 * 3 + 1], 25, 3);
 }
 
-TEST(VehicleParity, ARestoredReferenceOutsideTheToleranceIsNotTaken) {
-  // A file learned before the budget existed (or with a wider one) holds a
-  // worn damper as its reference: the configured value replaces it.
-  VehicleParityParams p = sedan_params();
-  p.model.cog_height_m = 0.0;
+// 21 s of the sound rigid body (learned after 20 s): what a restart
+// restores from.
+VehicleParity learned_on_the_sound_car(const VehicleParityParams& p) {
   VehicleParity source(p);
-  RigidBody body;
+  const RigidBody body;
   std::array<double, 4> accel{}, deflection{}, demand{};
   demand.fill(1500);
   for (int k = 0; k < 21000; ++k) {
     body.sample(k * kDt, accel, deflection);
     source.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, k * kDt);
   }
+  return source;
+}
+
+TEST(VehicleParity, ARestoredReferenceOutsideTheToleranceIsNotTaken) {
+  // A file learned before the budget existed (or with a wider one) holds a
+  // worn damper as its reference: the configured value replaces it.
+  VehicleParityParams p = sedan_params();
+  p.model.cog_height_m = 0.0;
+  const VehicleParity source = learned_on_the_sound_car(p);
   ForceBalanceReferences saved;
   ASSERT_TRUE(source.save_references(saved));
   ASSERT_EQ(saved.theta_size(), 6 + 2 * 4);
@@ -301,14 +308,10 @@ TEST(VehicleParity, ARestartIsNoPassUntilTheTestsHaveDecided) {
   // memory that counted those seconds as a pass counted the fault twice.
   VehicleParityParams p = sedan_params();
   p.model.cog_height_m = 0.0;
-  VehicleParity source(p);
+  const VehicleParity source = learned_on_the_sound_car(p);
   RigidBody body;
   std::array<double, 4> accel{}, deflection{}, demand{};
   demand.fill(1500);
-  for (int k = 0; k < 21000; ++k) {
-    body.sample(k * kDt, accel, deflection);
-    source.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, k * kDt);
-  }
   ASSERT_TRUE(source.learned());
   EXPECT_FALSE(source.conclusive()) << "the tests started with the learning, their memory is not full yet";
   ForceBalanceReferences saved;
