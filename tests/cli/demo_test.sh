@@ -38,7 +38,8 @@ grep -q "lower is better" "$work/demo.out" || fail "the summary does not say tha
 segments=$(find /dev/shm -name 'fastrtps*' | wc -l)
 [ "$segments" -eq 0 ] || { ls -la /dev/shm; ls "$out"; fail "the demo's DDS run left $segments shared-memory segments"; }
 for table_line in "| comfort (RMS zB''/g) |" "| safety (RMS Fz,dyn/Fz,stat) |" "| roll peak |" "| pitch RMS |" \
-                  "| FL |" "| FR |" "| RL |" "| RR |" "| FR SENSOR_STUCK | 5.0 s |" "loop (realtime over DDS)"; do
+                  "| FL |" "| FR |" "| RL |" "| RR |" "| FR SENSOR_STUCK | 5.0 s |" "loop (realtime over DDS)" \
+                  "following the whole run" "FR SENSOR_STUCK (code "; do
   grep -qF -- "$table_line" "$work/demo.out" || fail "summary has no '$table_line'"
 done
 /usr/bin/python3 - "$out" <<'PY'
@@ -69,6 +70,14 @@ for name in ("conflict", "ride", "estimates", "diagnosis"):
     assert len(data) > 20000, "%s has something drawn (%d bytes)" % (png, len(data))
 monitor = open(os.path.join(out, "monitor.txt")).read()
 assert "corner" in monitor and "FL" in monitor, "the monitor joined: %s" % monitor
+# The monitor that followed the run heard the stuck FR sensor from FR, at
+# or after its onset, and the vehicle's health change from the supervisor.
+events = [json.loads(line) for line in open(os.path.join(out, "monitor.jsonl"))]
+stuck = [e["t_s"] for e in events if e["event"] == "corner_fault" and e["corner"] == "FR"
+         and any(a["type"] == "SENSOR_STUCK" and a["corner"] == "FR" for a in e["faults"])]
+assert stuck and 5.0 <= min(stuck) < 5.5, "the following monitor heard FR SENSOR_STUCK after 5 s: %s" % stuck[:3]
+assert any(e["event"] == "vehicle_fault_state" and e["health"] != "OK" and e["t_s"] >= 5.0 for e in events), \
+    "the following monitor heard the vehicle's health change"
 print("PASS: demo report, summary, plots and monitor")
 PY
 # The run's bus, as every MCAP reader reads it (tests/recording/check_mcap.mjs):
