@@ -88,6 +88,13 @@ void check_vehicle(Checker& checker, const Checker::Node& root, const Scenario& 
 }
 
 void check_rules(Checker& checker, const Checker::Node& root, const Scenario& scenario) {
+  // The ride metrics are taken from warmup_s on: a run that ends before it
+  // would report comfort and safety of nothing (0, or NaN against a curve).
+  if (scenario.has_duration_s() && scenario.warmup_s() >= scenario.duration_s()) {
+    checker.fail(root, "warmup_s",
+                 "value " + plain(scenario.warmup_s()) + " s is not below duration_s (" + plain(scenario.duration_s()) +
+                     " s): the ride metrics, taken after the warm-up, would be empty");
+  }
   for (int i = 1; i < scenario.speed_profile_size(); ++i) {
     if (scenario.speed_profile(i).time_s() <= scenario.speed_profile(i - 1).time_s()) {
       checker.fail(checker.child(root, "speed_profile", i), "time_s", "times must rise strictly");

@@ -59,9 +59,9 @@ expect 2 "--clear" "$monitor" --clear=abc
 expect 2 "--target" "$monitor" --target=RL
 expect 2 "--timeout" "$monitor" --once --timeout=0
 # The simulator: the same options, --opt=value, its own checks.
-"$sim" run --config="$config" --scenario="$deploy/scenarios/iso_b_10mps.pb.txt" --duration=0.5 \
+"$sim" run --config="$config" --scenario="$deploy/scenarios/iso_b_10mps.pb.txt" --duration=1.5 \
   --report="$out/run.json" --quiet --log-level=warn
-grep -qF '"duration_s": 0.5' "$out/run.json" || fail "--duration=0.5 not taken: $(head -c 300 "$out/run.json")"
+grep -qF '"duration_s": 1.5' "$out/run.json" || fail "--duration=1.5 not taken: $(head -c 300 "$out/run.json")"
 expect 2 "--scenario is required" "$sim" --config="$config"
 expect 2 "--duration" "$sim" --config="$config" --scenario="$deploy/scenarios/iso_b_10mps.pb.txt" --duration=-1
 expect 2 "--lockstep-timeout-ms" "$sim" --config="$config" --scenario="$deploy/scenarios/iso_b_10mps.pb.txt" \

@@ -72,10 +72,10 @@ set -e
 [ $code -eq 2 ] || fail "unknown corner exit $code"
 grep -q "fault\[0\].corner: unknown corner 'ZZ'" "$out/err.txt" || fail "corner error: $(cat "$out/err.txt")"
 # Log level from the command line; errors are one log line each, at error level.
-"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 1 \
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 2 \
   --report "$out/quiet.json" --quiet --log-level warn 2> "$out/log.txt"
 [ ! -s "$out/log.txt" ] || fail "--log-level warn still logged: $(cat "$out/log.txt")"
-"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 1 \
+"$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 2 \
   --report "$out/info.json" --quiet 2> "$out/log.txt"
 grep -q "info  \[sim\] run iso_b_10mps on sedan (4 corners)" "$out/log.txt" || fail "no info line: $(cat "$out/log.txt")"
 if "$sim" --config "$deploy/config/sedan.pb.txt" --scenario x --log-level loud 2> "$out/err.txt"; then
@@ -98,8 +98,15 @@ expect_refused() {  # expected-exit expected-text command...
   grep -qF -- "$text" "$out/err.txt" || fail "no '$text' for: $* : $(cat "$out/err.txt")"
   [ ! -e "$out/refused.json" ] || fail "a report was written for: $*"
 }
-base=(--config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 1 --quiet
+base=(--config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 2 --quiet
       --report "$out/refused.json")
+# A run that ends inside the warm-up (iso_b: 1 s) would score nothing.
+expect_refused 2 "--duration 0.5: warmup_s: the run would end inside the scenario's 1 s warm-up" "$sim" \
+  --config "$deploy/config/sedan.pb.txt" --scenario "$deploy/scenarios/iso_b_10mps.pb.txt" --duration 0.5 \
+  --report "$out/refused.json"
+printf 'name: "x"\nduration_s: 10\nwarmup_s: 10\n' > "$out/warm.pb.txt"
+expect_refused 2 "warm.pb.txt:3:" "$sim" --config "$deploy/config/sedan.pb.txt" --scenario "$out/warm.pb.txt" \
+  --report "$out/refused.json"
 for m in 1e308 -1e308; do
   printf 'name: "x"\nduration_s: 10\nfault { corner: "FL" type: DAMPING_CHANGE start_s: 1 magnitude: %s }\n' "$m" \
     > "$out/huge.pb.txt"

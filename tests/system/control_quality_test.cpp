@@ -264,7 +264,7 @@ TEST(ControlAdaptation, TracksTheBodyMassAndKeepsItsGain) {
   const auto nominal_vehicle = sedan();
   const auto nominal = sim::controlled_conflict(nominal_vehicle, class_c(nominal_vehicle, "warmup_s: 20"));
   const auto loaded_vehicle = sedan();
-  sim::Simulation probe(loaded_vehicle, class_c(loaded_vehicle, "", {"duration_s=0.01"}));
+  sim::Simulation probe(loaded_vehicle, class_c(loaded_vehicle, "", {"duration_s=0.01", "warmup_s=0"}));
   const auto masses = probe.car().static_sprung_masses_kg();
   std::string faults = "warmup_s: 20 ";
   for (std::size_t i = 0; i < kCorners.size(); ++i) {

@@ -260,6 +260,17 @@ TEST(Scenario, MissingDurationIsNamed) {
   EXPECT_EQ(loaded.errors[0].field, "duration_s");
 }
 
+TEST(Scenario, AWarmUpThatOutlastsTheRunIsRefused) {
+  // The ride metrics start after warmup_s (default 1 s): a run that ends
+  // first would score nothing.
+  const auto refused = parse_scenario("name: \"s\"\nduration_s: 0.5\n", "s.pb.txt");
+  ASSERT_EQ(refused.errors.size(), 1u) << to_string(refused.errors);
+  EXPECT_EQ(refused.errors[0].field, "warmup_s");
+  EXPECT_NE(refused.errors[0].reason.find("not below duration_s (0.5 s)"), std::string::npos)
+      << to_string(refused.errors);
+  EXPECT_TRUE(parse_scenario("name: \"s\"\nduration_s: 0.5\nwarmup_s: 0.4\n", "s.pb.txt").ok());
+}
+
 TEST(Scenario, ShippedScenariosLoadOnTheSedan) {
   const auto sedan = load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
   ASSERT_TRUE(sedan.ok());

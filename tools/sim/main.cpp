@@ -74,6 +74,16 @@ struct Args {
 // of duration_s among it).
 config::Loaded<config::Scenario> cut_to(const config::Scenario& scenario, double duration_s,
                                         const config::VehicleConfig& vehicle, spdlog::logger& logger) {
+  if (scenario.warmup_s() >= duration_s) {
+    // Said here, not by the check of the cut text: its positions would
+    // point into text nobody wrote.
+    config::Loaded<config::Scenario> refused;
+    refused.errors.push_back({fmt::format("--duration {:g}", duration_s), 0, 0, "warmup_s",
+                              fmt::format("the run would end inside the scenario's {:g} s warm-up, so its ride "
+                                          "metrics would be empty (a longer --duration, or --scenario-set warmup_s=S)",
+                                          scenario.warmup_s())});
+    return refused;
+  }
   config::Scenario cut = scenario;
   cut.set_duration_s(duration_s);
   cut.clear_fault();
@@ -96,7 +106,7 @@ config::Loaded<config::Scenario> cut_to(const config::Scenario& scenario, double
   }
   std::string text;
   google::protobuf::TextFormat::PrintToString(cut, &text);
-  return config::parse_scenario(text, "--duration " + std::to_string(duration_s), {}, &vehicle);
+  return config::parse_scenario(text, fmt::format("--duration {:g}", duration_s), {}, &vehicle);
 }
 
 Args parse(int argc, char** argv) {
