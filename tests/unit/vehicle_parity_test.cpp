@@ -339,6 +339,38 @@ TEST(VehicleParity, ARestartIsNoPassUntilTheTestsHaveDecided) {
               conclusive_from);
 }
 
+TEST(VehicleParity, AValveNotHeardFromIsNotTestedAndRejoinsCleanly) {
+  // FR's corner stops for 0.5 s (killed and restarted): no demand reaches
+  // the supervisor, and the car's actuator goes to its fail-safe damping
+  // after its 20 ms timeout. The balance does not test while FR's valve is
+  // not known, and takes FR back without a symptom.
+  VehicleParityParams p = sedan_params();
+  p.model.cog_height_m = 0.0;
+  ASSERT_EQ(p.valves[1].fail_safe_nspm, 2000.0);
+  VehicleParity parity = learned_on_the_sound_car(p);
+  RigidBody body;
+  std::array<double, 4> accel{}, deflection{}, demand{};
+  bool symptom = false, conclusive_in_gap = false, conclusive_after = false;
+  for (int k = 21000; k < 40000; ++k) {
+    const double t = k * kDt;
+    const bool away = k >= 25000 && k < 25500;
+    const bool fail_safe = k >= 25020 && k < 25500;  // the actuator's own timeout
+    body.damping_scale[1] = fail_safe ? 2000.0 / 1500.0 : 1.0;
+    demand.fill(1500);
+    if (away) demand[1] = std::nan("");
+    body.sample(t, accel, deflection);
+    parity.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, t);
+    if (k % 10 != 0) continue;
+    parity.evaluate(t);
+    symptom = symptom || parity.fault().phase() != diagnosis::FaultPhase::kNone;
+    if (k >= 25030 && k < 25500) conclusive_in_gap = conclusive_in_gap || parity.conclusive();
+    if (k >= 39000) conclusive_after = conclusive_after || parity.conclusive();
+  }
+  EXPECT_FALSE(conclusive_in_gap) << "tested while FR's valve was not known";
+  EXPECT_FALSE(symptom) << "a symptom on a sound car around FR's absence";
+  EXPECT_TRUE(conclusive_after) << "never tested again after FR came back";
+}
+
 TEST(VehicleParity, AConfirmedFaultStaysWhileTheEquationsCannotBeTested) {
   // A worn damper at FR from the start, confirmed after the learning; then
   // 10 s held (a corner out, its sensor not the car's): the fault stays

@@ -118,7 +118,8 @@ VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle) 
       p.enabled = false;
     }
     p.valves.push_back({a.damping_min_nspm(), a.damping_max_nspm(), a.time_constant_s(), a.dead_time_s(),
-                        vehicle.controller().passive_damping_nspm()});
+                        vehicle.controller().passive_damping_nspm(), a.command_timeout_s(),
+                        a.fail_safe_damping_nspm()});
     p.nominal_friction_n.push_back(0.5 * (c.damper().friction_compression_n() + c.damper().friction_rebound_n()));
   }
   p.nominal_body_mass_kg = vehicle.body().mass_kg();

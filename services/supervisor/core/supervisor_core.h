@@ -61,8 +61,10 @@ class SupervisorCore {
   void observe_samples(const double* body_accel_mps2, const double* deflection_m, const bool* lost, double t_s);
   // How many corner values observe_samples held for a lost sample.
   std::uint64_t held_samples() const { return held_samples_; }
-  // The damping each corner last asked of its valve (DamperCommand), in
-  // configuration order; NaN where not known. Held until the next.
+  // Once a sample: the damping each corner asked of its valve since the
+  // last call (DamperCommand), in configuration order; NaN where no new
+  // demand came. The force balance's valve model holds the last demand
+  // and, after the actuator's command timeout, takes its fail-safe.
   void observe_damping_demands(const double* damping_nspm);
   // The latest VehicleMotion (held until the next one).
   void observe_motion(const VehicleMotionIn& motion);

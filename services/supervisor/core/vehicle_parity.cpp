@@ -81,6 +81,8 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     const auto& v = params_.valves[static_cast<std::size_t>(i)];
     valve_delay_.emplace_back(v.dead_time_s, m.dt_s, v.initial_nspm);
     valve_lag_.emplace_back(v.time_constant_s, m.dt_s, v.initial_nspm);
+    last_demand_nspm_.push_back(v.initial_nspm);
+    demand_unheard_s_.push_back(0.0);
     // Ddot comes from the state-variable filter, which delays it by its
     // low-frequency group delay 2 / w (third-order Butterworth); the
     // damping multiplying it must be as old (measured: with 0 samples the
@@ -313,6 +315,22 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
   }
+  // A valve whose demands have not been heard for its command timeout is
+  // not known: the actuator went to its fail-safe, or takes demands this
+  // reader has not matched yet (a restarted corner's writer, discovered by
+  // the vehicle first). Nothing is tested until its demands come again.
+  bool valve_unknown = false;
+  for (int i = 0; i < n_; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (std::isfinite(damping_demand_nspm[i])) {
+      last_demand_nspm_[k] = damping_demand_nspm[i];
+      demand_unheard_s_[k] = 0.0;
+    } else {
+      demand_unheard_s_[k] += params_.model.dt_s;
+    }
+    valve_unknown = valve_unknown || demand_unheard_s_[k] > params_.valves[k].command_timeout_s;
+  }
+  hold = hold || valve_unknown;
   // Held: what the last test saw is not a symptom either (it may be the
   // accelerometer's fault, seen before its own check spoke: an offset
   // present at a start with restored references raised VEHICLE_PARITY
@@ -325,11 +343,16 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const auto& v = params_.valves[k];
-    const double demand = damping_demand_nspm[i];
-    // The valve realises the clamped demand after its dead time and lag; a
-    // demand not known (NaN) holds the last.
-    const double clamped =
-        std::isfinite(demand) ? std::clamp(demand, v.damping_min_nspm, v.damping_max_nspm) : valve_lag_[k].value();
+    // The valve realises the clamped demand after its dead time and lag. No
+    // new demand (NaN) holds the last, as the actuator does, until its
+    // command timeout; then its fail-safe, the best guess of where the lag
+    // starts from when demands come again. Held for good instead, a killed
+    // corner's valve was modelled at its last demand while the car's went
+    // to its fail-safe damping, for the 0.2 s until the corner was declared
+    // lost: false VEHICLE_PARITY and isolations in 7 of 7 runs with ten
+    // restarts (2-4 each).
+    const double realised = demand_unheard_s_[k] > v.command_timeout_s ? v.fail_safe_nspm : last_demand_nspm_[k];
+    const double clamped = std::clamp(realised, v.damping_min_nspm, v.damping_max_nspm);
     const double damping = align_[k].step(valve_lag_[k].step(valve_delay_[k].step(clamped)));
     // A step of the sensor: the second difference of the raw deflection
     // far beyond what the wheel's acceleration allows (0.1 mm per sample

@@ -82,11 +82,14 @@ struct VehicleParityParams {
   // contain a manoeuvre.
   double nominal_body_mass_kg = 1400;
   // Each corner's valve: the demand is clamped, delayed and lagged as the
-  // damper realises it.
+  // damper realises it. Without a demand for command_timeout_s the
+  // actuator goes to its own fail-safe damping (as the vehicle's does): a
+  // corner that stopped, killed or restarting, leaves its valve there.
   struct Valve {
     double damping_min_nspm = 100, damping_max_nspm = 5000;
     double time_constant_s = 0.008, dead_time_s = 0.002;
     double initial_nspm = 1500;
+    double command_timeout_s = 0.02, fail_safe_nspm = 2000;
   };
   std::vector<Valve> valves;
   // Each corner's configured friction (the mean of its compression and
@@ -352,6 +355,8 @@ class VehicleParity {
   Eigen::Matrix<double, 3, Eigen::Dynamic> offset_pattern_;  // g_i per unit D
   std::vector<dynamics::DeadTime> valve_delay_;
   std::vector<dynamics::FirstOrderLag> valve_lag_;
+  // Per corner: the last demand heard, and how long none has come since.
+  std::vector<double> last_demand_nspm_, demand_unheard_s_;
   std::vector<dynamics::DeadTime> align_;  // the realised damping, as old as the filtered Ddot
   std::vector<estimation::StateVariableFilter> fast_deflection_, fast_accel_;
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.

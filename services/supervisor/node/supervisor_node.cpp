@@ -93,6 +93,7 @@ SupervisorNode::SupervisorNode(const config::VehicleConfig& vehicle, dds::Partic
   fed_.resize(n);
   damping_.assign(n, {});
   damping_scratch_.assign(n, std::nan(""));
+  damping_passed_.assign(n, 0);
   lost_scratch_ = std::make_unique<bool[]>(n);
   logged_alive_.assign(n, true);
   for (auto& flag : lost_flags_) flag.store(0);
@@ -541,15 +542,20 @@ void SupervisorNode::process(Row& row) {
   }
   const double t_s = static_cast<double>(row.time_ns) * 1e-9;
   // The valves act on this sample with what answered the samples before
-  // it: each corner's newest demand answering at most row.sequence - 1.
+  // it: each corner's newest demand answering at most row.sequence - 1,
+  // if newer than the one passed on before (NaN otherwise: none came, as
+  // in-process, and a corner that stopped leaves its valve to fail safe).
   for (std::size_t i = 0; i < damping_.size(); ++i) {
-    std::uint64_t newest = 0;
+    // (Passed beyond this row: the numbering started again.)
+    std::uint64_t newest = damping_passed_[i] < row.sequence ? damping_passed_[i] : 0;
+    damping_scratch_[i] = std::nan("");
     for (const auto& d : damping_[i]) {
       if (d.answers < row.sequence && d.answers > newest) {
         newest = d.answers;
         damping_scratch_[i] = d.damping_nspm;
       }
     }
+    damping_passed_[i] = newest;
   }
   core_.observe_damping_demands(damping_scratch_.data());
   // A corner whose sample did not come (lost on the way, or given up on

@@ -187,7 +187,8 @@ class SupervisorNode {
   static constexpr std::size_t kDampingRing = 16;
   std::vector<std::array<DampingDemand, kDampingRing>> damping_;  // per corner, by answers % ring
   std::vector<double> damping_scratch_;
-  std::unique_ptr<bool[]> lost_scratch_;  // per corner: its sample of the row did not come
+  std::vector<std::uint64_t> damping_passed_;  // per corner: the newest answer given to the core
+  std::unique_ptr<bool[]> lost_scratch_;       // per corner: its sample of the row did not come
   // Every reason a corner was taken for lost in its current absence
   // (logged once each, cleared when it is heard again).
   std::vector<unsigned> lost_reasons_logged_;
