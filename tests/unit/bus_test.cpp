@@ -3,6 +3,7 @@
 // issue 22's hostile-bus rows, reduced to the rule that answers it.
 
 #include "bus/followed_stream.h"
+#include "bus/reports_by_writer.h"
 #include "bus/stream_gate.h"
 #include "bus/writer_follower.h"
 
@@ -93,6 +94,41 @@ TEST(WriterFollower, OnlyTheFollowedParticipantSpeaksForTheService) {
   states.admit(writer(1, 1), 0);
   EXPECT_TRUE(of_followed_participant(states, writer(1, 3)));   // the corner's CornerFault writer
   EXPECT_FALSE(of_followed_participant(states, writer(9, 3)));  // a forged CornerFault
+}
+
+TEST(ReportsByWriter, ARestartedCornersFirstReportCountsOnceItsStateIsFollowed) {
+  // The old corner (participant 1) is still followed when the restarted
+  // one (participant 2) publishes its first report; its state takes over
+  // 250 ms later.
+  WriterFollower states(250 * kMs);
+  ReportsByWriter<int> reports;
+  states.admit(writer(1, 1), 0);
+  reports.keep(writer(1, 3), 4, 40, states);
+  reports.keep(writer(2, 3), 0, 7, states);  // the new corner's restored memory
+  const auto* old_owner = reports.of_owner(states);
+  ASSERT_NE(old_owner, nullptr);
+  EXPECT_EQ(old_owner->count(0), 0u) << "counted before its participant speaks for the corner";
+  EXPECT_EQ(states.admit(writer(2, 1), 300 * kMs), Follow::kTakenOver);
+  const auto* new_owner = reports.of_owner(states);
+  ASSERT_NE(new_owner, nullptr);
+  EXPECT_EQ(new_owner->at(0), 7);
+  EXPECT_EQ(new_owner->count(4), 0u) << "the old corner's reports are not the new one's";
+}
+
+TEST(ReportsByWriter, AFloodOfOtherWritersNeverEvictsTheFollowedCorner) {
+  WriterFollower states(250 * kMs);
+  ReportsByWriter<int> reports;
+  states.admit(writer(1, 1), 0);
+  reports.keep(writer(1, 3), 1, 10, states);
+  for (std::uint8_t p = 10; p < 60; ++p) reports.keep(writer(p, 3), 1u << 30, -1, states);
+  EXPECT_EQ(reports.writers(), ReportsByWriter<int>::kWriters);
+  const auto* owned = reports.of_owner(states);
+  ASSERT_NE(owned, nullptr);
+  EXPECT_EQ(owned->at(1), 10);
+  // And a writer's own counters are bounded: the newest kPerWriter stay.
+  for (std::uint64_t c = 2; c < 30; ++c) reports.keep(writer(1, 3), c, static_cast<int>(c), states);
+  EXPECT_EQ(owned->size(), ReportsByWriter<int>::kPerWriter);
+  EXPECT_EQ(owned->rbegin()->second, 29);
 }
 
 TEST(StreamGate, OneAbsurdSequenceIsRefusedAndTheStreamGoesOn) {

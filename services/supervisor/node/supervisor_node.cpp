@@ -408,35 +408,21 @@ void SupervisorNode::drain_faults(Lock lock) {
     const auto k = static_cast<std::size_t>(i);
     const bus::WriterId writer = dds::writer_id(meta.writer);
     // Only the corner's own service reports its faults: the participant
-    // whose CornerState is followed (before the first state, any writer
-    // is kept apart until one is).
-    if (!bus::of_followed_participant(state_writers_[k], writer)) {
-      if (node::worth_logging(++counters_.foreign_faults)) {
-        spdlog::warn("supervisor: CornerFault of {} from writer {}, not the corner's own service: refused ({} so far)",
-                     corner_ids_[k], dds::writer_name(writer), counters_.foreign_faults);
-      }
-      return;
+    // whose CornerState is followed. Another's (a restarted corner's
+    // first report, before its state has taken over; or anyone else's) is
+    // kept apart and counts only if its participant comes to be followed.
+    if (!bus::of_followed_participant(state_writers_[k], writer) && node::worth_logging(++counters_.foreign_faults)) {
+      spdlog::info(
+          "supervisor: CornerFault of {} from writer {}, not the corner's own service yet: kept apart until its "
+          "CornerState is followed ({} so far)",
+          corner_ids_[k], dds::writer_name(writer), counters_.foreign_faults);
     }
-    auto& writers = fault_reports_[k];
-    auto it = std::find_if(writers.begin(), writers.end(), [&](const WriterReports& w) { return w.writer == writer; });
-    if (it == writers.end()) {
-      // A handful of writers per corner (restarts); the oldest goes.
-      if (writers.size() >= 4) writers.erase(writers.begin());
-      writers.push_back({writer, {}});
-      it = writers.end() - 1;
-    }
-    it->by_counter[f.counter()] = messages::from_wire(f);
-    while (it->by_counter.size() > 8) it->by_counter.erase(it->by_counter.begin());
+    fault_reports_[k].keep(writer, f.counter(), messages::from_wire(f), state_writers_[k]);
   });
 }
 
 const std::map<std::uint64_t, diagnosis::CornerFaultReport>* SupervisorNode::owner_reports(std::size_t corner) const {
-  const auto& owner = state_writers_[corner];
-  if (!owner.following()) return nullptr;
-  for (const auto& w : fault_reports_[corner]) {
-    if (bus::same_participant(w.writer, owner.followed())) return &w.by_counter;
-  }
-  return nullptr;
+  return fault_reports_[corner].of_owner(state_writers_[corner]);
 }
 
 void SupervisorNode::feed_reports() {

@@ -18,6 +18,7 @@
 // writer liveliness is not used, Fast DDS 2.9 does not report one lost
 // writer among several (docs/dds.md, "Reliable repair").
 
+#include "bus/reports_by_writer.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
 #include "interfaces/corner_io.h"
@@ -167,14 +168,11 @@ class SupervisorNode {
   // Per corner: states waiting for their fault report, the fault reports
   // by counter (a few), and the newest state fed to the core.
   std::vector<std::vector<corner::CornerStateOut>> waiting_states_;
-  // Fault reports are kept per writer: a CornerFault counts only from the
-  // participant whose CornerState is followed (the corner's own service),
-  // and a forged high counter cannot push the real reports out.
-  struct WriterReports {
-    bus::WriterId writer{};
-    std::map<std::uint64_t, diagnosis::CornerFaultReport> by_counter;
-  };
-  std::vector<std::vector<WriterReports>> fault_reports_;
+  // Fault reports are kept per writer (bus/reports_by_writer.h): a
+  // CornerFault counts only from the participant whose CornerState is
+  // followed (the corner's own service); one from another is kept apart
+  // until it is, and a forged high counter cannot push the real reports out.
+  std::vector<bus::ReportsByWriter<diagnosis::CornerFaultReport>> fault_reports_;
   std::vector<bus::FollowedStream> sample_streams_;  // per corner: the vehicle's writer
   std::vector<bus::WriterFollower> state_writers_;   // per corner: the corner's CornerState writer
   std::vector<bus::WriterFollower> damper_writers_;  // per corner: the corner's DamperCommand writer

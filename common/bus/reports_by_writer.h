@@ -1,0 +1,75 @@
+#pragma once
+// A service's reports (a corner's CornerFault), kept per writer until the
+// receiver knows which participant is the service's own.
+//
+// Only the participant whose stream the receiver follows (WriterFollower:
+// a corner's CornerState writer) speaks for the service. A restarted
+// corner publishes its first report (its restored fault memory, counter 0)
+// before its new CornerState has taken over from the old one, which stays
+// followed until it has been silent long enough. Refused then, that report
+// was gone for good (transient-local samples are not sent twice): measured
+// at 1 of 10 restarts in a real-time run (tools/restart-soak). Kept apart
+// here instead, it counts once its participant is followed.
+//
+// Bounded: a few writers, a few reports each. A flood of other writers
+// evicts the oldest writer that is not the followed participant's, never
+// the followed one (forged high counters once pushed the real reports
+// out, issue 22). No DDS: tested directly.
+
+#include "bus/writer_follower.h"
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+namespace suspension::bus {
+
+template <typename Report>
+class ReportsByWriter {
+ public:
+  static constexpr std::size_t kWriters = 4;    // the corner, its restarts, anyone else
+  static constexpr std::size_t kPerWriter = 8;  // by counter, the newest kept
+
+  // A report from `writer`. `owner` is who the receiver follows for the
+  // service now; its participant's writer is never evicted.
+  void keep(const WriterId& writer, std::uint64_t counter, const Report& report, const WriterFollower& owner) {
+    auto it = std::find_if(writers_.begin(), writers_.end(), [&](const Entry& e) { return e.writer == writer; });
+    if (it == writers_.end()) {
+      if (writers_.size() >= kWriters) {
+        // The oldest that does not speak for the service goes.
+        const auto evict = std::find_if(writers_.begin(), writers_.end(), [&](const Entry& e) {
+          return !(owner.following() && same_participant(e.writer, owner.followed()));
+        });
+        if (evict == writers_.end()) return;  // every one is the owner's: nothing of another may push in
+        writers_.erase(evict);
+      }
+      writers_.push_back({writer, {}});
+      it = writers_.end() - 1;
+    }
+    it->by_counter[counter] = report;
+    while (it->by_counter.size() > kPerWriter) it->by_counter.erase(it->by_counter.begin());
+  }
+
+  // The reports of the participant `owner` follows (by counter), or null
+  // while nobody is followed or it has reported nothing.
+  const std::map<std::uint64_t, Report>* of_owner(const WriterFollower& owner) const {
+    if (!owner.following()) return nullptr;
+    for (const auto& e : writers_) {
+      if (same_participant(e.writer, owner.followed())) return &e.by_counter;
+    }
+    return nullptr;
+  }
+
+  std::size_t writers() const { return writers_.size(); }
+
+ private:
+  struct Entry {
+    WriterId writer{};
+    std::map<std::uint64_t, Report> by_counter;
+  };
+  std::vector<Entry> writers_;
+};
+
+}  // namespace suspension::bus
