@@ -511,6 +511,11 @@ TEST(Distributed, ForceBalanceOverDdsIsolatesAWornDamperAsInProcess) {
                 (memory != std::string::npos && line.find("\"type\":\"DAMPING_CHANGE\"", memory) != std::string::npos);
   }
   EXPECT_TRUE(in_memory) << read_file(dir + "/monitor.json");
+  // One log line names it, at warning (a worn damper does not request the
+  // warning indicator; a stuck sensor's line is at error, below).
+  EXPECT_NE(services.log("supervisor").find("warning [supervisor] supervisor: fault 220 DAMPING_CHANGE confirmed at"),
+            std::string::npos)
+      << services.log("supervisor");
   report::RunReport dds_report;
   sim::read_json(dir + "/dds.json", dds_report);
   const report::RunReport local = in_process_run(scenario_path, sets);
