@@ -68,10 +68,19 @@ Allowed endpoints_allowed(const std::string& dir, const std::string& identity) {
   Allowed allowed;
   std::istringstream lines(read_file(log));
   for (std::string line; std::getline(lines, line);) {
-    if (line.rfind("suspension/", 0) != 0) continue;  // Fast DDS's own log lines between them are not these
-    for (auto [kind, set] : {std::pair{" writer created", &allowed.writers}, {" reader created", &allowed.readers}}) {
-      const auto at = line.find(kind);
-      if (at != std::string::npos) set->insert(line.substr(0, at));
+    // The peer's line, "TOPIC PARTITION writer created", may share its line
+    // with the head of a Fast DDS log line written to stderr at the same
+    // moment (a CI run: "...DATA_READER Error] suspension/corner_state FR
+    // writer created"): it is the tail from the last topic name on. Fast
+    // DDS's own lines naming a topic end otherwise.
+    const auto from = line.rfind("suspension/");
+    if (from == std::string::npos) continue;
+    const std::string said = line.substr(from);
+    for (auto [kind, set] : {std::pair{std::string(" writer created"), &allowed.writers},
+                             std::pair{std::string(" reader created"), &allowed.readers}}) {
+      if (said.size() > kind.size() && said.compare(said.size() - kind.size(), kind.size(), kind) == 0) {
+        set->insert(said.substr(0, said.size() - kind.size()));
+      }
     }
   }
   return allowed;
