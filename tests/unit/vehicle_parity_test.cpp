@@ -371,6 +371,53 @@ TEST(VehicleParity, AValveNotHeardFromIsNotTestedAndRejoinsCleanly) {
   EXPECT_TRUE(conclusive_after) << "never tested again after FR came back";
 }
 
+// FR's corner restarted: the car's valve takes the new corner's demands
+// (4500 N s/m) 60 ms before the supervisor hears them (the vehicle matched
+// the new writer first), while the balance's model of that valve still
+// starts from the fail-safe damping. Returns whether anything was
+// suspected, and the largest residual tested in the 0.3 s after.
+struct Rejoin {
+  bool symptom = false;
+  double largest_heave_n = 0;
+};
+Rejoin rejoin_heard_late(double valve_settle_s) {
+  VehicleParityParams p = sedan_params();
+  p.model.cog_height_m = 0.0;
+  p.valve_settle_s = valve_settle_s;
+  VehicleParity parity = learned_on_the_sound_car(p);
+  RigidBody body;
+  std::array<double, 4> accel{}, deflection{}, demand{};
+  Rejoin out;
+  for (int k = 21000; k < 32000; ++k) {
+    const double t = k * kDt;
+    body.damping_scale[1] = k >= 25440 ? 3.0 : k >= 25020 ? 2000.0 / 1500.0 : 1.0;
+    demand.fill(1500);
+    if (k >= 25000) demand[1] = k < 25500 ? std::nan("") : 4500;
+    body.sample(t, accel, deflection);
+    parity.observe(accel.data(), deflection.data(), demand.data(), 0, 0, 20, false, t);
+    if (k >= 25500 && k < 25800) out.largest_heave_n = std::max(out.largest_heave_n, std::abs(parity.residual()[0]));
+    if (k % 10 != 0) continue;
+    parity.evaluate(t);
+    out.symptom = out.symptom || parity.fault().phase() != diagnosis::FaultPhase::kNone;
+  }
+  return out;
+}
+
+TEST(VehicleParity, AValveHeardAgainLateIsTestedOnlyOnceItsModelHasSettled) {
+  // The tests resume valve_settle_s after FR's demands come again: by then
+  // the model, the alignment and the filters have forgotten their start.
+  // Tested at once instead, the first tests carried 300-700 N of a damper
+  // force the model did not know (measured in real-time runs with ten
+  // corner restarts: a false VEHICLE_PARITY in 6 of 11).
+  const Rejoin settled = rejoin_heard_late(0.2);
+  const Rejoin at_once = rejoin_heard_late(0.0);
+  std::printf("heard 60 ms late: largest heave residual tested %.0f N settled, %.0f N at once\n",
+              settled.largest_heave_n, at_once.largest_heave_n);
+  EXPECT_FALSE(settled.symptom) << "a symptom after FR's valve was heard again";
+  EXPECT_LT(settled.largest_heave_n, 0.1 * at_once.largest_heave_n);
+  EXPECT_TRUE(at_once.symptom) << "the case does not show what the settling is for";
+}
+
 TEST(VehicleParity, AConfirmedFaultStaysWhileTheEquationsCannotBeTested) {
   // A worn damper at FR from the start, confirmed after the learning; then
   // 10 s held (a corner out, its sensor not the car's): the fault stays

@@ -147,6 +147,10 @@ struct VehicleParityParams {
   // starts at the angle the deflections give, and nothing is tested for
   // this long (the 15 Hz filters, the valve models and the heave settling).
   double restart_settle_s = 1.0;
+  // A valve heard again after its command timeout: nothing is tested for
+  // this long (the valve model, the alignment and the 15 Hz filters start
+  // from where the model had it, not from where the car's valve was).
+  double valve_settle_s = 0.2;
 };
 
 // From the vehicle's configuration (supervisor_core.cpp): its geometry,
@@ -357,6 +361,7 @@ class VehicleParity {
   std::vector<dynamics::FirstOrderLag> valve_lag_;
   // Per corner: the last demand heard, and how long none has come since.
   std::vector<double> last_demand_nspm_, demand_unheard_s_;
+  std::vector<bool> valve_was_unknown_;    // at the last sample: not heard for its command timeout
   std::vector<dynamics::DeadTime> align_;  // the realised damping, as old as the filtered Ddot
   std::vector<estimation::StateVariableFilter> fast_deflection_, fast_accel_;
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
