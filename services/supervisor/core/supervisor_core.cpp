@@ -121,6 +121,7 @@ VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle) 
                         vehicle.controller().passive_damping_nspm(), a.command_timeout_s(),
                         a.fail_safe_damping_nspm()});
     p.nominal_friction_n.push_back(0.5 * (c.damper().friction_compression_n() + c.damper().friction_rebound_n()));
+    p.tyre_stiffness_npm.push_back(c.tyre().stiffness_npm());
   }
   p.nominal_body_mass_kg = vehicle.body().mass_kg();
   const auto& tolerance = vehicle.diagnosis().tolerance();

@@ -77,6 +77,13 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   }
   params_.valves.resize(static_cast<std::size_t>(n));  // a corner not given one has the default valve
   params_.nominal_friction_n.resize(static_cast<std::size_t>(n), 40.0);
+  params_.tyre_stiffness_npm.resize(static_cast<std::size_t>(n), 0.0);
+  tyre_compliance_ = Eigen::VectorXd::Zero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double k = params_.tyre_stiffness_npm[static_cast<std::size_t>(i)];
+    tyre_compliance_[i] = k > 0 ? 1.0 / k : 0.0;
+  }
+  to_road_ = Eigen::VectorXd::Zero(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const auto& v = params_.valves[static_cast<std::size_t>(i)];
     valve_delay_.emplace_back(v.dead_time_s, m.dt_s, v.initial_nspm);
@@ -404,10 +411,21 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // the angles without a faulty one are at hand, clean, when it is found:
   // reset from the deflections instead, they came back biased by 50-90 N m
   // of roll for seconds and raised VEHICLE_PARITY.
-  const Eigen::Vector3d relative = -(accel_fit_ * d_);
+  // Relative to the road, not to the wheels: the tyres compress under the
+  // spring, bar and damper forces (quasi-static: the wheel's own inertia
+  // is left out). Without it the angle missed the tyres' roll in a lane
+  // change (the van at 5 m/s^2: 0.003-0.005 rad, 100-150 N m through
+  // M g h ph) and each of the 7 lane changes of a quarter hour at 40 m/s
+  // raised VEHICLE_PARITY (3 of 7 with it).
+  to_road_ = d_ + (spring_force_ + damper_).cwiseProduct(tyre_compliance_);
+  const Eigen::Vector3d relative = -(accel_fit_ * to_road_);
   if (restored_) {
     // From the raw deflections: the filtered ones are still rising from rest.
-    const Eigen::Vector3d at_rest = -(accel_fit_ * Eigen::Map<const Eigen::VectorXd>(deflection_m, n_));
+    // (Once, at a restore: this allocates.)
+    const Eigen::Map<const Eigen::VectorXd> raw(deflection_m, n_);
+    Eigen::VectorXd raw_force(n_);
+    estimation::spring_and_bar_forces(params_.model, raw, raw_force);
+    const Eigen::Vector3d at_rest = -(accel_fit_ * (raw + raw_force.cwiseProduct(tyre_compliance_)));
     pitch_.reset(at_rest[1]);
     roll_.reset(at_rest[2]);
     for (auto& a : pitch_without_) a.reset(at_rest[1]);

@@ -95,6 +95,11 @@ struct VehicleParityParams {
   // Each corner's configured friction (the mean of its compression and
   // rebound friction): the nominal Fgl_i. A corner not given one has 40 N.
   std::vector<double> nominal_friction_n;
+  // Each corner's tyre stiffness: the body's angle relative to the road is
+  // the deflections' plus the tyres' compression under the suspension
+  // forces (a lane change on the van: 3 kN per corner, 7.5 mm, 0.009 rad of
+  // roll the deflections do not see). A corner not given one (0) is rigid.
+  std::vector<double> tyre_stiffness_npm;
   // Tested after learn_period_s of moving samples; identified again over
   // refine_period_s (the quiet samples since the start), tests running.
   double learn_period_s = 5;
@@ -367,6 +372,8 @@ class VehicleParity {
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
   std::vector<estimation::StateVariableFilter> filters_;
   Eigen::VectorXd d_, damper_, sign_, accel_, spring_force_;
+  Eigen::VectorXd tyre_compliance_;  // per corner: 1 / tyre stiffness, m/N (0: rigid)
+  Eigen::VectorXd to_road_;          // per corner: D plus the tyre's compression, the body to the road
   ComplementaryAngle pitch_, roll_;
   std::vector<ComplementaryAngle> pitch_without_, roll_without_;  // per corner: without its accelerometer
   double pitch_rad_ = 0, roll_rad_ = 0;
