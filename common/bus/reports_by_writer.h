@@ -22,6 +22,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <map>
+#include <utility>
 #include <vector>
 
 namespace suspension::bus {
@@ -60,6 +61,26 @@ class ReportsByWriter {
       if (same_participant(e.writer, owner.followed())) return &e.by_counter;
     }
     return nullptr;
+  }
+
+  // For a receiver that passes each report on once (the vehicle): the
+  // reports of the participant `owner` follows, taken out (by counter, with
+  // the writer they came from), and nothing kept of it any more. Empty
+  // while nobody is followed or it has reported nothing here.
+  struct Taken {
+    WriterId writer{};
+    std::map<std::uint64_t, Report> by_counter;
+  };
+  Taken take_of_owner(const WriterFollower& owner) {
+    Taken out;
+    if (!owner.following()) return out;
+    const auto it = std::find_if(writers_.begin(), writers_.end(),
+                                 [&](const Entry& e) { return same_participant(e.writer, owner.followed()); });
+    if (it == writers_.end()) return out;
+    out.writer = it->writer;
+    out.by_counter = std::move(it->by_counter);
+    writers_.erase(it);
+    return out;
   }
 
   std::size_t writers() const { return writers_.size(); }

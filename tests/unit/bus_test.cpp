@@ -115,6 +115,24 @@ TEST(ReportsByWriter, ARestartedCornersFirstReportCountsOnceItsStateIsFollowed) 
   EXPECT_EQ(new_owner->count(4), 0u) << "the old corner's reports are not the new one's";
 }
 
+TEST(ReportsByWriter, AReceiverThatPassesReportsOnTakesEachOnceItsParticipantIsFollowed) {
+  // The vehicle: the restarted corner (participant 2) reports before its
+  // DamperCommands take over from the old corner's (participant 1).
+  WriterFollower commands(250 * kMs);
+  ReportsByWriter<int> kept;
+  commands.admit(writer(1, 1), 0);
+  kept.keep(writer(2, 3), 0, 7, commands);
+  kept.keep(writer(2, 3), 1, 8, commands);
+  EXPECT_TRUE(kept.take_of_owner(commands).by_counter.empty()) << "taken before its participant was followed";
+  ASSERT_EQ(commands.admit(writer(2, 1), 300 * kMs), Follow::kTakenOver);
+  const auto taken = kept.take_of_owner(commands);
+  EXPECT_EQ(taken.writer, writer(2, 3));
+  ASSERT_EQ(taken.by_counter.size(), 2u);
+  EXPECT_EQ(taken.by_counter.begin()->second, 7) << "in counter order";
+  EXPECT_EQ(kept.writers(), 0u);
+  EXPECT_TRUE(kept.take_of_owner(commands).by_counter.empty()) << "passed on twice";
+}
+
 TEST(ReportsByWriter, AFloodOfOtherWritersNeverEvictsTheFollowedCorner) {
   WriterFollower states(250 * kMs);
   ReportsByWriter<int> reports;

@@ -40,6 +40,7 @@ DdsLink::DdsLink(const config::VehicleConfig& vehicle, DdsLinkOptions options)
   command_writers_.assign(n, bus::WriterFollower(node::writer_takeover_ns(vehicle)));
   corner_loops_.assign(n, CornerLoop{});
   fault_writers_.assign(n, bus::WriterId{});
+  kept_faults_.resize(n);
   auto participant_options = options_.participant;
   if (participant_options.name.empty()) participant_options.name = "suspension-sim";
   participant_options.on_participant = [this](const std::string& name, bool alive) {
@@ -209,21 +210,32 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
       // forged high counter once hid every real report behind it).
       const bus::WriterId writer = dds::writer_id(meta.writer);
       if (!bus::of_followed_participant(command_writers_[k], writer)) {
+        // Another participant's: a restarted corner's first report (its
+        // restored fault memory) comes before its DamperCommands take over
+        // from the old writer's; or anyone else's. Kept apart, it counts
+        // once that participant's commands are followed (as the
+        // supervisor's, bus/reports_by_writer.h); refused, the restarted
+        // corner's was gone for good.
         if (node::worth_logging(++foreign_faults_)) {
-          spdlog::warn("sim: CornerFault of {} from writer {}, not the corner's own service: refused", corner_ids_[k],
-                       dds::writer_name(writer));
+          spdlog::info(
+              "sim: CornerFault of {} from writer {}, not the corner's own service yet: kept apart until its "
+              "DamperCommands are followed ({} so far)",
+              corner_ids_[k], dds::writer_name(writer), foreign_faults_);
         }
+        kept_faults_[k].keep(writer, f.counter(), messages::from_wire(f), command_writers_[k]);
         return;
       }
-      auto& last = last_fault_counter_[k];
-      if (writer != fault_writers_[k]) {
-        fault_writers_[k] = writer;
-        last = 0;
-      }
-      if (f.counter() < last) return;
-      last = f.counter();
-      fault_reports_.emplace_back(i, messages::from_wire(f));
+      accept_fault(k, writer, f.counter(), messages::from_wire(f));
     });
+  // A participant whose reports were kept apart may be followed now.
+  for (std::size_t k = 0; k < kept_faults_.size(); ++k) {
+    if (kept_faults_[k].writers() == 0) continue;
+    auto taken = kept_faults_[k].take_of_owner(command_writers_[k]);
+    if (taken.by_counter.empty()) continue;
+    spdlog::info("sim: {} CornerFault(s) of {} kept apart taken: its DamperCommands from that service are followed now",
+                 taken.by_counter.size(), corner_ids_[k]);
+    for (auto& [counter, report] : taken.by_counter) accept_fault(k, taken.writer, counter, std::move(report));
+  }
   if (health_ready_.exchange(false)) {
     health_reader_->take([&](const VehicleFaultState& h, const dds::SampleMeta&) {
       // Repeats (a state published again, a restarted supervisor) are
@@ -240,6 +252,20 @@ void DdsLink::drain(std::uint64_t sequence, std::int64_t time_ns, std::vector<Co
     supervisor_->take([&](const SupervisorCommand& c, const dds::SampleMeta&) {
       if (c.sample_time_ns() == supervisor_tick_ns_) ++supervisor_answers_;
     });
+}
+
+void DdsLink::accept_fault(std::size_t corner, const bus::WriterId& writer, std::uint64_t counter,
+                           diagnosis::CornerFaultReport report) {
+  // Counters are the writer's own (a forged high counter once hid every
+  // real report behind it): a new writer starts from its own.
+  auto& last = last_fault_counter_[corner];
+  if (writer != fault_writers_[corner]) {
+    fault_writers_[corner] = writer;
+    last = 0;
+  }
+  if (counter < last) return;
+  last = counter;
+  fault_reports_.emplace_back(static_cast<int>(corner), std::move(report));
 }
 
 void DdsLink::accept_command(const ArrivedCommand& arrived, std::uint64_t sequence, std::int64_t time_ns,

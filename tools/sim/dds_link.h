@@ -17,6 +17,7 @@
 // values, or answering anything but the sample in flight is refused and
 // counted (stale or repeated).
 
+#include "bus/reports_by_writer.h"
 #include "dds/participant.h"
 #include "dds/topics.h"
 #include "dds/wakeup.h"
@@ -120,6 +121,10 @@ class DdsLink final : public ServiceLink {
     std::chrono::steady_clock::time_point taken_at;
   };
   void take_commands();
+  // A corner's fault report from the writer of its followed participant:
+  // passed on unless its counter is older than that writer's last.
+  void accept_fault(std::size_t corner, const bus::WriterId& writer, std::uint64_t counter,
+                    diagnosis::CornerFaultReport report);
   void accept_command(const ArrivedCommand& arrived, std::uint64_t sequence, std::int64_t time_ns,
                       std::vector<CommandSlot>& commands, std::chrono::steady_clock::time_point published_at);
   std::atomic<bool> commands_open_{false};  // the reader exists: its thread may take
@@ -142,6 +147,9 @@ class DdsLink final : public ServiceLink {
   // writer whose counters last_fault_counter_ holds.
   std::vector<bus::WriterFollower> command_writers_;
   std::vector<bus::WriterId> fault_writers_;
+  // Per corner: reports of a participant not followed yet (a restarted
+  // corner's first), passed on once it is.
+  std::vector<bus::ReportsByWriter<diagnosis::CornerFaultReport>> kept_faults_;
   std::uint64_t foreign_commands_ = 0, foreign_faults_ = 0;
   int supervisor_answers_ = 0;  // commands of the current tick
   std::int64_t supervisor_tick_ns_ = -1;
