@@ -78,6 +78,17 @@ if(NOT SUSPENSION_INSTRUMENTED)
     ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_LOSS_PERCENT=10")
 endif()
 
+# Ten corner restarts in one real-time run (issue 22), no false alarm:
+# tools/restart-soak makes its own namespace (about 45 s; a clean stop
+# instead of SIGKILL by hand: docs/robustness.md, "Ten corner restarts").
+if(NOT SUSPENSION_INSTRUMENTED)
+  add_test(NAME Distributed.TenCornerRestartsRaiseNoFalseAlarm
+    COMMAND ${PROJECT_SOURCE_DIR}/tools/restart-soak --bin ${PROJECT_BINARY_DIR}
+            --out ${CMAKE_CURRENT_BINARY_DIR}/restart_soak)
+  set_tests_properties(Distributed.TenCornerRestartsRaiseNoFalseAlarm PROPERTIES
+    LABELS "dds" TIMEOUT 180 RUN_SERIAL TRUE)
+endif()
+
 # Under a service manager (issue 27): sd_notify's READY, WATCHDOG and
 # STOPPING reach a listener in the test, as systemd's would.
 add_executable(service_manager_test service_manager_test.cpp process.cpp)
