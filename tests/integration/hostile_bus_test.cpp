@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -229,13 +230,23 @@ TEST_F(HostileBus, ASupervisorCommandFor2To62NsIsRefusedAndTheRealOnesAct) {
       << fl;
   // The real supervisor's commands still act: FL did not lose them (a
   // refused forgery that was taken as the newest would have FL refuse every
-  // later real command: a loss never recovered). Counted from 0.5 s, after
-  // the start, where a real-time start may or may not lose the first
-  // demands once (a CI run: once in the baseline, never with the peer; the
-  // peer sends 0.5 s after it has heard the vehicle).
-  const DemandLosses attacked = demand_losses(fl, 0.5), baseline = demand_losses(baseline_->log("corner_FL"), 0.5);
+  // later real command: a loss never recovered). Counted from when the
+  // forgery was refused (at least 0.5 s, after the start, where a real-time
+  // start may or may not lose the first demands once: a CI run, once in the
+  // baseline, never with the peer): its effect cannot start before it
+  // arrives. Before it, the peer's own writer joining FL's reader may cost
+  // one 50 ms gap (a CI run, 2026-12-24: "no supervisor demand at 2.001 s",
+  // the forgery refused at 2.05 s, demands again at 2.051 s).
+  const std::string refused_at = "ahead of the newest sample at ";
+  const auto at = fl.find(refused_at);
+  ASSERT_NE(at, std::string::npos) << fl;
+  const double forged_s = std::max(0.5, 1e-9 * std::strtod(fl.c_str() + at + refused_at.size(), nullptr));
+  const DemandLosses attacked = demand_losses(fl, forged_s);
+  const DemandLosses baseline = demand_losses(baseline_->log("corner_FL"), forged_s);
   EXPECT_TRUE(attacked.recovered) << fl;
-  EXPECT_LE(attacked.after, baseline.after) << fl;
+  EXPECT_LE(attacked.after, baseline.after)
+      << "FL lost the real demands after the forgery was refused at " << forged_s << " s\n"
+      << fl;
 }
 
 TEST_F(HostileBus, ASecondDamperCommandWriterIsRefusedAndNamed) {
