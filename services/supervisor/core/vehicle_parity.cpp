@@ -414,8 +414,8 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // Relative to the road, not to the wheels: the tyres compress under the
   // spring, bar and damper forces (quasi-static: the wheel's own inertia
   // is left out). Without it the angle missed the tyres' roll in a lane
-  // change (the van at 5 m/s^2: 0.003-0.005 rad, 100-150 N m through
-  // M g h ph) and each of the 7 lane changes of a quarter hour at 40 m/s
+  // change (the van at 5 m/s^2: 0.003-0.007 rad, 100-225 N m through
+  // M g h ph; docs/diagnosis.md) and each of the 7 lane changes of a quarter hour at 40 m/s
   // raised VEHICLE_PARITY (3 of 7 with it).
   to_road_ = d_ + (spring_force_ + damper_).cwiseProduct(tyre_compliance_);
   const Eigen::Vector3d relative = -(accel_fit_ * to_road_);
