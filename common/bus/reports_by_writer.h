@@ -56,11 +56,8 @@ class ReportsByWriter {
   // The reports of the participant `owner` follows (by counter), or null
   // while nobody is followed or it has reported nothing.
   const std::map<std::uint64_t, Report>* of_owner(const WriterFollower& owner) const {
-    if (!owner.following()) return nullptr;
-    for (const auto& e : writers_) {
-      if (same_participant(e.writer, owner.followed())) return &e.by_counter;
-    }
-    return nullptr;
+    const auto it = owner_entry(owner);
+    return it != writers_.end() ? &it->by_counter : nullptr;
   }
 
   // For a receiver that passes each report on once (the vehicle): the
@@ -73,9 +70,7 @@ class ReportsByWriter {
   };
   Taken take_of_owner(const WriterFollower& owner) {
     Taken out;
-    if (!owner.following()) return out;
-    const auto it = std::find_if(writers_.begin(), writers_.end(),
-                                 [&](const Entry& e) { return same_participant(e.writer, owner.followed()); });
+    const auto it = writers_.begin() + (owner_entry(owner) - writers_.cbegin());
     if (it == writers_.end()) return out;
     out.writer = it->writer;
     out.by_counter = std::move(it->by_counter);
@@ -90,6 +85,13 @@ class ReportsByWriter {
     WriterId writer{};
     std::map<std::uint64_t, Report> by_counter;
   };
+  // The entry of the participant `owner` follows; end() while nobody is
+  // followed or it has reported nothing here.
+  typename std::vector<Entry>::const_iterator owner_entry(const WriterFollower& owner) const {
+    if (!owner.following()) return writers_.end();
+    return std::find_if(writers_.begin(), writers_.end(),
+                        [&](const Entry& e) { return same_participant(e.writer, owner.followed()); });
+  }
   std::vector<Entry> writers_;
 };
 

@@ -90,7 +90,6 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     valve_lag_.emplace_back(v.time_constant_s, m.dt_s, v.initial_nspm);
     last_demand_nspm_.push_back(v.initial_nspm);
     demand_unheard_s_.push_back(0.0);
-    valve_was_unknown_.push_back(false);
     // Ddot comes from the state-variable filter, which delays it by its
     // low-frequency group delay 2 / w (third-order Butterworth); the
     // damping multiplying it must be as old (measured: with 0 samples the
@@ -330,20 +329,21 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   bool valve_unknown = false;
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<std::size_t>(i);
+    const double timeout_s = params_.valves[k].command_timeout_s;
+    const bool was_unknown = demand_unheard_s_[k] > timeout_s;
     if (std::isfinite(damping_demand_nspm[i])) {
       last_demand_nspm_[k] = damping_demand_nspm[i];
       demand_unheard_s_[k] = 0.0;
     } else {
       demand_unheard_s_[k] += params_.model.dt_s;
     }
-    const bool unknown = demand_unheard_s_[k] > params_.valves[k].command_timeout_s;
+    const bool unknown = demand_unheard_s_[k] > timeout_s;
     // Heard again after its timeout: the valve model starts from the
     // fail-safe damping while the car's valve may have taken the corner's
     // demands for a while already (the vehicle matched the restarted
     // corner's writer first). Until the model, the alignment and the 15 Hz
     // filters have forgotten that start, the damper force is not known.
-    if (valve_was_unknown_[k] && !unknown) test_from_s_ = std::max(test_from_s_, t_s + params_.valve_settle_s);
-    valve_was_unknown_[k] = unknown;
+    if (was_unknown && !unknown) test_from_s_ = std::max(test_from_s_, t_s + params_.valve_settle_s);
     valve_unknown = valve_unknown || unknown;
   }
   hold = hold || valve_unknown;

@@ -366,7 +366,6 @@ class VehicleParity {
   std::vector<dynamics::FirstOrderLag> valve_lag_;
   // Per corner: the last demand heard, and how long none has come since.
   std::vector<double> last_demand_nspm_, demand_unheard_s_;
-  std::vector<bool> valve_was_unknown_;    // at the last sample: not heard for its command timeout
   std::vector<dynamics::DeadTime> align_;  // the realised damping, as old as the filtered Ddot
   std::vector<estimation::StateVariableFilter> fast_deflection_, fast_accel_;
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
