@@ -5,6 +5,17 @@
 // with the demand held over the step, and offers its force for the plant's
 // integrator. Process faults (worn damper, friction, stuck or slow valve)
 // act here.
+//
+// Within a step the actuator moves from its value at the step's start to its
+// value at the step's end (`within_step` is the integrator stage's fraction of
+// the step, 0..1; 1 is the end, what outputs use). A real valve moves
+// continuously; held as a staircase that jumps at the sample instants, the
+// body acceleration sampled at an instant is the one before the jump while
+// the step integrates the one after. A controller that moves the valve with
+// the deflection velocity then makes the sampled accelerations disagree with
+// the integrated velocities: 0.019 m/s^2 between FL and FR through a steady
+// corner, sedan ADAPTIVE_LQ, which the supervisor's body angle integrates
+// (docs/diagnosis.md, steady cornering).
 
 #include "dynamics/current_map.h"
 #include "dynamics/damper.h"
@@ -40,7 +51,7 @@ class SemiActiveDamper {
   const CurrentMap& current_map() const { return current_map_; }
   // Advances the valve by one step.
   void step();
-  double force(double ddot_mps) const;
+  double force(double ddot_mps, double within_step = 1.0) const;
   double realised_damping_nspm() const { return realised_nspm_; }
 
   // Process faults.
@@ -61,6 +72,7 @@ class SemiActiveDamper {
   FirstOrderLag lag_;
   double demand_nspm_;
   double realised_nspm_;
+  double realised_at_step_start_nspm_;
   double damping_scale_ = 1.0;
   double extra_friction_n_ = 0.0;
   bool stuck_ = false;
@@ -76,7 +88,9 @@ class ActiveActuator {
 
   void demand_force(double force_n) { demand_n_ = force_n; }
   void step();
-  double force_n() const { return force_n_; }
+  double force_n(double within_step = 1.0) const {
+    return force_at_step_start_n_ + within_step * (force_n_ - force_at_step_start_n_);
+  }
   bool fitted() const { return fitted_; }
   // Mechanical power the actuator puts into the suspension:
   // F * (zB' - zW') = -F * Ddot (Table 1 quotes |dFu * Ddot|).
@@ -88,6 +102,7 @@ class ActiveActuator {
   FirstOrderLag lag_;
   double demand_n_ = 0;
   double force_n_ = 0;
+  double force_at_step_start_n_ = 0;
 };
 
 // Variable (air) spring (2.1): stiffness follows the demand slowly, within
@@ -100,7 +115,9 @@ class VariableSpring {
   void demand_stiffness(double stiffness_npm) { demand_npm_ = stiffness_npm; }
   void step();
   bool fitted() const { return fitted_; }
-  double stiffness_npm() const { return stiffness_npm_; }
+  double stiffness_npm(double within_step = 1.0) const {
+    return stiffness_at_step_start_npm_ + within_step * (stiffness_npm_ - stiffness_at_step_start_npm_);
+  }
 
  private:
   bool fitted_ = false;
@@ -108,6 +125,7 @@ class VariableSpring {
   FirstOrderLag lag_;
   double demand_npm_ = 0;
   double stiffness_npm_ = 0;
+  double stiffness_at_step_start_npm_ = 0;
 };
 
 }  // namespace suspension::dynamics

@@ -48,8 +48,9 @@ void FullCar::add_mass(int i, double mass_kg) {
   loaded_static_load_n_ = static_tyre_loads_n(extra_force_n_);
 }
 
-double FullCar::spring_stiffness(std::size_t i) const {
-  const double base = springs_[i].fitted() ? springs_[i].stiffness_npm() : params_.corners[i].spring_stiffness_npm;
+double FullCar::spring_stiffness(std::size_t i, double within_step) const {
+  const double base =
+      springs_[i].fitted() ? springs_[i].stiffness_npm(within_step) : params_.corners[i].spring_stiffness_npm;
   return base * spring_scale_[i];
 }
 
@@ -102,7 +103,7 @@ std::vector<double> FullCar::static_sprung_masses_kg() const {
   return loads;
 }
 
-void FullCar::derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+void FullCar::derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx, double within_step) {
   const std::size_t n = params_.corners.size();
   const auto m = static_cast<Eigen::Index>(3 + n);
   const double zc = x[0], theta = x[1], phi = x[2];
@@ -112,7 +113,8 @@ void FullCar::derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
     const auto k = static_cast<Eigen::Index>(i);
     const double d = x[3 + k] - (zc - c.x_m * theta + c.y_m * phi);
     const double ddot = x[m + 3 + k] - (vz - c.x_m * vtheta + c.y_m * vphi);
-    force_scratch_[i] = spring_stiffness(i) * d + dampers_[i].force(ddot) + actives_[i].force_n();
+    force_scratch_[i] =
+        spring_stiffness(i, within_step) * d + dampers_[i].force(ddot, within_step) + actives_[i].force_n(within_step);
     deflection_scratch_[i] = d;
   }
   for (const auto& bar : params_.anti_roll_bars) {
@@ -146,7 +148,7 @@ void FullCar::derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
 }
 
 void FullCar::update_outputs() {
-  derivative(x_, dx_);
+  derivative(x_, dx_, 1.0);
   const std::size_t n = params_.corners.size();
   const auto m = static_cast<Eigen::Index>(3 + n);
   body_ = BodyTruth{x_[0], x_[1], x_[2], x_[m], x_[m + 1], x_[m + 2], dx_[m], dx_[m + 1], dx_[m + 2]};

@@ -116,7 +116,7 @@ class FullCar {
     for (int s = 0; s < substeps_; ++s) {
       rk4_.step(t_ + s * h, h, x_, [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
         for (int i = 0; i < n; ++i) road_[static_cast<std::size_t>(i)] = road(t, i);
-        derivative(x, dx);
+        derivative(x, dx, (t - t_) / dt_s_);
       });
     }
     t_ += dt_s_;
@@ -143,12 +143,13 @@ class FullCar {
   const Eigen::VectorXd& state() const { return x_; }
 
  private:
-  void derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx);
+  // within_step: the stage's fraction of the sample, for the actuators.
+  void derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx, double within_step);
   void update_outputs();
   void solve_static_loads();
   // Tyre loads of the static solution with extra body forces per corner.
   std::vector<double> static_tyre_loads_n(const std::vector<double>& extra_body_force_n) const;
-  double spring_stiffness(std::size_t i) const;
+  double spring_stiffness(std::size_t i, double within_step = 1.0) const;
 
   FullCarParams params_;
   double dt_s_;

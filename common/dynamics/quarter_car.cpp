@@ -12,10 +12,10 @@ QuarterCar::QuarterCar(const QuarterCarParams& params, double dt_s, int substeps
       dx_(Eigen::VectorXd::Zero(4)),
       static_load_n_((params.body_mass_kg + params.wheel_mass_kg) * params.gravity_mps2) {}
 
-void QuarterCar::derivative(const Eigen::VectorXd& x, const RoadInput& road, Eigen::VectorXd& dx) {
+void QuarterCar::derivative(const Eigen::VectorXd& x, const RoadInput& road, double within_step, Eigen::VectorXd& dx) {
   const double d = x[2] - x[0];
   const double ddot = x[3] - x[1];
-  const double fd = damper_.force(ddot);
+  const double fd = damper_.force(ddot, within_step);
   const auto tyre = params_.tyre.force(road, x[2], x[3], static_load_n_);
   const double suspension = params_.spring_stiffness_npm * d + fd + active_n_;
   dx[0] = x[1];
@@ -25,7 +25,7 @@ void QuarterCar::derivative(const Eigen::VectorXd& x, const RoadInput& road, Eig
 }
 
 void QuarterCar::update_outputs(const RoadInput& road) {
-  derivative(x_, road, dx_);
+  derivative(x_, road, 1.0, dx_);
   const auto tyre = params_.tyre.force(road, x_[2], x_[3], static_load_n_);
   state_.body_m = x_[0];
   state_.body_velocity_mps = x_[1];

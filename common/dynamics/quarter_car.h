@@ -48,8 +48,9 @@ class QuarterCar {
     active_n_ = active_force_n;
     const double h = dt_s_ / substeps_;
     for (int s = 0; s < substeps_; ++s) {
-      rk4_.step(t_ + s * h, h, x_,
-                [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) { derivative(x, road(t), dx); });
+      rk4_.step(t_ + s * h, h, x_, [&](double t, const Eigen::VectorXd& x, Eigen::VectorXd& dx) {
+        derivative(x, road(t), (t - t_) / dt_s_, dx);
+      });
     }
     t_ += dt_s_;
     update_outputs(road(t_));
@@ -60,7 +61,8 @@ class QuarterCar {
   double time_s() const { return t_; }
 
  private:
-  void derivative(const Eigen::VectorXd& x, const RoadInput& road, Eigen::VectorXd& dx);
+  // within_step: the stage's fraction of the sample, for the valve.
+  void derivative(const Eigen::VectorXd& x, const RoadInput& road, double within_step, Eigen::VectorXd& dx);
   void update_outputs(const RoadInput& road);
 
   QuarterCarParams params_;

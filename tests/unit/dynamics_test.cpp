@@ -97,6 +97,30 @@ TEST(Actuator, SemiActiveDamperFollowsDemandThroughDeadTimeAndLagWithinRange) {
   EXPECT_DOUBLE_EQ(realised.back(), 5000.0);
 }
 
+// The valve moves through a step, not at its start: its damping within the
+// step runs from the step's first value to its last (the plant's integrator
+// stages see the valve where it is; an output sampled at the step's end sees
+// the same damping as the next step's start).
+TEST(Actuator, SemiActiveDamperMovesThroughTheStepFromItsStartToItsEnd) {
+  SemiActiveDamperParams p;
+  p.dead_time_s = 0.0;
+  p.time_constant_s = 0.004;
+  p.initial_damping_nspm = 1000;
+  SemiActiveDamper damper(p, 0.001);
+  damper.demand_damping(4000);
+  damper.step();
+  const double end_nspm = damper.realised_damping_nspm();
+  ASSERT_GT(end_nspm, 1500.0);
+  EXPECT_DOUBLE_EQ(damper.force(0.1, 0.0), 1000.0 * 0.1);
+  EXPECT_DOUBLE_EQ(damper.force(0.1, 0.5), 0.5 * (1000.0 + end_nspm) * 0.1);
+  EXPECT_DOUBLE_EQ(damper.force(0.1), end_nspm * 0.1);
+  damper.step();
+  EXPECT_DOUBLE_EQ(damper.force(0.1, 0.0), end_nspm * 0.1);  // continuous across the sample
+  damper.set_stuck(true);
+  damper.step();
+  EXPECT_DOUBLE_EQ(damper.force(0.1, 0.0), damper.force(0.1, 1.0));  // a stuck valve does not move in the step
+}
+
 TEST(Actuator, ValveCurrentSetsDampingThroughTheMap) {
   SemiActiveDamperParams p;
   p.dead_time_s = 0;
@@ -473,6 +497,58 @@ TEST(FullCar, SteadyCorneringGivesTheAnalyticRollAngleWithinTwoPercent) {
   EXPECT_NEAR(body.roll_rad / expected, 1.0, 0.02) << "roll " << body.roll_rad << " rad, analytic " << expected;
   EXPECT_GT(body.roll_rad, 0.0);  // turning left rolls the left side up
   EXPECT_NEAR(body.pitch_rad, 0.0, 1e-9);
+}
+
+// The body accelerations the car outputs (what its accelerometers measure)
+// are the derivative of its body motion: over every sample, the change of
+// the body's rates is what the accelerations at its two ends give
+// (trapezoid). A fast valve switched while the suspension moves is where a
+// valve held as a staircase broke this: the sample saw the acceleration
+// before the valve's jump, the step integrated the one after: 0.53 rad/s^2
+// of roll in a sample here (0.010 with the valve moving through the step),
+// and through a steady corner with the LQ controller a drift of
+// 0.014 rad/s^2 that the supervisor's body angle integrated. Without friction, whose smoothed switching near
+// zero deflection velocity is faster than the sample and aliases on its own.
+TEST(FullCar, SampledBodyAccelerationsAreTheDerivativeOfItsRatesUnderASwitchingValve) {
+  std::vector<std::string> fast_valves;
+  for (const char* id : {"FL", "FR", "RL", "RR"}) {
+    for (const char* field : {"damper.friction_compression_n=0", "damper.friction_rebound_n=0",
+                              "damper_actuator.time_constant_s=0.001", "damper_actuator.dead_time_s=0"}) {
+      fast_valves.push_back(std::string("corner[") + id + "]." + field);
+    }
+  }
+  const auto vehicle = sedan(fast_valves);
+  FullCar car(sim::full_car_params(vehicle), 0.001);
+  const auto road = [](double t, int i) {
+    const double f_hz = 1.3 + 0.7 * i, w = 2 * kPi * f_hz, a = 0.004;
+    return RoadInput{a * std::sin(w * t + i), a * w * std::cos(w * t + i)};
+  };
+  const BodyLoads cornering{0.0, 4.0};
+  for (int k = 0; k < 3000; ++k) car.step(road, cornering);  // into the corner
+  double worst_roll_radps2 = 0, worst_pitch_radps2 = 0, largest_roll_accel_radps2 = 0;
+  for (int k = 0; k < 5000; ++k) {
+    const BodyTruth before = car.body();
+    for (int i = 0; i < car.corner_count(); ++i) {
+      // Hard or soft every 5 ms, each corner on its own pattern.
+      car.damper(i).demand_damping(((k / 5) * (i + 3)) % 7 < 3 ? 4500 : 300);
+    }
+    car.step(road, cornering);
+    const BodyTruth& after = car.body();
+    const double roll = (after.roll_rate_radps - before.roll_rate_radps) / 0.001 -
+                        0.5 * (before.roll_accel_radps2 + after.roll_accel_radps2);
+    const double pitch = (after.pitch_rate_radps - before.pitch_rate_radps) / 0.001 -
+                         0.5 * (before.pitch_accel_radps2 + after.pitch_accel_radps2);
+    worst_roll_radps2 = std::max(worst_roll_radps2, std::abs(roll));
+    worst_pitch_radps2 = std::max(worst_pitch_radps2, std::abs(pitch));
+    largest_roll_accel_radps2 = std::max(largest_roll_accel_radps2, std::abs(after.roll_accel_radps2));
+  }
+  std::printf(
+      "switching valve in a corner: per-sample rate change against its accelerations, worst roll %.4f, "
+      "pitch %.4f rad/s^2 (roll accelerations up to %.2f)\n",
+      worst_roll_radps2, worst_pitch_radps2, largest_roll_accel_radps2);
+  EXPECT_GT(largest_roll_accel_radps2, 1.0);  // the valve does move the body
+  EXPECT_LT(worst_roll_radps2, 0.05);
+  EXPECT_LT(worst_pitch_radps2, 0.05);
 }
 
 TEST(FullCar, BrakingGivesTheAnalyticPitchWithinTwoPercent) {
