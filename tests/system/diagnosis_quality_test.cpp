@@ -216,6 +216,40 @@ TEST(ForceBalanceDiagnosis, QuietOverALoadManoeuvresAndRoadsOfEveryClass) {
   }
 }
 
+// Manoeuvres held and fast (issue 21): steady cornering at 3 and 6 m/s^2 on
+// the sedan and the van, and lane changes at 40 m/s on the van. Each once
+// raised VEHICLE_PARITY: the cornering through the simulator's valve held
+// as a staircase (its sampled accelerations were not its motion's), the
+// lane changes through M h ay leading the corners' filtered signals.
+TEST(ForceBalanceDiagnosis, QuietThroughSteadyCorneringAndFastLaneChanges) {
+  const std::string cornering =
+      "duration_s: 150 seed: 201 speed_mps: 25 road { random { road_class: B } }\n"
+      "manoeuvre { kind: STEADY_CORNERING start_s: 60 duration_s: 15 peak_accel_mps2: 3 ramp_s: 2 }\n"
+      "manoeuvre { kind: STEADY_CORNERING start_s: 110 duration_s: 15 peak_accel_mps2: 6 ramp_s: 2 }\n";
+  const std::string lane_changes =
+      "duration_s: 200 seed: 300 speed_mps: 40 road { random { road_class: A } }\n"
+      "manoeuvre { kind: LANE_CHANGE start_s: 60 duration_s: 3 peak_accel_mps2: 5 }\n"
+      "manoeuvre { kind: LANE_CHANGE start_s: 180 duration_s: 3 peak_accel_mps2: 5 }\n";
+  const struct {
+    const char* config;
+    std::string scenario;
+  } runs[] = {{"sedan", "name: \"cornering\" " + cornering},
+              {"van6", "name: \"cornering\" " + cornering},
+              {"van6", "name: \"lane_changes\" " + lane_changes}};
+  for (const auto& run : runs) {
+    auto vehicle = config::load_vehicle_config(kDeploy + "/config/" + run.config + ".pb.txt");
+    ASSERT_TRUE(vehicle.ok());
+    const auto scenario = config::parse_scenario(run.scenario, "diagnosis_quality_test", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+    for (const auto& a : r.false_alarms())
+      ADD_FAILURE() << run.config << " " << scenario.value.name() << ": " << a.corner() << " " << a.type() << " at "
+                    << a.at_s();
+    std::printf("%s %s: %.0f s fault-free, %d false alarms\n", run.config, scenario.value.name().c_str(),
+                r.duration_s(), r.false_alarms_size());
+  }
+}
+
 // A restart keeps what was learned (issue 21, persistence): a sedan learns
 // on one drive (class C, 20 m/s, seed 11) and saves its services'
 // snapshots; later drives on other roads (seeds 12-14) restore them and a

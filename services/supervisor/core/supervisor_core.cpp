@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace suspension::supervisor {
@@ -111,6 +112,7 @@ VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle) 
   // The force balance models semi-active dampers and fixed springs; an
   // active actuator's or a variable spring's force it does not know.
   p.enabled = vehicle.diagnosis().enabled() && vehicle.corner_size() >= 3;
+  p.corner_sensor_bandwidth_hz = std::numeric_limits<double>::infinity();
   for (const auto& c : vehicle.corner()) {
     const auto& a = c.damper_actuator();
     if (a.kind() != config::DamperActuator::SEMI_ACTIVE || c.active_actuator().fitted() ||
@@ -122,6 +124,8 @@ VehicleParityParams vehicle_parity_params(const config::VehicleConfig& vehicle) 
                         a.fail_safe_damping_nspm()});
     p.nominal_friction_n.push_back(0.5 * (c.damper().friction_compression_n() + c.damper().friction_rebound_n()));
     p.tyre_stiffness_npm.push_back(c.tyre().stiffness_npm());
+    p.corner_sensor_bandwidth_hz = std::min({p.corner_sensor_bandwidth_hz, c.sensors().body_accel().bandwidth_hz(),
+                                             c.sensors().deflection().bandwidth_hz()});
   }
   p.nominal_body_mass_kg = vehicle.body().mass_kg();
   const auto& tolerance = vehicle.diagnosis().tolerance();

@@ -98,6 +98,10 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
     fast_deflection_.emplace_back(m.derivative_cutoff_hz, m.dt_s);
     fast_accel_.emplace_back(m.derivative_cutoff_hz, m.dt_s);
   }
+  for (auto& lag : motion_sensor_lag_) {
+    lag = dynamics::FirstOrderLag(1.0 / (2.0 * std::numbers::pi * params_.corner_sensor_bandwidth_hz), m.dt_s, 0.0);
+  }
+  fast_motion_.assign(2, estimation::StateVariableFilter(m.derivative_cutoff_hz, m.dt_s));
   filters_.assign(static_cast<std::size_t>(kColumnsPerCorner * n + 2),
                   estimation::StateVariableFilter(m.filter_cutoff_hz, m.dt_s));
   d_ = damper_ = sign_ = accel_ = spring_force_ = Eigen::VectorXd::Zero(n);
@@ -399,8 +403,16 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     accel_[i] = filters_[base + 3].value();
   }
   const std::size_t m = kColumnsPerCorner * static_cast<std::size_t>(n_);
-  filters_[m].step(std::isfinite(ax) ? ax : 0.0);
-  filters_[m + 1].step(std::isfinite(ay) ? ay : 0.0);
+  // The vehicle's accelerations as old as the corners' signals: those pass
+  // their sensors' anti-aliasing lag and the fast filters (3.2 ms at
+  // 100 Hz) before the common filters. Not delayed, M h ay led the
+  // suspension's answer by that much: in a lane change on the van (jerk
+  // about 7 m/s^3) a roll residual of 85 N m rms against 39 with it.
+  const double motion[2] = {std::isfinite(ax) ? ax : 0.0, std::isfinite(ay) ? ay : 0.0};
+  for (std::size_t j = 0; j < 2; ++j) {
+    fast_motion_[j].step(motion_sensor_lag_[j].step(motion[j]));
+    filters_[m + j].step(fast_motion_[j].value());
+  }
   ax_ = filters_[m].value();
   ay_ = filters_[m + 1].value();
   estimation::spring_and_bar_forces(params_.model, d_, spring_force_);

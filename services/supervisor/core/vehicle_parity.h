@@ -100,6 +100,10 @@ struct VehicleParityParams {
   // forces (a lane change on the van: 3 kN per corner, 7.5 mm, 0.009 rad of
   // roll the deflections do not see). A corner not given one (0) is rigid.
   std::vector<double> tyre_stiffness_npm;
+  // The corners' sensors' first-order anti-aliasing bandwidth (the lowest
+  // of them): the vehicle's accelerations are delayed as the corners'
+  // signals are, by that lag and by the fast filters.
+  double corner_sensor_bandwidth_hz = 250;
   // Tested after learn_period_s of moving samples; identified again over
   // refine_period_s (the quiet samples since the start), tests running.
   double learn_period_s = 5;
@@ -368,6 +372,10 @@ class VehicleParity {
   std::vector<double> last_demand_nspm_, demand_unheard_s_;
   std::vector<dynamics::DeadTime> align_;  // the realised damping, as old as the filtered Ddot
   std::vector<estimation::StateVariableFilter> fast_deflection_, fast_accel_;
+  // ax, ay through the corner sensors' lag and the fast filter, so that the
+  // manoeuvre's moments are as old as the corners' signals.
+  std::array<dynamics::FirstOrderLag, 2> motion_sensor_lag_;
+  std::vector<estimation::StateVariableFilter> fast_motion_;
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
   std::vector<estimation::StateVariableFilter> filters_;
   Eigen::VectorXd d_, damper_, sign_, accel_, spring_force_;
