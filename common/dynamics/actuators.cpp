@@ -12,18 +12,19 @@ SemiActiveDamper::SemiActiveDamper(const SemiActiveDamperParams& params, double 
       dead_time_(params.dead_time_s, dt_s, params.initial_damping_nspm),
       lag_(params.time_constant_s, dt_s, params.initial_damping_nspm),
       demand_nspm_(params.initial_damping_nspm),
-      realised_nspm_(std::clamp(params.initial_damping_nspm, params.damping_min_nspm, params.damping_max_nspm)),
-      realised_at_step_start_nspm_(realised_nspm_) {}
+      realised_nspm_(std::clamp(params.initial_damping_nspm, params.damping_min_nspm, params.damping_max_nspm)) {}
 
 void SemiActiveDamper::scale_time_constant(double factor) {
   lag_.set(params_.time_constant_s * factor, dt_s_);
 }
 
 void SemiActiveDamper::step() {
-  realised_at_step_start_nspm_ = realised_nspm_;
   const double delayed = dead_time_.step(demand_nspm_);
-  if (stuck_) return;  // the valve holds where it is
-  realised_nspm_ = std::clamp(lag_.step(delayed), params_.damping_min_nspm, params_.damping_max_nspm);
+  if (stuck_) {
+    realised_nspm_.hold();  // the valve holds where it is
+    return;
+  }
+  realised_nspm_.step_to(std::clamp(lag_.step(delayed), params_.damping_min_nspm, params_.damping_max_nspm));
 }
 
 double SemiActiveDamper::force(double ddot_mps, double within_step) const {
@@ -34,9 +35,7 @@ double SemiActiveDamper::force(double ddot_mps, double within_step) const {
   }
   const double friction_n =
       (ddot_mps >= 0.0 ? params_.friction_compression_n : params_.friction_rebound_n) + extra_friction_n_;
-  const double damping_nspm =
-      realised_at_step_start_nspm_ + within_step * (realised_nspm_ - realised_at_step_start_nspm_);
-  return damping_scale_ * damping_nspm * ddot_mps + friction_n * smooth_sign(ddot_mps);
+  return damping_scale_ * realised_nspm_.at(within_step) * ddot_mps + friction_n * smooth_sign(ddot_mps);
 }
 
 ActiveActuator::ActiveActuator(double force_limit_n, double bandwidth_hz, double dt_s)
@@ -44,8 +43,7 @@ ActiveActuator::ActiveActuator(double force_limit_n, double bandwidth_hz, double
 
 void ActiveActuator::step() {
   if (!fitted_) return;
-  force_at_step_start_n_ = force_n_;
-  force_n_ = std::clamp(lag_.step(std::clamp(demand_n_, -limit_n_, limit_n_)), -limit_n_, limit_n_);
+  force_n_.step_to(std::clamp(lag_.step(std::clamp(demand_n_, -limit_n_, limit_n_)), -limit_n_, limit_n_));
 }
 
 VariableSpring::VariableSpring(double nominal_npm, double min_npm, double max_npm, double time_constant_s, double dt_s)
@@ -54,13 +52,11 @@ VariableSpring::VariableSpring(double nominal_npm, double min_npm, double max_np
       max_npm_(max_npm),
       lag_(time_constant_s, dt_s, std::clamp(nominal_npm, min_npm, max_npm)),
       demand_npm_(std::clamp(nominal_npm, min_npm, max_npm)),
-      stiffness_npm_(std::clamp(nominal_npm, min_npm, max_npm)),
-      stiffness_at_step_start_npm_(stiffness_npm_) {}
+      stiffness_npm_(std::clamp(nominal_npm, min_npm, max_npm)) {}
 
 void VariableSpring::step() {
   if (!fitted_) return;
-  stiffness_at_step_start_npm_ = stiffness_npm_;
-  stiffness_npm_ = std::clamp(lag_.step(std::clamp(demand_npm_, min_npm_, max_npm_)), min_npm_, max_npm_);
+  stiffness_npm_.step_to(std::clamp(lag_.step(std::clamp(demand_npm_, min_npm_, max_npm_)), min_npm_, max_npm_));
 }
 
 }  // namespace suspension::dynamics

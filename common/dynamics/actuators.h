@@ -5,17 +5,6 @@
 // with the demand held over the step, and offers its force for the plant's
 // integrator. Process faults (worn damper, friction, stuck or slow valve)
 // act here.
-//
-// Within a step the actuator moves from its value at the step's start to its
-// value at the step's end (`within_step` is the integrator stage's fraction of
-// the step, 0..1; 1 is the end, what outputs use). A real valve moves
-// continuously; held as a staircase that jumps at the sample instants, the
-// body acceleration sampled at an instant is the one before the jump while
-// the step integrates the one after. A controller that moves the valve with
-// the deflection velocity then makes the sampled accelerations disagree with
-// the integrated velocities: 0.019 m/s^2 between FL and FR through a steady
-// corner, sedan ADAPTIVE_LQ, which the supervisor's body angle integrates
-// (docs/diagnosis.md, steady cornering).
 
 #include "dynamics/current_map.h"
 #include "dynamics/damper.h"
@@ -24,6 +13,34 @@
 #include <vector>
 
 namespace suspension::dynamics {
+
+// An actuator's output, stepped once per sample, as the plant's integrator
+// sees it: moving through the step from its value at the step's start to
+// its value at the step's end (`within_step`, the integrator stage's
+// fraction of the step, 0..1; 1, the end, is what outputs use and what the
+// next step starts from). A real valve moves continuously; held as a
+// staircase that jumps at the sample instants, the body acceleration
+// sampled at an instant was the one before the jump while the step
+// integrated the one after. A controller that moves the valve with the
+// deflection velocity then made the sampled accelerations disagree with
+// the integrated velocities: 0.019 m/s^2 between FL and FR through a steady
+// corner, sedan ADAPTIVE_LQ, which the supervisor's body angle integrated
+// (docs/diagnosis.md, steady cornering). Linear: the lags are 8 ms and
+// more against a 1 ms step.
+class ThroughStep {
+ public:
+  explicit ThroughStep(double value = 0.0) : start_(value), end_(value) {}
+  void step_to(double value) {
+    start_ = end_;
+    end_ = value;
+  }
+  void hold() { start_ = end_; }
+  double at(double within_step) const { return start_ + within_step * (end_ - start_); }
+  double end() const { return end_; }
+
+ private:
+  double start_, end_;
+};
 
 struct SemiActiveDamperParams {
   bool semi_active = true;  // false: the fixed characteristic (3.3)
@@ -52,7 +69,7 @@ class SemiActiveDamper {
   // Advances the valve by one step.
   void step();
   double force(double ddot_mps, double within_step = 1.0) const;
-  double realised_damping_nspm() const { return realised_nspm_; }
+  double realised_damping_nspm() const { return realised_nspm_.end(); }
 
   // Process faults.
   void scale_damping(double factor) { damping_scale_ = factor; }
@@ -71,8 +88,7 @@ class SemiActiveDamper {
   DeadTime dead_time_;
   FirstOrderLag lag_;
   double demand_nspm_;
-  double realised_nspm_;
-  double realised_at_step_start_nspm_;
+  ThroughStep realised_nspm_;
   double damping_scale_ = 1.0;
   double extra_friction_n_ = 0.0;
   bool stuck_ = false;
@@ -88,21 +104,18 @@ class ActiveActuator {
 
   void demand_force(double force_n) { demand_n_ = force_n; }
   void step();
-  double force_n(double within_step = 1.0) const {
-    return force_at_step_start_n_ + within_step * (force_n_ - force_at_step_start_n_);
-  }
+  double force_n(double within_step = 1.0) const { return force_n_.at(within_step); }
   bool fitted() const { return fitted_; }
   // Mechanical power the actuator puts into the suspension:
   // F * (zB' - zW') = -F * Ddot (Table 1 quotes |dFu * Ddot|).
-  double power_w(double ddot_mps) const { return -force_n_ * ddot_mps; }
+  double power_w(double ddot_mps) const { return -force_n_.end() * ddot_mps; }
 
  private:
   bool fitted_ = false;
   double limit_n_ = 0;
   FirstOrderLag lag_;
   double demand_n_ = 0;
-  double force_n_ = 0;
-  double force_at_step_start_n_ = 0;
+  ThroughStep force_n_;
 };
 
 // Variable (air) spring (2.1): stiffness follows the demand slowly, within
@@ -115,17 +128,14 @@ class VariableSpring {
   void demand_stiffness(double stiffness_npm) { demand_npm_ = stiffness_npm; }
   void step();
   bool fitted() const { return fitted_; }
-  double stiffness_npm(double within_step = 1.0) const {
-    return stiffness_at_step_start_npm_ + within_step * (stiffness_npm_ - stiffness_at_step_start_npm_);
-  }
+  double stiffness_npm(double within_step = 1.0) const { return stiffness_npm_.at(within_step); }
 
  private:
   bool fitted_ = false;
   double min_npm_ = 0, max_npm_ = 0;
   FirstOrderLag lag_;
   double demand_npm_ = 0;
-  double stiffness_npm_ = 0;
-  double stiffness_at_step_start_npm_ = 0;
+  ThroughStep stiffness_npm_;
 };
 
 }  // namespace suspension::dynamics
