@@ -137,8 +137,8 @@ void FullCar::derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx, double w
     dx[3 + k] = x[m + 3 + k];
     dx[m + 3 + k] = (tyre.dynamic_n - force_scratch_[i]) / c.wheel_mass_kg;
   }
-  pitch_moment += params_.body_mass_kg * h * (-loads_.longitudinal_accel_mps2 + g * theta);
-  roll_moment += params_.body_mass_kg * h * (loads_.lateral_accel_mps2 + g * phi);
+  pitch_moment += params_.body_mass_kg * h * (-longitudinal_accel_mps2_.at(within_step) + g * theta);
+  roll_moment += params_.body_mass_kg * h * (lateral_accel_mps2_.at(within_step) + g * phi);
   dx[0] = vz;
   dx[1] = vtheta;
   dx[2] = vphi;

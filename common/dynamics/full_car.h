@@ -103,6 +103,10 @@ class FullCar {
 
   // One sample: actuators step once (demands held), then the state is
   // integrated with road(t, corner) -> RoadInput evaluated at every stage.
+  // `loads` are the manoeuvre's accelerations at the step's end; through
+  // the step they move from the last step's (ThroughStep), so the body's
+  // acceleration output at a sample is under the accelerations that the
+  // vehicle reports for that sample.
   template <typename Road>
   void step(Road&& road, const BodyLoads& loads) {
     for (std::size_t i = 0; i < dampers_.size(); ++i) {
@@ -110,7 +114,8 @@ class FullCar {
       actives_[i].step();
       springs_[i].step();
     }
-    loads_ = loads;
+    longitudinal_accel_mps2_.step_to(loads.longitudinal_accel_mps2);
+    lateral_accel_mps2_.step_to(loads.lateral_accel_mps2);
     const double h = dt_s_ / substeps_;
     const int n = corner_count();
     for (int s = 0; s < substeps_; ++s) {
@@ -166,7 +171,7 @@ class FullCar {
   std::vector<double> force_scratch_;       // F_i of the last derivative evaluation
   std::vector<double> deflection_scratch_;  // D_i of the last derivative evaluation
   double mass_kg_, roll_inertia_, pitch_inertia_;
-  BodyLoads loads_;
+  ThroughStep longitudinal_accel_mps2_, lateral_accel_mps2_;  // the manoeuvre's, BodyLoads
   Rk4 rk4_;
   Eigen::VectorXd x_, dx_;
   double t_ = 0;

@@ -551,6 +551,38 @@ TEST(FullCar, SampledBodyAccelerationsAreTheDerivativeOfItsRatesUnderASwitchingV
   EXPECT_LT(worst_pitch_radps2, 0.05);
 }
 
+// The same for the manoeuvre: a lateral and longitudinal acceleration
+// that changes every sample (a slalom with braking), given as the value at
+// each step's end. Held over the step instead, the sample's acceleration
+// was under the last step's value while VehicleMotion reported the new
+// one (the force balance's roll residual in a lane change on the van: 46
+// against 36 N m rms).
+TEST(FullCar, SampledBodyAccelerationsAreTheDerivativeOfItsRatesThroughAManoeuvre) {
+  FullCar car(sim::full_car_params(sedan_without_friction()), 0.001);
+  const auto loads_at = [](double t) {
+    return BodyLoads{-3.0 * std::sin(2 * kPi * 0.3 * t), 5.0 * std::sin(2 * kPi * 0.5 * t)};
+  };
+  double worst_roll_radps2 = 0, worst_pitch_radps2 = 0;
+  for (int k = 1; k <= 4000; ++k) {
+    const BodyTruth before = car.body();
+    car.step([](double, int) { return RoadInput{}; }, loads_at(0.001 * k));
+    const BodyTruth& after = car.body();
+    if (k == 1) continue;  // from rest, the first step starts from no manoeuvre
+    worst_roll_radps2 =
+        std::max(worst_roll_radps2, std::abs((after.roll_rate_radps - before.roll_rate_radps) / 0.001 -
+                                             0.5 * (before.roll_accel_radps2 + after.roll_accel_radps2)));
+    worst_pitch_radps2 =
+        std::max(worst_pitch_radps2, std::abs((after.pitch_rate_radps - before.pitch_rate_radps) / 0.001 -
+                                              0.5 * (before.pitch_accel_radps2 + after.pitch_accel_radps2)));
+  }
+  std::printf(
+      "slalom with braking: per-sample rate change against its accelerations, worst roll %.5f, pitch %.5f "
+      "rad/s^2\n",
+      worst_roll_radps2, worst_pitch_radps2);
+  EXPECT_LT(worst_roll_radps2, 0.001);
+  EXPECT_LT(worst_pitch_radps2, 0.001);
+}
+
 TEST(FullCar, BrakingGivesTheAnalyticPitchWithinTwoPercent) {
   const auto vehicle = sedan_without_friction();
   const double ax = -6.0;

@@ -353,18 +353,20 @@ bool Simulation::step() {
   accumulate_metrics();
   if (trace_ && sample_ % static_cast<std::uint64_t>(std::max(1, options_.trace_every)) == 0) write_trace_row();
 
-  // Advance the plant over [t, t + dt] with speed held over the sample.
-  const auto& drive = drive_.state();
-  const double s0 = drive.distance_m;
-  const double v = drive.speed_mps;
-  dynamics::BodyLoads loads{drive.longitudinal_accel_mps2, drive.lateral_accel_mps2};
+  // Advance the plant over [t, t + dt] with speed held over the sample,
+  // and the manoeuvre's accelerations moving to the next sample's (what
+  // VehicleMotion reports then).
+  const double s0 = drive_.state().distance_m;
+  const double v = drive_.state().speed_mps;
+  drive_.step(dt_s_);
+  const auto& next = drive_.state();
+  const dynamics::BodyLoads loads{next.longitudinal_accel_mps2, next.lateral_accel_mps2};
   car_.step(
       [&](double tt, int i) {
         const double x = s0 + v * (tt - t) + vehicle_.corner(i).x_m();
         return road_.at(tracks_[static_cast<std::size_t>(i)], x, v, tt);
       },
       loads);
-  drive_.step(dt_s_);
   check_finite();
   ++sample_;
   if (options_.progress && sample_ % static_cast<std::uint64_t>(vehicle_.sample_rate_hz()) == 0) {
