@@ -347,7 +347,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     // demands for a while already (the vehicle matched the restarted
     // corner's writer first). Until the model, the alignment and the 15 Hz
     // filters have forgotten that start, the damper force is not known.
-    if (was_unknown && !unknown) test_from_s_ = std::max(test_from_s_, t_s + params_.valve_settle_s);
+    if (was_unknown && !unknown) resume_tests_at(t_s + params_.valve_settle_s, /*memory_restarts=*/false);
     valve_unknown = valve_unknown || unknown;
   }
   hold = hold || valve_unknown;
@@ -442,8 +442,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     roll_.reset(at_rest[2]);
     for (auto& a : pitch_without_) a.reset(at_rest[1]);
     for (auto& a : roll_without_) a.reset(at_rest[2]);
-    test_from_s_ = t_s + params_.restart_settle_s;
-    conclusive_from_s_ = test_from_s_ + params_.memory_s;
+    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
     // The first test starts the angle rows' high-pass filters at the slow
     // parts they remove: from zero, the road's grade and cross-slope at
     // the restart rose as a step and decayed over seconds, a static moment
@@ -482,9 +481,8 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     // offset's onset alone raised VEHICLE_PARITY as the tests resumed, and
     // UNKNOWN_FAULT 10 s later, in 24 of 60 runs): they start again, after
     // a settling time.
-    test_from_s_ = std::max(test_from_s_, t_s + params_.restart_settle_s);
+    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
     reset_tests(/*prime=*/true);
-    conclusive_from_s_ = test_from_s_ + params_.memory_s;
     // Three accelerometers average less than four: the residual's noise
     // now starts from the bound the fits give (the accelerometers' share
     // of each row as if it were all of it) and learns down from there.
@@ -516,6 +514,11 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   last_test_s_ = t_s;
   residual_ = y_ - phi_ * theta_;
   test();
+}
+
+void VehicleParity::resume_tests_at(double t_s, bool memory_restarts) {
+  test_from_s_ = std::max(test_from_s_, t_s);
+  if (memory_restarts) conclusive_from_s_ = test_from_s_ + params_.memory_s;
 }
 
 bool VehicleParity::conclusive() const {

@@ -352,6 +352,10 @@ class VehicleParity {
   // has its slow part already: from 0 it passed, 290 N m of roll decaying
   // over seconds, and raised VEHICLE_PARITY).
   void reset_tests(bool prime = false);
+  // No test before t_s (a restore, an accelerometer left out, a valve heard
+  // again); with the tests' memory started again, nothing conclusive
+  // before it has filled once more.
+  void resume_tests_at(double t_s, bool memory_restarts);
   bool prime_ = false;        // the next test primes the filters reset_tests emptied
   bool prime_heave_ = false;  // and the heave's settling filters, at its residual
 
