@@ -523,7 +523,10 @@ void VehicleParity::resume_tests_at(double t_s, bool memory_restarts) {
 
 bool VehicleParity::conclusive() const {
   if (!params_.enabled || !learned_ || held_ || settling_) return false;
-  if (last_test_s_ < 0 || t_s_ - last_test_s_ > 0.1 || last_test_s_ < conclusive_from_s_) return false;
+  // Recent: within five test samples (0.1 s), so that a test skipped for a
+  // held sample now and then does not make the tests inconclusive.
+  const double recent_s = 5 * params_.decimation_s;
+  if (last_test_s_ < 0 || t_s_ - last_test_s_ > recent_s || last_test_s_ < conclusive_from_s_) return false;
   const auto phase = fault_.phase();
   const bool suspected = phase != diagnosis::FaultPhase::kNone && phase != diagnosis::FaultPhase::kHealed;
   return !suspected || corner_ >= 0;

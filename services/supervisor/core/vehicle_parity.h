@@ -252,7 +252,7 @@ class VehicleParity {
   bool enabled() const { return params_.enabled; }
   bool learned() const { return learned_; }
   // Whether a part the tests have not named is known sound now: learned,
-  // tested within the last tenth of a second (moving, not held, no static
+  // tested within the last five test samples (moving, not held, no static
   // force still moving), the tests' memory (memory_s) filled since they
   // last started, and nothing suspected that no isolation explains. Only
   // then a fault memory counts a part's test as passed: the seconds after
