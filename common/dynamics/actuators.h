@@ -14,34 +14,6 @@
 
 namespace suspension::dynamics {
 
-// An actuator's output, stepped once per sample, as the plant's integrator
-// sees it: moving through the step from its value at the step's start to
-// its value at the step's end (`within_step`, the integrator stage's
-// fraction of the step, 0..1; 1, the end, is what outputs use and what the
-// next step starts from). A real valve moves continuously; held as a
-// staircase that jumps at the sample instants, the body acceleration
-// sampled at an instant was the one before the jump while the step
-// integrated the one after. A controller that moves the valve with the
-// deflection velocity then made the sampled accelerations disagree with
-// the integrated velocities: 0.019 m/s^2 between FL and FR through a steady
-// corner, sedan ADAPTIVE_LQ, which the supervisor's body angle integrated
-// (docs/diagnosis.md, steady cornering). Linear: the lags are 8 ms and
-// more against a 1 ms step.
-class ThroughStep {
- public:
-  explicit ThroughStep(double value = 0.0) : start_(value), end_(value) {}
-  void step_to(double value) {
-    start_ = end_;
-    end_ = value;
-  }
-  void hold() { start_ = end_; }
-  double at(double within_step) const { return start_ + within_step * (end_ - start_); }
-  double end() const { return end_; }
-
- private:
-  double start_, end_;
-};
-
 struct SemiActiveDamperParams {
   bool semi_active = true;  // false: the fixed characteristic (3.3)
   NonlinearDamper passive;  // used when !semi_active

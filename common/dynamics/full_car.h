@@ -16,6 +16,7 @@
 // gravity term of the displaced centre of gravity.
 
 #include "dynamics/actuators.h"
+#include "dynamics/lag.h"
 #include "dynamics/rk4.h"
 #include "dynamics/road_input.h"
 #include "dynamics/tyre.h"

@@ -1,6 +1,7 @@
 #pragma once
 // Discrete first-order lag and dead time, the actuator dynamics of the
-// paper's "sum time constant" (docs/equations.md section 2). Fixed storage: no
+// paper's "sum time constant" (docs/equations.md section 2), and a stepped
+// value as the integrator sees it through the step. Fixed storage: no
 // allocation per step.
 
 #include <algorithm>
@@ -29,6 +30,34 @@ class FirstOrderLag {
  private:
   double alpha_ = 1.0;
   double y_ = 0.0;
+};
+
+// A value stepped once per sample (an actuator's output, the manoeuvre's
+// accelerations) as the plant's integrator sees it: moving through the step from its value at the step's start to
+// its value at the step's end (`within_step`, the integrator stage's
+// fraction of the step, 0..1; 1, the end, is what outputs use and what the
+// next step starts from). A real valve moves continuously; held as a
+// staircase that jumps at the sample instants, the body acceleration
+// sampled at an instant was the one before the jump while the step
+// integrated the one after. A controller that moves the valve with the
+// deflection velocity then made the sampled accelerations disagree with
+// the integrated velocities: 0.019 m/s^2 between FL and FR through a steady
+// corner, sedan ADAPTIVE_LQ, which the supervisor's body angle integrated
+// (docs/diagnosis.md, steady cornering). Linear: the lags are 8 ms and
+// more against a 1 ms step.
+class ThroughStep {
+ public:
+  explicit ThroughStep(double value = 0.0) : start_(value), end_(value) {}
+  void step_to(double value) {
+    start_ = end_;
+    end_ = value;
+  }
+  void hold() { start_ = end_; }
+  double at(double within_step) const { return start_ + within_step * (end_ - start_); }
+  double end() const { return end_; }
+
+ private:
+  double start_, end_;
 };
 
 // Delays a signal by a whole number of steps (at most kMaxSteps).
