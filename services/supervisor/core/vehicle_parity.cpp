@@ -407,7 +407,8 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // their sensors' anti-aliasing lag and the fast filters (3.2 ms at
   // 100 Hz) before the common filters. Not delayed, M h ay led the
   // suspension's answer by that much: in a lane change on the van (jerk
-  // about 7 m/s^3) a roll residual of 85 N m rms against 39 with it.
+  // about 7 m/s^3) a roll residual of 85 N m rms against 46 with it (36
+  // once the simulator moved its manoeuvre through the step).
   const double motion[2] = {std::isfinite(ax) ? ax : 0.0, std::isfinite(ay) ? ay : 0.0};
   for (std::size_t j = 0; j < 2; ++j) {
     fast_motion_[j].step(motion_sensor_lag_[j].step(motion[j]));
@@ -428,7 +429,8 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // is left out). Without it the angle missed the tyres' roll in a lane
   // change (the van at 5 m/s^2: 0.003-0.007 rad, 100-225 N m through
   // M g h ph; docs/diagnosis.md) and each of the 7 lane changes of a quarter hour at 40 m/s
-  // raised VEHICLE_PARITY (3 of 7 with it).
+  // raised VEHICLE_PARITY (3 of 7 with it; 0 once the simulator's valve
+  // moved through the step).
   to_road_ = d_ + (spring_force_ + damper_).cwiseProduct(tyre_compliance_);
   const Eigen::Vector3d relative = -(accel_fit_ * to_road_);
   if (restored_) {
