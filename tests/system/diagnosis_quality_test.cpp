@@ -250,6 +250,48 @@ TEST(ForceBalanceDiagnosis, QuietThroughSteadyCorneringAndFastLaneChanges) {
   }
 }
 
+// The car off its configuration within the stated tolerance (the body
+// +10 %, one spring -4 %, every damper +6 %, from 0 s; as
+// tools/diagnosis-sweeps makes it), through a minute's curve at 4 m/s^2 on
+// the van and the SUV and a 25 s one on the sedan: every diagnosis event is
+// a false alarm. Before the parts' tolerance was read as the car's (a
+// residual a part within it explains as well is no fault; a fit just
+// outside it by less than its uncertainty is at its edge), the van and the
+// SUV raised VEHICLE_PARITY 12-15 s into the curve, UNKNOWN_FAULT 10 s
+// later, and the sedan VEHICLE_PARITY at 10 s, before its curve.
+TEST(ForceBalanceDiagnosis, QuietOnACarWithinItsToleranceThroughLongCurves) {
+  const struct {
+    const char* config;
+    double duration_s, curve_start_s, curve_s;
+  } runs[] = {{"sedan", 450, 30, 25}, {"van6", 130, 60, 60}, {"suv", 130, 60, 60}};
+  for (const auto& run : runs) {
+    auto vehicle = config::load_vehicle_config(kDeploy + "/config/" + run.config + ".pb.txt");
+    ASSERT_TRUE(vehicle.ok());
+    char head[256];
+    std::snprintf(head, sizeof head,
+                  "name: \"curve\" duration_s: %g seed: 105 speed_mps: 30 road { random { road_class: A } }\n"
+                  "manoeuvre { kind: STEADY_CORNERING start_s: %g duration_s: %g peak_accel_mps2: 4 ramp_s: 5 }\n",
+                  run.duration_s, run.curve_start_s, run.curve_s);
+    std::string text = head;
+    const auto& corners = vehicle.value.corner();
+    const double load_kg = 0.1 * vehicle.value.body().mass_kg() / corners.size();
+    for (const auto& c : corners) {
+      text += "fault { corner: \"" + c.id() + "\" type: DAMPING_CHANGE start_s: 0 magnitude: 1.06 }\n";
+      text += "fault { corner: \"" + c.id() +
+              "\" type: BODY_MASS_CHANGE start_s: 0 magnitude: " + std::to_string(load_kg) + " }\n";
+    }
+    text += "fault { corner: \"" + corners.rbegin()->id() +
+            "\" type: SPRING_STIFFNESS_CHANGE start_s: 0 magnitude: 0.96 }\n";
+    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+    for (const auto& e : r.diagnosis_events())
+      ADD_FAILURE() << run.config << ": " << e.corner() << " " << e.type() << " at " << e.at_s();
+    std::printf("%s within tolerance: %.0f s, %d diagnosis events\n", run.config, r.duration_s(),
+                r.diagnosis_events_size());
+  }
+}
+
 // A restart keeps what was learned (issue 21, persistence): a sedan learns
 // on one drive (class C, 20 m/s, seed 11) and saves its services'
 // snapshots; later drives on other roads (seeds 12-14) restore them and a

@@ -102,7 +102,7 @@ struct Outcome {
   int second_corner = -1;  // a second fault isolated while the first stands
   config::FaultType second_kind = config::FAULT_NONE;
   std::vector<VehicleParity::Refusal> refusals;
-  Eigen::VectorXd reference;
+  Eigen::VectorXd reference, reference_sd;
 };
 
 // 20 s learning (refined to 30 s), the fault at 30 s unless said, 30 s
@@ -158,6 +158,7 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params(), int inje
   EXPECT_TRUE(parity.learned());
   out.refusals = parity.refusals();
   out.reference = parity.reference();
+  out.reference_sd = parity.reference_standard_deviation();
   return out;
 }
 
@@ -248,6 +249,27 @@ TEST(VehicleParity, FrictionPresentFromTheStartIsFoundAgainstTheConfiguration) {
   ASSERT_EQ(out.refusals.size(), 1u);
   EXPECT_EQ(out.refusals[0].kind, ParityKind::kFriction);
   EXPECT_NEAR(out.refusals[0].fitted, 100, 10);
+}
+
+// A damper 14 % strong, 2 % beyond the default 12 % tolerance, is fitted
+// (here 1.124, standard deviation 0.0034) outside it by less than
+// admission_sigmas of its deviations: the learning cannot tell it from a
+// part at the tolerance's edge, which is taken as the car, neither refused
+// nor reported. One 25 % strong is outside by far more: refused, found.
+TEST(VehicleParity, APartFittedJustOutsideItsToleranceIsTakenAtItsEdge) {
+  const auto edge = run([](RigidBody& b) { b.damping_scale[1] = 1.14; }, sedan_params(), 0);
+  EXPECT_TRUE(edge.refusals.empty()) << "fitted " << edge.refusals[0].fitted;
+  EXPECT_DOUBLE_EQ(edge.reference[6 + 2 * 1], 1.12);
+  EXPECT_GT(edge.reference_sd[6 + 2 * 1], 0.0);
+  EXPECT_FALSE(edge.symptom_before);
+  EXPECT_FALSE(edge.detected);
+  const auto outside = run([](RigidBody& b) { b.damping_scale[1] = 1.25; }, sedan_params(), 0);
+  ASSERT_EQ(outside.refusals.size(), 1u);
+  EXPECT_EQ(outside.refusals[0].corner, 1);
+  EXPECT_GT(outside.refusals[0].fitted - 1.12, 2 * outside.reference_sd[6 + 2 * 1]);
+  EXPECT_EQ(outside.reference[6 + 2 * 1], 1.0);
+  EXPECT_EQ(outside.corner, 1);
+  EXPECT_EQ(outside.kind, config::DAMPING_CHANGE);
 }
 
 TEST(VehicleParity, APartWithinItsToleranceIsLearnedAsTheCar) {

@@ -109,6 +109,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   rhs_rows_ = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(p, 3);
   normal_rows_.assign(3, Eigen::MatrixXd::Zero(p, p));
   theta_ = Eigen::VectorXd::Zero(p);
+  theta_sd_ = Eigen::VectorXd::Zero(p);
   row_ = Eigen::VectorXd::Zero(p);
   s_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   q_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
@@ -224,6 +225,17 @@ void VehicleParity::identify(bool last) {
     const double sse = yy_[r] - 2.0 * theta_.dot(rhs_rows_.col(r)) + theta_.dot(a * theta_);
     noise_var_[r] = std::max(sse / count, 1e-6);
   }
+  // Each parameter's standard deviation, for admit_nominal(): the rows are
+  // weighed by row_weight_, not by their noise, so the covariance is the
+  // sandwich N^-1 (sum_r w_r^2 sigma_r^2 A_r) N^-1; and the samples are
+  // correlated over the 15 Hz filters' time, about independent only every
+  // decimation_s (as the tests take them), so it is that many times larger.
+  Eigen::MatrixXd meat = Eigen::MatrixXd::Zero(theta_.size(), theta_.size());
+  for (int r = 0; r < 3; ++r) {
+    meat += row_weight_[r] * row_weight_[r] * noise_var_[r] * normal_rows_[static_cast<std::size_t>(r)];
+  }
+  const Eigen::MatrixXd covariance = ldlt.solve(ldlt.solve(meat).transpose());
+  theta_sd_ = (covariance.diagonal() * (params_.decimation_s / params_.model.dt_s)).cwiseMax(0.0).cwiseSqrt();
   // The noise is the fitted model's (what the car does when nothing is
   // wrong); only then the configuration has its say on the parts.
   admit_nominal();
@@ -242,16 +254,24 @@ void VehicleParity::admit_nominal() {
   refusals_.clear();
   for (int i = 0; i < n_; ++i) {
     const int k = kBody + kPerCorner * i;
-    const double scale = theta_[k], friction = theta_[k + 1];
-    const double nominal_friction = params_.nominal_friction_n[static_cast<std::size_t>(i)];
-    if (!(std::abs(scale - 1.0) <= params_.min_damping_change)) {
-      refusals_.push_back({i, ParityKind::kDamping, scale, 1.0, params_.min_damping_change});
-      theta_[k] = 1.0;
-    }
-    if (!(std::abs(friction - nominal_friction) <= params_.min_friction_n)) {
-      refusals_.push_back({i, ParityKind::kFriction, friction, nominal_friction, params_.min_friction_n});
-      theta_[k + 1] = nominal_friction;
-    }
+    admit(i, ParityKind::kDamping, k, 1.0, params_.min_damping_change);
+    admit(i, ParityKind::kFriction, k + 1, params_.nominal_friction_n[static_cast<std::size_t>(i)],
+          params_.min_friction_n);
+  }
+}
+
+void VehicleParity::admit(int corner, ParityKind kind, Eigen::Index k, double nominal, double tolerance) {
+  const double fitted = theta_[k];
+  const double excess = std::abs(fitted - nominal) - tolerance;
+  if (!(excess <= params_.admission_sigmas * theta_sd_[k])) {
+    refusals_.push_back({corner, kind, fitted, nominal, tolerance});
+    theta_[k] = nominal;
+  } else if (excess > 0) {
+    // Outside by less than the fit can tell: a part at its tolerance's
+    // edge as far as these seconds show (the van's RR damper, +6 %, fitted
+    // at 1.126 with a deviation of 0.047 over 5 s, was replaced by the
+    // nominal and raised DAMPING_CHANGE at 14.6 s).
+    theta_[k] = std::clamp(fitted, nominal - tolerance, nominal + tolerance);
   }
 }
 
@@ -306,7 +326,8 @@ bool VehicleParity::restore_references(const ForceBalanceReferences& in, std::st
   }
   start_learning();
   theta_ = theta;
-  admit_nominal();  // what an older file absorbed, or another tolerance allowed, is not taken either
+  theta_sd_.setZero();  // a saved reference is one identification's verdict already
+  admit_nominal();      // what an older file absorbed, or another tolerance allowed, is not taken either
   noise_var_ = noise;
   noise_now_ = noise_var_;
   warp_mean_ = in.warp_mean_m();
@@ -622,6 +643,7 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
       const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
       out.any = out.any || significant;
       const double score = t - penalty;
+      if (std::abs(magnitude) <= minimum[k]) out.within_tolerance = std::max(out.within_tolerance, score);
       if (significant && score > out.best) {
         out.second = std::max(out.second, out.best);
         out.best = score;
@@ -631,7 +653,20 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
       }
     }
   }
+  against_tolerance(out);
   return out;
+}
+
+void VehicleParity::against_tolerance(HypothesisScores& scores) const {
+  // The parts are known to their tolerance, not exactly: a residual one
+  // part within it explains as well is the car (the van's spring -4 % in
+  // a minute's curve at 4 m/s^2: 100 N of heave, fitted as another
+  // corner's spring 6 % off, as a deflection gain of 3 % or as that
+  // spring's 3.4 %, scores within 6 of each other; VEHICLE_PARITY, and
+  // UNKNOWN_FAULT 10 s later).
+  if (scores.hypothesis < 0 || scores.best - scores.within_tolerance >= params_.isolation_margin) return;
+  scores.hypothesis = -1;
+  scores.any = false;
 }
 
 bool VehicleParity::admissible(int corner, ParityKind kind, double magnitude) const {

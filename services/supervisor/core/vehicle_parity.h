@@ -20,11 +20,13 @@
 // cB as known: with every force's scale free, the body's mass and the
 // forces could scale together unseen); then frozen. The configuration is
 // the nominal model: a corner's s_i (nominal 1) or Fgl_i (nominal: its
-// configured friction) fitted outside the configured tolerance is not
-// taken, the nominal value is (a part worn from the start is a fault, and the tests below find it
-// against the configuration, as Table 4 compares estimates with nominal
-// values); the body's parameters are a load and are taken whatever they
-// are. Residual e = (modelled force) - (what the body says), per row.
+// configured friction) fitted outside the configured tolerance by more
+// than its uncertainty is not taken, the nominal value is (a part worn
+// from the start is a fault, and the tests below find it against the
+// configuration, as Table 4 compares estimates with nominal values); one
+// outside by less is taken at the tolerance's edge. The body's parameters
+// are a load and are taken whatever they are. Residual e = (modelled
+// force) - (what the body says), per row.
 //
 // Detection and isolation in one step (generalised likelihood ratios):
 // each fault at each corner changes e along a regressor of its own,
@@ -38,12 +40,13 @@
 // T = S^2/Q, on decimated samples so that they are about independent. A
 // fault is the hypothesis whose statistic is over the threshold, whose
 // magnitude means something, and which explains clearly more than any
-// other and than a load (the body's own mass, inertias, weight and its
-// pitch moment moving, five parameters; compared by T minus a penalty per
-// parameter). Pitch and roll are read above angle_highpass_hz (the road's
-// grade and cross-slope turn the body unseen), so a static offset shows
-// only in heave and in the deflections' warp: an offset hypothesis needs
-// its corner's raw deflection to have jumped. Nothing is decided while the
+// other, than any part within its tolerance and than a load (the body's
+// own mass, inertias, weight and its pitch moment moving, five
+// parameters; compared by T minus a penalty per parameter). Pitch and
+// roll are read above angle_highpass_hz (the road's grade and cross-slope
+// turn the body unseen), so a static offset shows only in heave and in the
+// deflections' warp: an offset hypothesis needs its corner's raw
+// deflection to have jumped. Nothing is decided while the
 // heave residual's static part still moves (a load being placed), and a
 // load must have weight and mass alike; a load re-learns the references.
 // The residual's own power is a symptom too, and what stays unexplained
@@ -121,6 +124,13 @@ struct VehicleParityParams {
   double min_damping_change = 0.12;
   double min_friction_n = 40;
   double min_spring_change = 0.05;
+  // A damper scale or friction fitted outside its tolerance by more than
+  // this many of its standard deviations is a part outside it: refused,
+  // the nominal value stays the reference. Less than that, the learning
+  // period cannot tell it from a part at the tolerance's edge, which is
+  // taken (Table 4's comparison of estimates with nominal values, read
+  // with the estimates' uncertainty).
+  double admission_sigmas = 2;
   double max_offset_m = 0.05, max_gain = 1.0, max_damping_change = 0.9, max_friction_n = 1000, max_spring_change = 0.5;
   // A deflection offset needs its step, of the same sign: a jump of the
   // raw deflection's second difference by more than this (seven times its
@@ -264,8 +274,12 @@ class VehicleParity {
   const Eigen::Vector3d& residual() const { return residual_; }
   // The body and damper parameters identified for the fault-free state.
   const Eigen::VectorXd& reference() const { return theta_; }
+  // Their standard deviations as the last identification fitted them (the
+  // samples' correlation counted; 0 after a restore).
+  const Eigen::VectorXd& reference_standard_deviation() const { return theta_sd_; }
   // A corner parameter the last identification (or restore) fitted outside
-  // its tolerance and replaced by its nominal value.
+  // its tolerance by more than admission_sigmas and replaced by its
+  // nominal value.
   struct Refusal {
     int corner = -1;
     ParityKind kind = ParityKind::kDamping;         // kDamping (a scale) or kFriction (N)
@@ -309,8 +323,9 @@ class VehicleParity {
             Eigen::Vector3d& y) const;
   void learn(const Eigen::Matrix<double, 3, Eigen::Dynamic>& phi, const Eigen::Vector3d& y);
   // Replaces in theta_ each corner parameter outside its tolerance by its
-  // nominal value, listing what it replaced in refusals_.
+  // nominal value, listing what it replaced in refusals_ (admit: one).
   void admit_nominal();
+  void admit(int corner, ParityKind kind, Eigen::Index k, double nominal, double tolerance);
   // Solves the normal equations learned so far: the references, the
   // noise levels. `last`: no refinement follows.
   void identify(bool last);
@@ -326,7 +341,11 @@ class VehicleParity {
     double best = -1e300, second = -1e300;  // statistic less its penalty
     int hypothesis = -1;                    // of the best significant one (-1: none)
     bool any = false;                       // some hypothesis is significant
+    double within_tolerance = -1e300;       // the best score of a magnitude within its part's tolerance
   };
+  // A fault explains clearly more (isolation_margin) than any part within
+  // its tolerance does, or it is none: `scores` without its hypothesis.
+  void against_tolerance(HypothesisScores& scores) const;
   struct LoadScore {
     double score = 0;
     bool significant = false;
@@ -394,6 +413,7 @@ class VehicleParity {
   Eigen::Matrix<double, Eigen::Dynamic, 3> rhs_rows_;
   std::vector<Eigen::MatrixXd> normal_rows_;
   Eigen::VectorXd theta_;
+  Eigen::VectorXd theta_sd_;  // its standard deviations, as the last identification had them (0: restored)
   std::vector<Refusal> refusals_;
   std::uint32_t identifications_ = 0;
   Row4 noise_var_ = Row4::Ones();
