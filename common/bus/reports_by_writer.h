@@ -56,7 +56,7 @@ class ReportsByWriter {
   // The reports of the participant `owner` follows (by counter), or null
   // while nobody is followed or it has reported nothing.
   const std::map<std::uint64_t, Report>* of_owner(const WriterFollower& owner) const {
-    const auto it = owner_entry(owner);
+    const auto it = owner_entry(*this, owner);
     return it != writers_.end() ? &it->by_counter : nullptr;
   }
 
@@ -70,7 +70,7 @@ class ReportsByWriter {
   };
   Taken take_of_owner(const WriterFollower& owner) {
     Taken out;
-    const auto it = writers_.begin() + (owner_entry(owner) - writers_.cbegin());
+    const auto it = owner_entry(*this, owner);
     if (it == writers_.end()) return out;
     out.writer = it->writer;
     out.by_counter = std::move(it->by_counter);
@@ -86,10 +86,12 @@ class ReportsByWriter {
     std::map<std::uint64_t, Report> by_counter;
   };
   // The entry of the participant `owner` follows; end() while nobody is
-  // followed or it has reported nothing here.
-  typename std::vector<Entry>::const_iterator owner_entry(const WriterFollower& owner) const {
-    if (!owner.following()) return writers_.end();
-    return std::find_if(writers_.begin(), writers_.end(),
+  // followed or it has reported nothing here. One lookup for both the
+  // const and the mutable caller (`self` is *this).
+  template <typename Self>
+  static auto owner_entry(Self& self, const WriterFollower& owner) {
+    if (!owner.following()) return self.writers_.end();
+    return std::find_if(self.writers_.begin(), self.writers_.end(),
                         [&](const Entry& e) { return same_participant(e.writer, owner.followed()); });
   }
   std::vector<Entry> writers_;

@@ -101,7 +101,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   for (auto& lag : motion_sensor_lag_) {
     lag = dynamics::FirstOrderLag(1.0 / (2.0 * std::numbers::pi * params_.corner_sensor_bandwidth_hz), m.dt_s, 0.0);
   }
-  fast_motion_.assign(2, estimation::StateVariableFilter(m.derivative_cutoff_hz, m.dt_s));
+  fast_motion_.fill(estimation::StateVariableFilter(m.derivative_cutoff_hz, m.dt_s));
   filters_.assign(static_cast<std::size_t>(kColumnsPerCorner * n + 2),
                   estimation::StateVariableFilter(m.filter_cutoff_hz, m.dt_s));
   d_ = damper_ = sign_ = accel_ = spring_force_ = Eigen::VectorXd::Zero(n);

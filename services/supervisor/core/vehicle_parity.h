@@ -398,7 +398,7 @@ class VehicleParity {
   // ax, ay through the corner sensors' lag and the fast filter, so that the
   // manoeuvre's moments are as old as the corners' signals.
   std::array<dynamics::FirstOrderLag, 2> motion_sensor_lag_;
-  std::vector<estimation::StateVariableFilter> fast_motion_;
+  std::array<estimation::StateVariableFilter, 2> fast_motion_;
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
   std::vector<estimation::StateVariableFilter> filters_;
   Eigen::VectorXd d_, damper_, sign_, accel_, spring_force_;
