@@ -323,6 +323,24 @@ TEST(VehicleParity, ARestoredReferenceOutsideTheToleranceIsNotTaken) {
   EXPECT_EQ(restored.refusals()[0].fitted, 0.65);
 }
 
+TEST(VehicleParity, AReferenceTakenAtItsToleranceEdgeIsRestoredAsSaved) {
+  // A part taken at its tolerance's edge (1.12, APartFittedJustOutside...)
+  // is saved there; restored with no deviation, it must not be refused by
+  // the rounding of |1.12 - 1| - 0.12 (1e-16).
+  VehicleParityParams p = sedan_params();
+  p.model.cog_height_m = 0.0;
+  const VehicleParity source = learned_on_the_sound_car(p);
+  ForceBalanceReferences saved;
+  ASSERT_TRUE(source.save_references(saved));
+  saved.set_theta(6 + 2 * 1, 1.0 + p.min_damping_change);
+  saved.set_theta(6 + 2 * 2 + 1, p.nominal_friction_n[2] - p.min_friction_n);
+  VehicleParity restored(p);
+  std::string why;
+  ASSERT_TRUE(restored.restore_references(saved, why)) << why;
+  EXPECT_TRUE(restored.refusals().empty()) << "refused " << restored.refusals()[0].fitted;
+  EXPECT_EQ(restored.reference()[6 + 2 * 1], 1.0 + p.min_damping_change);
+}
+
 TEST(VehicleParity, ARestartIsNoPassUntilTheTestsHaveDecided) {
   // References learned on the sound car, restored into a fresh check (a
   // restart) while FR's damper is worn (x0.7): until the tests' memory is

@@ -262,11 +262,14 @@ void VehicleParity::admit_nominal() {
 
 void VehicleParity::admit(int corner, ParityKind kind, Eigen::Index k, double nominal, double tolerance) {
   const double fitted = theta_[k];
+  // (A part taken at its edge and saved is restored with no deviation:
+  // its |fitted - nominal| is the tolerance up to rounding, 1e-16 over.)
   const double excess = std::abs(fitted - nominal) - tolerance;
-  if (!(excess <= params_.admission_sigmas * theta_sd_[k])) {
+  const double rounding = 1e-9 * std::max(tolerance, 1.0);
+  if (!(excess <= params_.admission_sigmas * theta_sd_[k] + rounding)) {
     refusals_.push_back({corner, kind, fitted, nominal, tolerance});
     theta_[k] = nominal;
-  } else if (excess > 0) {
+  } else if (excess > 0.0) {
     // Outside by less than the fit can tell: a part at its tolerance's
     // edge as far as these seconds show (the van's RR damper, +6 %, fitted
     // at 1.126 with a deviation of 0.047 over 5 s, was replaced by the
