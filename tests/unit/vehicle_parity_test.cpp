@@ -101,7 +101,7 @@ struct Outcome {
   double confirmed_at_s = -1;
   int second_corner = -1;  // a second fault isolated while the first stands
   config::FaultType second_kind = config::FAULT_NONE;
-  std::vector<VehicleParity::Refusal> refusals;
+  std::vector<VehicleParity::Refusal> refusals, taken_at_edge;
   Eigen::VectorXd reference, reference_sd;
 };
 
@@ -157,6 +157,7 @@ Outcome run(Inject inject, VehicleParityParams params = sedan_params(), int inje
   }
   EXPECT_TRUE(parity.learned());
   out.refusals = parity.refusals();
+  out.taken_at_edge = parity.taken_at_edge();
   out.reference = parity.reference();
   out.reference_sd = parity.reference_standard_deviation();
   return out;
@@ -261,10 +262,15 @@ TEST(VehicleParity, APartFittedJustOutsideItsToleranceIsTakenAtItsEdge) {
   EXPECT_TRUE(edge.refusals.empty()) << "fitted " << edge.refusals[0].fitted;
   EXPECT_DOUBLE_EQ(edge.reference[6 + 2 * 1], 1.12);
   EXPECT_GT(edge.reference_sd[6 + 2 * 1], 0.0);
+  ASSERT_EQ(edge.taken_at_edge.size(), 1u);  // what the supervisor logs
+  EXPECT_EQ(edge.taken_at_edge[0].corner, 1);
+  EXPECT_GT(edge.taken_at_edge[0].fitted, 1.12);
+  EXPECT_LE(edge.taken_at_edge[0].fitted - 1.12, 2 * edge.taken_at_edge[0].standard_deviation);
   EXPECT_FALSE(edge.symptom_before);
   EXPECT_FALSE(edge.detected);
   const auto outside = run([](RigidBody& b) { b.damping_scale[1] = 1.25; }, sedan_params(), 0);
   ASSERT_EQ(outside.refusals.size(), 1u);
+  EXPECT_TRUE(outside.taken_at_edge.empty());
   EXPECT_EQ(outside.refusals[0].corner, 1);
   EXPECT_GT(outside.refusals[0].fitted - 1.12, 2 * outside.reference_sd[6 + 2 * 1]);
   EXPECT_EQ(outside.reference[6 + 2 * 1], 1.0);

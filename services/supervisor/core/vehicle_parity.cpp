@@ -252,6 +252,7 @@ void VehicleParity::identify(bool last) {
 void VehicleParity::admit_nominal() {
   ++identifications_;
   refusals_.clear();
+  taken_at_edge_.clear();
   for (int i = 0; i < n_; ++i) {
     const int k = kBody + kPerCorner * i;
     admit(i, ParityKind::kDamping, k, 1.0, params_.min_damping_change);
@@ -267,13 +268,14 @@ void VehicleParity::admit(int corner, ParityKind kind, Eigen::Index k, double no
   const double excess = std::abs(fitted - nominal) - tolerance;
   const double rounding = 1e-9 * std::max(tolerance, 1.0);
   if (!(excess <= params_.admission_sigmas * theta_sd_[k] + rounding)) {
-    refusals_.push_back({corner, kind, fitted, nominal, tolerance});
+    refusals_.push_back({corner, kind, fitted, nominal, tolerance, theta_sd_[k]});
     theta_[k] = nominal;
   } else if (excess > 0.0) {
     // Outside by less than the fit can tell: a part at its tolerance's
     // edge as far as these seconds show (the van's RR damper, +6 %, fitted
     // at 1.126 with a deviation of 0.047 over 5 s, was replaced by the
     // nominal and raised DAMPING_CHANGE at 14.6 s).
+    taken_at_edge_.push_back({corner, kind, fitted, nominal, tolerance, theta_sd_[k]});
     theta_[k] = std::clamp(fitted, nominal - tolerance, nominal + tolerance);
   }
 }

@@ -260,6 +260,7 @@ class VehicleParity {
   bool evaluate(double t_s);
 
   bool enabled() const { return params_.enabled; }
+  const VehicleParityParams& params() const { return params_; }
   bool learned() const { return learned_; }
   // Whether a part the tests have not named is known sound now: learned,
   // tested within the last five test samples (moving, not held, no static
@@ -284,10 +285,14 @@ class VehicleParity {
     int corner = -1;
     ParityKind kind = ParityKind::kDamping;         // kDamping (a scale) or kFriction (N)
     double fitted = 0, nominal = 0, tolerance = 0;  // tolerance: as diagnosis.tolerance gives it
+    double standard_deviation = 0;                  // of the fit (0: restored)
   };
   const std::vector<Refusal>& refusals() const { return refusals_; }
+  // The parameters it fitted outside their tolerance by less than
+  // admission_sigmas and took at the tolerance's edge instead.
+  const std::vector<Refusal>& taken_at_edge() const { return taken_at_edge_; }
   // How many times the references were identified (or restored): each
-  // time refusals() is new.
+  // time refusals() and taken_at_edge() are new.
   std::uint32_t identifications() const { return identifications_; }
 
   const diagnosis::FaultState& fault() const { return fault_; }
@@ -414,7 +419,7 @@ class VehicleParity {
   std::vector<Eigen::MatrixXd> normal_rows_;
   Eigen::VectorXd theta_;
   Eigen::VectorXd theta_sd_;  // its standard deviations, as the last identification had them (0: restored)
-  std::vector<Refusal> refusals_;
+  std::vector<Refusal> refusals_, taken_at_edge_;
   std::uint32_t identifications_ = 0;
   Row4 noise_var_ = Row4::Ones();
   long learned_count_ = 0;

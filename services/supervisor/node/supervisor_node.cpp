@@ -590,13 +590,22 @@ void SupervisorNode::log_identification(double t_s) {
       t_s, theta[0], theta[1], theta[2]);
   // A part outside its tolerance from the start is a finding: the tests
   // report it against the configured value in the next seconds.
-  for (const auto& r : parity.refusals()) {
+  const auto fit = [&](const VehicleParity::Refusal& r) {
     const bool damper = r.kind == ParityKind::kDamping;
-    spdlog::warn(
-        "supervisor: corner {}: {} fitted at {:.3f}{}, outside the configured {}{:g}{} of {:g}: the "
-        "configured value stays the reference",
+    return fmt::format(
+        "corner {}: {} fitted at {:.3f}{} (standard deviation {:.3f}), outside the configured "
+        "+-{:g}{} of {:g}",
         corner_ids_[static_cast<std::size_t>(r.corner)], damper ? "damper scale" : "friction", r.fitted,
-        damper ? "" : " N", "+-", damper ? 100 * r.tolerance : r.tolerance, damper ? " %" : " N", r.nominal);
+        damper ? "" : " N", r.standard_deviation, damper ? 100 * r.tolerance : r.tolerance, damper ? " %" : " N",
+        r.nominal);
+  };
+  for (const auto& r : parity.refusals()) {
+    spdlog::warn("supervisor: {}: the configured value stays the reference", fit(r));
+  }
+  // Outside by less than the fit can tell: the car, at the tolerance's edge.
+  for (const auto& r : parity.taken_at_edge()) {
+    spdlog::info("supervisor: {}, by less than {:g} standard deviations: taken at the tolerance's edge", fit(r),
+                 parity.params().admission_sigmas);
   }
 }
 
