@@ -309,14 +309,19 @@ VehicleParity learned_on_the_sound_car(const VehicleParityParams& p) {
   return source;
 }
 
+// What learned_on_the_sound_car saved, for a restore test to alter.
+ForceBalanceReferences references_of_the_sound_car(const VehicleParityParams& p) {
+  ForceBalanceReferences saved;
+  EXPECT_TRUE(learned_on_the_sound_car(p).save_references(saved));
+  return saved;
+}
+
 TEST(VehicleParity, ARestoredReferenceOutsideTheToleranceIsNotTaken) {
   // A file learned before the budget existed (or with a wider one) holds a
   // worn damper as its reference: the configured value replaces it.
   VehicleParityParams p = sedan_params();
   p.model.cog_height_m = 0.0;
-  const VehicleParity source = learned_on_the_sound_car(p);
-  ForceBalanceReferences saved;
-  ASSERT_TRUE(source.save_references(saved));
+  ForceBalanceReferences saved = references_of_the_sound_car(p);
   ASSERT_EQ(saved.theta_size(), 6 + 2 * 4);
   saved.set_theta(6 + 2 * 1, 0.65);  // FR's damper scale
   VehicleParity restored(p);
@@ -335,9 +340,8 @@ TEST(VehicleParity, AReferenceTakenAtItsToleranceEdgeIsRestoredAsSaved) {
   // the rounding of |1.12 - 1| - 0.12 (1e-16).
   VehicleParityParams p = sedan_params();
   p.model.cog_height_m = 0.0;
-  const VehicleParity source = learned_on_the_sound_car(p);
-  ForceBalanceReferences saved;
-  ASSERT_TRUE(source.save_references(saved));
+  ForceBalanceReferences saved = references_of_the_sound_car(p);
+  ASSERT_EQ(saved.theta_size(), 6 + 2 * 4);
   saved.set_theta(6 + 2 * 1, 1.0 + p.min_damping_change);
   saved.set_theta(6 + 2 * 2 + 1, p.nominal_friction_n[2] - p.min_friction_n);
   VehicleParity restored(p);
