@@ -15,9 +15,14 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace suspension::test {
@@ -32,22 +37,90 @@ std::string replay_bin() {
   return g_bin + "/tools/replay/suspension-replay";
 }
 
-// The independent reader's verdict on a file (check_mcap.mjs: exit 0 and
-// no problem, or the problems it found).
-nlohmann::json check(const std::string& mcap, const std::string& dir, bool partial = false) {
-  const std::string out = dir + "/" + std::filesystem::path(mcap).stem().string() + ".check.json";
-  std::vector<std::string> argv{"/usr/bin/env", "node", g_checker, mcap};
+// What the kernel says each thread of a stalled process waits on
+// (/proc/PID/task/TID: name, state R running or S sleeping, wchan, the
+// system call and its arguments), for the failure message.
+std::string threads_of(pid_t pid) {
+  std::string out;
+  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
+  std::error_code error;
+  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
+    const std::string stat = read_file(task.path() / "stat");
+    const auto name_end = stat.rfind(')');
+    const std::string state = name_end == std::string::npos ? "?" : stat.substr(name_end + 2, 1);
+    std::string name = read_file(task.path() / "comm");
+    if (!name.empty() && name.back() == '\n') name.pop_back();
+    out.append(task.path().filename().string()).append(" ").append(name);
+    out.append(" state ").append(state).append(" wchan ").append(read_file(task.path() / "wchan"));
+    out.append(" syscall ").append(read_file(task.path() / "syscall"));
+  }
+  return out;
+}
+
+// One run of the independent reader on `mcap`, its stdout in `out`: its
+// exit code, or nothing if it did not finish within `deadline`. A reader
+// that stalls is asked for Node's diagnostic report (JavaScript and native
+// stacks, open handles: SIGUSR2 with --report-on-signal; Node writes it
+// only if its event loop still turns), then killed. What its threads wait
+// on is printed; its output is kept as OUT.stalled.ATTEMPT beside the
+// report, OUT.report.ATTEMPT.json.
+std::optional<int> run_checker(const std::string& mcap, const std::string& out, bool partial,
+                               std::chrono::seconds deadline, int attempt) {
+  const std::filesystem::path report = out + ".report." + std::to_string(attempt) + ".json";
+  std::vector<std::string> argv{"/usr/bin/env",
+                                "node",
+                                "--report-on-signal",
+                                "--report-directory=" + report.parent_path().string(),
+                                "--report-filename=" + report.filename().string(),
+                                g_checker,
+                                mcap};
   if (partial) argv.emplace_back("--partial");
+  std::filesystem::remove(out);
   ChildProcess node(argv, out);
-  const int code = node.wait();
+  if (const auto code = node.wait_for(deadline)) return code;
+  const std::string threads = threads_of(node.pid());
+  node.kill(SIGUSR2);
+  const bool reported = wait_until([&] { return std::filesystem::exists(report); }, std::chrono::seconds(10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the report is written in one go, then closed
+  node.kill(SIGKILL);
+  node.wait();
+  const std::string kept = out + ".stalled." + std::to_string(attempt);
+  std::filesystem::rename(out, kept);
+  std::fprintf(stderr,
+               "the MCAP checker (node %s %s) did not finish within %lld s; its threads:\n%s"
+               "its output: %s; Node's report: %s\n",
+               g_checker.c_str(), mcap.c_str(), static_cast<long long>(deadline.count()), threads.c_str(), kept.c_str(),
+               reported ? report.c_str() : "none (its event loop did not turn)");
+  return std::nullopt;
+}
+
+// The independent reader's verdict on a file (check_mcap.mjs: exit 0 and
+// no problem, or the problems it found). It reads a 5 MB recording in
+// about 2 s; it once stalled for 295 s in CI with nothing written (a CI
+// run of 4696d15, never reproduced in 114 runs). A stall is reported with
+// what the reader waited on and the reader is run once more on the same
+// bytes: a stall the file caused comes back and fails the test.
+nlohmann::json check(const std::string& mcap, const std::string& dir, bool partial = false) {
+  constexpr auto kDeadline = std::chrono::seconds(90);
+  const std::string out = dir + "/" + std::filesystem::path(mcap).stem().string() + ".check.json";
+  auto code = run_checker(mcap, out, partial, kDeadline, 1);
+  if (!code) {
+    ::testing::Test::RecordProperty("checker_stalled", mcap);
+    code = run_checker(mcap, out, partial, kDeadline, 2);
+  }
+  if (!code) {
+    ADD_FAILURE() << "the MCAP checker stalled twice on " << mcap << " (" << kDeadline.count()
+                  << " s each; stderr has its threads)";
+    return nlohmann::json::object();
+  }
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_file(out));
   } catch (const std::exception& e) {
-    ADD_FAILURE() << "the checker printed no JSON (exit " << code << "): " << read_file(out);
+    ADD_FAILURE() << "the checker printed no JSON (exit " << *code << "): " << read_file(out);
     return nlohmann::json::object();
   }
-  EXPECT_EQ(code, 0) << "the checker found problems in " << mcap << ": " << j["problems"].dump();
+  EXPECT_EQ(*code, 0) << "the checker found problems in " << mcap << ": " << j["problems"].dump();
   EXPECT_TRUE(j["problems"].empty()) << j["problems"].dump();
   return j;
 }
