@@ -3,14 +3,19 @@ find_package(CLI11 REQUIRED)
 add_library(suspension_node_support node_options.cpp lockstep_start.cpp realtime.cpp crash_report.cpp command_line.cpp)
 target_include_directories(suspension_node_support PUBLIC "${PROJECT_SOURCE_DIR}/services")
 target_link_libraries(suspension_node_support PUBLIC suspension::config suspension::log suspension::dds CLI11::CLI11)
-# What --version says: the project's version and the commit configured from.
-execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse --short HEAD OUTPUT_VARIABLE suspension_revision
-                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
-if(NOT git_result EQUAL 0 OR suspension_revision STREQUAL "")
-  set(suspension_revision "unknown")
-endif()
+# What --version says: the project's version and the commit built from
+# (cmake/WriteRevision.cmake, run at every build).
+set(revision_header "${CMAKE_CURRENT_BINARY_DIR}/generated/suspension_revision.h")
+add_custom_target(suspension_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${revision_header}
+          -P ${PROJECT_SOURCE_DIR}/cmake/WriteRevision.cmake
+  BYPRODUCTS ${revision_header}
+  COMMENT "Revision for --version"
+  VERBATIM)
+add_dependencies(suspension_node_support suspension_revision)
+target_include_directories(suspension_node_support PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 set_source_files_properties(command_line.cpp PROPERTIES COMPILE_DEFINITIONS
-  "SUSPENSION_VERSION=\"${PROJECT_VERSION}\";SUSPENSION_REVISION=\"${suspension_revision}\""
+  "SUSPENSION_VERSION=\"${PROJECT_VERSION}\""
   # GCC 12 at -O2 sees a null std::string inside CLI11's detail::split,
   # inlined from the header (a false positive: the vector's own storage).
   COMPILE_OPTIONS "-Wno-null-dereference")

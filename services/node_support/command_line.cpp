@@ -10,9 +10,7 @@
 #ifndef SUSPENSION_VERSION
 #define SUSPENSION_VERSION "unknown"
 #endif
-#ifndef SUSPENSION_REVISION
-#define SUSPENSION_REVISION "unknown"
-#endif
+#include "suspension_revision.h"  // SUSPENSION_REVISION, written at build time
 
 namespace suspension::node {
 namespace {

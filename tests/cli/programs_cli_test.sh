@@ -30,9 +30,13 @@ expect() {
 }
 
 version=$(sed -n 's/^project(mechatronic_suspension VERSION \([0-9.]*\).*/\1/p' "$deploy/../CMakeLists.txt")
+# The commit the sources are at, as --version names it (built at every
+# build, cmake/WriteRevision.cmake; "-dirty" follows when tracked files
+# differ). Outside a git checkout it is "unknown".
+revision=$(git -C "$deploy/.." rev-parse --short HEAD 2>/dev/null || echo unknown)
 for p in "$corner" "$supervisor" "$monitor" "$sim" "$record" "$replay"; do
   name=$(basename "$p")
-  expect 0 "$name $version (git " "$p" --version
+  expect 0 "$name $version (git $revision" "$p" --version
   expect 0 "Exit codes:" "$p" --help
   expect 0 "  2  bad command line, configuration or scenario" "$p" --help
   expect 0 "--log-level" "$p" --help
