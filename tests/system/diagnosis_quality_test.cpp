@@ -292,6 +292,51 @@ TEST(ForceBalanceDiagnosis, QuietOnACarWithinItsToleranceThroughLongCurves) {
   }
 }
 
+// The residual's own power is no symptom where a part within its tolerance
+// explains it: the van within its tolerance (as above), loaded with 100 kg
+// at RR, through a 6 m/s^2 lane change. Before the energy was read less the
+// within-tolerance fit, seed 302 (tools/diagnosis-sweeps, fault-free run
+// "+100 kg at RR" of the van within tolerance) said VEHICLE_PARITY 4.6 s
+// into the lane change, with nothing beyond a tolerance significant.
+TEST(ForceBalanceDiagnosis, QuietOnALoadedVanWithinItsToleranceThroughALaneChange) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/van6.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  const auto& corners = vehicle.value.corner();
+  const double load_kg = 0.1 * vehicle.value.body().mass_kg() / corners.size();
+  std::string tolerance;
+  for (const auto& c : corners) {
+    tolerance += "fault { corner: \"" + c.id() + "\" type: DAMPING_CHANGE start_s: 0 magnitude: 1.06 }\n";
+    tolerance += "fault { corner: \"" + c.id() +
+                 "\" type: BODY_MASS_CHANGE start_s: 0 magnitude: " + std::to_string(load_kg) + " }\n";
+  }
+  tolerance += "fault { corner: \"RR\" type: SPRING_STIFFNESS_CHANGE start_s: 0 magnitude: 0.96 }\n";
+  for (const int seed : {302, 303, 304}) {
+    const std::string text = "name: \"loaded van\" duration_s: 480 seed: " + std::to_string(seed) +
+                             " speed_mps: 20 road { random { road_class: C } }\n"
+                             "fault { corner: \"RR\" type: BODY_MASS_CHANGE start_s: 300 magnitude: 100 ramp_s: 2 }\n"
+                             "manoeuvre { kind: LANE_CHANGE start_s: 450 duration_s: 3 peak_accel_mps2: 6 }\n" +
+                             tolerance;
+    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+    for (const auto& e : r.diagnosis_events()) {
+      // A deflection sensor at its full scale is out of its range, and so
+      // said: seed 303 swings RL to 0.1256 m in the lane change (0.12 m).
+      if (e.type() == "SIGNAL_RANGE") {
+        const auto c =
+            std::find_if(corners.begin(), corners.end(), [&](const auto& k) { return k.id() == e.corner(); });
+        const auto t =
+            std::find_if(r.corners().begin(), r.corners().end(), [&](const auto& k) { return k.id() == e.corner(); });
+        ASSERT_TRUE(c != corners.end() && t != r.corners().end()) << e.corner();
+        if (t->travel_max_m() >= 0.995 * c->sensors().deflection().full_scale_m()) continue;
+      }
+      ADD_FAILURE() << "seed " << seed << ": " << e.corner() << " " << e.type() << " at " << e.at_s();
+    }
+    std::printf("loaded van within tolerance, seed %d: %.0f s, %d diagnosis events\n", seed, r.duration_s(),
+                r.diagnosis_events_size());
+  }
+}
+
 // A restart keeps what was learned (issue 21, persistence): a sedan learns
 // on one drive (class C, 20 m/s, seed 11) and saves its services'
 // snapshots; later drives on other roads (seeds 12-14) restore them and a

@@ -113,6 +113,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   row_ = Eigen::VectorXd::Zero(p);
   s_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
   q_.assign(static_cast<std::size_t>(n * kParityKinds), 0.0);
+  row_s_ = row_q_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n * kParityKinds);
   patterns_ = Eigen::MatrixXd::Zero(4, n * kParityKinds);
   cross_ = Eigen::MatrixXd::Zero(n * kParityKinds, n * kParityKinds);
   lambda_ = std::exp(-params_.decimation_s / params_.memory_s);
@@ -144,6 +145,8 @@ void VehicleParity::reset_tests(bool prime) {
   prime_ = prime_heave_ = prime;
   std::fill(s_.begin(), s_.end(), 0.0);
   std::fill(q_.begin(), q_.end(), 0.0);
+  row_s_.setZero();
+  row_q_.setZero();
   cross_.setZero();
   load_s_.setZero();
   load_q_.setZero();
@@ -564,7 +567,7 @@ void VehicleParity::test() {
   const TestRows rows = test_rows();
   const HypothesisScores faults = score_hypotheses(rows);
   const LoadScore load = score_load(rows);
-  decide(faults, load, rows.energy_ratio);
+  decide(faults, load);
   decide_second(score_second(rows));
   prime_ = prime_heave_ = false;
 }
@@ -604,7 +607,9 @@ VehicleParity::TestRows VehicleParity::test_rows() {
   // The parity residual's own power over the memory against its noise:
   // what no hypothesis explains is still a symptom (then UNKNOWN_FAULT).
   energy_ = lambda_ * energy_ + (1.0 - lambda_) * e.head<3>().cwiseAbs2();
-  rows.energy_ratio = energy_.cwiseQuotient(noise_now_.head<3>().cwiseMax(noise_var_.head<3>())).maxCoeff();
+  rows.energy = energy_;
+  rows.energy_noise = noise_now_.head<3>().cwiseMax(noise_var_.head<3>());
+  rows.energy_ratio = energy_.cwiseQuotient(rows.energy_noise).maxCoeff();
   rows.w = noise_var_.cwiseInverse();
   rows.we = rows.w.cwiseProduct(e);
   return rows;
@@ -618,6 +623,7 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
   const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,
                                         params_.min_friction_n, params_.min_spring_change};
   const double penalty = params_.penalty_per_parameter;
+  out.energy_ratio_left = rows.energy_ratio;
   for (int i = 0; i < n_; ++i) {
     const double scale = theta_[kBody + kPerCorner * i];
     const Eigen::Vector3d lever = levers_.col(i);
@@ -642,13 +648,23 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
       patterns_.col(static_cast<Eigen::Index>(h)) = pattern;
       s_[h] = lambda_ * s_[h] + pattern.dot(we);
       q_[h] = lambda_ * q_[h] + pattern.dot(w.cwiseProduct(pattern));
+      const auto column = static_cast<Eigen::Index>(h);
+      row_s_.col(column) = lambda_ * row_s_.col(column) + pattern.head<3>().cwiseProduct(rows.e.head<3>());
+      row_q_.col(column) = lambda_ * row_q_.col(column) + pattern.head<3>().cwiseAbs2();
       const double t = q_[h] > 0 ? s_[h] * s_[h] / q_[h] / ratio : 0.0;
       const double magnitude = q_[h] > 0 ? s_[h] / q_[h] : 0.0;
       if (!admissible(i, static_cast<ParityKind>(k), magnitude)) continue;
       const bool significant = t > params_.threshold && std::abs(magnitude) > minimum[k];
       out.any = out.any || significant;
       const double score = t - penalty;
-      if (std::abs(magnitude) <= minimum[k]) out.within_tolerance = std::max(out.within_tolerance, score);
+      if (std::abs(magnitude) <= minimum[k]) {
+        out.within_tolerance = std::max(out.within_tolerance, score);
+        // The residual less this part's fit, e - a p, row by row over the
+        // memory: what of its power the part within its tolerance leaves.
+        const Eigen::Vector3d left = rows.energy - (1.0 - lambda_) * (2.0 * magnitude * row_s_.col(column) -
+                                                                      magnitude * magnitude * row_q_.col(column));
+        out.energy_ratio_left = std::min(out.energy_ratio_left, left.cwiseQuotient(rows.energy_noise).maxCoeff());
+      }
       if (significant && score > out.best) {
         out.second = std::max(out.second, out.best);
         out.best = score;
@@ -787,7 +803,7 @@ VehicleParity::LoadScore VehicleParity::score_load(const TestRows& rows) {
   return out;
 }
 
-void VehicleParity::decide(const HypothesisScores& faults, const LoadScore& load, double energy_ratio) {
+void VehicleParity::decide(const HypothesisScores& faults, const LoadScore& load) {
   const int best_corner = faults.hypothesis >= 0 ? faults.hypothesis / kParityKinds : -1;
   const auto best_kind = faults.hypothesis >= 0 ? static_cast<ParityKind>(faults.hypothesis % kParityKinds)
                                                 : ParityKind::kDeflectionOffset;
@@ -806,6 +822,11 @@ void VehicleParity::decide(const HypothesisScores& faults, const LoadScore& load
   // While a static force still moves, nothing is decided, not even that
   // something is wrong: a load being placed looks like a fault until it
   // has settled.
+  // The residual's own power is a symptom only where no part within its
+  // tolerance explains it (the van loaded with 100 kg, the RR spring 4 %
+  // soft, a 6 m/s^2 lane change: 5.7 times the noise, within-tolerance
+  // fits scoring 1295, nothing beyond a tolerance significant; VEHICLE_PARITY).
+  const double energy_ratio = faults.energy_ratio_left;
   symptom_ = (faults.any || energy_ratio > params_.energy_ratio) && !settling_;
   quiet_ = !faults.any && energy_ratio <= params_.energy_ratio && !settling_;
   candidate_ = faults.hypothesis >= 0 && !settling_ &&

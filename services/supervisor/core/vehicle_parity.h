@@ -338,15 +338,20 @@ class VehicleParity {
   // read and their noise; each fault hypothesis' likelihood ratio; the
   // load's; then what they say (a fault candidate, a load, a symptom).
   struct TestRows {
-    Row4 e, w, we;            // the rows, their weights (inverse learned noise), weighted rows
-    double noise_ratio = 1;   // the noise now over the learned noise, at least 1
-    double energy_ratio = 0;  // the residual's power over the memory against its noise
+    Row4 e, w, we;                                     // the rows, their weights (inverse learned noise), weighted rows
+    double noise_ratio = 1;                            // the noise now over the learned noise, at least 1
+    double energy_ratio = 0;                           // the residual's power over the memory against its noise
+    Eigen::Vector3d energy = Eigen::Vector3d::Zero();  // that power, per row (heave, pitch, roll)
+    Eigen::Vector3d energy_noise = Eigen::Vector3d::Ones();  // what it is read against, per row
   };
   struct HypothesisScores {
     double best = -1e300, second = -1e300;  // statistic less its penalty
     int hypothesis = -1;                    // of the best significant one (-1: none)
     bool any = false;                       // some hypothesis is significant
     double within_tolerance = -1e300;       // the best score of a magnitude within its part's tolerance
+    // The residual's power (as TestRows::energy_ratio) left by the part
+    // within its tolerance that leaves the least, or all of it.
+    double energy_ratio_left = 0;
   };
   // A fault explains clearly more (isolation_margin) than any part within
   // its tolerance does, or it is none: `scores` without its hypothesis.
@@ -367,7 +372,7 @@ class VehicleParity {
   // offset only with its step).
   bool admissible(int corner, ParityKind kind, double magnitude) const;
   LoadScore score_load(const TestRows& rows);
-  void decide(const HypothesisScores& faults, const LoadScore& load, double energy_ratio);
+  void decide(const HypothesisScores& faults, const LoadScore& load);
   void decide_second(const HypothesisScores& second);
   void start_learning();
   // The tests' memories (hypotheses, load, energy, their filters) empty.
@@ -432,6 +437,9 @@ class VehicleParity {
   // Tests.
   double next_test_s_ = 0, lambda_ = 1;
   std::vector<double> s_, q_;  // per hypothesis
+  // Per hypothesis (a column) and row: the pattern times the residual and
+  // the pattern squared, over the memory, for the power its fit leaves.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> row_s_, row_q_;
   // Each hypothesis' pattern at this test (4 x H) and the weighted cross
   // products of every two over the memory (H x H; q_ is its diagonal).
   Eigen::MatrixXd patterns_, cross_;
