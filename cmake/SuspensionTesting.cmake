@@ -41,5 +41,7 @@ function(suspension_dds_test name)
   set_tests_properties(${name} PROPERTIES
     LABELS "dds;${ARG_LABELS}"
     TIMEOUT ${ARG_TIMEOUT}
-    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR}")
+    # SUSPENSION_TEST_TIMEOUT_S: the test's children are waited on until
+    # shortly before it (tests/integration/process.h, test_deadline()).
+    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_TEST_TIMEOUT_S=${ARG_TIMEOUT}")
 endfunction()

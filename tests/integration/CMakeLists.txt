@@ -2,6 +2,9 @@
 # tools/netns-run (suspension_dds_test): private network namespace and a
 # private /dev/shm.
 
+# The children's own helper (process.h): no DDS.
+suspension_unit_test(process_test SOURCES process_test.cpp process.cpp TIMEOUT 60)
+
 add_executable(dds_exchange_peer dds_exchange_peer.cpp)
 target_link_libraries(dds_exchange_peer PRIVATE suspension::dds)
 suspension_warnings(dds_exchange_peer)
@@ -68,14 +71,14 @@ if(NOT SUSPENSION_INSTRUMENTED)
             --gtest_filter=Distributed.LockstepUnderLossReproducesTheInProcessRun
     TIMEOUT 300)
   set_tests_properties(Distributed.LockstepUnder5PercentLoss PROPERTIES
-    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_LOSS_PERCENT=5")
+    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_LOSS_PERCENT=5;SUSPENSION_TEST_TIMEOUT_S=300")
   suspension_dds_test(Distributed.RealTimeUnder10PercentLoss
     COMMAND $<TARGET_FILE:distributed_test> --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/deploy
             --out ${CMAKE_CURRENT_BINARY_DIR}/distributed
             --gtest_filter=Distributed.RealTimeUnderLossDeclaresNoHealthyCornerLost
     TIMEOUT 300)
   set_tests_properties(Distributed.RealTimeUnder10PercentLoss PROPERTIES RUN_SERIAL TRUE
-    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_LOSS_PERCENT=10")
+    ENVIRONMENT "SUSPENSION_DEPLOY_DIR=${SUSPENSION_DEPLOY_DIR};SUSPENSION_LOSS_PERCENT=10;SUSPENSION_TEST_TIMEOUT_S=300")
 endif()
 
 # Ten corner restarts in one real-time run (issue 22), no false alarm:
@@ -156,7 +159,7 @@ set(recording_args --bin ${PROJECT_BINARY_DIR} --deploy ${PROJECT_SOURCE_DIR}/de
                    --checker ${PROJECT_SOURCE_DIR}/tests/recording/check_mcap.mjs)
 foreach(case SimulationRecordingHoldsWhatTheSimulatorSentAndReRunsBitForBit BadInputIsRefusedNamingWhat)
   add_test(NAME Recording.${case} COMMAND recording_test ${recording_args} --gtest_filter=Recording.${case})
-  set_tests_properties(Recording.${case} PROPERTIES LABELS cli TIMEOUT 300)
+  set_tests_properties(Recording.${case} PROPERTIES LABELS cli TIMEOUT 300 ENVIRONMENT SUSPENSION_TEST_TIMEOUT_S=300)
 endforeach()
 set(recording_dds_cases DdsLockstepRecordingIsCompleteAndReRunsEveryCornerBitForBit
                         DdsReplayPublishesTheRecordingBackOnItsTopics)

@@ -37,26 +37,6 @@ std::string replay_bin() {
   return g_bin + "/tools/replay/suspension-replay";
 }
 
-// What the kernel says each thread of a stalled process waits on
-// (/proc/PID/task/TID: name, state R running or S sleeping, wchan, the
-// system call and its arguments), for the failure message.
-std::string threads_of(pid_t pid) {
-  std::string out;
-  const std::filesystem::path tasks = "/proc/" + std::to_string(pid) + "/task";
-  std::error_code error;
-  for (const auto& task : std::filesystem::directory_iterator(tasks, error)) {
-    const std::string stat = read_file(task.path() / "stat");
-    const auto name_end = stat.rfind(')');
-    const std::string state = name_end == std::string::npos ? "?" : stat.substr(name_end + 2, 1);
-    std::string name = read_file(task.path() / "comm");
-    if (!name.empty() && name.back() == '\n') name.pop_back();
-    out.append(task.path().filename().string()).append(" ").append(name);
-    out.append(" state ").append(state).append(" wchan ").append(read_file(task.path() / "wchan"));
-    out.append(" syscall ").append(read_file(task.path() / "syscall"));
-  }
-  return out;
-}
-
 // One run of the independent reader on `mcap`, its stdout in `out`: its
 // exit code, or nothing if it did not finish within `deadline`. A reader
 // that stalls is asked for Node's diagnostic report (JavaScript and native
