@@ -59,7 +59,10 @@ class ChannelCheck {
     s.out_of_range = std::abs(value) >= 0.995 * limits_.full_scale;
     if (have_last_) {
       s.rate = std::abs(value - last_) > limits_.max_step;
-      repeats_ = value == last_ ? repeats_ + 1 : 0;
+      // A sensor at its full scale repeats the value it clips to: that is
+      // out of range (said above), not stuck (the loaded van through a
+      // 6 m/s^2 lane change swings its deflections past 0.12 m).
+      repeats_ = value == last_ && !s.out_of_range ? repeats_ + 1 : 0;
       s.repeating = repeats_ + 1 >= limits_.stuck_samples;
     }
     last_ = value;

@@ -64,6 +64,13 @@ TEST(SignalChecks, NanRangeRateStuckAndOrder) {
   for (int k = 0; k < 10; ++k) q.check(1.0, true);
   EXPECT_FALSE(q.stuck(false)) << "20 held, no witness";
   EXPECT_TRUE(q.stuck(true)) << "20 held while the corner moved";
+  // A sensor held at its full scale clips: out of range, not stuck.
+  ChannelCheck clipped({0.12, 1.0, 5});
+  ChannelSymptoms at_scale;
+  for (int k = 0; k < 20; ++k) at_scale = clipped.check(0.12, true);
+  EXPECT_TRUE(at_scale.out_of_range);
+  EXPECT_FALSE(at_scale.repeating);
+  EXPECT_FALSE(clipped.stuck(true));
   SampleTimingCheck order;
   EXPECT_EQ(order.check(10), SampleOrder::kFirst);
   EXPECT_EQ(order.check(11), SampleOrder::kNext);
