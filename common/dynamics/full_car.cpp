@@ -137,8 +137,10 @@ void FullCar::derivative(const Eigen::VectorXd& x, Eigen::VectorXd& dx, double w
     dx[3 + k] = x[m + 3 + k];
     dx[m + 3 + k] = (tyre.dynamic_n - force_scratch_[i]) / c.wheel_mass_kg;
   }
-  pitch_moment += params_.body_mass_kg * h * (-longitudinal_accel_mps2_.at(within_step) + g * theta);
-  roll_moment += params_.body_mass_kg * h * (lateral_accel_mps2_.at(within_step) + g * phi);
+  // The whole sprung mass, loads included (taken at the centre of
+  // gravity's height): a load leans into a curve with the body.
+  pitch_moment += mass_kg_ * h * (-longitudinal_accel_mps2_.at(within_step) + g * theta);
+  roll_moment += mass_kg_ * h * (lateral_accel_mps2_.at(within_step) + g * phi);
   dx[0] = vz;
   dx[1] = vtheta;
   dx[2] = vphi;

@@ -499,6 +499,27 @@ TEST(FullCar, SteadyCorneringGivesTheAnalyticRollAngleWithinTwoPercent) {
   EXPECT_NEAR(body.pitch_rad, 0.0, 1e-9);
 }
 
+// A load leans into a curve with the body: 140 kg spread over the four
+// corners rolls the sedan as a 1540 kg body would (before, the manoeuvre
+// moment took the configured 1400 kg: 0.0413 rad, 10 % too little).
+TEST(FullCar, ALoadAddsItsOwnManoeuvreMoment) {
+  const auto vehicle = sedan_without_friction();
+  const double ay = 4.0, load_kg = 140.0;
+  FullCar car(sim::full_car_params(vehicle), 0.001);
+  for (int i = 0; i < 4; ++i) car.add_mass(i, load_kg / 4);
+  for (int k = 0; k < 15000; ++k) car.step([](double, int) { return RoadInput{}; }, BodyLoads{0.0, ay});
+  const auto nominal = settle(vehicle, BodyLoads{0.0, ay});
+  const double m = vehicle.body().mass_kg(), h = vehicle.body().cog_height_m();
+  // Roll stiffness from the nominal car's own answer (as analytic above):
+  // phi = m h ay / (K - m g h).
+  const double roll_stiffness = m * h * ay / nominal.roll_rad + m * 9.81 * h;
+  const double loaded = m + load_kg;
+  const double expected = loaded * h * ay / (roll_stiffness - loaded * 9.81 * h);
+  std::printf("loaded +%.0f kg at %.1f m/s^2: roll %.5f rad, expected %.5f, nominal %.5f\n", load_kg, ay,
+              car.body().roll_rad, expected, nominal.roll_rad);
+  EXPECT_NEAR(car.body().roll_rad / expected, 1.0, 0.005);
+}
+
 // The body accelerations the car outputs (what its accelerometers measure)
 // are the derivative of its body motion: over every sample, the change of
 // the body's rates is what the accelerations at its two ends give

@@ -166,14 +166,18 @@ void VehicleParity::reset_tests(bool prime) {
 void VehicleParity::rows(const Eigen::Vector3d& modal, Eigen::Matrix<double, 3, Eigen::Dynamic>& phi,
                          Eigen::Vector3d& y) const {
   const double h = params_.model.cog_height_m;
-  // Known side: the springs and bars, and the manoeuvre moments (moved
-  // over from the body's side of pitch and roll).
-  const double mh = params_.nominal_body_mass_kg * h;
+  // Known side: the springs and bars.
   y = levers_ * spring_force_;
-  y[1] += mh * (-ax_ + kGravity * pitch_rad_);
-  y[2] += mh * (ay_ + kGravity * roll_rad_);
   phi.setZero();
+  // The body's mass carries its manoeuvre moments as well as its heave:
+  // M zc'' = ..., Iyy th'' = ... + M h (-ax + g th), Ixx ph'' = ... +
+  // M h (ay + g ph). With the configured mass there (as before), a car
+  // 10 % heavier, or a load, left 10 % of every curve's roll moment as a
+  // residual: 128 false alarms in the sweeps' drive of the sedan within its
+  // tolerance once the simulator's loads leaned into curves.
   phi(0, 0) = modal[0];
+  phi(1, 0) = -h * (-ax_ + kGravity * pitch_rad_);
+  phi(2, 0) = -h * (ay_ + kGravity * roll_rad_);
   phi(1, 1) = modal[1];
   phi(2, 2) = modal[2];
   phi(0, 3) = phi(1, 4) = phi(2, 5) = -1.0;
