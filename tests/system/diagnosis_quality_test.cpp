@@ -250,6 +250,22 @@ TEST(ForceBalanceDiagnosis, QuietThroughSteadyCorneringAndFastLaneChanges) {
   }
 }
 
+// The car within its stated tolerance, from 0 s (as tools/diagnosis-sweeps):
+// the body 10 % heavier (spread over the corners), every damper +6 %, the
+// last corner's spring -4 %.
+std::string within_tolerance(const config::VehicleConfig& vehicle) {
+  const auto& corners = vehicle.corner();
+  const double load_kg = 0.1 * vehicle.body().mass_kg() / corners.size();
+  std::string text;
+  for (const auto& c : corners) {
+    text += "fault { corner: \"" + c.id() + "\" type: DAMPING_CHANGE start_s: 0 magnitude: 1.06 }\n";
+    text += "fault { corner: \"" + c.id() +
+            "\" type: BODY_MASS_CHANGE start_s: 0 magnitude: " + std::to_string(load_kg) + " }\n";
+  }
+  return text + "fault { corner: \"" + corners.rbegin()->id() +
+         "\" type: SPRING_STIFFNESS_CHANGE start_s: 0 magnitude: 0.96 }\n";
+}
+
 // The car off its configuration within the stated tolerance (the body
 // +10 %, one spring -4 %, every damper +6 %, from 0 s; as
 // tools/diagnosis-sweeps makes it), through a minute's curve at 4 m/s^2 on
@@ -272,16 +288,7 @@ TEST(ForceBalanceDiagnosis, QuietOnACarWithinItsToleranceThroughLongCurves) {
                   "name: \"curve\" duration_s: %g seed: 105 speed_mps: 30 road { random { road_class: A } }\n"
                   "manoeuvre { kind: STEADY_CORNERING start_s: %g duration_s: %g peak_accel_mps2: 4 ramp_s: 5 }\n",
                   run.duration_s, run.curve_start_s, run.curve_s);
-    std::string text = head;
-    const auto& corners = vehicle.value.corner();
-    const double load_kg = 0.1 * vehicle.value.body().mass_kg() / corners.size();
-    for (const auto& c : corners) {
-      text += "fault { corner: \"" + c.id() + "\" type: DAMPING_CHANGE start_s: 0 magnitude: 1.06 }\n";
-      text += "fault { corner: \"" + c.id() +
-              "\" type: BODY_MASS_CHANGE start_s: 0 magnitude: " + std::to_string(load_kg) + " }\n";
-    }
-    text += "fault { corner: \"" + corners.rbegin()->id() +
-            "\" type: SPRING_STIFFNESS_CHANGE start_s: 0 magnitude: 0.96 }\n";
+    const std::string text = head + within_tolerance(vehicle.value);
     const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
     ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
     const auto r = sim::Simulation(vehicle.value, scenario.value).run();
@@ -302,14 +309,7 @@ TEST(ForceBalanceDiagnosis, QuietOnALoadedVanWithinItsToleranceThroughALaneChang
   auto vehicle = config::load_vehicle_config(kDeploy + "/config/van6.pb.txt");
   ASSERT_TRUE(vehicle.ok());
   const auto& corners = vehicle.value.corner();
-  const double load_kg = 0.1 * vehicle.value.body().mass_kg() / corners.size();
-  std::string tolerance;
-  for (const auto& c : corners) {
-    tolerance += "fault { corner: \"" + c.id() + "\" type: DAMPING_CHANGE start_s: 0 magnitude: 1.06 }\n";
-    tolerance += "fault { corner: \"" + c.id() +
-                 "\" type: BODY_MASS_CHANGE start_s: 0 magnitude: " + std::to_string(load_kg) + " }\n";
-  }
-  tolerance += "fault { corner: \"RR\" type: SPRING_STIFFNESS_CHANGE start_s: 0 magnitude: 0.96 }\n";
+  const std::string tolerance = within_tolerance(vehicle.value);
   for (const int seed : {302, 303, 304}) {
     const std::string text = "name: \"loaded van\" duration_s: 480 seed: " + std::to_string(seed) +
                              " speed_mps: 20 road { random { road_class: C } }\n"
