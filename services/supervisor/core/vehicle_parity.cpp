@@ -613,7 +613,6 @@ VehicleParity::TestRows VehicleParity::test_rows() {
   energy_ = lambda_ * energy_ + (1.0 - lambda_) * e.head<3>().cwiseAbs2();
   rows.energy = energy_;
   rows.energy_noise = noise_now_.head<3>().cwiseMax(noise_var_.head<3>());
-  rows.energy_ratio = energy_.cwiseQuotient(rows.energy_noise).maxCoeff();
   rows.w = noise_var_.cwiseInverse();
   rows.we = rows.w.cwiseProduct(e);
   return rows;
@@ -627,7 +626,8 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
   const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,
                                         params_.min_friction_n, params_.min_spring_change};
   const double penalty = params_.penalty_per_parameter;
-  out.energy_ratio_left = rows.energy_ratio;
+  out.energy_ratio_left =
+      rows.energy.cwiseQuotient(rows.energy_noise).maxCoeff();  // all of it, until a part takes some
   for (int i = 0; i < n_; ++i) {
     const double scale = theta_[kBody + kPerCorner * i];
     const Eigen::Vector3d lever = levers_.col(i);

@@ -80,9 +80,9 @@ struct VehicleParityParams {
   // Geometry, spring and bar rates, centre-of-gravity height, sample time,
   // filters and the minimum speed (the vehicle estimator's).
   estimation::VehicleEstimatorParams model;
-  // The manoeuvre moments M h ax, M h ay (full_car.cpp: the body's nominal
-  // mass): known, not identified, since a learning period need not
-  // contain a manoeuvre.
+  // The configured body mass. Not in the equations (the fitted M carries
+  // the manoeuvre moments as well as the heave, rows()); part of what the
+  // saved references are checked against (configuration()).
   double nominal_body_mass_kg = 1400;
   // Each corner's valve: the demand is clamped, delayed and lagged as the
   // damper realises it. Without a demand for command_timeout_s the
@@ -340,8 +340,7 @@ class VehicleParity {
   struct TestRows {
     Row4 e, w, we;                                     // the rows, their weights (inverse learned noise), weighted rows
     double noise_ratio = 1;                            // the noise now over the learned noise, at least 1
-    double energy_ratio = 0;                           // the residual's power over the memory against its noise
-    Eigen::Vector3d energy = Eigen::Vector3d::Zero();  // that power, per row (heave, pitch, roll)
+    Eigen::Vector3d energy = Eigen::Vector3d::Zero();  // the residual's power over the memory, per row
     Eigen::Vector3d energy_noise = Eigen::Vector3d::Ones();  // what it is read against, per row
   };
   struct HypothesisScores {
@@ -349,8 +348,9 @@ class VehicleParity {
     int hypothesis = -1;                    // of the best significant one (-1: none)
     bool any = false;                       // some hypothesis is significant
     double within_tolerance = -1e300;       // the best score of a magnitude within its part's tolerance
-    // The residual's power (as TestRows::energy_ratio) left by the part
-    // within its tolerance that leaves the least, or all of it.
+    // The residual's power against its noise (the largest row's ratio)
+    // left by the part within its tolerance that leaves the least, or all
+    // of it.
     double energy_ratio_left = 0;
   };
   // A fault explains clearly more (isolation_margin) than any part within
