@@ -337,6 +337,44 @@ TEST(ForceBalanceDiagnosis, QuietOnALoadedVanWithinItsToleranceThroughALaneChang
   }
 }
 
+// The other springs within their tolerance together explain what one
+// spring fitted alone beyond its tolerance does: the van within its
+// tolerance (as above) through a 5 m/s^2 lane change at 40 m/s and a curve
+// braked into at 20 m/s (the sweeps' fault-free runs of the lane changes
+// and of the combined manoeuvres, 75 s of them). Before the other springs
+// were fitted together, the ML spring fitted alone at +11 % scored 26-156
+// above the best single part within its tolerance: SPRING_STIFFNESS_CHANGE
+// and VEHICLE_PARITY at ML, 4.4-4.5 s after the lane change on seeds 100
+// and 107, 10.4-10.6 s into the braked curve on seeds 109 and 112.
+TEST(ForceBalanceDiagnosis, QuietOnAVanWithinItsToleranceThroughLaneChangesAndBrakedCurves) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/van6.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  const std::string tolerance = within_tolerance(vehicle.value);
+  const std::string lane_change =
+      " speed_mps: 40 road { random { road_class: A } }\n"
+      "manoeuvre { kind: LANE_CHANGE start_s: 60 duration_s: 3 peak_accel_mps2: 5 }\n";
+  const std::string braked_curve =
+      " speed_mps: 20 road { random { road_class: C } }\n"
+      "manoeuvre { kind: BRAKING start_s: 50 duration_s: 3 peak_accel_mps2: 4 ramp_s: 0.5 }\n"
+      "manoeuvre { kind: STEADY_CORNERING start_s: 51.5 duration_s: 10 peak_accel_mps2: 4 ramp_s: 1.5 }\n"
+      "manoeuvre { kind: ACCELERATION start_s: 60 duration_s: 4.5 peak_accel_mps2: 2.5 ramp_s: 0.5 }\n";
+  const struct {
+    int seed;
+    const std::string& manoeuvres;
+  } runs[] = {{100, lane_change}, {107, lane_change}, {109, braked_curve}, {112, braked_curve}};
+  for (const auto& run : runs) {
+    const std::string text =
+        "name: \"van within tolerance\" duration_s: 75 seed: " + std::to_string(run.seed) + run.manoeuvres + tolerance;
+    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+    for (const auto& e : r.diagnosis_events())
+      ADD_FAILURE() << "seed " << run.seed << ": " << e.corner() << " " << e.type() << " at " << e.at_s();
+    std::printf("van within tolerance, seed %d: %.0f s, %d diagnosis events\n", run.seed, r.duration_s(),
+                r.diagnosis_events_size());
+  }
+}
+
 // A restart keeps what was learned (issue 21, persistence): a sedan learns
 // on one drive (class C, 20 m/s, seed 11) and saves its services'
 // snapshots; later drives on other roads (seeds 12-14) restore them and a

@@ -25,6 +25,10 @@ suspension_unit_test(estimation_test
   SOURCES estimation_test.cpp
   LIBS suspension::estimation)
 
+suspension_unit_test(stacked_tolerance_fit_test
+  SOURCES stacked_tolerance_fit_test.cpp
+  LIBS suspension::estimation)
+
 suspension_unit_test(noise_compensation_test
   SOURCES noise_compensation_test.cpp
   LIBS suspension::estimation suspension::dynamics)

@@ -116,6 +116,10 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   row_s_ = row_q_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, n * kParityKinds);
   patterns_ = Eigen::MatrixXd::Zero(4, n * kParityKinds);
   cross_ = Eigen::MatrixXd::Zero(n * kParityKinds, n * kParityKinds);
+  stacked_cross_ = Eigen::MatrixXd::Zero(n, n);
+  stacked_s_ = Eigen::VectorXd::Zero(n);
+  stacked_tolerance_ = Eigen::VectorXd::Constant(n, params_.min_spring_change);
+  stacked_fit_ = estimation::StackedToleranceFit(n);
   lambda_ = std::exp(-params_.decimation_s / params_.memory_s);
   pitch_ = roll_ = ComplementaryAngle(3, m.dt_s);
   pitch_without_.assign(accel_fit_without_.size(), pitch_);
@@ -678,20 +682,59 @@ VehicleParity::HypothesisScores VehicleParity::score_hypotheses(const TestRows& 
       }
     }
   }
-  against_tolerance(out);
+  // The cross products over the memory, every pair: what the parts fit
+  // together (against_tolerance(), score_second()).
+  cross_ = lambda_ * cross_ + patterns_.transpose() * rows.w.asDiagonal() * patterns_;
+  against_tolerance(out, ratio);
   return out;
 }
 
-void VehicleParity::against_tolerance(HypothesisScores& scores) const {
+void VehicleParity::against_tolerance(HypothesisScores& scores, double noise_ratio) {
   // The parts are known to their tolerance, not exactly: a residual one
   // part within it explains as well is the car (the van's spring -4 % in
   // a minute's curve at 4 m/s^2: 100 N of heave, fitted as another
   // corner's spring 6 % off, as a deflection gain of 3 % or as that
   // spring's 3.4 %, scores within 6 of each other; VEHICLE_PARITY, and
   // UNKNOWN_FAULT 10 s later).
-  if (scores.hypothesis < 0 || scores.best - scores.within_tolerance >= params_.isolation_margin) return;
+  if (scores.hypothesis < 0) return;
+  const bool beyond_one_part = scores.best - scores.within_tolerance >= params_.isolation_margin;
+  if (beyond_one_part && beyond_other_springs(scores.hypothesis, scores.best, noise_ratio)) return;
   scores.hypothesis = -1;
   scores.any = false;
+}
+
+bool VehicleParity::beyond_other_springs(int best, double best_score, double noise_ratio) {
+  // And every part is off at once, not one. The springs are not learned
+  // (the configured rate is the reference), so theirs is the tolerance
+  // left on the car: the other springs, each within its tolerance and
+  // together within their root-sum-square (stacked_tolerance_fit.h),
+  // explain what they can, and a fault must explain clearly more
+  // (isolation_margin). (The van 10 % heavier, its RR spring 4 % soft,
+  // every damper 6 % strong: in each 5 m/s^2 lane change at 40 m/s the ML
+  // spring fitted alone at +11 % scored 26-156 above the best single part
+  // within its tolerance, and SPRING_STIFFNESS_CHANGE with VEHICLE_PARITY
+  // followed; the other five springs stacked explain 5-212 more than it.
+  // A roll moves the springs of both sides alike: one spring's pattern is
+  // nearly a combination of the others'.) The best's own spring is left
+  // out: a spring out of its tolerance is mostly explained by itself at
+  // its edge (the van's RR -10 % on the car within its tolerance scores at
+  // least 131 above the other five; what it adds released from a stack of
+  // all six was 1-19, and it was never found).
+  const bool best_is_spring = best % kParityKinds == static_cast<int>(ParityKind::kSpring);
+  const int own = best_is_spring ? best / kParityKinds : -1;
+  stacked_cross_.setZero();
+  stacked_s_.setZero();
+  for (int u = 0; u < n_; ++u) {
+    if (u == own) continue;
+    const int hu = hypothesis(u, ParityKind::kSpring);
+    stacked_s_[u] = s_[static_cast<std::size_t>(hu)];
+    for (int v = 0; v < n_; ++v) {
+      if (v != own) stacked_cross_(u, v) = cross_(hu, hypothesis(v, ParityKind::kSpring));
+    }
+  }
+  const double others = stacked_fit_.fit(stacked_cross_, stacked_s_, stacked_tolerance_) / noise_ratio;
+  // Against the best's statistic (its score is less its penalty).
+  return best_score + params_.penalty_per_parameter - others >= params_.isolation_margin;
 }
 
 bool VehicleParity::admissible(int corner, ParityKind kind, double magnitude) const {
@@ -713,9 +756,6 @@ bool VehicleParity::admissible(int corner, ParityKind kind, double magnitude) co
 }
 
 VehicleParity::HypothesisScores VehicleParity::score_second(const TestRows& rows) {
-  // The cross products over the memory, every pair (the patterns of this
-  // test are score_hypotheses' own).
-  cross_ = lambda_ * cross_ + patterns_.transpose() * rows.w.asDiagonal() * patterns_;
   HypothesisScores out;
   if (corner_ < 0 || !isolated_fault_.active()) return out;
   const double minimum[kParityKinds] = {params_.min_offset_m, params_.min_gain, params_.min_damping_change,

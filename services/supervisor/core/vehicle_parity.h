@@ -59,6 +59,7 @@
 #include "diagnosis/fault_report.h"
 #include "diagnosis/fault_state.h"
 #include "dynamics/lag.h"
+#include "estimation/stacked_tolerance_fit.h"
 #include "estimation/state_variable_filter.h"
 #include "estimation/vehicle_estimator.h"
 
@@ -354,8 +355,11 @@ class VehicleParity {
     double energy_ratio_left = 0;
   };
   // A fault explains clearly more (isolation_margin) than any part within
-  // its tolerance does, or it is none: `scores` without its hypothesis.
-  void against_tolerance(HypothesisScores& scores) const;
+  // its tolerance does, and than the other springs within theirs
+  // together, or it is none: `scores` without its hypothesis. After the
+  // cross products are updated.
+  void against_tolerance(HypothesisScores& scores, double noise_ratio);
+  bool beyond_other_springs(int best, double best_score, double noise_ratio);
   struct LoadScore {
     double score = 0;
     bool significant = false;
@@ -443,6 +447,11 @@ class VehicleParity {
   // Each hypothesis' pattern at this test (4 x H) and the weighted cross
   // products of every two over the memory (H x H; q_ is its diagonal).
   Eigen::MatrixXd patterns_, cross_;
+  // The springs stacked within their tolerance, over the memory
+  // (beyond_other_springs()): their cross products, their tolerances.
+  estimation::StackedToleranceFit stacked_fit_;
+  Eigen::MatrixXd stacked_cross_;
+  Eigen::VectorXd stacked_s_, stacked_tolerance_;
   Eigen::Matrix<double, kLoad, 1> load_s_ = Eigen::Matrix<double, kLoad, 1>::Zero();
   Eigen::Matrix<double, kLoad, kLoad> load_q_ = Eigen::Matrix<double, kLoad, kLoad>::Zero();
   Row4 noise_now_ = Row4::Zero();
