@@ -375,6 +375,51 @@ TEST(ForceBalanceDiagnosis, QuietOnAVanWithinItsToleranceThroughLaneChangesAndBr
   }
 }
 
+// A corner out (its sensor past its range) was known only after its first
+// clipped samples had been tested: the tests start again once it is back.
+// The van within its tolerance on the road of the sweeps' quarter hour of
+// combined manoeuvres (seed 106; a seed's road depends on the run's
+// length), with their first two rounds: in the lane change while braking
+// at 100.5 s FR's deflection clips at 0.12 m, a residual of 40 times the
+// noise in the last tests before SIGNAL_RANGE held them; before they
+// restarted, they resumed at 108.1 s with that in their memory and said
+// VEHICLE_PARITY at 109.1 s. What the sensors truly say (SIGNAL_RANGE,
+// the travel at full scale) is no false alarm.
+TEST(ForceBalanceDiagnosis, TestsStartAgainAfterACornerWasOut) {
+  auto vehicle = config::load_vehicle_config(kDeploy + "/config/van6.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  const auto& corners = vehicle.value.corner();
+  std::string text =
+      "name: \"combined\" duration_s: 900 seed: 106 road { random { road_class: C } } speed_mps: 20\n"
+      "manoeuvre { kind: BRAKING start_s: 50 duration_s: 3 peak_accel_mps2: 4 ramp_s: 0.5 }\n"
+      "manoeuvre { kind: STEADY_CORNERING start_s: 51.5 duration_s: 10 peak_accel_mps2: 4 ramp_s: 1.5 }\n"
+      "manoeuvre { kind: ACCELERATION start_s: 60 duration_s: 4.5 peak_accel_mps2: 2.5 ramp_s: 0.5 }\n"
+      "manoeuvre { kind: BRAKING start_s: 100 duration_s: 4 peak_accel_mps2: 3 ramp_s: 0.5 }\n"
+      "manoeuvre { kind: LANE_CHANGE start_s: 100.5 duration_s: 3 peak_accel_mps2: 4 }\n"
+      "manoeuvre { kind: ACCELERATION start_s: 106 duration_s: 4.7 peak_accel_mps2: 2.5 ramp_s: 0.5 }\n";
+  text += within_tolerance(vehicle.value);
+  const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+  ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+  const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+  int out_of_range = 0;
+  for (const auto& e : r.diagnosis_events()) {
+    if (e.type() == "SIGNAL_RANGE") {
+      const auto c = std::find_if(corners.begin(), corners.end(), [&](const auto& k) { return k.id() == e.corner(); });
+      const auto t =
+          std::find_if(r.corners().begin(), r.corners().end(), [&](const auto& k) { return k.id() == e.corner(); });
+      ASSERT_TRUE(c != corners.end() && t != r.corners().end()) << e.corner();
+      if (t->travel_max_m() >= 0.995 * c->sensors().deflection().full_scale_m()) {
+        ++out_of_range;
+        continue;
+      }
+    }
+    ADD_FAILURE() << e.corner() << " " << e.type() << " at " << e.at_s();
+  }
+  EXPECT_GT(out_of_range, 0);  // the corner was out, or this tests nothing
+  std::printf("van within tolerance, combined: %.0f s, %d diagnosis events, %d out of range\n", r.duration_s(),
+              r.diagnosis_events_size(), out_of_range);
+}
+
 // A restart keeps what was learned (issue 21, persistence): a sedan learns
 // on one drive (class C, 20 m/s, seed 11) and saves its services'
 // snapshots; later drives on other roads (seeds 12-14) restore them and a

@@ -363,6 +363,18 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
   }
+  // Whatever held the tests (a corner out, an accelerometer suspected) was
+  // known only after its first samples had been tested: they start again,
+  // after a settling time, once it is over. (The van 10 % heavier in a
+  // lane change while braking: FR's deflection clipping at its 0.12 m gave
+  // a residual of 40 times the noise in the last tests before SIGNAL_RANGE
+  // put the corner in fail-safe; 6.6 s later the tests resumed with it in
+  // their memory, and VEHICLE_PARITY followed 1 s after.)
+  if (held_outside_ && !hold) {
+    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
+    reset_tests(/*prime=*/true);
+  }
+  held_outside_ = hold;
   // A valve whose demands have not been heard for its command timeout is
   // not known: the actuator went to its fail-safe, or takes demands this
   // reader has not matched yet (a restarted corner's writer, discovered by
@@ -889,9 +901,10 @@ bool VehicleParity::evaluate(double t_s) {
   // moving, when nothing is decided): not that something is wrong, nor
   // that it is right. (A worn damper found at 6 s healed at 28 s once a
   // stuck deflection sensor at another corner spoilt the equations from
-  // 15 s.) A suspicion is withdrawn, as before.
+  // 15 s.) Nor before the tests resume after a hold, a restore or a
+  // change of accelerometers. A suspicion is withdrawn, as before.
   const auto phase = fault_.phase();
-  if ((held_ || settling_) &&
+  if ((held_ || settling_ || t_s < test_from_s_) &&
       (phase == diagnosis::FaultPhase::kConfirmed || phase == diagnosis::FaultPhase::kLatched)) {
     return false;
   }

@@ -479,8 +479,9 @@ class VehicleParity {
   // The tests' memory full from then on (conclusive()); when the last ran.
   double conclusive_from_s_ = 0, last_test_s_ = -1;
   bool symptom_ = false, candidate_ = false;
-  bool held_ = false;  // the last sample was held: nothing tested
-  bool quiet_ = true;  // the last test saw nothing: the noise level may learn
+  bool held_ = false;          // the last sample was held: nothing tested
+  bool held_outside_ = false;  // by what observe() was told (not a valve unheard)
+  bool quiet_ = true;          // the last test saw nothing: the noise level may learn
   int candidate_corner_ = -1;
   ParityKind candidate_kind_ = ParityKind::kDeflectionOffset;
   double candidate_since_s_ = -1;
