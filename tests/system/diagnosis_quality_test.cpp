@@ -299,6 +299,20 @@ TEST(ForceBalanceDiagnosis, QuietOnACarWithinItsToleranceThroughLongCurves) {
   }
 }
 
+// SIGNAL_RANGE where the corner's travel truly reached its deflection
+// sensor's full scale: what the sensor says, not a false alarm (an unknown
+// corner is not).
+template <class Report, class Event>
+bool out_of_range_truly(const config::VehicleConfig& vehicle, const Report& r, const Event& e) {
+  if (e.type() != "SIGNAL_RANGE") return false;
+  const auto& corners = vehicle.corner();
+  const auto c = std::find_if(corners.begin(), corners.end(), [&](const auto& k) { return k.id() == e.corner(); });
+  const auto t =
+      std::find_if(r.corners().begin(), r.corners().end(), [&](const auto& k) { return k.id() == e.corner(); });
+  return c != corners.end() && t != r.corners().end() &&
+         t->travel_max_m() >= 0.995 * c->sensors().deflection().full_scale_m();
+}
+
 // The residual's own power is no symptom where a part within its tolerance
 // explains it: the van within its tolerance (as above), loaded with 100 kg
 // at RR, through a 6 m/s^2 lane change. Before the energy was read less the
@@ -308,7 +322,6 @@ TEST(ForceBalanceDiagnosis, QuietOnACarWithinItsToleranceThroughLongCurves) {
 TEST(ForceBalanceDiagnosis, QuietOnALoadedVanWithinItsToleranceThroughALaneChange) {
   auto vehicle = config::load_vehicle_config(kDeploy + "/config/van6.pb.txt");
   ASSERT_TRUE(vehicle.ok());
-  const auto& corners = vehicle.value.corner();
   const std::string tolerance = within_tolerance(vehicle.value);
   for (const int seed : {302, 303, 304}) {
     const std::string text = "name: \"loaded van\" duration_s: 480 seed: " + std::to_string(seed) +
@@ -322,14 +335,7 @@ TEST(ForceBalanceDiagnosis, QuietOnALoadedVanWithinItsToleranceThroughALaneChang
     for (const auto& e : r.diagnosis_events()) {
       // A deflection sensor at its full scale is out of its range, and so
       // said: seed 303 swings RL to 0.1256 m in the lane change (0.12 m).
-      if (e.type() == "SIGNAL_RANGE") {
-        const auto c =
-            std::find_if(corners.begin(), corners.end(), [&](const auto& k) { return k.id() == e.corner(); });
-        const auto t =
-            std::find_if(r.corners().begin(), r.corners().end(), [&](const auto& k) { return k.id() == e.corner(); });
-        ASSERT_TRUE(c != corners.end() && t != r.corners().end()) << e.corner();
-        if (t->travel_max_m() >= 0.995 * c->sensors().deflection().full_scale_m()) continue;
-      }
+      if (out_of_range_truly(vehicle.value, r, e)) continue;
       ADD_FAILURE() << "seed " << seed << ": " << e.corner() << " " << e.type() << " at " << e.at_s();
     }
     std::printf("loaded van within tolerance, seed %d: %.0f s, %d diagnosis events\n", seed, r.duration_s(),
@@ -388,7 +394,6 @@ TEST(ForceBalanceDiagnosis, QuietOnAVanWithinItsToleranceThroughLaneChangesAndBr
 TEST(ForceBalanceDiagnosis, TestsStartAgainAfterACornerWasOut) {
   auto vehicle = config::load_vehicle_config(kDeploy + "/config/van6.pb.txt");
   ASSERT_TRUE(vehicle.ok());
-  const auto& corners = vehicle.value.corner();
   std::string text =
       "name: \"combined\" duration_s: 900 seed: 106 road { random { road_class: C } } speed_mps: 20\n"
       "manoeuvre { kind: BRAKING start_s: 50 duration_s: 3 peak_accel_mps2: 4 ramp_s: 0.5 }\n"
@@ -403,15 +408,9 @@ TEST(ForceBalanceDiagnosis, TestsStartAgainAfterACornerWasOut) {
   const auto r = sim::Simulation(vehicle.value, scenario.value).run();
   int out_of_range = 0;
   for (const auto& e : r.diagnosis_events()) {
-    if (e.type() == "SIGNAL_RANGE") {
-      const auto c = std::find_if(corners.begin(), corners.end(), [&](const auto& k) { return k.id() == e.corner(); });
-      const auto t =
-          std::find_if(r.corners().begin(), r.corners().end(), [&](const auto& k) { return k.id() == e.corner(); });
-      ASSERT_TRUE(c != corners.end() && t != r.corners().end()) << e.corner();
-      if (t->travel_max_m() >= 0.995 * c->sensors().deflection().full_scale_m()) {
-        ++out_of_range;
-        continue;
-      }
+    if (out_of_range_truly(vehicle.value, r, e)) {
+      ++out_of_range;
+      continue;
     }
     ADD_FAILURE() << e.corner() << " " << e.type() << " at " << e.at_s();
   }
