@@ -21,6 +21,10 @@ suspension_unit_test(sim_test
   LIBS suspension::sim)
 target_compile_definitions(sim_test PRIVATE SUSPENSION_DEPLOY_DIR="${SUSPENSION_DEPLOY_DIR}")
 
+suspension_unit_test(diagnosis_score_test
+  SOURCES diagnosis_score_test.cpp
+  LIBS suspension::sim)
+
 suspension_unit_test(estimation_test
   SOURCES estimation_test.cpp
   LIBS suspension::estimation)

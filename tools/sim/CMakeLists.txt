@@ -1,7 +1,8 @@
 # The vehicle simulator: a library (tests and benchmarks use it) and the
 # suspension-sim command.
 add_library(suspension_sim
-  plant_builder.cpp fault_injector.cpp in_process_link.cpp simulation.cpp conflict.cpp report_json.cpp)
+  plant_builder.cpp fault_injector.cpp fault_ledger.cpp diagnosis_score.cpp in_process_link.cpp simulation.cpp
+  run_report.cpp conflict.cpp report_json.cpp)
 target_include_directories(suspension_sim PUBLIC "${PROJECT_SOURCE_DIR}/tools")
 target_link_libraries(suspension_sim PUBLIC
   suspension::dynamics suspension::vehicle_params suspension::config suspension::corner_core suspension::supervisor_core

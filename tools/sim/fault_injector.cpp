@@ -116,17 +116,18 @@ void FaultInjector::apply(Injection& injection, bool on, dynamics::FullCar& car,
   }
 }
 
-std::vector<report::FaultReport> FaultInjector::reports() const {
-  std::vector<report::FaultReport> out;
+std::vector<FaultTruth> FaultInjector::injected() const {
+  std::vector<FaultTruth> out;
   for (const auto& injection : injections_) {
     if (injection.started_s < 0) continue;
-    report::FaultReport r;
-    r.set_corner(injection.fault.corner());
-    r.set_type(config::FaultType_Name(injection.fault.type()));
-    r.set_injected_at_s(injection.started_s);
-    r.set_magnitude(injection.fault.magnitude());
-    if (injection.ended_s >= 0) r.set_removed_at_s(injection.ended_s);
-    out.push_back(r);
+    FaultTruth f;
+    f.type = injection.fault.type();
+    f.corner = injection.corner;
+    f.corner_id = injection.fault.corner();
+    f.injected_at_s = injection.started_s;
+    f.magnitude = injection.fault.magnitude();
+    if (injection.ended_s >= 0) f.removed_at_s = injection.ended_s;
+    out.push_back(f);
   }
   return out;
 }

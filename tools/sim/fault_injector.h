@@ -5,10 +5,11 @@
 #include "dynamics/full_car.h"
 #include "dynamics/sensor.h"
 
-#include "suspension/report.pb.h"
 #include "suspension/scenario.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace suspension::sim {
@@ -18,14 +19,24 @@ struct CornerSensors {
   bool drop_samples = false;  // SENSOR_DROPOUT with magnitude 1: nothing published
 };
 
+// One fault as it was injected: the truth the diagnosis is scored against.
+struct FaultTruth {
+  config::FaultType type = config::FAULT_NONE;
+  int corner = 0;  // configured corner index
+  std::string corner_id;
+  double injected_at_s = 0;
+  double magnitude = 0;
+  std::optional<double> removed_at_s;
+};
+
 class FaultInjector {
  public:
   FaultInjector(const config::Scenario& scenario, const config::VehicleConfig& vehicle);
 
   // Starts and ends faults due by time t.
   void update(double t_s, dynamics::FullCar& car, std::vector<CornerSensors>& sensors);
-  // What was injected, for the report.
-  std::vector<report::FaultReport> reports() const;
+  // What has been injected so far, in the scenario's order.
+  std::vector<FaultTruth> injected() const;
 
  private:
   struct Injection {

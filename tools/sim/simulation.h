@@ -11,6 +11,7 @@
 #include "sim/fault_injector.h"
 #include "sim/in_process_link.h"
 #include "sim/plant_builder.h"
+#include "sim/run_tally.h"
 #include "sim/service_link.h"
 #include "supervisor/core/supervisor_core.h"
 
@@ -21,7 +22,6 @@
 #include <atomic>
 #include <fstream>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -90,16 +90,21 @@ class Simulation {
   bool published(int corner) const { return published_[static_cast<std::size_t>(corner)]; }
   // What the in-process services restored (SimOptions::restore_from_dir).
   const std::vector<std::string>& restored() const { return restored_; }
+  bool in_process_services() const { return in_process_ != nullptr; }
+
+  // What the report is built from (run_report.h).
+  const config::VehicleConfig& vehicle() const { return vehicle_; }  // as run (SimOptions applied)
+  const config::Scenario& scenario() const { return scenario_; }
+  const SimOptions& options() const { return options_; }
+  std::uint64_t samples() const { return sample_; }
+  const RunTally& tally() const { return tally_; }
+  const FaultInjector& fault_injector() const { return faults_; }
 
  private:
   void check_finite() const;
   void sample_sensors(std::int64_t time_ns);
   void exchange(std::int64_t time_ns);
   void accumulate_metrics();
-  void watch_fault_reports();
-  void fill_diagnosis(report::RunReport& r) const;
-  void add_confirmation(int corner, config::FaultType type, double at_s);
-  std::string final_phase(int corner, config::FaultType type) const;
   void write_trace_header();
   void write_trace_row();
 
@@ -129,28 +134,8 @@ class Simulation {
   std::vector<corner::ActuatorCommand> commands_;
   std::vector<bool> published_;
   std::vector<double> last_command_s_;
-  std::uint64_t late_commands_ = 0;
 
-  std::vector<dynamics::CornerMetrics> corner_metrics_;
-  std::vector<CommandStats> command_stats_;
-  // Every confirmation of a fault by the corners' diagnosis, or by the
-  // supervisor's vehicle-level check (corner -1 while it cannot say which):
-  // (corner, type, time).
-  struct Confirmation {
-    int corner;
-    config::FaultType type;
-    double at_s;
-  };
-  std::vector<Confirmation> confirmations_;
-  // Per corner: confirmation time already counted, by fault type; and the
-  // newest fault report.
-  std::vector<std::map<int, double>> seen_confirmations_;
-  std::vector<diagnosis::CornerFaultReport> last_fault_reports_;
-  std::vector<std::pair<int, diagnosis::CornerFaultReport>> report_scratch_;
-  std::vector<supervisor::VehicleFault> vehicle_fault_scratch_;
-  dynamics::VehicleMetrics vehicle_metrics_;
-  double wall_time_s_ = 0;
-  bool interrupted_ = false;
+  RunTally tally_;
 
   std::unique_ptr<std::ofstream> trace_;
 };
