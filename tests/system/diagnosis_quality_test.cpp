@@ -419,6 +419,58 @@ TEST(ForceBalanceDiagnosis, TestsStartAgainAfterACornerWasOut) {
               r.diagnosis_events_size(), out_of_range);
 }
 
+// A corner's samples missing for a while (its sensor link, its ECU): the
+// supervisor holds at most five lost samples, then has nothing of that
+// corner. What the vehicle-level checks saw before and after the gap is
+// no fault. Class C at 20 m/s, the gap at 40 s.
+report::RunReport run_with_gap(const std::string& config, int seed, const std::string& corner, double gap_s) {
+  const auto vehicle = config::load_vehicle_config(kDeploy + "/config/" + config + ".pb.txt");
+  EXPECT_TRUE(vehicle.ok());
+  const std::string text =
+      "name: \"gap\" duration_s: 60 seed: " + std::to_string(seed) +
+      " speed_mps: 20 road { random { road_class: C } }\n"
+      "fault { corner: \"" +
+      corner + "\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 40 end_s: " + std::to_string(40 + gap_s) +
+      " magnitude: 1 }";
+  const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+  EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+  return sim::Simulation(vehicle.value, scenario.value).run();
+}
+
+TEST(VehicleDiagnosis, ACornersSamplesMissingFor20msRaiseNothing) {
+  // Before the force balance counted the valves' unheard demands on every
+  // sample and started its tests again after samples it could not use,
+  // 13 of these 24 runs raised VEHICLE_PARITY about 1 s after the gap.
+  int runs = 0;
+  for (const std::string config : {"sedan", "suv", "van6"}) {
+    for (int seed = 1; seed <= 4; ++seed) {
+      for (const std::string corner : {"FL", "RR"}) {
+        const auto r = run_with_gap(config, seed, corner, 0.02);
+        ++runs;
+        for (const auto& a : r.false_alarms()) {
+          ADD_FAILURE() << config << " seed " << seed << " gap at " << corner << ": " << a.corner() << " " << a.type()
+                        << " at " << a.at_s();
+        }
+      }
+    }
+  }
+  std::printf("a 20 ms gap of one corner's samples: %d runs\n", runs);
+}
+
+TEST(VehicleDiagnosis, ACornersSamplesMissingFor5sIsolateNoAccelerometer) {
+  // Held samples moved the accelerometer redundancy by the acceleration's
+  // change, and the residual then froze over the gap: ACCEL_CONSISTENCY at
+  // FR 30 ms into it and BODY_ACCEL_GAIN as the samples came back (seed 5).
+  for (int seed = 1; seed <= 5; ++seed) {
+    const auto r = run_with_gap("sedan", seed, "FR", 5.0);
+    for (const auto& e : r.diagnosis_events()) {
+      EXPECT_NE(e.type(), "ACCEL_CONSISTENCY") << "seed " << seed << " " << e.corner() << " at " << e.at_s();
+      EXPECT_NE(e.type(), "BODY_ACCEL_GAIN") << "seed " << seed << " " << e.corner() << " at " << e.at_s();
+      EXPECT_NE(e.type(), "BODY_ACCEL_OFFSET") << "seed " << seed << " " << e.corner() << " at " << e.at_s();
+    }
+  }
+}
+
 // A restart keeps what was learned (issue 21, persistence): a sedan learns
 // on one drive (class C, 20 m/s, seed 11) and saves its services'
 // snapshots; later drives on other roads (seeds 12-14) restore them and a

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace suspension::supervisor {
 namespace {
@@ -70,6 +71,7 @@ bool AccelConsistencyCheck::restore_references(const AccelConsistencyReferences&
 
 void AccelConsistencyCheck::observe(const double* redundant_mps2, const double* accel_mps2, double t_s) {
   if (!params_.enabled) return;
+  observed_ = true;
   // The redundant part filtered per corner; its norm is the filtered
   // combinations' (orthonormal), so every combination counts, not one:
   // with six corners the first alone did not see the middle axle.
@@ -173,7 +175,7 @@ void AccelConsistencyCheck::try_isolation(double t_s) {
 }
 
 bool AccelConsistencyCheck::evaluate(double t_s, int hint) {
-  if (!params_.enabled) return false;
+  if (!params_.enabled || !std::exchange(observed_, false)) return false;
   const bool symptom = residual_ > threshold_ || mean_square_ > threshold_ * threshold_;
   bool changed = fault_.update(symptom, t_s);
   if (fault_.phase() == diagnosis::FaultPhase::kNone || fault_.phase() == diagnosis::FaultPhase::kHealed) {

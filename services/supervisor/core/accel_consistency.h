@@ -72,7 +72,10 @@ class AccelConsistencyCheck {
   // corner's reading.
   void observe(const double* redundant_mps2, const double* accel_mps2, double t_s);
   // At a supervisor tick; `hint` a corner whose own diagnosis suspects its
-  // accelerometer (-1: none). Returns true when anything changed.
+  // accelerometer (-1: none). Returns true when anything changed. A tick
+  // with no sample observed since the last (a corner's samples missing or
+  // invalid) changes nothing: the residual is as old as the last sample,
+  // no evidence for or against a fault.
   bool evaluate(double t_s, int hint);
 
   // The filtered redundant part's norm (every combination's).
@@ -116,6 +119,7 @@ class AccelConsistencyCheck {
   // Since the onset: per corner sum of readings, of readings squared and of
   // reading x combination; and of the combination squared.
   bool isolating_ = false;
+  bool observed_ = false;  // a sample since the last evaluate()
   double onset_s_ = 0;
   long samples_ = 0;
   std::vector<double> sum_a_, sum_aa_, sum_ra_, sum_r_, sum_rr_;  // sum_r_: the part along each corner's error

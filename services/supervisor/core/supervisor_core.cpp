@@ -209,6 +209,7 @@ void SupervisorCore::observe_samples(const double* received_accel_mps2, const do
   t_s_ = t_s;
   std::copy(received_accel_mps2, received_accel_mps2 + last_accel_mps2_.size(), last_accel_mps2_.begin());
   std::copy(received_deflection_m, received_deflection_m + last_deflection_m_.size(), last_deflection_m_.begin());
+  bool any_held = false;
   for (std::size_t i = 0; i < held_run_.size(); ++i) {
     const bool arrived = std::isfinite(received_accel_mps2[i]) && std::isfinite(received_deflection_m[i]);
     if (arrived) {
@@ -220,6 +221,7 @@ void SupervisorCore::observe_samples(const double* received_accel_mps2, const do
       filled_deflection_m_[i] = held_deflection_m_[i];
       ++held_run_[i];
       ++held_samples_;
+      any_held = true;
     } else {
       // Invalid (the sensor says so), or lost for too long: no value, and
       // none held across it.
@@ -228,15 +230,18 @@ void SupervisorCore::observe_samples(const double* received_accel_mps2, const do
   }
   const double* body_accel_mps2 = filled_accel_mps2_.data();
   const double* deflection_m = filled_deflection_m_.data();
-  update_modes(body_accel_mps2, deflection_m);
+  update_modes(body_accel_mps2, deflection_m, any_held);
+  bool every_corner = true;
   for (int i = 0; i < vehicle_estimator_.corner_count(); ++i) {
-    if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
+    every_corner = every_corner && std::isfinite(body_accel_mps2[i]) && std::isfinite(deflection_m[i]);
   }
-  for (std::size_t i = 0; i < mean_deflection_m_.size(); ++i) {
-    mean_deflection_m_[i] += static_alpha_ * (deflection_m[i] - mean_deflection_m_[i]);
+  if (every_corner) {
+    for (std::size_t i = 0; i < mean_deflection_m_.size(); ++i) {
+      mean_deflection_m_[i] += static_alpha_ * (deflection_m[i] - mean_deflection_m_[i]);
+    }
+    vehicle_estimator_.step(body_accel_mps2, deflection_m, motion_.longitudinal_accel_mps2, motion_.lateral_accel_mps2,
+                            motion_.speed_mps, t_s);
   }
-  vehicle_estimator_.step(body_accel_mps2, deflection_m, motion_.longitudinal_accel_mps2, motion_.lateral_accel_mps2,
-                          motion_.speed_mps, t_s);
   // While the accelerometer check sees something it has not yet put at a
   // corner, the force balance's inertia side is not to be trusted; once it
   // has, the balance goes on without that accelerometer.
@@ -252,6 +257,9 @@ void SupervisorCore::observe_samples(const double* received_accel_mps2, const do
     corner_out = corner_out || c.health == Health::kFailSafe || c.health == Health::kLost;
   const double since_s =
       motion_.valid ? std::clamp(t_s - 1e-9 * static_cast<double>(motion_.sample_time_ns), 0.0, 0.1) : 0.0;
+  // The force balance every sample, a corner's missing too: it counts the
+  // valves' unheard demands on every one, and starts its tests again after
+  // samples it could not use.
   parity_.observe(body_accel_mps2, deflection_m, damping_demand_nspm_.data(),
                   motion_.longitudinal_accel_mps2 + motion_slope_[0] * since_s,
                   motion_.lateral_accel_mps2 + motion_slope_[1] * since_s, motion_.speed_mps,
@@ -262,7 +270,7 @@ void SupervisorCore::observe_damping_demands(const double* damping_nspm) {
   for (std::size_t i = 0; i < damping_demand_nspm_.size(); ++i) damping_demand_nspm_[i] = damping_nspm[i];
 }
 
-void SupervisorCore::update_modes(const double* body_accel_mps2, const double* deflection_m) {
+void SupervisorCore::update_modes(const double* body_accel_mps2, const double* deflection_m, bool any_held) {
   bool all = true;
   // An accelerometer the vehicle check has isolated leaves the modal
   // estimate (three corners still determine the three modes), not the
@@ -273,7 +281,12 @@ void SupervisorCore::update_modes(const double* body_accel_mps2, const double* d
     all = all && finite;
     usable_[i] = finite && static_cast<int>(i) != faulty;
   }
-  if (all && redundancy_modes_.redundant_count() > 0) {
+  // A held value is the body's acceleration of a sample ago: near enough
+  // for the modes, not for the redundancy, whose residual it moves by the
+  // acceleration's change (on a class C road at 20 m/s, five held samples
+  // at one corner confirmed ACCEL_CONSISTENCY there, and a 5 s loss of its
+  // samples then isolated a good accelerometer as BODY_ACCEL_GAIN).
+  if (all && !any_held && redundancy_modes_.redundant_count() > 0) {
     redundancy_modes_.redundant_part(body_accel_mps2, redundant_scratch_.data());
     consistency_.observe(redundant_scratch_.data(), body_accel_mps2, t_s_);
     body_.accel_consistency_residual_mps2 = consistency_.residual_mps2();

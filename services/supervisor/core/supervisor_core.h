@@ -139,7 +139,7 @@ class SupervisorCore {
     double fail_safe_damping_nspm = 0;
   };
 
-  void update_modes(const double* body_accel_mps2, const double* deflection_m);
+  void update_modes(const double* body_accel_mps2, const double* deflection_m, bool any_held);
   void update_health(double t_s);
   // The vehicle's health from its corners lost or in fail-safe and any
   // fault (one rule for a tick and for losses applied between ticks).

@@ -104,7 +104,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   fast_motion_.fill(estimation::StateVariableFilter(m.derivative_cutoff_hz, m.dt_s));
   filters_.assign(static_cast<std::size_t>(kColumnsPerCorner * n + 2),
                   estimation::StateVariableFilter(m.filter_cutoff_hz, m.dt_s));
-  d_ = damper_ = sign_ = accel_ = spring_force_ = Eigen::VectorXd::Zero(n);
+  d_ = damper_ = sign_ = accel_ = spring_force_ = raw_deflection_m_ = raw_force_ = Eigen::VectorXd::Zero(n);
   phi_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, p);
   rhs_rows_ = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(p, 3);
   normal_rows_.assign(3, Eigen::MatrixXd::Zero(p, p));
@@ -351,7 +351,7 @@ bool VehicleParity::restore_references(const ForceBalanceReferences& in, std::st
   learned_ = true;
   learn_from_s_ = 0;
   next_test_s_ = t_s_;
-  restored_ = true;
+  angles_from_raw_ = true;
   return true;
 }
 
@@ -360,25 +360,14 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
                             double t_s) {
   if (!params_.enabled) return;
   t_s_ = t_s;
-  for (int i = 0; i < n_; ++i) {
-    if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) return;
-  }
-  // Whatever held the tests (a corner out, an accelerometer suspected) was
-  // known only after its first samples had been tested: they start again,
-  // after a settling time, once it is over. (The van 10 % heavier in a
-  // lane change while braking: FR's deflection clipping at its 0.12 m gave
-  // a residual of 40 times the noise in the last tests before SIGNAL_RANGE
-  // put the corner in fail-safe; 6.6 s later the tests resumed with it in
-  // their memory, and VEHICLE_PARITY followed 1 s after.)
-  if (held_outside_ && !hold) {
-    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
-    reset_tests(/*prime=*/true);
-  }
-  held_outside_ = hold;
   // A valve whose demands have not been heard for its command timeout is
   // not known: the actuator went to its fail-safe, or takes demands this
   // reader has not matched yet (a restarted corner's writer, discovered by
   // the vehicle first). Nothing is tested until its demands come again.
+  // Counted on every sample, usable or not: counted on usable ones only, a
+  // valve unheard while its corner's samples were missing never timed out,
+  // and was modelled at its last demand while the car's was at its
+  // fail-safe.
   bool valve_unknown = false;
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<std::size_t>(i);
@@ -399,6 +388,41 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     if (was_unknown && !unknown) resume_tests_at(t_s + params_.valve_settle_s, /*memory_restarts=*/false);
     valve_unknown = valve_unknown || unknown;
   }
+  for (int i = 0; i < n_; ++i) {
+    if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) {
+      // Held, as for a corner out: a confirmed fault stays, a suspicion
+      // is withdrawn (evaluate()).
+      if (unobserved_since_s_ < 0) unobserved_since_s_ = t_s;
+      held_ = true;
+      symptom_ = candidate_ = symptom2_ = candidate2_ = false;
+      candidate_since_s_ = candidate2_since_s_ = -1;
+      return;
+    }
+  }
+  // Samples it could not use (a corner's missing beyond the supervisor's
+  // holds, or invalid): its filters skipped them and go on from states as
+  // old as the gap, the jump detector from a deflection as old. As after
+  // an outside hold, the tests start again once settled; after a longer
+  // gap, the angles from the deflections (angle_restart_gap_s).
+  if (unobserved_since_s_ >= 0) {
+    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
+    reset_tests(/*prime=*/true);
+    for (auto& jump : jumps_) jump.have_last = false;
+    if (t_s - unobserved_since_s_ > params_.angle_restart_gap_s) angles_from_raw_ = true;
+    unobserved_since_s_ = -1;
+  }
+  // Whatever held the tests (a corner out, an accelerometer suspected) was
+  // known only after its first samples had been tested: they start again,
+  // after a settling time, once it is over. (The van 10 % heavier in a
+  // lane change while braking: FR's deflection clipping at its 0.12 m gave
+  // a residual of 40 times the noise in the last tests before SIGNAL_RANGE
+  // put the corner in fail-safe; 6.6 s later the tests resumed with it in
+  // their memory, and VEHICLE_PARITY followed 1 s after.)
+  if (held_outside_ && !hold) {
+    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
+    reset_tests(/*prime=*/true);
+  }
+  held_outside_ = hold;
   hold = hold || valve_unknown;
   // Held: what the last test saw is not a symptom either (it may be the
   // accelerometer's fault, seen before its own check spoke: an offset
@@ -482,13 +506,16 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // moved through the step).
   to_road_ = d_ + (spring_force_ + damper_).cwiseProduct(tyre_compliance_);
   const Eigen::Vector3d relative = -(accel_fit_ * to_road_);
-  if (restored_) {
-    // From the raw deflections: the filtered ones are still rising from rest.
-    // (Once, at a restore: this allocates.)
-    const Eigen::Map<const Eigen::VectorXd> raw(deflection_m, n_);
-    Eigen::VectorXd raw_force(n_);
-    estimation::spring_and_bar_forces(params_.model, raw, raw_force);
-    const Eigen::Vector3d at_rest = -(accel_fit_ * (raw + raw_force.cwiseProduct(tyre_compliance_)));
+  if (angles_from_raw_) {
+    // From the raw deflections: after a restore the filtered ones are still
+    // rising from rest; after samples it could not use, the angles'
+    // integrators are as old as the gap (2 and 5 s gaps of one corner's
+    // samples, class C at 20 m/s: VEHICLE_PARITY 2.5-3 s after them in 12
+    // and 11 of 28 runs with the tests restarted and the angles not; 1 and
+    // 8 with them; docs/robustness.md).
+    raw_deflection_m_ = Eigen::Map<const Eigen::VectorXd>(deflection_m, n_);
+    estimation::spring_and_bar_forces(params_.model, raw_deflection_m_, raw_force_);
+    const Eigen::Vector3d at_rest = -(accel_fit_ * (raw_deflection_m_ + raw_force_.cwiseProduct(tyre_compliance_)));
     pitch_.reset(at_rest[1]);
     roll_.reset(at_rest[2]);
     for (auto& a : pitch_without_) a.reset(at_rest[1]);
@@ -503,7 +530,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     // they took 5 s and more to agree within settling_n, and nothing was
     // decided meanwhile (3 of 12 restarts).
     prime_ = true;
-    restored_ = false;
+    angles_from_raw_ = false;
   }
   Eigen::Vector3d modal = accel_fit_ * accel_;
   pitch_rad_ = pitch_.step(modal[1], relative[1]);

@@ -171,6 +171,13 @@ struct VehicleParityParams {
   // this long (the valve model, the alignment and the 15 Hz filters start
   // from where the model had it, not from where the car's valve was).
   double valve_settle_s = 0.2;
+  // Samples it could not use (a corner's missing or invalid) end: the tests
+  // start again after restart_settle_s, and after a gap longer than this
+  // the body angles from the deflections too. (Started so after every gap,
+  // 5 and 20 ms gaps of one corner at 40 s on class C at 20 m/s raised
+  // VEHICLE_PARITY in 10 of 112 runs, against 0 with the angles going on;
+  // after 0.1 s gaps, 1 of 28 against 7.)
+  double angle_restart_gap_s = 0.05;
 };
 
 // From the vehicle's configuration (supervisor_core.cpp): its geometry,
@@ -416,8 +423,9 @@ class VehicleParity {
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
   std::vector<estimation::StateVariableFilter> filters_;
   Eigen::VectorXd d_, damper_, sign_, accel_, spring_force_;
-  Eigen::VectorXd tyre_compliance_;  // per corner: 1 / tyre stiffness, m/N (0: rigid)
-  Eigen::VectorXd to_road_;          // per corner: D plus the tyre's compression, the body to the road
+  Eigen::VectorXd raw_deflection_m_, raw_force_;  // angles_from_raw_ (allocated once)
+  Eigen::VectorXd tyre_compliance_;               // per corner: 1 / tyre stiffness, m/N (0: rigid)
+  Eigen::VectorXd to_road_;                       // per corner: D plus the tyre's compression, the body to the road
   ComplementaryAngle pitch_, roll_;
   std::vector<ComplementaryAngle> pitch_without_, roll_without_;  // per corner: without its accelerometer
   double pitch_rad_ = 0, roll_rad_ = 0;
@@ -474,14 +482,17 @@ class VehicleParity {
   double noise_alpha_ = 0;
   Eigen::Vector3d energy_ = Eigen::Vector3d::Zero();
   double learn_from_s_ = 0;  // a load settles before the references are learned again
-  bool restored_ = false;    // references restored, the first sample not yet seen
-  double test_from_s_ = 0;   // after a restore: no test before
+  // References restored, or samples it could not use: the next sample
+  // starts the body angles from the raw deflections.
+  bool angles_from_raw_ = false;
+  double test_from_s_ = 0;  // after a restore: no test before
   // The tests' memory full from then on (conclusive()); when the last ran.
   double conclusive_from_s_ = 0, last_test_s_ = -1;
   bool symptom_ = false, candidate_ = false;
-  bool held_ = false;          // the last sample was held: nothing tested
-  bool held_outside_ = false;  // by what observe() was told (not a valve unheard)
-  bool quiet_ = true;          // the last test saw nothing: the noise level may learn
+  bool held_ = false;               // the last sample was held: nothing tested
+  bool held_outside_ = false;       // by what observe() was told (not a valve unheard)
+  double unobserved_since_s_ = -1;  // the first of the samples it could not use; -1: none
+  bool quiet_ = true;               // the last test saw nothing: the noise level may learn
   int candidate_corner_ = -1;
   ParityKind candidate_kind_ = ParityKind::kDeflectionOffset;
   double candidate_since_s_ = -1;
