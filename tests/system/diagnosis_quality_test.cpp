@@ -471,6 +471,34 @@ TEST(VehicleDiagnosis, ACornersSamplesMissingFor5sIsolateNoAccelerometer) {
   }
 }
 
+TEST(ForceBalanceDiagnosis, AConfirmedFaultStaysWhileALoadIsLearnedAgain) {
+  // A worn RR damper from 0 s, found from the configuration within 7 s; 80 kg
+  // placed at FR at 20 s, which the force balance learns again. The damper
+  // stays confirmed through it. (Before, it healed while the load was
+  // learned and was confirmed again at 42-45 s, in 6 of 6 seeds.)
+  const auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  for (int seed = 1; seed <= 3; ++seed) {
+    const std::string text = "name: \"worn damper, then a load\" duration_s: 60 seed: " + std::to_string(seed) +
+                             " speed_mps: 20 road { random { road_class: C } }\n"
+                             "fault { corner: \"RR\" type: DAMPING_CHANGE start_s: 0 magnitude: 0.6 }\n"
+                             "fault { corner: \"FR\" type: BODY_MASS_CHANGE start_s: 20 magnitude: 80 }";
+    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    const auto r = sim::Simulation(vehicle.value, scenario.value).run();
+    ASSERT_EQ(r.faults_size(), 2);
+    EXPECT_EQ(r.faults(0).isolated_as(), "DAMPING_CHANGE") << "seed " << seed;
+    EXPECT_LT(r.faults(0).isolated_at_s(), 10.0) << "seed " << seed;
+    EXPECT_EQ(r.faults(0).final_state(), "CONFIRMED") << "seed " << seed;
+    int confirmations = 0;
+    for (const auto& e : r.diagnosis_events()) {
+      if (e.corner() == "RR" && e.type() == "DAMPING_CHANGE") ++confirmations;
+    }
+    EXPECT_EQ(confirmations, 1) << "seed " << seed << ": the damper healed and was found again";
+    EXPECT_EQ(r.false_alarms_size(), 0) << "seed " << seed;
+  }
+}
+
 // A restart keeps what was learned (issue 21, persistence): a sedan learns
 // on one drive (class C, 20 m/s, seed 11) and saves its services'
 // snapshots; later drives on other roads (seeds 12-14) restore them and a

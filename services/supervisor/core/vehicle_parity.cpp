@@ -929,9 +929,12 @@ bool VehicleParity::evaluate(double t_s) {
   // that it is right. (A worn damper found at 6 s healed at 28 s once a
   // stuck deflection sensor at another corner spoilt the equations from
   // 15 s.) Nor before the tests resume after a hold, a restore or a
-  // change of accelerometers. A suspicion is withdrawn, as before.
+  // change of accelerometers, nor while a load is learned again (decide():
+  // faults keep their states; a worn RR damper from 0 s healed while 80 kg
+  // at FR was learned, and was found again only at 43 s). A suspicion is
+  // withdrawn, as before.
   const auto phase = fault_.phase();
-  if ((held_ || settling_ || t_s < test_from_s_) &&
+  if ((held_ || settling_ || !learned_ || t_s < test_from_s_) &&
       (phase == diagnosis::FaultPhase::kConfirmed || phase == diagnosis::FaultPhase::kLatched)) {
     return false;
   }
