@@ -104,7 +104,7 @@ VehicleParity::VehicleParity(const VehicleParityParams& params)
   fast_motion_.fill(estimation::StateVariableFilter(m.derivative_cutoff_hz, m.dt_s));
   filters_.assign(static_cast<std::size_t>(kColumnsPerCorner * n + 2),
                   estimation::StateVariableFilter(m.filter_cutoff_hz, m.dt_s));
-  d_ = damper_ = sign_ = accel_ = spring_force_ = raw_deflection_m_ = raw_force_ = Eigen::VectorXd::Zero(n);
+  d_ = damper_ = sign_ = accel_ = spring_force_ = raw_force_ = Eigen::VectorXd::Zero(n);
   phi_ = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, p);
   rhs_rows_ = Eigen::Matrix<double, Eigen::Dynamic, 3>::Zero(p, 3);
   normal_rows_.assign(3, Eigen::MatrixXd::Zero(p, p));
@@ -390,23 +390,19 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   }
   for (int i = 0; i < n_; ++i) {
     if (!std::isfinite(body_accel_mps2[i]) || !std::isfinite(deflection_m[i])) {
-      // Held, as for a corner out: a confirmed fault stays, a suspicion
-      // is withdrawn (evaluate()).
+      // A sample it cannot use (a corner's missing beyond the supervisor's
+      // holds, or invalid) is an outside hold: a confirmed fault stays, a
+      // suspicion is withdrawn, and the tests start again once it is over.
       if (unobserved_since_s_ < 0) unobserved_since_s_ = t_s;
-      held_ = true;
-      symptom_ = candidate_ = symptom2_ = candidate2_ = false;
-      candidate_since_s_ = candidate2_since_s_ = -1;
+      held_outside_ = true;
+      hold_tests();
       return;
     }
   }
-  // Samples it could not use (a corner's missing beyond the supervisor's
-  // holds, or invalid): its filters skipped them and go on from states as
-  // old as the gap, the jump detector from a deflection as old. As after
-  // an outside hold, the tests start again once settled; after a longer
-  // gap, the angles from the deflections (angle_restart_gap_s).
+  // After such a gap the filters go on from states as old as it, the jump
+  // detector from a deflection as old; after a longer one, the angles start
+  // from the deflections (angle_restart_gap_s).
   if (unobserved_since_s_ >= 0) {
-    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
-    reset_tests(/*prime=*/true);
     for (auto& jump : jumps_) jump.have_last = false;
     if (t_s - unobserved_since_s_ > params_.angle_restart_gap_s) angles_from_raw_ = true;
     unobserved_since_s_ = -1;
@@ -428,11 +424,8 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // accelerometer's fault, seen before its own check spoke: an offset
   // present at a start with restored references raised VEHICLE_PARITY
   // 1 s later and UNKNOWN_FAULT 10 s after that, on the van).
-  held_ = hold;
-  if (hold) {
-    symptom_ = candidate_ = symptom2_ = candidate2_ = false;
-    candidate_since_s_ = candidate2_since_s_ = -1;
-  }
+  held_ = false;
+  if (hold) hold_tests();
   for (int i = 0; i < n_; ++i) {
     const auto k = static_cast<std::size_t>(i);
     const auto& v = params_.valves[k];
@@ -513,9 +506,9 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     // samples, class C at 20 m/s: VEHICLE_PARITY 2.5-3 s after them in 12
     // and 11 of 28 runs with the tests restarted and the angles not; 1 and
     // 8 with them; docs/robustness.md).
-    raw_deflection_m_ = Eigen::Map<const Eigen::VectorXd>(deflection_m, n_);
-    estimation::spring_and_bar_forces(params_.model, raw_deflection_m_, raw_force_);
-    const Eigen::Vector3d at_rest = -(accel_fit_ * (raw_deflection_m_ + raw_force_.cwiseProduct(tyre_compliance_)));
+    const Eigen::Map<const Eigen::VectorXd> raw(deflection_m, n_);
+    estimation::spring_and_bar_forces(params_.model, raw, raw_force_);
+    const Eigen::Vector3d at_rest = -(accel_fit_ * (raw + raw_force_.cwiseProduct(tyre_compliance_)));
     pitch_.reset(at_rest[1]);
     roll_.reset(at_rest[2]);
     for (auto& a : pitch_without_) a.reset(at_rest[1]);
@@ -592,6 +585,12 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   last_test_s_ = t_s;
   residual_ = y_ - phi_ * theta_;
   test();
+}
+
+void VehicleParity::hold_tests() {
+  held_ = true;
+  symptom_ = candidate_ = symptom2_ = candidate2_ = false;
+  candidate_since_s_ = candidate2_since_s_ = -1;
 }
 
 void VehicleParity::resume_tests_at(double t_s, bool memory_restarts) {

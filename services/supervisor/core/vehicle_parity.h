@@ -395,6 +395,9 @@ class VehicleParity {
   // No test before t_s (a restore, an accelerometer left out, a valve heard
   // again); with the tests' memory started again, nothing conclusive
   // before it has filled once more.
+  // Nothing tested this sample: a confirmed fault stays, a suspicion is
+  // withdrawn (evaluate()).
+  void hold_tests();
   void resume_tests_at(double t_s, bool memory_restarts);
   bool prime_ = false;        // the next test primes the filters reset_tests emptied
   bool prime_heave_ = false;  // and the heave's settling filters, at its residual
@@ -423,9 +426,9 @@ class VehicleParity {
   // Per corner, filtered: D, dB(t) Ddot, sign(Ddot), zB''; and ax, ay.
   std::vector<estimation::StateVariableFilter> filters_;
   Eigen::VectorXd d_, damper_, sign_, accel_, spring_force_;
-  Eigen::VectorXd raw_deflection_m_, raw_force_;  // angles_from_raw_ (allocated once)
-  Eigen::VectorXd tyre_compliance_;               // per corner: 1 / tyre stiffness, m/N (0: rigid)
-  Eigen::VectorXd to_road_;                       // per corner: D plus the tyre's compression, the body to the road
+  Eigen::VectorXd raw_force_;        // angles_from_raw_: of the raw deflections (allocated once)
+  Eigen::VectorXd tyre_compliance_;  // per corner: 1 / tyre stiffness, m/N (0: rigid)
+  Eigen::VectorXd to_road_;          // per corner: D plus the tyre's compression, the body to the road
   ComplementaryAngle pitch_, roll_;
   std::vector<ComplementaryAngle> pitch_without_, roll_without_;  // per corner: without its accelerometer
   double pitch_rad_ = 0, roll_rad_ = 0;
