@@ -1,6 +1,7 @@
 add_subdirectory(node_support)
 add_subdirectory(interfaces)
 add_subdirectory(corner/core)
+add_subdirectory(corner/snapshot)
 add_subdirectory(supervisor/core)
 add_subdirectory(messages)
 add_subdirectory(corner)

@@ -207,74 +207,74 @@ void CornerDiagnosis::update_signature(const DiagnosisInputs& in, double deflect
   signature_.friction_rebound_n = fgl_r - reference_fgl_rebound_;
 }
 
-bool CornerDiagnosis::save_references(estimation::DiagnosisReferences& out) const {
-  if (!evaluator_.learned()) return false;
-  out.Clear();
-  out.set_spring_stiffness_npm(params_.spring_npm);
-  out.set_nominal_damping_nspm(params_.nominal_damping_nspm);
-  out.set_sample_period_s(params_.dt_s);
-  out.set_body_mass_kg(mass_kg_);
+std::optional<DiagnosisReferences> CornerDiagnosis::save_references() const {
+  if (!evaluator_.learned()) return std::nullopt;
+  DiagnosisReferences out;
+  out.spring_stiffness_npm = params_.spring_npm;
+  out.nominal_damping_nspm = params_.nominal_damping_nspm;
+  out.sample_period_s = params_.dt_s;
+  out.body_mass_kg = mass_kg_;
   const EvaluatorReference r = evaluator_.reference();
-  out.set_residual_mean(r.mean);
-  out.set_residual_mean_spread(r.mean_spread);
-  out.set_residual_variance(r.variance);
-  out.set_residual_variance_spread(r.variance_spread);
-  out.set_excitation_mps(r.excitation);
-  out.set_accel_mean_mps2(accel_mean_ref_);
-  out.set_accel_mean_spread_mps2(accel_mean_spread_);
-  signature_estimator_.save(*out.mutable_signature_estimator());
-  out.set_signature_updates(signature_updates_);
-  out.set_signature_reference_set(reference_set_);
+  out.residual_mean = r.mean;
+  out.residual_mean_spread = r.mean_spread;
+  out.residual_variance = r.variance;
+  out.residual_variance_spread = r.variance_spread;
+  out.excitation_mps = r.excitation;
+  out.accel_mean_mps2 = accel_mean_ref_;
+  out.accel_mean_spread_mps2 = accel_mean_spread_;
+  out.signature_estimator = signature_estimator_.save();
+  out.signature_updates = signature_updates_;
+  out.signature_reference_set = reference_set_;
   if (reference_set_) {
-    out.set_reference_spring_stiffness_npm(reference_.spring_stiffness_npm);
-    out.set_reference_damping_compression_nspm(reference_.damping_compression_nspm);
-    out.set_reference_damping_rebound_nspm(reference_.damping_rebound_nspm);
-    out.set_reference_friction_compression_n(reference_fgl_compression_);
-    out.set_reference_friction_rebound_n(reference_fgl_rebound_);
+    out.reference_spring_stiffness_npm = reference_.spring_stiffness_npm;
+    out.reference_damping_compression_nspm = reference_.damping_compression_nspm;
+    out.reference_damping_rebound_nspm = reference_.damping_rebound_nspm;
+    out.reference_friction_compression_n = reference_fgl_compression_;
+    out.reference_friction_rebound_n = reference_fgl_rebound_;
   }
-  out.set_relearns(relearns_);
-  return true;
+  out.relearns = relearns_;
+  return out;
 }
 
-bool CornerDiagnosis::restore_references(const estimation::DiagnosisReferences& in, std::string& why) {
+bool CornerDiagnosis::restore_references(const DiagnosisReferences& in, std::string& why) {
   const auto differs = [](double saved, double running) {
     return !(std::abs(saved - running) <= 1e-9 * std::max(std::abs(running), 1e-12));
   };
-  if (differs(in.spring_stiffness_npm(), params_.spring_npm)) {
-    why = "learned with cB " + std::to_string(in.spring_stiffness_npm()) + " N/m, configured " +
+  if (differs(in.spring_stiffness_npm, params_.spring_npm)) {
+    why = "learned with cB " + std::to_string(in.spring_stiffness_npm) + " N/m, configured " +
           std::to_string(params_.spring_npm);
     return false;
   }
-  if (differs(in.nominal_damping_nspm(), params_.nominal_damping_nspm)) {
-    why = "learned with a nominal damping of " + std::to_string(in.nominal_damping_nspm()) + " N s/m, configured " +
+  if (differs(in.nominal_damping_nspm, params_.nominal_damping_nspm)) {
+    why = "learned with a nominal damping of " + std::to_string(in.nominal_damping_nspm) + " N s/m, configured " +
           std::to_string(params_.nominal_damping_nspm);
     return false;
   }
-  if (differs(in.sample_period_s(), params_.dt_s)) {
-    why = "learned at a sample period of " + std::to_string(in.sample_period_s()) + " s, configured " +
+  if (differs(in.sample_period_s, params_.dt_s)) {
+    why = "learned at a sample period of " + std::to_string(in.sample_period_s) + " s, configured " +
           std::to_string(params_.dt_s);
     return false;
   }
-  const EvaluatorReference r{in.residual_mean(), in.residual_mean_spread(), in.residual_variance(),
-                             in.residual_variance_spread(), in.excitation_mps()};
-  const double mass = in.body_mass_kg();
-  if (!r.usable() || !std::isfinite(mass) || mass <= 0 || !std::isfinite(in.accel_mean_mps2()) ||
-      !std::isfinite(in.accel_mean_spread_mps2()) || in.accel_mean_spread_mps2() < 0) {
+  const EvaluatorReference r{in.residual_mean, in.residual_mean_spread, in.residual_variance,
+                             in.residual_variance_spread, in.excitation_mps};
+  const double mass = in.body_mass_kg;
+  if (!r.usable() || !std::isfinite(mass) || mass <= 0 || !std::isfinite(in.accel_mean_mps2) ||
+      !std::isfinite(in.accel_mean_spread_mps2) || in.accel_mean_spread_mps2 < 0) {
     why = "the parity references are not finite and positive";
     return false;
   }
-  const double ref_c = in.reference_spring_stiffness_npm(), ref_dc = in.reference_damping_compression_nspm(),
-               ref_dr = in.reference_damping_rebound_nspm();
-  if (in.signature_reference_set() &&
+  const double ref_c = in.reference_spring_stiffness_npm, ref_dc = in.reference_damping_compression_nspm,
+               ref_dr = in.reference_damping_rebound_nspm;
+  if (in.signature_reference_set &&
       !(std::isfinite(ref_c) && ref_c != 0 && std::isfinite(ref_dc) && ref_dc != 0 && std::isfinite(ref_dr) &&
-        ref_dr != 0 && std::isfinite(in.reference_friction_compression_n()) &&
-        std::isfinite(in.reference_friction_rebound_n()))) {
+        ref_dr != 0 && std::isfinite(in.reference_friction_compression_n) &&
+        std::isfinite(in.reference_friction_rebound_n))) {
     why = "the signature reference is not finite";
     return false;
   }
   auto estimator = estimation::ModelEstimator<estimation::DiagnosisModel, true>(estimation::DiagnosisModel{mass}, 1e9,
                                                                                 15.0, params_.dt_s);
-  if (!estimator.restore(in.signature_estimator(), why)) {
+  if (!estimator.restore(in.signature_estimator, why)) {
     why = "signature estimator: " + why;
     return false;
   }
@@ -284,22 +284,22 @@ bool CornerDiagnosis::restore_references(const estimation::DiagnosisReferences& 
   evaluator_ = ResidualEvaluator(evaluator_params(params_));
   evaluator_.restore(r);
   excitation_sq_ = r.excitation * r.excitation;
-  accel_mean_ref_ = accel_mean_ = in.accel_mean_mps2();
-  accel_mean_spread_ = in.accel_mean_spread_mps2();
+  accel_mean_ref_ = accel_mean_ = in.accel_mean_mps2;
+  accel_mean_spread_ = in.accel_mean_spread_mps2;
   accel_count_ = 1;  // learned (the count is read as "has a reference")
   signature_estimator_ = estimator;
-  signature_updates_ = in.signature_updates();
-  reference_set_ = in.signature_reference_set();
+  signature_updates_ = in.signature_updates;
+  reference_set_ = in.signature_reference_set;
   if (reference_set_) {
     reference_.spring_stiffness_npm = ref_c;
     reference_.damping_compression_nspm = ref_dc;
     reference_.damping_rebound_nspm = ref_dr;
-    reference_fgl_compression_ = in.reference_friction_compression_n();
-    reference_fgl_rebound_ = in.reference_friction_rebound_n();
+    reference_fgl_compression_ = in.reference_friction_compression_n;
+    reference_fgl_rebound_ = in.reference_friction_rebound_n;
   }
   signature_ = Signature{};
   next_signature_s_ = 0;
-  relearns_ = in.relearns();
+  relearns_ = in.relearns;
   return true;
 }
 

@@ -12,6 +12,7 @@
 // faults (damping, friction, spring) are isolated from the signature
 // continuously. Bounded time, no allocation per sample.
 
+#include "diagnosis/diagnosis_references.h"
 #include "diagnosis/fault_state.h"
 #include "diagnosis/parity_residual.h"
 #include "diagnosis/residual_evaluator.h"
@@ -20,12 +21,12 @@
 #include "estimation/regressors.h"
 #include "estimation/state_variable_filter.h"
 
-#include "suspension/estimator_snapshot.pb.h"
 #include "suspension/vehicle_config.pb.h"
 
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace suspension::diagnosis {
@@ -109,15 +110,15 @@ class CornerDiagnosis {
   // the signatures once learned, excited and with no load settling.
   bool tested(config::FaultType type) const;
 
-  // What was learned of the fault-free state, for a restart: false (and
-  // nothing written) until the parity evaluation has learned.
-  bool save_references(estimation::DiagnosisReferences& out) const;
+  // What was learned of the fault-free state, for a restart: nothing until
+  // the parity evaluation has learned.
+  std::optional<DiagnosisReferences> save_references() const;
   // Takes references saved by a diagnosis of the same configuration: the
   // tests run at full sensitivity from the next sample on (once the
   // filters have settled: the evaluator's 0.2 s and 0.5 s). False, with the
   // reason, and nothing changed, if they do not fit; the diagnosis then
   // learns as at a first start.
-  bool restore_references(const estimation::DiagnosisReferences& references, std::string& why);
+  bool restore_references(const DiagnosisReferences& references, std::string& why);
 
  private:
   void update_signature(const DiagnosisInputs& in, double deflection_m, double t_s);

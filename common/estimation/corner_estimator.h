@@ -11,15 +11,13 @@
 
 #include "estimation/body_velocity.h"
 #include "estimation/delay_line.h"
+#include "estimation/estimator_settings.h"
 #include "estimation/excitation.h"
 #include "estimation/parameter_estimator.h"
 #include "estimation/settle_tracker.h"
 #include "estimation/state_variable_filter.h"
 #include "estimation/static_mass.h"
 #include "estimation/white_noise_variance.h"
-
-#include "suspension/estimator_snapshot.pb.h"
-#include "suspension/vehicle_config.pb.h"
 
 #include <cstdint>
 #include <memory>
@@ -28,7 +26,7 @@
 namespace suspension::estimation {
 
 struct CornerEstimatorParams {
-  config::EstimatorConfig config;  // algorithm, model, forgetting, filters, gates
+  EstimatorSettings settings;  // algorithm, model, forgetting, filters, gates
   double dt_s = 0.001;
   double spring_stiffness_npm = 20000;  // cB, known in (4.1)
   double nominal_body_mass_kg = 350;    // static share, for the static source
@@ -55,9 +53,22 @@ struct CornerEstimates {
   double body_velocity_mps = 0;  // drift-free integral of the raw zB''
 };
 
-// The rig gate's settings from the estimator's configuration (the corner's
-// excitation indicator and the supervisor's vehicle estimator share them).
-StandstillExcitationParams standstill_excitation_params(const config::EstimatorConfig& c);
+// What a corner's estimator has learned, for a restart: restored only into
+// an estimator of the same corner, model and spring (the node keeps it in a
+// file, services/corner/snapshot).
+struct CornerEstimatorSnapshot {
+  static constexpr std::uint32_t kFormatVersion = 1;
+  std::uint32_t format_version = kFormatVersion;
+  std::string corner_id;
+  std::string damper_model;         // damper_model_name()
+  double spring_stiffness_npm = 0;  // the known cB it was learned with
+  double static_mean_deflection_m = 0;
+  std::uint64_t updates = 0;
+  double saved_at_s = 0;  // vehicle time
+  ParameterEstimatorState estimator;
+
+  bool operator==(const CornerEstimatorSnapshot&) const = default;
+};
 
 class CornerEstimator {
  public:
@@ -75,10 +86,10 @@ class CornerEstimator {
   const ParameterEstimator& estimator() const { return *estimator_; }
   const ExcitationIndicator& excitation() const { return excitation_; }
 
-  EstimatorSnapshot snapshot(double t_s) const;
+  CornerEstimatorSnapshot snapshot(double t_s) const;
   // Restores a snapshot if it matches this estimator; otherwise says why
   // and leaves the estimator as it was.
-  bool restore(const EstimatorSnapshot& snapshot, std::string& why);
+  bool restore(const CornerEstimatorSnapshot& snapshot, std::string& why);
 
  private:
   // Stores the newest fast signals and gives the sample half a side window
@@ -117,7 +128,7 @@ class CornerEstimator {
   CornerEstimates out_;
 };
 
-std::unique_ptr<ParameterEstimator> make_parameter_estimator(const config::EstimatorConfig& config,
+std::unique_ptr<ParameterEstimator> make_parameter_estimator(const EstimatorSettings& settings,
                                                              double spring_stiffness_npm, double dt_s);
 
 }  // namespace suspension::estimation

@@ -11,16 +11,29 @@
 #include "estimation/rls.h"
 #include "estimation/state_variable_filter.h"
 
-#include "suspension/estimator_snapshot.pb.h"
-
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace suspension::estimation {
+
+// What an estimator has learned, to survive a restart: its normalised
+// parameters and its information (DSFI: S and b = S theta, S row-major;
+// RLS: P), and the errors-in-variables noise moments Q and q (empty when
+// the compensation was off).
+struct ParameterEstimatorState {
+  std::string algorithm;  // "DSFI" or "RLS"
+  std::uint32_t parameter_count = 0;
+  std::vector<double> theta, matrix, rhs;
+  std::vector<double> noise_matrix, noise_rhs;
+
+  bool operator==(const ParameterEstimatorState&) const = default;
+};
 
 class ParameterEstimator {
  public:
@@ -53,8 +66,10 @@ class ParameterEstimator {
   // Whether the last estimate had the noise compensated (enabled, and the
   // data informative enough for the correction to converge).
   virtual bool noise_compensated() const = 0;
-  virtual void save(EstimatorSnapshot& snapshot) const = 0;
-  virtual bool restore(const EstimatorSnapshot& snapshot, std::string& why) = 0;
+  virtual ParameterEstimatorState save() const = 0;
+  // Takes a saved state of the same algorithm and size; false with the
+  // reason, and nothing changed, otherwise.
+  virtual bool restore(const ParameterEstimatorState& state, std::string& why) = 0;
 };
 
 // The errors-in-variables compensation (noise_compensation.h).
@@ -144,37 +159,37 @@ class ModelEstimator final : public ParameterEstimator {
   }
   double last_error() const override { return error_; }
 
-  void save(EstimatorSnapshot& snapshot) const override {
-    snapshot.set_parameter_count(N);
-    snapshot.set_algorithm(kSquareRoot ? "DSFI" : "RLS");
-    write_row_major(algorithm_.estimate(), *snapshot.mutable_theta());
-    snapshot.clear_noise_matrix();
-    snapshot.clear_noise_rhs();
+  ParameterEstimatorState save() const override {
+    ParameterEstimatorState state;
+    state.parameter_count = N;
+    state.algorithm = kSquareRoot ? "DSFI" : "RLS";
+    write_row_major(algorithm_.estimate(), state.theta);
     if (compensate_) {
-      write_row_major(compensation_.information(), *snapshot.mutable_noise_matrix());
-      write_row_major(compensation_.rhs(), *snapshot.mutable_noise_rhs());
+      write_row_major(compensation_.information(), state.noise_matrix);
+      write_row_major(compensation_.rhs(), state.noise_rhs);
     }
     if constexpr (kSquareRoot) {
-      write_row_major(algorithm_.root_information(), *snapshot.mutable_matrix());
-      write_row_major(algorithm_.rhs(), *snapshot.mutable_rhs());
+      write_row_major(algorithm_.root_information(), state.matrix);
+      write_row_major(algorithm_.rhs(), state.rhs);
     } else {
-      write_row_major(algorithm_.covariance(), *snapshot.mutable_matrix());
-      snapshot.clear_rhs();
+      write_row_major(algorithm_.covariance(), state.matrix);
     }
+    return state;
   }
 
-  bool restore(const EstimatorSnapshot& snapshot, std::string& why) override {
+  bool restore(const ParameterEstimatorState& state, std::string& why) override {
     const char* algorithm = kSquareRoot ? "DSFI" : "RLS";
-    if (snapshot.algorithm() != algorithm) {
-      why = "snapshot is for " + snapshot.algorithm() + ", estimator is " + algorithm;
+    if (state.algorithm != algorithm) {
+      why = "snapshot is for " + state.algorithm + ", estimator is " + algorithm;
       return false;
     }
-    if (snapshot.parameter_count() != N || snapshot.theta_size() != N || snapshot.matrix_size() != N * N ||
-        (kSquareRoot && snapshot.rhs_size() != N)) {
-      why = "snapshot has " + std::to_string(snapshot.theta_size()) + " parameters, estimator " + std::to_string(N);
+    constexpr auto n = static_cast<std::size_t>(N);
+    if (state.parameter_count != n || state.theta.size() != n || state.matrix.size() != n * n ||
+        (kSquareRoot && state.rhs.size() != n)) {
+      why = "snapshot has " + std::to_string(state.theta.size()) + " parameters, estimator " + std::to_string(N);
       return false;
     }
-    const auto m = read_row_major<typename Algorithm::Matrix>(snapshot.matrix());
+    const auto m = read_row_major<typename Algorithm::Matrix>(state.matrix);
     if (!m.allFinite()) {
       why = "snapshot matrix is not finite";
       return false;
@@ -184,18 +199,18 @@ class ModelEstimator final : public ParameterEstimator {
     // none, and the compensation grows back with new data.
     typename Algorithm::Matrix noise_m = Algorithm::Matrix::Zero();
     typename Algorithm::Vector noise_v = Algorithm::Vector::Zero();
-    if (compensate_ && snapshot.noise_matrix_size() == N * N && snapshot.noise_rhs_size() == N) {
-      noise_m = read_row_major<typename Algorithm::Matrix>(snapshot.noise_matrix());
-      noise_v = read_row_major<typename Algorithm::Vector>(snapshot.noise_rhs());
+    if (compensate_ && state.noise_matrix.size() == n * n && state.noise_rhs.size() == n) {
+      noise_m = read_row_major<typename Algorithm::Matrix>(state.noise_matrix);
+      noise_v = read_row_major<typename Algorithm::Vector>(state.noise_rhs);
       if (!noise_m.allFinite() || !noise_v.allFinite()) {
         why = "snapshot noise moments are not finite";
         return false;
       }
     }
     if constexpr (kSquareRoot) {
-      algorithm_.set_state(m, read_row_major<typename Algorithm::Vector>(snapshot.rhs()));
+      algorithm_.set_state(m, read_row_major<typename Algorithm::Vector>(state.rhs));
     } else {
-      algorithm_.set_state(read_row_major<typename Algorithm::Vector>(snapshot.theta()), m);
+      algorithm_.set_state(read_row_major<typename Algorithm::Vector>(state.theta), m);
     }
     compensation_.set_state(noise_m, noise_v);
     if (compensate_) compensate();
@@ -211,21 +226,21 @@ class ModelEstimator final : public ParameterEstimator {
     bool usable = false;  // a line not yet filled holds nothing to learn
   };
 
-  // A matrix (or vector) in a snapshot's repeated field, row after row
-  // (reading: the caller checked the field's size).
-  template <typename Dense, typename Field>
-  static void write_row_major(const Dense& m, Field& field) {
-    field.Clear();
-    field.Reserve(static_cast<int>(m.size()));
+  // A matrix (or vector) as a state's values, row after row (reading: the
+  // caller checked the size).
+  template <typename Dense>
+  static void write_row_major(const Dense& m, std::vector<double>& values) {
+    values.clear();
+    values.reserve(static_cast<std::size_t>(m.size()));
     for (int r = 0; r < m.rows(); ++r) {
-      for (int c = 0; c < m.cols(); ++c) field.Add(m(r, c));
+      for (int c = 0; c < m.cols(); ++c) values.push_back(m(r, c));
     }
   }
-  template <typename Dense, typename Field>
-  static Dense read_row_major(const Field& field) {
+  template <typename Dense>
+  static Dense read_row_major(const std::vector<double>& values) {
     Dense m;
     for (int r = 0; r < m.rows(); ++r) {
-      for (int c = 0; c < m.cols(); ++c) m(r, c) = field.Get(r * static_cast<int>(m.cols()) + c);
+      for (int c = 0; c < m.cols(); ++c) m(r, c) = values[static_cast<std::size_t>(r * m.cols() + c)];
     }
     return m;
   }

@@ -4,7 +4,7 @@
 add_library(suspension_corner_node node/corner_node.cpp)
 target_include_directories(suspension_corner_node PUBLIC "${PROJECT_SOURCE_DIR}/services")
 target_link_libraries(suspension_corner_node PUBLIC suspension::corner_core suspension::dds suspension::messages
-  suspension::node_support suspension::fault_memory_store
+  suspension::node_support suspension::fault_memory_store suspension::corner_snapshot
   suspension::service_manager)
 suspension_warnings(suspension_corner_node)
 

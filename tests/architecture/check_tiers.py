@@ -12,25 +12,28 @@ Links (BUILD_DIR/target_dependencies.txt, written by CMake) and includes
   - the message conversions link no core;
   - protobuf in the algorithms and cores: the targets that still use it are
     listed below and may only shrink (a target that no longer needs it
-    must leave the list, a new one may not join it).
+    must leave the list, a new one may not join it);
+  - the adapters turn the configuration and the snapshot files into the
+    plain structs: protobuf is their business, DDS is not.
 """
 
 import re
 import subprocess
 import sys
 
-ALGORITHMS = ["suspension_bus", "suspension_files", "suspension_mcap", "suspension_dynamics", "suspension_vehicle_params",
-              "suspension_estimation", "suspension_control", "suspension_diagnosis"]
+ALGORITHMS = ["suspension_bus", "suspension_files", "suspension_mcap", "suspension_dynamics", "suspension_estimation",
+              "suspension_control", "suspension_diagnosis"]
 CORES = ["suspension_corner_core", "suspension_supervisor_core"]
+ADAPTERS = ["suspension_vehicle_params", "suspension_estimation_config", "suspension_corner_snapshot"]
 PLAIN = ALGORITHMS + ["suspension_interfaces"] + CORES
 DDS_LIBRARIES = {"fastrtps", "fastcdr", "fastdds", "suspension_dds", "suspension_dds_types", "suspension_topics",
                  "suspension_messages", "suspension_sim_dds"}
 DDS_HEADERS = re.compile(r"/(fastdds|fastrtps|fastcdr|suspension_dds)/")
+PROTOBUF_HEADERS = re.compile(r"(\.pb\.h$|/google/protobuf/)")
 PROTOBUF_LIBRARIES = {"protobuf::libprotobuf", "suspension_proto"}
 # Issue 24: the configuration (and the snapshots, the fault types) still
 # reach these as protobuf types. Shrink this list; never grow it.
-STILL_ON_PROTOBUF = {"suspension_vehicle_params", "suspension_estimation", "suspension_control",
-                     "suspension_diagnosis", "suspension_interfaces", "suspension_corner_core",
+STILL_ON_PROTOBUF = {"suspension_control", "suspension_diagnosis", "suspension_interfaces", "suspension_corner_core",
                      "suspension_supervisor_core"}
 FORBIDDEN_LINKS = {
     "suspension_corner_core": {"suspension_supervisor_core"},
@@ -74,13 +77,15 @@ def main():
     build = sys.argv[1]
     problems = []
     linked = links(build)
-    for target in PLAIN:
+    for target in PLAIN + ADAPTERS:
         if target not in linked:
             problems.append(f"{target}: not in target_dependencies.txt")
             continue
         for dep in sorted(linked[target] & DDS_LIBRARIES):
             problems.append(f"{target} links {dep} (DDS): algorithms and cores must not")
         on_protobuf = bool(linked[target] & PROTOBUF_LIBRARIES)
+        if target in ADAPTERS:
+            continue
         if on_protobuf and target not in STILL_ON_PROTOBUF:
             problems.append(f"{target} links protobuf: algorithms and cores take plain parameter structs")
         if not on_protobuf and target in STILL_ON_PROTOBUF:
@@ -90,7 +95,7 @@ def main():
             problems.append(f"{target} links {dep}")
     objects = includes(build)
     checked = 0
-    for target in PLAIN:
+    for target in PLAIN + ADAPTERS:
         marker = f"CMakeFiles/{target}.dir/"
         for obj, headers in objects.items():
             if marker not in obj:
@@ -99,6 +104,8 @@ def main():
             for header in headers:
                 if DDS_HEADERS.search(header):
                     problems.append(f"{obj} includes {header} (DDS)")
+                if target in PLAIN and target not in STILL_ON_PROTOBUF and PROTOBUF_HEADERS.search(header):
+                    problems.append(f"{obj} includes {header} (protobuf)")
                 pattern = FORBIDDEN_INCLUDES.get(target)
                 if pattern and pattern.search(header):
                     problems.append(f"{obj} includes {header} (the other core)")

@@ -31,7 +31,7 @@ namespace {
 
 const std::string kDeploy = SUSPENSION_DEPLOY_DIR;
 
-double fig7_rms_error(config::EstimatorConfig::DamperModel model) {
+double fig7_rms_error(estimation::DamperModelKind model) {
   dynamics::QuarterCarParams p;
   p.body_mass_kg = 350;
   p.wheel_mass_kg = 40;
@@ -49,14 +49,14 @@ double fig7_rms_error(config::EstimatorConfig::DamperModel model) {
   dynamics::Sensor deflection({true, 0.2, 0.0002, 0.00005, 250}, 0.001, 12);
 
   estimation::CornerEstimatorParams ep;
-  ep.config.set_algorithm(config::EstimatorConfig::DSFI);
-  ep.config.set_damper_model(model);
-  ep.config.set_forgetting_factor(0.99);
-  ep.config.set_min_speed_mps(0);  // a rig: the vehicle stands
-  ep.config.set_breakpoint_v13_mps(0.15);
-  ep.config.set_breakpoint_v35_mps(0.5);
-  ep.config.set_breakpoint_v24_mps(-0.15);
-  ep.config.set_breakpoint_v46_mps(-0.5);
+  ep.settings.algorithm = estimation::EstimationAlgorithm::kDsfi;
+  ep.settings.damper_model = model;
+  ep.settings.forgetting_factor = 0.99;
+  ep.settings.min_speed_mps = 0;  // a rig: the vehicle stands
+  ep.settings.breakpoint_v13_mps = 0.15;
+  ep.settings.breakpoint_v35_mps = 0.5;
+  ep.settings.breakpoint_v24_mps = -0.15;
+  ep.settings.breakpoint_v46_mps = -0.5;
   ep.spring_stiffness_npm = p.spring_stiffness_npm;
   ep.nominal_body_mass_kg = p.body_mass_kg;
   ep.corner_id = "Q";
@@ -84,8 +84,8 @@ double fig7_rms_error(config::EstimatorConfig::DamperModel model) {
 }
 
 TEST(EstimationQuality, Fig7BothModelsReproduceTheCharacteristic) {
-  const double piecewise = fig7_rms_error(config::EstimatorConfig::PIECEWISE_SIX);
-  const double nonlinear = fig7_rms_error(config::EstimatorConfig::NONLINEAR);
+  const double piecewise = fig7_rms_error(estimation::DamperModelKind::kPiecewiseSix);
+  const double nonlinear = fig7_rms_error(estimation::DamperModelKind::kNonlinear);
   std::printf("Fig. 7, -1..1 m/s: RMS force error six-segment %.1f N, nonlinear %.1f N (forces to ~1700 N)\n",
               piecewise, nonlinear);
   // Within 2 % of the largest force over the range.

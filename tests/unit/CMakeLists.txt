@@ -27,7 +27,7 @@ suspension_unit_test(diagnosis_score_test
 
 suspension_unit_test(estimation_test
   SOURCES estimation_test.cpp
-  LIBS suspension::estimation)
+  LIBS suspension::estimation suspension::estimation_config)
 
 suspension_unit_test(stacked_tolerance_fit_test
   SOURCES stacked_tolerance_fit_test.cpp
@@ -81,6 +81,10 @@ suspension_unit_test(bus_test
 suspension_unit_test(crash_report_test
   SOURCES crash_report_test.cpp
   LIBS suspension::node_support)
+
+suspension_unit_test(corner_snapshot_test
+  SOURCES corner_snapshot_test.cpp
+  LIBS suspension::corner_snapshot)
 
 suspension_unit_test(corner_core_test
   SOURCES corner_core_test.cpp

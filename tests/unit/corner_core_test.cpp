@@ -321,10 +321,11 @@ TEST(CornerDiagnosis, SavedReferencesGiveFullSensitivityAfterARestartAndOnlyOnTh
   const auto vehicle = sedan({"diagnosis.learn_period_s=8"});
   auto first = diagnosis_of(vehicle);
   auto signals = signals_of(vehicle);
-  estimation::DiagnosisReferences saved;
-  EXPECT_FALSE(first.save_references(saved));  // nothing learned yet
+  EXPECT_FALSE(first.save_references());  // nothing learned yet
   for (int k = 0; k < 9000; ++k) first.update(inputs(signals.next(), signals.damping_nspm), (k + 1) * 1e-3);
-  ASSERT_TRUE(first.save_references(saved));
+  const auto saved_references = first.save_references();
+  ASSERT_TRUE(saved_references);
+  const auto& saved = *saved_references;
 
   auto restarted = diagnosis_of(vehicle);
   auto fresh = diagnosis_of(vehicle);  // the same restart without references

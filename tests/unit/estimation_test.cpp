@@ -6,25 +6,23 @@
 #include "estimation/corner_estimator.h"
 #include "estimation/delay_line.h"
 #include "estimation/dsfi.h"
+#include "estimation/estimator_config.h"
 #include "estimation/excitation.h"
 #include "estimation/regressors.h"
 #include "estimation/rls.h"
-#include "estimation/snapshot_file.h"
 #include "estimation/standstill_excitation.h"
 #include "estimation/state_variable_filter.h"
 
 #include <gtest/gtest.h>
-#include <sys/stat.h>
 #include <Eigen/Dense>
 
-#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <random>
+#include <set>
+#include <string>
 #include <vector>
 
 namespace suspension::estimation {
@@ -349,12 +347,49 @@ TEST(StandstillExcitation, LetsARigThroughAndKeepsLoadsAndSlowDrivingOut) {
   EXPECT_FALSE(opened);
 }
 
+// --- settings from the configuration ----------------------------------------------
+
+// The plain settings' defaults are the schema's (written in both places:
+// this holds them equal), and the conversion reads every field of the
+// schema that the estimators use.
+TEST(EstimatorSettings, DefaultsAreTheSchemasAndEveryFieldIsRead) {
+  EXPECT_EQ(estimator_settings(config::EstimatorConfig{}), EstimatorSettings{});
+  // Not the estimators' business: the node's snapshot file and period, the
+  // supervisor's vehicle-level forgetting.
+  const std::set<std::string> elsewhere = {"snapshot_dir", "snapshot_period_s", "vehicle_forgetting_factor"};
+  const auto* descriptor = config::EstimatorConfig::descriptor();
+  const auto* reflection = config::EstimatorConfig::GetReflection();
+  int read = 0;
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const auto* field = descriptor->field(i);
+    if (elsewhere.contains(field->name())) continue;
+    config::EstimatorConfig changed;
+    switch (field->cpp_type()) {
+      case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE:
+        reflection->SetDouble(&changed, field, field->default_value_double() * 0.5 + 0.125);
+        break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_BOOL:
+        reflection->SetBool(&changed, field, !field->default_value_bool());
+        break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_ENUM:
+        reflection->SetEnumValue(&changed, field, field->default_value_enum()->number() + 1);
+        break;
+      default:
+        ADD_FAILURE() << field->name() << ": a kind of field this test does not change";
+        continue;
+    }
+    EXPECT_NE(estimator_settings(changed), EstimatorSettings{}) << field->name() << " is not read";
+    ++read;
+  }
+  EXPECT_EQ(read + static_cast<int>(elsewhere.size()), descriptor->field_count());
+}
+
 // --- snapshots ---------------------------------------------------------------------
 
 CornerEstimatorParams params(const std::string& corner) {
   CornerEstimatorParams p;
-  p.config.set_damper_model(config::EstimatorConfig::LINEAR);
-  p.config.set_min_speed_mps(0);
+  p.settings.damper_model = DamperModelKind::kLinear;
+  p.settings.min_speed_mps = 0;
   p.spring_stiffness_npm = 20000;
   p.nominal_body_mass_kg = 350;
   p.corner_id = corner;
@@ -376,17 +411,18 @@ TEST(Snapshot, RestoredEstimatorContinuesWhereItStopped) {
                    trained.estimates().parameters.damping_rebound_nspm);
   // The noise moments travel with the information they were accumulated
   // beside (the compensated estimate above depends on them).
-  EXPECT_EQ(snapshot.noise_matrix_size(), LinearDamperModel::kParams * LinearDamperModel::kParams);
-  EXPECT_EQ(snapshot.noise_rhs_size(), LinearDamperModel::kParams);
+  EXPECT_EQ(snapshot.estimator.noise_matrix.size(),
+            static_cast<std::size_t>(LinearDamperModel::kParams * LinearDamperModel::kParams));
+  EXPECT_EQ(snapshot.estimator.noise_rhs.size(), static_cast<std::size_t>(LinearDamperModel::kParams));
   EXPECT_EQ(restored.estimator().noise_compensated(), trained.estimator().noise_compensated());
   // Saved with compensation off, it restores into a compensating estimator
   // with no moments yet: the least-squares estimate, compensated from there.
   auto plain_params = params("FL");
-  plain_params.config.set_noise_compensation(false);
+  plain_params.settings.noise_compensation = false;
   CornerEstimator plain(plain_params);
   for (int k = 0; k < 5000; ++k) plain.step(2.0 * normal(rng), NAN, 0.01 * normal(rng), 10.0, k * 0.001);
   const auto plain_snapshot = plain.snapshot(5.0);
-  EXPECT_EQ(plain_snapshot.noise_matrix_size(), 0);
+  EXPECT_TRUE(plain_snapshot.estimator.noise_matrix.empty());
   CornerEstimator compensating(params("FL"));
   ASSERT_TRUE(compensating.restore(plain_snapshot, why)) << why;
   EXPECT_DOUBLE_EQ(compensating.estimates().parameters.damping_rebound_nspm,
@@ -402,66 +438,26 @@ TEST(Snapshot, MismatchedOrCorruptSnapshotsAreRefusedWithAReason) {
   EXPECT_NE(why.find("corner 'FL'"), std::string::npos) << why;
 
   auto nonlinear = params("FL");
-  nonlinear.config.set_damper_model(config::EstimatorConfig::NONLINEAR);
+  nonlinear.settings.damper_model = DamperModelKind::kNonlinear;
   CornerEstimator other_model(nonlinear);
   EXPECT_FALSE(other_model.restore(snapshot, why));
   EXPECT_NE(why.find("model LINEAR"), std::string::npos) << why;
 
   auto corrupt = snapshot;
-  corrupt.set_matrix(3, NAN);
+  corrupt.estimator.matrix[3] = NAN;
   CornerEstimator target(params("FL"));
   EXPECT_FALSE(target.restore(corrupt, why));
   EXPECT_NE(why.find("not finite"), std::string::npos) << why;
 
   auto corrupt_noise = snapshot;
-  corrupt_noise.set_noise_matrix(0, NAN);
+  corrupt_noise.estimator.noise_matrix[0] = NAN;
   EXPECT_FALSE(target.restore(corrupt_noise, why));
   EXPECT_NE(why.find("noise moments are not finite"), std::string::npos) << why;
 
   auto truncated = snapshot;
-  truncated.mutable_theta()->RemoveLast();
+  truncated.estimator.theta.pop_back();
   EXPECT_FALSE(target.restore(truncated, why));
   EXPECT_NE(why.find("parameters"), std::string::npos) << why;
-}
-
-TEST(Snapshot, FileRoundTripAndBadFilesAreReportedNotThrown) {
-  const auto dir = std::filesystem::temp_directory_path() / ("snapshot_test_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "FL.snapshot").string();
-  CornerEstimator trained(params("FL"));
-  for (int k = 0; k < 2000; ++k)
-    trained.step(std::sin(0.01 * k) * 2.0, NAN, 0.01 * std::cos(0.03 * k), 10.0, k * 0.001);
-  std::string why;
-  ASSERT_TRUE(save_snapshot(trained.snapshot(2.0), path, why)) << why;
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
-  EstimatorSnapshot loaded;
-  ASSERT_TRUE(load_snapshot(path, loaded, why)) << why;
-  CornerEstimator restored(params("FL"));
-  ASSERT_TRUE(restored.restore(loaded, why)) << why;
-  EXPECT_DOUBLE_EQ(restored.estimates().parameters.damping_compression_nspm,
-                   trained.estimates().parameters.damping_compression_nspm);
-
-  EXPECT_FALSE(load_snapshot((dir / "missing").string(), loaded, why));
-  EXPECT_NE(why.find("no estimator snapshot at"), std::string::npos) << why;
-  { std::ofstream((dir / "garbage").string()) << "this is not a protobuf \xff\xfe"; }
-  EXPECT_FALSE(load_snapshot((dir / "garbage").string(), loaded, why));
-  EXPECT_NE(why.find("not an estimator snapshot"), std::string::npos) << why;
-  EXPECT_FALSE(save_snapshot(trained.snapshot(2.0), (dir / "no/such/dir/x").string(), why));
-  EXPECT_NE(why.find("cannot write"), std::string::npos) << why;
-  // Issue 22: --snapshot /dev/null replaced the device with a file; a FIFO
-  // hung the corner at start. Both are refused, saying what they are.
-  EXPECT_FALSE(save_snapshot(trained.snapshot(2.0), "/dev/null", why));
-  EXPECT_NE(why.find("a character device"), std::string::npos) << why;
-  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));
-  const auto fifo = dir / "fifo";
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  EXPECT_FALSE(load_snapshot(fifo.string(), loaded, why));  // returns: never opened
-  EXPECT_NE(why.find("a FIFO"), std::string::npos) << why;
-  EXPECT_FALSE(save_snapshot(trained.snapshot(2.0), fifo.string(), why));
-  EXPECT_NE(why.find("a FIFO"), std::string::npos) << why;
-  EXPECT_FALSE(load_snapshot(dir.string(), loaded, why));
-  EXPECT_NE(why.find("a directory"), std::string::npos) << why;
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

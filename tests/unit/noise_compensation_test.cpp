@@ -130,14 +130,14 @@ TEST(WhiteNoiseVariance, MeasuresTheNoiseUnderMotionAndStepsFromItsSamples) {
 struct StiffRun {
   double compression_nspm = 0, rebound_nspm = 0;
   bool compensated = false;
-  EstimatorSnapshot snapshot;
+  CornerEstimatorSnapshot snapshot;
 };
 
 CornerEstimatorParams stiff_params(bool compensation) {
   CornerEstimatorParams ep;
-  ep.config.set_damper_model(config::EstimatorConfig::LINEAR);
-  ep.config.set_min_speed_mps(0);  // a rig
-  ep.config.set_noise_compensation(compensation);
+  ep.settings.damper_model = DamperModelKind::kLinear;
+  ep.settings.min_speed_mps = 0;  // a rig
+  ep.settings.noise_compensation = compensation;
   ep.corner_id = "Q";  // cB 20000 N/m, mB 350 kg: the defaults, as the car's
   return ep;
 }

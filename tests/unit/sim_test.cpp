@@ -5,6 +5,7 @@
 
 #include "config/scenario_config.h"
 #include "config/vehicle_config.h"
+#include "corner/snapshot/corner_snapshot_file.h"
 #include "sim/conflict.h"
 #include "sim/report_json.h"
 #include "sim/simulation.h"
@@ -355,7 +356,7 @@ namespace restore_checks {
 struct Learned {
   config::VehicleConfig vehicle;
   supervisor::SupervisorSnapshot supervisor;
-  estimation::EstimatorSnapshot corner;  // FL's
+  corner::CornerSnapshot corner;  // FL's
 };
 
 const Learned& learned() {
@@ -371,7 +372,7 @@ const Learned& learned() {
     Simulation sim(out.vehicle, scenario.value);
     sim.run();
     out.supervisor = sim.in_process().supervisor().snapshot(sim.time_s());
-    out.corner = sim.corner_core(0).estimator_snapshot(sim.time_s());
+    out.corner = sim.corner_core(0).snapshot(sim.time_s());
     return out;
   }();
   return l;
@@ -381,8 +382,8 @@ TEST(RestoredReferences, ALearnedVehicleSavesEveryPartAndAFreshOneTakesThem) {
   const auto& l = learned();
   ASSERT_TRUE(l.supervisor.has_force_balance());
   ASSERT_TRUE(l.supervisor.has_accel_consistency());
-  ASSERT_TRUE(l.corner.has_diagnosis());
-  EXPECT_TRUE(l.corner.diagnosis().signature_reference_set());
+  ASSERT_TRUE(l.corner.diagnosis);
+  EXPECT_TRUE(l.corner.diagnosis->signature_reference_set);
   supervisor::SupervisorCore fresh(l.vehicle);
   EXPECT_FALSE(fresh.vehicle_parity().learned());
   const auto r = fresh.restore(l.supervisor);
@@ -399,7 +400,9 @@ TEST(RestoredReferences, ALearnedVehicleSavesEveryPartAndAFreshOneTakesThem) {
   EXPECT_FALSE(corner.diagnosis().learned());
   ASSERT_TRUE(corner.restore_diagnosis(l.corner, why)) << why;
   EXPECT_TRUE(corner.diagnosis().learned());
-  EXPECT_EQ(corner.estimator_snapshot(0).diagnosis().SerializeAsString(), l.corner.diagnosis().SerializeAsString());
+  EXPECT_EQ(corner.snapshot(0).diagnosis, l.corner.diagnosis);
+  // A learned corner through its file's message and back: nothing lost.
+  EXPECT_EQ(corner::from_message(corner::to_message(l.corner)), l.corner);
 }
 
 TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) {
@@ -442,7 +445,7 @@ TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) 
   s.clear_force_balance();
   refused(s, "force balance", "not in the snapshot");
 
-  const auto refused_corner = [&](const estimation::EstimatorSnapshot& c, const std::string& reason) {
+  const auto refused_corner = [&](const corner::CornerSnapshot& c, const std::string& reason) {
     corner::CornerCore core(l.vehicle, 0);
     std::string why;
     EXPECT_FALSE(core.restore_diagnosis(c, why)) << "expected: " << reason;
@@ -450,19 +453,19 @@ TEST(RestoredReferences, WhatDoesNotFitIsRefusedWithTheReasonAndChangesNothing) 
     EXPECT_FALSE(core.diagnosis().learned());
   };
   auto c = l.corner;
-  c.mutable_diagnosis()->set_spring_stiffness_npm(21000);
+  c.diagnosis->spring_stiffness_npm = 21000;
   refused_corner(c, "learned with cB 21000");
   c = l.corner;
-  c.mutable_diagnosis()->set_residual_mean_spread(0);
+  c.diagnosis->residual_mean_spread = 0;
   refused_corner(c, "the parity references are not finite and positive");
   c = l.corner;
-  c.mutable_diagnosis()->set_reference_damping_rebound_nspm(std::nan(""));
+  c.diagnosis->reference_damping_rebound_nspm = std::nan("");
   refused_corner(c, "the signature reference is not finite");
   c = l.corner;
-  c.mutable_diagnosis()->mutable_signature_estimator()->set_algorithm("RLS");
+  c.diagnosis->signature_estimator.algorithm = "RLS";
   refused_corner(c, "signature estimator: snapshot is for RLS");
   c = l.corner;
-  c.clear_diagnosis();
+  c.diagnosis.reset();
   refused_corner(c, "no diagnosis references");
   // Another corner's references, of another spring (the rear's 17000 N/m).
   corner::CornerCore rear(l.vehicle, 2);

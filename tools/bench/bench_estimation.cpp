@@ -10,6 +10,7 @@
 #include <benchmark/benchmark.h>
 
 #include <random>
+#include <string>
 
 namespace {
 
@@ -39,17 +40,17 @@ BENCHMARK(BM_Update<Rls, 9>)->Name("BM_RlsUpdate/9");
 
 void BM_CornerEstimatorStep(benchmark::State& state) {
   CornerEstimatorParams p;
-  p.config.set_damper_model(static_cast<suspension::config::EstimatorConfig::DamperModel>(state.range(0)));
-  p.config.set_min_speed_mps(0);
+  p.settings.damper_model = static_cast<DamperModelKind>(state.range(0));
+  p.settings.min_speed_mps = 0;
   // Second argument 0: without the side fit and the look-ahead (the fast
   // Ddot decides, updates on the latest sample), to show what they cost.
   if (state.range(1) == 0) {
-    p.config.set_side_velocity_half_window_s(0);
-    p.config.set_excitation_lookahead_s(0);
+    p.settings.side_velocity_half_window_s = 0;
+    p.settings.excitation_lookahead_s = 0;
   }
   // Third argument 0: without the errors-in-variables compensation (the
   // noise moments propagated per sample, the correction per update).
-  p.config.set_noise_compensation(state.range(2) != 0);
+  p.settings.noise_compensation = state.range(2) != 0;
   p.corner_id = "FL";
   CornerEstimator estimator(p);
   std::mt19937_64 rng(2);
@@ -63,7 +64,7 @@ void BM_CornerEstimatorStep(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.counters["update_share"] =
       static_cast<double>(estimator.estimates().updates) / static_cast<double>(state.iterations());
-  state.SetLabel(suspension::config::EstimatorConfig::DamperModel_Name(p.config.damper_model()) +
+  state.SetLabel(std::string(damper_model_name(p.settings.damper_model)) +
                  (state.range(1) ? "" : ", no side fit or look-ahead") +
                  (state.range(2) ? "" : ", no noise compensation"));
 }

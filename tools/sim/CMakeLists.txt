@@ -5,7 +5,7 @@ add_library(suspension_sim
   run_report.cpp conflict.cpp report_json.cpp)
 target_include_directories(suspension_sim PUBLIC "${PROJECT_SOURCE_DIR}/tools")
 target_link_libraries(suspension_sim PUBLIC
-  suspension::dynamics suspension::vehicle_params suspension::config suspension::corner_core suspension::supervisor_core
+  suspension::dynamics suspension::vehicle_params suspension::config suspension::corner_core suspension::corner_snapshot suspension::supervisor_core
   Threads::Threads PRIVATE suspension::files nlohmann_json::nlohmann_json)
 suspension_warnings(suspension_sim)
 add_library(suspension::sim ALIAS suspension_sim)

@@ -1,7 +1,7 @@
 #include "sim/in_process_link.h"
 
 #include "config/vehicle_config.h"
-#include "estimation/snapshot_file.h"
+#include "corner/snapshot/corner_snapshot_file.h"
 #include "files/message_file.h"
 
 #include <cmath>
@@ -109,9 +109,9 @@ std::vector<std::string> InProcessLink::restore(const std::string& dir) {
   for (std::size_t i = 0; i < corners_.size(); ++i) {
     const std::string path = dir + "/" + corner_ids_[i] + ".snapshot";
     const std::string who = "corner " + corner_ids_[i];
-    estimation::EstimatorSnapshot snapshot;
+    corner::CornerSnapshot snapshot;
     std::string why;
-    if (!estimation::load_snapshot(path, snapshot, why)) {
+    if (!corner::load_snapshot(path, snapshot, why)) {
       std::string line = who;
       line += ": nothing restored: ";
       line += why;
@@ -141,8 +141,7 @@ std::vector<std::string> InProcessLink::restore(const std::string& dir) {
 void InProcessLink::save(const std::string& dir, double t_s) const {
   std::string why;
   for (std::size_t i = 0; i < corners_.size(); ++i) {
-    if (!estimation::save_snapshot(corners_[i].estimator_snapshot(t_s), dir + "/" + corner_ids_[i] + ".snapshot",
-                                   why)) {
+    if (!corner::save_snapshot(corners_[i].snapshot(t_s), dir + "/" + corner_ids_[i] + ".snapshot", why)) {
       throw std::runtime_error("snapshot of corner " + corner_ids_[i] + ": " + why);
     }
   }

@@ -1,6 +1,7 @@
 #include "corner/core/corner_core.h"
 
 #include "dynamics/vehicle_params.h"
+#include "estimation/estimator_config.h"
 
 #include "config/vehicle_config.h"
 
@@ -39,7 +40,7 @@ CornerCoreParams make_params(const config::VehicleConfig& vehicle, int corner_in
 
 estimation::CornerEstimatorParams estimator_params(const config::VehicleConfig& vehicle, int corner_index) {
   estimation::CornerEstimatorParams p;
-  p.config = vehicle.estimator();
+  p.settings = estimation::estimator_settings(vehicle.estimator());
   p.dt_s = 1.0 / vehicle.sample_rate_hz();
   p.spring_stiffness_npm = vehicle.corner(corner_index).spring_stiffness_npm();
   p.nominal_body_mass_kg = dynamics::corner_sprung_masses_kg(vehicle)[static_cast<std::size_t>(corner_index)];

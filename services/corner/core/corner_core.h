@@ -19,9 +19,19 @@
 #include "suspension/vehicle_config.pb.h"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace suspension::corner {
+
+// What a corner has learned: its estimator's state and, once learned, its
+// diagnosis' references (services/corner/snapshot keeps it in a file).
+struct CornerSnapshot {
+  estimation::CornerEstimatorSnapshot estimator;
+  std::optional<diagnosis::DiagnosisReferences> diagnosis;
+
+  bool operator==(const CornerSnapshot&) const = default;
+};
 
 struct CornerCoreParams {
   double passive_damping_nspm = 1500;
@@ -45,20 +55,16 @@ class CornerCore {
   // restart (the node saves it; a snapshot that does not fit is refused
   // with the reason). The estimator and the diagnosis' references are
   // restored each on its own: one that does not fit leaves the other.
-  estimation::EstimatorSnapshot estimator_snapshot(double t_s) const {
-    auto snapshot = estimator_.snapshot(t_s);
-    if (!diagnosis_.save_references(*snapshot.mutable_diagnosis())) snapshot.clear_diagnosis();
-    return snapshot;
+  CornerSnapshot snapshot(double t_s) const { return {estimator_.snapshot(t_s), diagnosis_.save_references()}; }
+  bool restore_estimator(const CornerSnapshot& snapshot, std::string& why) {
+    return estimator_.restore(snapshot.estimator, why);
   }
-  bool restore_estimator(const estimation::EstimatorSnapshot& snapshot, std::string& why) {
-    return estimator_.restore(snapshot, why);
-  }
-  bool restore_diagnosis(const estimation::EstimatorSnapshot& snapshot, std::string& why) {
-    if (!snapshot.has_diagnosis()) {
+  bool restore_diagnosis(const CornerSnapshot& snapshot, std::string& why) {
+    if (!snapshot.diagnosis) {
       why = "the snapshot has no diagnosis references (saved before the diagnosis had learned)";
       return false;
     }
-    return diagnosis_.restore_references(snapshot.diagnosis(), why);
+    return diagnosis_.restore_references(*snapshot.diagnosis, why);
   }
 
   const control::CornerController& controller() const { return controller_; }

@@ -1,7 +1,7 @@
 #include "corner/node/corner_node.h"
 
 #include "config/vehicle_config.h"
-#include "estimation/snapshot_file.h"
+#include "corner/snapshot/corner_snapshot_file.h"
 #include "messages/messages.h"
 
 #include <spdlog/spdlog.h>
@@ -12,7 +12,6 @@
 #include <utility>
 
 namespace suspension::corner {
-namespace {}  // namespace
 
 CornerNode::CornerNode(const config::VehicleConfig& vehicle, int corner_index, dds::Participant& participant,
                        CornerNodeOptions options)
@@ -86,9 +85,9 @@ CornerNode::~CornerNode() {
 
 void CornerNode::restore_snapshot() {
   if (options_.snapshot_path.empty()) return;
-  estimation::EstimatorSnapshot snapshot;
+  CornerSnapshot snapshot;
   std::string why;
-  if (!estimation::load_snapshot(options_.snapshot_path, snapshot, why)) {
+  if (!corner::load_snapshot(options_.snapshot_path, snapshot, why)) {
     spdlog::warn("corner {}: no estimator snapshot restored from '{}': {}; starting from the configuration", corner_id_,
                  options_.snapshot_path, why);
     return;
@@ -111,13 +110,13 @@ void CornerNode::restore_snapshot() {
 
 void CornerNode::save_snapshot() {
   if (options_.snapshot_path.empty()) return;
-  estimation::EstimatorSnapshot snapshot;
+  CornerSnapshot snapshot;
   {
     std::lock_guard lock(mutex_);
-    snapshot = core_.estimator_snapshot(last_t_s_);
+    snapshot = core_.snapshot(last_t_s_);
   }
   std::string why;
-  if (!estimation::save_snapshot(snapshot, options_.snapshot_path, why)) {
+  if (!corner::save_snapshot(snapshot, options_.snapshot_path, why)) {
     spdlog::warn("corner {}: estimator snapshot not saved to '{}': {}", corner_id_, options_.snapshot_path, why);
   }
 }

@@ -2,7 +2,7 @@
 
 #include "config/vehicle_config.h"
 #include "dynamics/vehicle_params.h"
-#include "estimation/corner_estimator.h"
+#include "estimation/estimator_config.h"
 
 #include <algorithm>
 #include <cmath>
@@ -29,7 +29,7 @@ estimation::VehicleEstimatorParams vehicle_estimator_params(const config::Vehicl
   p.stick_velocity_mps = e.stick_velocity_mps();
   p.stick_hold_s = e.stick_hold_s();
   p.min_speed_mps = e.min_speed_mps();
-  p.standstill = estimation::standstill_excitation_params(e);
+  p.standstill = estimation::standstill_excitation_params(estimation::estimator_settings(e));
   p.forgetting = e.vehicle_forgetting_factor();
   return p;
 }
