@@ -123,6 +123,6 @@ install(FILES "${PROJECT_BINARY_DIR}/SuspensionTopicsConfig.cmake"
 include(DependencyReport)
 suspension_dependency_report("${PROJECT_BINARY_DIR}/target_dependencies.txt"
   suspension_bus suspension_files suspension_mcap suspension_dynamics suspension_vehicle_params suspension_estimation
-  suspension_estimation_config suspension_corner_snapshot
+  suspension_estimation_config suspension_control_config suspension_corner_snapshot
   suspension_control suspension_diagnosis suspension_interfaces suspension_corner_core suspension_supervisor_core
   suspension_messages suspension_corner_node suspension_supervisor_node suspension-corner suspension-supervisor)

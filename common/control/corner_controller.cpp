@@ -5,47 +5,6 @@
 
 namespace suspension::control {
 
-CornerControllerParams corner_controller_params(const config::VehicleConfig& vehicle, int corner_index,
-                                                double body_mass_kg) {
-  const auto& corner = vehicle.corner(corner_index);
-  const auto& c = vehicle.controller();
-  CornerControllerParams p;
-  p.config = c;
-  p.dt_s = 1.0 / vehicle.sample_rate_hz();
-  p.design.body_mass_kg = body_mass_kg;
-  p.design.wheel_mass_kg = corner.unsprung_mass_kg();
-  p.design.spring_npm = corner.spring_stiffness_npm();
-  p.design.tyre_npm = corner.tyre().stiffness_npm();
-  p.design.damping_nspm = c.passive_damping_nspm();
-  p.observer.body_mass_kg = body_mass_kg;
-  p.observer.wheel_mass_kg = corner.unsprung_mass_kg();
-  p.observer.spring_npm = corner.spring_stiffness_npm();
-  p.observer.tyre_npm = corner.tyre().stiffness_npm();
-  p.observer.dt_s = p.dt_s;
-  p.observer.force_intensity_n2ps = c.observer_force_intensity_n2ps();
-  p.observer.road_velocity_intensity_m2ps = c.observer_road_velocity_intensity_m2ps();
-  const auto& s = corner.sensors();
-  // Noise plus quantisation (uniform: step^2 / 12).
-  p.observer.deflection_noise_m =
-      std::sqrt(std::pow(s.deflection().noise_std_m(), 2) + std::pow(s.deflection().resolution_m(), 2) / 12 + 1e-12);
-  p.observer.body_accel_noise_mps2 = std::sqrt(std::pow(s.body_accel().noise_std_mps2(), 2) +
-                                               std::pow(s.body_accel().resolution_mps2(), 2) / 12 + 1e-8);
-  const auto& d = corner.damper_actuator();
-  p.semi_active = d.kind() == config::DamperActuator::SEMI_ACTIVE;
-  p.damper.damping_min_nspm = d.damping_min_nspm();
-  p.damper.damping_max_nspm = d.damping_max_nspm();
-  p.damper.min_deflection_velocity_mps = c.min_deflection_velocity_mps();
-  p.valve_time_constant_s = d.time_constant_s();
-  p.valve_dead_time_s = d.dead_time_s();
-  p.active_fitted = corner.active_actuator().fitted();
-  p.active_force_limit_n = corner.active_actuator().force_limit_n();
-  p.spring_fitted = corner.variable_spring().fitted();
-  p.spring.nominal_npm = corner.spring_stiffness_npm();
-  p.spring.min_npm = corner.variable_spring().stiffness_min_npm();
-  p.spring.max_npm = corner.variable_spring().stiffness_max_npm();
-  return p;
-}
-
 namespace {
 
 FadeEstimatorParams fade_params(const CornerControllerParams& p) {
@@ -53,15 +12,11 @@ FadeEstimatorParams fade_params(const CornerControllerParams& p) {
   f.dt_s = p.dt_s;
   f.valve_time_constant_s = p.valve_time_constant_s;
   f.valve_dead_time_s = p.valve_dead_time_s;
-  f.initial_damping_nspm = p.config.passive_damping_nspm();
-  f.forgetting_factor = p.config.fade_forgetting_factor();
+  f.initial_damping_nspm = p.settings.passive_damping_nspm;
+  f.forgetting_factor = p.settings.fade_forgetting_factor;
   f.damping_min_nspm = p.damper.damping_min_nspm;
   f.damping_max_nspm = p.damper.damping_max_nspm;
   return f;
-}
-
-bool uses_lq(config::ControllerConfig::Kind kind) {
-  return kind == config::ControllerConfig::LQ || kind == config::ControllerConfig::ADAPTIVE_LQ;
 }
 
 }  // namespace
@@ -69,33 +24,33 @@ bool uses_lq(config::ControllerConfig::Kind kind) {
 CornerController::CornerController(const CornerControllerParams& params)
     : params_(params),
       observer_(params.observer),
-      damper_(params.damper, params.config.passive_damping_nspm()),
-      predictive_({params.config.realisation_horizon_s(), params.config.realisation_rate_weight_m2ps2(),
+      damper_(params.damper, params.settings.passive_damping_nspm),
+      predictive_({params.settings.realisation_horizon_s, params.settings.realisation_rate_weight_m2ps2,
                    params.valve_time_constant_s, params.valve_dead_time_s, params.dt_s}),
       spring_(params.spring),
-      command_filter_(params.config.command_filter_time_constant_s(), params.dt_s,
-                      params.config.passive_damping_nspm()),
+      command_filter_(params.settings.command_filter_time_constant_s, params.dt_s,
+                      params.settings.passive_damping_nspm),
       fade_(fade_params(params)),
-      deflection_mean_alpha_(1.0 - std::exp(-params.dt_s / params.config.deflection_mean_time_constant_s())),
-      adaptive_(params.config.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
+      deflection_mean_alpha_(1.0 - std::exp(-params.dt_s / params.settings.deflection_mean_time_constant_s)),
+      adaptive_(params.settings.kind == ControllerKind::kAdaptiveLq) {
   adaptation_.design_body_mass_kg = params.design.body_mass_kg;
   adaptation_.design_damping_nspm = params.design.damping_nspm;
-  if (uses_lq(params.config.kind())) {
-    LqWeights w{params.config.lq_weight_body_accel(), params.config.lq_weight_tyre_load(),
-                params.config.lq_weight_deflection(), params.config.lq_weight_force()};
+  if (uses_lq(params.settings.kind)) {
+    LqWeights w{params.settings.lq_weight_body_accel, params.settings.lq_weight_tyre_load,
+                params.settings.lq_weight_deflection, params.settings.lq_weight_force};
     design_ = design_lq(params.design, w, params.dt_s);
     current_gain_ = previous_gain_ = design_.gain;
   }
 }
 
 void CornerController::set_base_damping(double damping_nspm) {
-  params_.config.set_passive_damping_nspm(damping_nspm);
+  params_.settings.passive_damping_nspm = damping_nspm;
   params_.design.damping_nspm = damping_nspm;
   damper_.damping(damping_nspm);
 }
 
 Eigen::Matrix<double, 1, 4> CornerController::gain(double t_s) const {
-  const double blend = params_.config.adaptation_blend_s();
+  const double blend = params_.settings.adaptation_blend_s;
   if (adaptation_.last_redesign_s < 0 || blend <= 0) return current_gain_;
   const double share = std::clamp((t_s - adaptation_.last_redesign_s) / blend, 0.0, 1.0);
   return previous_gain_ + share * (current_gain_ - previous_gain_);
@@ -105,8 +60,8 @@ bool CornerController::redesign(double body_mass_kg, double damping_nspm, double
   QuarterCarDesignParams d = params_.design;
   d.body_mass_kg = body_mass_kg;
   d.damping_nspm = damping_nspm;
-  LqWeights w{params_.config.lq_weight_body_accel(), params_.config.lq_weight_tyre_load(),
-              params_.config.lq_weight_deflection(), params_.config.lq_weight_force()};
+  LqWeights w{params_.settings.lq_weight_body_accel, params_.settings.lq_weight_tyre_load,
+              params_.settings.lq_weight_deflection, params_.settings.lq_weight_force};
   const LqDesign next = design_lq(d, w, params_.dt_s);
   ObserverParams o = params_.observer;
   o.body_mass_kg = body_mass_kg;
@@ -134,14 +89,14 @@ bool CornerController::redesign(double body_mass_kg, double damping_nspm, double
 
 void CornerController::adapt(const ControlInputs& in, double t_s) {
   if (t_s < next_adaptation_s_) return;
-  next_adaptation_s_ = t_s + params_.config.adaptation_period_s();
-  const double threshold = params_.config.adaptation_threshold();
+  next_adaptation_s_ = t_s + params_.settings.adaptation_period_s;
+  const double threshold = params_.settings.adaptation_threshold;
   double mass = adaptation_.design_body_mass_kg;
   if (std::isfinite(in.body_mass_estimate_kg) && in.body_mass_estimate_kg > 0) mass = in.body_mass_estimate_kg;
   // An active corner's passive damper is part of the plant: a fading one
   // changes the design model. A semi-active one is compensated instead.
   double damping = params_.design.damping_nspm;
-  if (params_.active_fitted && params_.config.fade_compensation()) damping *= fade_.fade();
+  if (params_.active_fitted && params_.settings.fade_compensation) damping *= fade_.fade();
   const bool mass_moved =
       std::abs(mass - adaptation_.design_body_mass_kg) > threshold * adaptation_.design_body_mass_kg;
   const bool damping_moved =
@@ -152,28 +107,28 @@ void CornerController::adapt(const ControlInputs& in, double t_s) {
 }
 
 double CornerController::feedback_force(const ObservedStates& s) const {
-  using K = config::ControllerConfig;
-  const auto& c = params_.config;
-  const double sky = -c.skyhook_damping_nspm() * s.body_velocity_mps;
-  const double ground = c.groundhook_damping_nspm() * s.wheel_velocity_mps;
-  switch (c.kind()) {
-    case K::SKYHOOK:
+  using K = ControllerKind;
+  const auto& c = params_.settings;
+  const double sky = -c.skyhook_damping_nspm * s.body_velocity_mps;
+  const double ground = c.groundhook_damping_nspm * s.wheel_velocity_mps;
+  switch (c.kind) {
+    case K::kSkyhook:
       return sky;
-    case K::GROUNDHOOK:
+    case K::kGroundhook:
       return ground;
-    case K::HYBRID:
-      return c.hybrid_sky_share() * sky + (1 - c.hybrid_sky_share()) * ground;
-    case K::LQ:
-    case K::ADAPTIVE_LQ: {
+    case K::kHybrid:
+      return c.hybrid_sky_share * sky + (1 - c.hybrid_sky_share) * ground;
+    case K::kLq:
+    case K::kAdaptiveLq: {
       const Eigen::Vector4d x(-s.deflection_m, s.body_velocity_mps, s.tyre_deflection_m, s.wheel_velocity_mps);
       const double u = -(gain(t_s_) * x)(0, 0);
       return params_.design.damping_nspm * s.deflection_velocity_mps + u;
     }
-    case K::SKYHOOK_ON_OFF:  // realised as a damping switch below
-    case K::PASSIVE:
-    default:
-      return params_.design.damping_nspm * s.deflection_velocity_mps;
+    case K::kSkyhookOnOff:  // realised as a damping switch below
+    case K::kPassive:
+      break;
   }
+  return params_.design.damping_nspm * s.deflection_velocity_mps;
 }
 
 ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
@@ -191,13 +146,13 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
   const double deflection_m = in.deflection_m - deflection_mean_m_;
   observer_.step(deflection_m, in.body_accel_mps2);
   const ObservedStates now = observer_.states();
-  states_ = observer_.predicted_states(params_.config.prediction_horizon_s(), fade_.predicted_damping_nspm());
+  states_ = observer_.predicted_states(params_.settings.prediction_horizon_s, fade_.predicted_damping_nspm());
   // The force through the suspension, straight from the sensors (5.1): the
   // observer's F is smoothed, and a smoothed force would read as fading.
   const double measured_force_n =
       adaptation_.design_body_mass_kg * in.body_accel_mps2 - params_.design.spring_npm * deflection_m;
   if (adaptive_) adapt(in, t_s);
-  const bool compensate = adaptive_ && params_.config.fade_compensation() && params_.semi_active;
+  const bool compensate = adaptive_ && params_.settings.fade_compensation && params_.semi_active;
   out.fade = compensate ? fade_.fade() : 1.0;
 
   const double base = params_.design.damping_nspm;
@@ -214,8 +169,7 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
 
   // A PASSIVE corner holds its setting (diagnosis, tests, the passive
   // reference): only the supervisor's floor and fail-safe reach it.
-  const double supervisor_force_n =
-      params_.config.kind() == config::ControllerConfig::PASSIVE ? 0.0 : in.supervisor_force_n;
+  const double supervisor_force_n = params_.settings.kind == ControllerKind::kPassive ? 0.0 : in.supervisor_force_n;
   out.desired_force_n = feedback_force(states_) + supervisor_force_n;
   const double extra = out.desired_force_n - base * ddot;  // dFu
   if (params_.active_fitted) {
@@ -224,7 +178,7 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
   } else if (params_.spring_fitted && params_.semi_active) {
     // Fig. 10: deflection-dependent to the spring, the rest to the damper.
     double spring_part = 0;
-    if (uses_lq(params_.config.kind())) {
+    if (uses_lq(params_.settings.kind)) {
       const double k_deflection = gain(t_s)(0, 0);  // dFu = -K1 (zB - zW) = K1 D
       out.spring_stiffness_npm = spring_.stiffness_for_gain(k_deflection);
       spring_part = (out.spring_stiffness_npm - params_.spring.nominal_npm) * states_.deflection_m;
@@ -235,12 +189,12 @@ ControlOutputs CornerController::step(const ControlInputs& in, double t_s) {
   } else if (params_.spring_fitted) {
     out.spring_stiffness_npm = spring_.stiffness_for_force(extra, states_.deflection_m);
     out.damping_nspm = base;
-  } else if (params_.config.kind() == config::ControllerConfig::SKYHOOK_ON_OFF) {
+  } else if (params_.settings.kind == ControllerKind::kSkyhookOnOff) {
     const bool on = states_.body_velocity_mps * ddot < 0;
     out.damping_nspm =
         damper_.damping(on ? params_.damper.damping_max_nspm : params_.damper.damping_min_nspm, out.fade);
     if (supervisor_force_n != 0) out.damping_nspm = damper_.damping_for_force(out.desired_force_n, ddot, out.fade);
-  } else if (predictive_.enabled() && params_.config.kind() != config::ControllerConfig::PASSIVE) {
+  } else if (predictive_.enabled() && params_.settings.kind != ControllerKind::kPassive) {
     // Over the valve's horizon, from the states now (the horizon is the
     // prediction), in realised damping: the valve's nominal output times
     // the fade it is compensated for.

@@ -31,6 +31,7 @@
 //                       realisation_horizon_s is 0, and for on-off skyhook).
 // Bounded time, no allocation per sample (redesign included).
 
+#include "control/controller_settings.h"
 #include "control/fade_estimator.h"
 #include "control/predictive_realisation.h"
 #include "control/quarter_car_design.h"
@@ -38,15 +39,13 @@
 #include "control/suspension_observer.h"
 #include "dynamics/lag.h"
 
-#include "suspension/vehicle_config.pb.h"
-
 #include <cstdint>
 #include <limits>
 
 namespace suspension::control {
 
 struct CornerControllerParams {
-  config::ControllerConfig config;
+  ControllerSettings settings;
   QuarterCarDesignParams design;  // nominal; dB0 = passive_damping_nspm
   ObserverParams observer;
   double dt_s = 0.001;
@@ -58,11 +57,6 @@ struct CornerControllerParams {
   bool spring_fitted = false;
   SpringRealisationParams spring;
 };
-
-// Builds the parameters of corner `corner_index` of a validated vehicle;
-// `body_mass_kg` is its static share of the sprung mass.
-CornerControllerParams corner_controller_params(const config::VehicleConfig& vehicle, int corner_index,
-                                                double body_mass_kg);
 
 struct ControlInputs {
   double deflection_m = 0;                                                  // measured D
@@ -101,7 +95,7 @@ class CornerController {
   const AdaptationState& adaptation() const { return adaptation_; }
   const FadeEstimator& fade_estimator() const { return fade_; }
   const CornerControllerParams& params() const { return params_; }
-  config::ControllerConfig::Kind kind() const { return params_.config.kind(); }
+  ControllerKind kind() const { return params_.settings.kind; }
   // The gain in use (blending from the previous design to the new one).
   Eigen::Matrix<double, 1, 4> gain(double t_s) const;
   // Changes the passive base setting dB0 (the conflict sweep).

@@ -59,7 +59,8 @@ CornerEstimator::CornerEstimator(const CornerEstimatorParams& params)
       error_alpha_(1.0 - std::exp(-params.dt_s / 2.0)) {
   // The delay line (excitation_lookahead_s) and the side window, and ten
   // time constants of the regression filter for it to forget a stale state.
-  idle_after_samples_ = std::lround(params.settings.excitation_lookahead_s / params.dt_s) + 2 * side_half_window_ + 1;
+  idle_after_samples_ =
+      std::lround(params.settings.excitation_lookahead_s / params.dt_s) + 2 * std::int64_t{side_half_window_} + 1;
   warmup_samples_ = std::lround(10.0 / (2.0 * M_PI * params.settings.filter_cutoff_hz) / params.dt_s);
   warm_samples_ = warmup_samples_;  // at the start the filters start with the signals, as they always did
   double sum_k2 = 0;

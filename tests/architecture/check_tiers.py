@@ -24,7 +24,8 @@ import sys
 ALGORITHMS = ["suspension_bus", "suspension_files", "suspension_mcap", "suspension_dynamics", "suspension_estimation",
               "suspension_control", "suspension_diagnosis"]
 CORES = ["suspension_corner_core", "suspension_supervisor_core"]
-ADAPTERS = ["suspension_vehicle_params", "suspension_estimation_config", "suspension_corner_snapshot"]
+ADAPTERS = ["suspension_vehicle_params", "suspension_estimation_config", "suspension_control_config",
+            "suspension_corner_snapshot"]
 PLAIN = ALGORITHMS + ["suspension_interfaces"] + CORES
 DDS_LIBRARIES = {"fastrtps", "fastcdr", "fastdds", "suspension_dds", "suspension_dds_types", "suspension_topics",
                  "suspension_messages", "suspension_sim_dds"}
@@ -33,7 +34,7 @@ PROTOBUF_HEADERS = re.compile(r"(\.pb\.h$|/google/protobuf/)")
 PROTOBUF_LIBRARIES = {"protobuf::libprotobuf", "suspension_proto"}
 # Issue 24: the configuration (and the snapshots, the fault types) still
 # reach these as protobuf types. Shrink this list; never grow it.
-STILL_ON_PROTOBUF = {"suspension_control", "suspension_diagnosis", "suspension_interfaces", "suspension_corner_core",
+STILL_ON_PROTOBUF = {"suspension_diagnosis", "suspension_interfaces", "suspension_corner_core",
                      "suspension_supervisor_core"}
 FORBIDDEN_LINKS = {
     "suspension_corner_core": {"suspension_supervisor_core"},

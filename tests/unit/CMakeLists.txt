@@ -39,7 +39,7 @@ suspension_unit_test(noise_compensation_test
 
 suspension_unit_test(control_test
   SOURCES control_test.cpp
-  LIBS suspension::control suspension::dynamics)
+  LIBS suspension::control suspension::control_config suspension::dynamics)
 
 suspension_unit_test(diagnosis_test
   SOURCES diagnosis_test.cpp

@@ -4,6 +4,7 @@
 // the predictive realisation over the valve's lag,
 // and the adaptation level's bumpless redesign.
 
+#include "control/controller_config.h"
 #include "control/corner_controller.h"
 #include "control/matrix_exponential.h"
 #include "control/predictive_realisation.h"
@@ -18,6 +19,7 @@
 
 #include <cmath>
 #include <random>
+#include <string>
 
 namespace suspension::control {
 namespace {
@@ -254,12 +256,46 @@ TEST(SpringRealisation, RealisesClipsAndHolds) {
 
 CornerControllerParams adaptive_params() {
   CornerControllerParams p;
-  p.config.set_kind(config::ControllerConfig::ADAPTIVE_LQ);
-  p.config.set_adaptation_blend_s(0.5);
-  p.config.set_adaptation_period_s(0.1);
-  p.config.set_adaptation_threshold(0.05);
-  p.design.damping_nspm = p.config.passive_damping_nspm();
+  p.settings.kind = ControllerKind::kAdaptiveLq;
+  p.settings.adaptation_blend_s = 0.5;
+  p.settings.adaptation_period_s = 0.1;
+  p.settings.adaptation_threshold = 0.05;
+  p.design.damping_nspm = p.settings.passive_damping_nspm;
   return p;
+}
+
+// The plain settings' defaults are the schema's (written in both places:
+// this holds them equal), the conversion reads every field, and each kind
+// is the schema's of the same name.
+TEST(ControllerSettings, DefaultsAreTheSchemasAndEveryFieldIsRead) {
+  EXPECT_EQ(controller_settings(config::ControllerConfig{}), ControllerSettings{});
+  const auto* descriptor = config::ControllerConfig::descriptor();
+  const auto* reflection = config::ControllerConfig::GetReflection();
+  for (int i = 0; i < descriptor->field_count(); ++i) {
+    const auto* field = descriptor->field(i);
+    config::ControllerConfig changed;
+    switch (field->cpp_type()) {
+      case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE:
+        reflection->SetDouble(&changed, field, field->default_value_double() * 0.5 + 0.125);
+        break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_BOOL:
+        reflection->SetBool(&changed, field, !field->default_value_bool());
+        break;
+      case google::protobuf::FieldDescriptor::CPPTYPE_ENUM:
+        reflection->SetEnumValue(&changed, field, field->default_value_enum()->number() + 1);
+        break;
+      default:
+        ADD_FAILURE() << field->name() << ": a kind of field this test does not change";
+        continue;
+    }
+    EXPECT_NE(controller_settings(changed), ControllerSettings{}) << field->name() << " is not read";
+  }
+  const auto* kinds = config::ControllerConfig::Kind_descriptor();
+  for (int i = 0; i < kinds->value_count(); ++i) {
+    config::ControllerConfig c;
+    c.set_kind(static_cast<config::ControllerConfig::Kind>(kinds->value(i)->number()));
+    EXPECT_EQ(std::string(controller_kind_name(controller_settings(c).kind)), kinds->value(i)->name());
+  }
 }
 
 TEST(CornerController, AdaptationRedesignsOnceAndBlendsTheGain) {
@@ -289,7 +325,7 @@ TEST(CornerController, AdaptationRedesignsOnceAndBlendsTheGain) {
 
 TEST(CornerController, FailSafeAndSupervisorFloorAreHonoured) {
   CornerControllerParams p;
-  p.config.set_kind(config::ControllerConfig::SKYHOOK);
+  p.settings.kind = ControllerKind::kSkyhook;
   CornerController controller(p);
   ControlInputs in;
   in.fail_safe = true;

@@ -41,10 +41,10 @@ Signals signals() {
 
 void BM_ControllerStep(benchmark::State& state) {
   control::CornerControllerParams p;
-  p.config.set_kind(static_cast<config::ControllerConfig::Kind>(state.range(0)));
+  p.settings.kind = static_cast<control::ControllerKind>(state.range(0));
   // range(1): the damping realised over the valve's 10 ms horizon
   // (predictive_realisation.h) instead of (5.4) at one instant.
-  if (state.range(1) != 0) p.config.set_realisation_horizon_s(0.01);
+  if (state.range(1) != 0) p.settings.realisation_horizon_s = 0.01;
   control::CornerController controller(p);
   const Signals s = signals();
   control::ControlInputs in;
@@ -58,7 +58,7 @@ void BM_ControllerStep(benchmark::State& state) {
     t += 1e-3;
     benchmark::DoNotOptimize(controller.step(in, t));
   }
-  state.SetLabel(config::ControllerConfig::Kind_Name(p.config.kind()) +
+  state.SetLabel(std::string(control::controller_kind_name(p.settings.kind)) +
                  (state.range(1) != 0 ? ", over the valve's horizon" : ""));
   state.SetItemsProcessed(state.iterations());
 }

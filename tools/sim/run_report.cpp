@@ -99,7 +99,7 @@ void fill_controller_settings(const config::VehicleConfig& vehicle, report::Cont
 }
 
 void fill_control(const control::CornerController& controller, const CommandStats& stats, report::CornerControl& out) {
-  if (controller.kind() == config::ControllerConfig::LQ || controller.kind() == config::ControllerConfig::ADAPTIVE_LQ) {
+  if (control::uses_lq(controller.kind())) {
     for (int k = 0; k < 4; ++k) out.add_lq_gain(controller.design().gain(0, k));
   }
   out.set_design_body_mass_kg(controller.adaptation().design_body_mass_kg);

@@ -1,5 +1,6 @@
 #include "corner/core/corner_core.h"
 
+#include "control/controller_config.h"
 #include "dynamics/vehicle_params.h"
 #include "estimation/estimator_config.h"
 
@@ -179,7 +180,7 @@ ActuatorCommand CornerCore::decide(const SensorReading& reading, const Superviso
     // the dynamic estimator would fit an average, so it waits, and the body
     // mass comes from the static source alone (the controller's
     // adaptation uses it).
-    const bool damping_varies = controller_.kind() != config::ControllerConfig::PASSIVE ||
+    const bool damping_varies = controller_.kind() != control::ControllerKind::kPassive ||
                                 (demand.valid && std::isfinite(demand.damping_demand_nspm));
     // A suspected fault must not teach the estimator.
     const bool suspect = diagnosis_.fault(config::PARITY_RESIDUAL).phase() != diagnosis::FaultPhase::kNone &&
@@ -204,7 +205,7 @@ ActuatorCommand CornerCore::decide(const SensorReading& reading, const Superviso
   if (diagnosis_enabled_ && diagnosis_.fail_safe()) in.fail_safe = true;
   in.fail_safe_damping_nspm = params_.fail_safe_damping_nspm;
   const control::ControlOutputs out = controller_.step(in, static_cast<double>(reading.sample_time_ns) * 1e-9);
-  const bool passive = controller_.kind() == config::ControllerConfig::PASSIVE;
+  const bool passive = controller_.kind() == control::ControllerKind::kPassive;
   ActuatorCommand command = damping_command(reading,
                                             in.fail_safe ? ActuatorMode::kFailSafe
                                             : passive    ? ActuatorMode::kPassive
