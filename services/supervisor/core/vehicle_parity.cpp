@@ -414,10 +414,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // a residual of 40 times the noise in the last tests before SIGNAL_RANGE
   // put the corner in fail-safe; 6.6 s later the tests resumed with it in
   // their memory, and VEHICLE_PARITY followed 1 s after.)
-  if (held_outside_ && !hold) {
-    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
-    reset_tests(/*prime=*/true);
-  }
+  if (held_outside_ && !hold) restart_tests(t_s);
   held_outside_ = hold;
   hold = hold || valve_unknown;
   // Held: what the last test saw is not a symptom either (it may be the
@@ -552,8 +549,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     // offset's onset alone raised VEHICLE_PARITY as the tests resumed, and
     // UNKNOWN_FAULT 10 s later, in 24 of 60 runs): they start again, after
     // a settling time.
-    resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
-    reset_tests(/*prime=*/true);
+    restart_tests(t_s);
     // Three accelerometers average less than four: the residual's noise
     // now starts from the bound the fits give (the accelerometers' share
     // of each row as if it were all of it) and learns down from there.
@@ -591,6 +587,11 @@ void VehicleParity::hold_tests() {
   held_ = true;
   symptom_ = candidate_ = symptom2_ = candidate2_ = false;
   candidate_since_s_ = candidate2_since_s_ = -1;
+}
+
+void VehicleParity::restart_tests(double t_s) {
+  resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
+  reset_tests(/*prime=*/true);
 }
 
 void VehicleParity::resume_tests_at(double t_s, bool memory_restarts) {

@@ -399,6 +399,10 @@ class VehicleParity {
   // withdrawn (evaluate()).
   void hold_tests();
   void resume_tests_at(double t_s, bool memory_restarts);
+  // The tests' memories emptied and primed, no test for restart_settle_s
+  // and nothing conclusive until the memory has filled again: what held
+  // them from outside is over, or the accelerometers used changed.
+  void restart_tests(double t_s);
   bool prime_ = false;        // the next test primes the filters reset_tests emptied
   bool prime_heave_ = false;  // and the heave's settling filters, at its residual
 
