@@ -457,6 +457,41 @@ TEST(VehicleDiagnosis, ACornersSamplesMissingFor20msRaiseNothing) {
   std::printf("a 20 ms gap of one corner's samples: %d runs\n", runs);
 }
 
+TEST(VehicleDiagnosis, TheForceBalanceSaysWhyAndWhenItsTestsStartAgain) {
+  // What the supervisor logs when its force balance decides nothing for a
+  // while: the tests started again after the samples it could not use,
+  // for as long as they were missing beyond the supervisor's five held
+  // samples, and from when they test and are conclusive again.
+  const auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
+  ASSERT_TRUE(vehicle.ok());
+  for (const double gap_s : {0.02, 2.0}) {
+    const std::string text =
+        "name: \"gap\" duration_s: 45 seed: 3 speed_mps: 20 road { random { road_class: C } }\n"
+        "fault { corner: \"RR\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 40 end_s: " +
+        std::to_string(40 + gap_s) + " magnitude: 1 }";
+    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
+    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
+    sim::Simulation simulation(vehicle.value, scenario.value);
+    simulation.run();
+    const auto& restarts = simulation.in_process().supervisor().vehicle_parity().test_restarts();
+    EXPECT_EQ(restarts.count, 1u) << "gap " << gap_s << " s";
+    EXPECT_EQ(restarts.last_cause, supervisor::VehicleParity::RestartCause::kSamplesBack);
+    // At the gap's end, or as the corner is back (a long gap loses it: the
+    // hold lasts until the supervisor hears its state again, 21 ms after
+    // a 2 s gap here).
+    EXPECT_GE(restarts.last_at_s, 40 + gap_s) << "gap " << gap_s << " s";
+    EXPECT_LT(restarts.last_at_s, 40 + gap_s + 0.05) << "gap " << gap_s << " s";
+    EXPECT_GT(restarts.last_hold_s, gap_s - 0.01) << "gap " << gap_s << " s";
+    EXPECT_LT(restarts.last_hold_s, gap_s + 0.05) << "gap " << gap_s << " s";
+    std::printf(
+        "a %.2f s gap at RR: the tests started again at %.3f s after %.3f s, testing from %.3f s, conclusive "
+        "from %.3f s\n",
+        gap_s, restarts.last_at_s, restarts.last_hold_s, restarts.tests_from_s, restarts.conclusive_from_s);
+    EXPECT_GT(restarts.tests_from_s, restarts.last_at_s);
+    EXPECT_GT(restarts.conclusive_from_s, restarts.tests_from_s);
+  }
+}
+
 TEST(VehicleDiagnosis, ACornersSamplesMissingFor5sIsolateNoAccelerometer) {
   // Held samples moved the accelerometer redundancy by the acceleration's
   // change, and the residual then froze over the gap: ACCEL_CONSISTENCY at

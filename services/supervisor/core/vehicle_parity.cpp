@@ -394,7 +394,9 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
       // holds, or invalid) is an outside hold: a confirmed fault stays, a
       // suspicion is withdrawn, and the tests start again once it is over.
       if (unobserved_since_s_ < 0) unobserved_since_s_ = t_s;
+      if (!held_outside_) held_outside_since_s_ = t_s;
       held_outside_ = true;
+      held_for_samples_ = true;
       hold_tests();
       return;
     }
@@ -414,7 +416,12 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
   // a residual of 40 times the noise in the last tests before SIGNAL_RANGE
   // put the corner in fail-safe; 6.6 s later the tests resumed with it in
   // their memory, and VEHICLE_PARITY followed 1 s after.)
-  if (held_outside_ && !hold) restart_tests(t_s);
+  if (held_outside_ && !hold) {
+    restart_tests(t_s, held_for_samples_ ? RestartCause::kSamplesBack : RestartCause::kOutsideHoldOver,
+                  t_s - held_outside_since_s_);
+    held_for_samples_ = false;
+  }
+  if (hold && !held_outside_) held_outside_since_s_ = t_s;
   held_outside_ = hold;
   hold = hold || valve_unknown;
   // Held: what the last test saw is not a symptom either (it may be the
@@ -549,7 +556,7 @@ void VehicleParity::observe(const double* body_accel_mps2, const double* deflect
     // offset's onset alone raised VEHICLE_PARITY as the tests resumed, and
     // UNKNOWN_FAULT 10 s later, in 24 of 60 runs): they start again, after
     // a settling time.
-    restart_tests(t_s);
+    restart_tests(t_s, RestartCause::kAccelerometersChanged, 0.0);
     // Three accelerometers average less than four: the residual's noise
     // now starts from the bound the fits give (the accelerometers' share
     // of each row as if it were all of it) and learns down from there.
@@ -589,9 +596,15 @@ void VehicleParity::hold_tests() {
   candidate_since_s_ = candidate2_since_s_ = -1;
 }
 
-void VehicleParity::restart_tests(double t_s) {
+void VehicleParity::restart_tests(double t_s, RestartCause cause, double hold_s) {
   resume_tests_at(t_s + params_.restart_settle_s, /*memory_restarts=*/true);
   reset_tests(/*prime=*/true);
+  ++restarts_.count;
+  restarts_.last_cause = cause;
+  restarts_.last_at_s = t_s;
+  restarts_.last_hold_s = hold_s;
+  restarts_.tests_from_s = test_from_s_;
+  restarts_.conclusive_from_s = conclusive_from_s_;
 }
 
 void VehicleParity::resume_tests_at(double t_s, bool memory_restarts) {

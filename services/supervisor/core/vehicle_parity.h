@@ -302,6 +302,21 @@ class VehicleParity {
   // How many times the references were identified (or restored): each
   // time refusals() and taken_at_edge() are new.
   std::uint32_t identifications() const { return identifications_; }
+  // Why the tests last started again, and how often they have (the node
+  // logs it: a force balance that decides nothing for a while says why).
+  // An outside hold is the supervisor's (a corner out, an accelerometer
+  // suspected) or samples it could not use (a corner's missing beyond the
+  // supervisor's holds, or invalid).
+  enum class RestartCause { kOutsideHoldOver, kSamplesBack, kAccelerometersChanged };
+  struct TestRestarts {
+    std::uint32_t count = 0;
+    RestartCause last_cause = RestartCause::kOutsideHoldOver;
+    double last_at_s = -1;
+    double last_hold_s = 0;        // how long what held them lasted (0: not a hold)
+    double tests_from_s = 0;       // no test before this
+    double conclusive_from_s = 0;  // conclusive() from this: the tests' memory full again
+  };
+  const TestRestarts& test_restarts() const { return restarts_; }
 
   const diagnosis::FaultState& fault() const { return fault_; }
   // After isolation: the corner and what, else -1 / FAULT_NONE.
@@ -402,7 +417,7 @@ class VehicleParity {
   // The tests' memories emptied and primed, no test for restart_settle_s
   // and nothing conclusive until the memory has filled again: what held
   // them from outside is over, or the accelerometers used changed.
-  void restart_tests(double t_s);
+  void restart_tests(double t_s, RestartCause cause, double hold_s);
   bool prime_ = false;        // the next test primes the filters reset_tests emptied
   bool prime_heave_ = false;  // and the heave's settling filters, at its residual
 
@@ -496,10 +511,13 @@ class VehicleParity {
   // The tests' memory full from then on (conclusive()); when the last ran.
   double conclusive_from_s_ = 0, last_test_s_ = -1;
   bool symptom_ = false, candidate_ = false;
-  bool held_ = false;               // the last sample was held: nothing tested
-  bool held_outside_ = false;       // by what observe() was told (not a valve unheard)
-  double unobserved_since_s_ = -1;  // the first of the samples it could not use; -1: none
-  bool quiet_ = true;               // the last test saw nothing: the noise level may learn
+  bool held_ = false;                 // the last sample was held: nothing tested
+  bool held_outside_ = false;         // by what observe() was told (not a valve unheard)
+  double unobserved_since_s_ = -1;    // the first of the samples it could not use; -1: none
+  double held_outside_since_s_ = -1;  // when the outside hold began
+  bool held_for_samples_ = false;     // samples it could not use were part of it
+  TestRestarts restarts_;
+  bool quiet_ = true;  // the last test saw nothing: the noise level may learn
   int candidate_corner_ = -1;
   ParityKind candidate_kind_ = ParityKind::kDeflectionOffset;
   double candidate_since_s_ = -1;

@@ -572,6 +572,30 @@ void SupervisorNode::publish_tick(std::int64_t time_ns) {
   }
 }
 
+void SupervisorNode::log_test_restart(const VehicleParity::TestRestarts& restarts) {
+  if (restarts.count == logged_test_restarts_) return;
+  logged_test_restarts_ = restarts.count;
+  // Rare on a sound bus; should they flap (a corner's samples coming and
+  // going), the first twenty and every hundredth after say so.
+  if (restarts.count > 20 && restarts.count % 100 != 0) return;
+  std::string what;
+  switch (restarts.last_cause) {
+    case VehicleParity::RestartCause::kSamplesBack:
+      what = fmt::format("samples it could not use, for {:.3f} s", restarts.last_hold_s);
+      break;
+    case VehicleParity::RestartCause::kOutsideHoldOver:
+      what = fmt::format("a corner out or an accelerometer suspected, for {:.3f} s", restarts.last_hold_s);
+      break;
+    case VehicleParity::RestartCause::kAccelerometersChanged:
+      what = "a change of the accelerometers it fits";
+      break;
+  }
+  spdlog::info(
+      "supervisor: force balance tests start again at {:.3f} s after {}: testing from {:.3f} s, conclusive from "
+      "{:.3f} s ({} so far)",
+      restarts.last_at_s, what, restarts.tests_from_s, restarts.conclusive_from_s, restarts.count);
+}
+
 void SupervisorNode::log_identification(double t_s) {
   const auto& parity = core_.vehicle_parity();
   if (parity.relearns() != logged_relearns_) {
@@ -581,6 +605,7 @@ void SupervisorNode::log_identification(double t_s) {
         "supervisor: force balance took a load at {:.3f} s (the {}. since it learned): learning the vehicle again", t_s,
         logged_relearns_);
   }
+  log_test_restart(parity.test_restarts());
   if (parity.identifications() == logged_identifications_) return;
   logged_identifications_ = parity.identifications();
   const auto& theta = parity.reference();

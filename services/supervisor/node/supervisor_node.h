@@ -120,6 +120,7 @@ class SupervisorNode {
   // A line when the force balance has identified the vehicle, and one per
   // part it found outside its tolerance.
   void log_identification(double t_s);
+  void log_test_restart(const VehicleParity::TestRestarts& restarts);
   void on_clear_request(const FaultClearRequest& request, const dds::SampleMeta& meta);
   void restore_snapshot();
   void save_snapshot();
@@ -192,7 +193,7 @@ class SupervisorNode {
   std::vector<unsigned> lost_reasons_logged_;
   std::uint64_t command_counter_ = 0, body_counter_ = 0, health_counter_ = 0;
   std::chrono::steady_clock::time_point last_health_publish_{};
-  std::uint32_t logged_identifications_ = 0, logged_relearns_ = 0;
+  std::uint32_t logged_identifications_ = 0, logged_relearns_ = 0, logged_test_restarts_ = 0;
   SupervisorNodeCounters counters_;
   Health logged_health_ = Health::kOk;
   std::vector<bool> logged_alive_;
