@@ -13,7 +13,25 @@ namespace suspension::control {
 enum class ControllerKind { kPassive, kSkyhook, kSkyhookOnOff, kGroundhook, kHybrid, kLq, kAdaptiveLq };
 
 // The schema's name of a kind (reports, benchmark labels).
-std::string_view controller_kind_name(ControllerKind kind);
+inline std::string_view controller_kind_name(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::kPassive:
+      return "PASSIVE";
+    case ControllerKind::kSkyhook:
+      return "SKYHOOK";
+    case ControllerKind::kSkyhookOnOff:
+      return "SKYHOOK_ON_OFF";
+    case ControllerKind::kGroundhook:
+      return "GROUNDHOOK";
+    case ControllerKind::kHybrid:
+      return "HYBRID";
+    case ControllerKind::kLq:
+      return "LQ";
+    case ControllerKind::kAdaptiveLq:
+      break;
+  }
+  return "ADAPTIVE_LQ";
+}
 
 // LQ and its parameter-adaptive form (Fig. 12) share the state feedback.
 constexpr bool uses_lq(ControllerKind kind) {
@@ -47,25 +65,5 @@ struct ControllerSettings {
 
   bool operator==(const ControllerSettings&) const = default;
 };
-
-inline std::string_view controller_kind_name(ControllerKind kind) {
-  switch (kind) {
-    case ControllerKind::kPassive:
-      return "PASSIVE";
-    case ControllerKind::kSkyhook:
-      return "SKYHOOK";
-    case ControllerKind::kSkyhookOnOff:
-      return "SKYHOOK_ON_OFF";
-    case ControllerKind::kGroundhook:
-      return "GROUNDHOOK";
-    case ControllerKind::kHybrid:
-      return "HYBRID";
-    case ControllerKind::kLq:
-      return "LQ";
-    case ControllerKind::kAdaptiveLq:
-      break;
-  }
-  return "ADAPTIVE_LQ";
-}
 
 }  // namespace suspension::control

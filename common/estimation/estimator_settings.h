@@ -16,7 +16,17 @@ enum class DamperModelKind { kPiecewiseSix, kNonlinear, kLinear };
 
 // The model's name as a snapshot records it (the schema's enum names, so
 // that snapshots written before the plain settings still restore).
-std::string_view damper_model_name(DamperModelKind model);
+inline std::string_view damper_model_name(DamperModelKind model) {
+  switch (model) {
+    case DamperModelKind::kLinear:
+      return "LINEAR";
+    case DamperModelKind::kNonlinear:
+      return "NONLINEAR";
+    case DamperModelKind::kPiecewiseSix:
+      break;
+  }
+  return "PIECEWISE_SIX";
+}
 
 struct EstimatorSettings {
   EstimationAlgorithm algorithm = EstimationAlgorithm::kDsfi;
@@ -64,18 +74,6 @@ struct EstimatorSettings {
 inline StandstillExcitationParams standstill_excitation_params(const EstimatorSettings& s) {
   return {s.standstill_speed_mps, s.standstill_settle_s,      s.rig_band_cutoff_hz,
           s.excitation_window_s,  s.min_rig_deflection_std_m, s.min_rig_band_share};
-}
-
-inline std::string_view damper_model_name(DamperModelKind model) {
-  switch (model) {
-    case DamperModelKind::kLinear:
-      return "LINEAR";
-    case DamperModelKind::kNonlinear:
-      return "NONLINEAR";
-    case DamperModelKind::kPiecewiseSix:
-      break;
-  }
-  return "PIECEWISE_SIX";
 }
 
 }  // namespace suspension::estimation

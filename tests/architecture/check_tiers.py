@@ -84,9 +84,9 @@ def main():
             continue
         for dep in sorted(linked[target] & DDS_LIBRARIES):
             problems.append(f"{target} links {dep} (DDS): algorithms and cores must not")
-        on_protobuf = bool(linked[target] & PROTOBUF_LIBRARIES)
         if target in ADAPTERS:
             continue
+        on_protobuf = bool(linked[target] & PROTOBUF_LIBRARIES)
         if on_protobuf and target not in STILL_ON_PROTOBUF:
             problems.append(f"{target} links protobuf: algorithms and cores take plain parameter structs")
         if not on_protobuf and target in STILL_ON_PROTOBUF:

@@ -423,7 +423,7 @@ TEST(ForceBalanceDiagnosis, TestsStartAgainAfterACornerWasOut) {
 // supervisor holds at most five lost samples, then has nothing of that
 // corner. What the vehicle-level checks saw before and after the gap is
 // no fault. Class C at 20 m/s, the gap at 40 s.
-report::RunReport run_with_gap(const std::string& config, int seed, const std::string& corner, double gap_s) {
+sim::Simulation simulation_with_gap(const std::string& config, int seed, const std::string& corner, double gap_s) {
   const auto vehicle = config::load_vehicle_config(kDeploy + "/config/" + config + ".pb.txt");
   EXPECT_TRUE(vehicle.ok());
   const std::string text =
@@ -434,7 +434,11 @@ report::RunReport run_with_gap(const std::string& config, int seed, const std::s
       " magnitude: 1 }";
   const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
   EXPECT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
-  return sim::Simulation(vehicle.value, scenario.value).run();
+  return sim::Simulation(vehicle.value, scenario.value);
+}
+
+report::RunReport run_with_gap(const std::string& config, int seed, const std::string& corner, double gap_s) {
+  return simulation_with_gap(config, seed, corner, gap_s).run();
 }
 
 TEST(VehicleDiagnosis, ACornersSamplesMissingFor20msRaiseNothing) {
@@ -462,16 +466,8 @@ TEST(VehicleDiagnosis, TheForceBalanceSaysWhyAndWhenItsTestsStartAgain) {
   // while: the tests started again after the samples it could not use,
   // for as long as they were missing beyond the supervisor's five held
   // samples, and from when they test and are conclusive again.
-  const auto vehicle = config::load_vehicle_config(kDeploy + "/config/sedan.pb.txt");
-  ASSERT_TRUE(vehicle.ok());
   for (const double gap_s : {0.02, 2.0}) {
-    const std::string text =
-        "name: \"gap\" duration_s: 45 seed: 3 speed_mps: 20 road { random { road_class: C } }\n"
-        "fault { corner: \"RR\" type: SENSOR_DROPOUT channel: CHANNEL_DEFLECTION start_s: 40 end_s: " +
-        std::to_string(40 + gap_s) + " magnitude: 1 }";
-    const auto scenario = config::parse_scenario(text, "diagnosis_quality_test", {}, &vehicle.value);
-    ASSERT_TRUE(scenario.ok()) << config::to_string(scenario.errors);
-    sim::Simulation simulation(vehicle.value, scenario.value);
+    auto simulation = simulation_with_gap("sedan", 3, "RR", gap_s);
     simulation.run();
     const auto& restarts = simulation.in_process().supervisor().vehicle_parity().test_restarts();
     EXPECT_EQ(restarts.count, 1u) << "gap " << gap_s << " s";

@@ -14,6 +14,7 @@
 #include "control/suspension_observer.h"
 #include "dynamics/lag.h"
 #include "estimation/state_variable_filter.h"
+#include "every_field_read.h"
 
 #include <gtest/gtest.h>
 
@@ -269,27 +270,7 @@ CornerControllerParams adaptive_params() {
 // is the schema's of the same name.
 TEST(ControllerSettings, DefaultsAreTheSchemasAndEveryFieldIsRead) {
   EXPECT_EQ(controller_settings(config::ControllerConfig{}), ControllerSettings{});
-  const auto* descriptor = config::ControllerConfig::descriptor();
-  const auto* reflection = config::ControllerConfig::GetReflection();
-  for (int i = 0; i < descriptor->field_count(); ++i) {
-    const auto* field = descriptor->field(i);
-    config::ControllerConfig changed;
-    switch (field->cpp_type()) {
-      case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE:
-        reflection->SetDouble(&changed, field, field->default_value_double() * 0.5 + 0.125);
-        break;
-      case google::protobuf::FieldDescriptor::CPPTYPE_BOOL:
-        reflection->SetBool(&changed, field, !field->default_value_bool());
-        break;
-      case google::protobuf::FieldDescriptor::CPPTYPE_ENUM:
-        reflection->SetEnumValue(&changed, field, field->default_value_enum()->number() + 1);
-        break;
-      default:
-        ADD_FAILURE() << field->name() << ": a kind of field this test does not change";
-        continue;
-    }
-    EXPECT_NE(controller_settings(changed), ControllerSettings{}) << field->name() << " is not read";
-  }
+  test_support::expect_every_field_read<config::ControllerConfig>(controller_settings);
   const auto* kinds = config::ControllerConfig::Kind_descriptor();
   for (int i = 0; i < kinds->value_count(); ++i) {
     config::ControllerConfig c;

@@ -12,6 +12,7 @@
 #include "estimation/rls.h"
 #include "estimation/standstill_excitation.h"
 #include "estimation/state_variable_filter.h"
+#include "every_field_read.h"
 
 #include <gtest/gtest.h>
 #include <Eigen/Dense>
@@ -21,7 +22,6 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -356,32 +356,8 @@ TEST(EstimatorSettings, DefaultsAreTheSchemasAndEveryFieldIsRead) {
   EXPECT_EQ(estimator_settings(config::EstimatorConfig{}), EstimatorSettings{});
   // Not the estimators' business: the node's snapshot file and period, the
   // supervisor's vehicle-level forgetting.
-  const std::set<std::string> elsewhere = {"snapshot_dir", "snapshot_period_s", "vehicle_forgetting_factor"};
-  const auto* descriptor = config::EstimatorConfig::descriptor();
-  const auto* reflection = config::EstimatorConfig::GetReflection();
-  int read = 0;
-  for (int i = 0; i < descriptor->field_count(); ++i) {
-    const auto* field = descriptor->field(i);
-    if (elsewhere.contains(field->name())) continue;
-    config::EstimatorConfig changed;
-    switch (field->cpp_type()) {
-      case google::protobuf::FieldDescriptor::CPPTYPE_DOUBLE:
-        reflection->SetDouble(&changed, field, field->default_value_double() * 0.5 + 0.125);
-        break;
-      case google::protobuf::FieldDescriptor::CPPTYPE_BOOL:
-        reflection->SetBool(&changed, field, !field->default_value_bool());
-        break;
-      case google::protobuf::FieldDescriptor::CPPTYPE_ENUM:
-        reflection->SetEnumValue(&changed, field, field->default_value_enum()->number() + 1);
-        break;
-      default:
-        ADD_FAILURE() << field->name() << ": a kind of field this test does not change";
-        continue;
-    }
-    EXPECT_NE(estimator_settings(changed), EstimatorSettings{}) << field->name() << " is not read";
-    ++read;
-  }
-  EXPECT_EQ(read + static_cast<int>(elsewhere.size()), descriptor->field_count());
+  test_support::expect_every_field_read<config::EstimatorConfig>(
+      estimator_settings, {"snapshot_dir", "snapshot_period_s", "vehicle_forgetting_factor"});
 }
 
 // --- snapshots ---------------------------------------------------------------------

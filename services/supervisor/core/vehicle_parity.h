@@ -407,12 +407,12 @@ class VehicleParity {
   // has its slow part already: from 0 it passed, 290 N m of roll decaying
   // over seconds, and raised VEHICLE_PARITY).
   void reset_tests(bool prime = false);
-  // No test before t_s (a restore, an accelerometer left out, a valve heard
-  // again); with the tests' memory started again, nothing conclusive
-  // before it has filled once more.
   // Nothing tested this sample: a confirmed fault stays, a suspicion is
   // withdrawn (evaluate()).
   void hold_tests();
+  // No test before t_s (a restore, an accelerometer left out, a valve heard
+  // again); with the tests' memory started again, nothing conclusive
+  // before it has filled once more.
   void resume_tests_at(double t_s, bool memory_restarts);
   // The tests' memories emptied and primed, no test for restart_settle_s
   // and nothing conclusive until the memory has filled again: what held
